@@ -1,0 +1,770 @@
+//! TOML case schema (`[case] version = 1`), defaults from PHYSICS.md, and checks.
+//!
+//! Every bad file gets a [`CaseError`] naming the key and its line. Lengths are metres, times
+//! seconds, and the unit is part of each key's name.
+
+use crate::kernel::KernelKind;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The one case-file version this build reads.
+pub const CASE_VERSION: u32 = 1;
+
+#[derive(Debug, thiserror::Error)]
+pub enum CaseError {
+    #[error("cannot read case file {path}: {source}")]
+    Io { path: String, source: std::io::Error },
+    #[error("{file}: {message}")]
+    Parse { file: String, message: String },
+    #[error("{file}:{line}: `{key}`: {message}")]
+    Invalid { file: String, line: usize, key: String, message: String },
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    pub case: CaseMeta,
+    pub domain: Domain,
+    pub fluid: Fluid,
+    pub numerics: Numerics,
+    #[serde(default)]
+    pub closure: Closure,
+    #[serde(default)]
+    pub output: Output,
+    #[serde(default)]
+    pub fluid_block: Vec<FluidBlock>,
+    #[serde(default)]
+    pub wall: Vec<Wall>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseMeta {
+    /// Case-file format version; must be 1.
+    pub version: u32,
+    /// Short name, used for the default output folder.
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// End of the simulation (s).
+    pub t_end_s: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Domain {
+    /// Lower-left corner of the domain box (m). Fluid particles leaving it are flagged out.
+    pub min_m: [f64; 2],
+    /// Upper-right corner of the domain box (m).
+    pub max_m: [f64; 2],
+    /// Periodic in x with period max_m[0] - min_m[0].
+    #[serde(default)]
+    pub periodic_x: bool,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fluid {
+    /// Reference density (kg/m^3).
+    #[serde(default = "d_rho0")]
+    pub rho0_kg_m3: f64,
+    /// Molecular kinematic viscosity (m^2/s).
+    #[serde(default = "d_nu0")]
+    pub nu0_m2_s: f64,
+    /// Numerical speed of sound (m/s): ten times the largest expected velocity.
+    pub c0_m_s: f64,
+    /// Body force per unit mass (m/s^2): gravity, or a driving force for channel flows.
+    #[serde(default = "d_gravity")]
+    pub gravity_m_s2: [f64; 2],
+    /// Tait exponent.
+    #[serde(default = "d_gamma")]
+    pub gamma: f64,
+}
+
+fn d_rho0() -> f64 {
+    1000.0
+}
+fn d_nu0() -> f64 {
+    1e-6
+}
+fn d_gravity() -> [f64; 2] {
+    [0.0, -9.81]
+}
+fn d_gamma() -> f64 {
+    7.0
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// The paper's explicit scheme: u then x with the new u, one force evaluation per step.
+    SymplecticEuler,
+    /// Second-order symplectic predictor-corrector (the default), two evaluations per step.
+    Symplectic,
+}
+
+impl Integrator {
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::SymplecticEuler => "symplectic-euler",
+            Integrator::Symplectic => "symplectic",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum DensityDiffusion {
+    None,
+    Molteni,
+    Fourtakas,
+}
+
+impl DensityDiffusion {
+    pub fn name(self) -> &'static str {
+        match self {
+            DensityDiffusion::None => "none",
+            DensityDiffusion::Molteni => "molteni",
+            DensityDiffusion::Fourtakas => "fourtakas",
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Numerics {
+    /// Initial particle spacing (m).
+    pub dr_m: f64,
+    /// Smoothing length over spacing, 1.0 to 1.8.
+    #[serde(default = "d_h_over_dr")]
+    pub h_over_dr: f64,
+    #[serde(default = "d_kernel")]
+    pub kernel: KernelKind,
+    #[serde(default = "d_integrator")]
+    pub integrator: Integrator,
+    /// Courant number of the acoustic time-step limit.
+    #[serde(default = "d_cfl")]
+    pub cfl: f64,
+    #[serde(default = "d_diffusion")]
+    pub density_diffusion: DensityDiffusion,
+    /// Density-diffusion coefficient delta.
+    #[serde(default = "d_delta")]
+    pub delta: f64,
+    /// Largest allowed time step (s); the adaptive limit applies below it.
+    #[serde(default = "d_dt_max")]
+    pub dt_max_s: f64,
+}
+
+fn d_h_over_dr() -> f64 {
+    1.3
+}
+fn d_kernel() -> KernelKind {
+    KernelKind::Quartic
+}
+fn d_integrator() -> Integrator {
+    Integrator::Symplectic
+}
+fn d_cfl() -> f64 {
+    0.4
+}
+fn d_diffusion() -> DensityDiffusion {
+    DensityDiffusion::None
+}
+fn d_delta() -> f64 {
+    0.1
+}
+fn d_dt_max() -> f64 {
+    1.0
+}
+
+/// Turbulence closure selector (only `laminar` in this version; the closures issue adds the
+/// paper's five).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ClosureKind {
+    /// Molecular viscosity only.
+    #[default]
+    Laminar,
+}
+
+impl ClosureKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ClosureKind::Laminar => "laminar",
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Closure {
+    #[serde(rename = "type", default)]
+    pub kind: ClosureKind,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Format {
+    Vtu,
+    Png,
+    Csv,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Explicit output times (s). If empty, `interval_s` is used.
+    #[serde(default)]
+    pub times_s: Vec<f64>,
+    /// Output every interval (s), from t = 0.
+    #[serde(default)]
+    pub interval_s: Option<f64>,
+    #[serde(default = "d_formats")]
+    pub formats: Vec<Format>,
+    /// Points (m) where pressure and velocity are sampled at every output time (probes.csv).
+    #[serde(default)]
+    pub probes_m: Vec<[f64; 2]>,
+    /// Depth of the initial still downstream layer (m): the front is where the surface
+    /// stands 1 cm above it. Absent: dry bed, the front is the furthest bulk fluid particle.
+    #[serde(default)]
+    pub front_layer_depth_m: Option<f64>,
+    /// Front searched for x >= this (m), e.g. the gate position.
+    #[serde(default)]
+    pub front_x_min_m: Option<f64>,
+    /// PNG width in pixels.
+    #[serde(default = "d_png_width")]
+    pub png_width_px: u32,
+    /// Speed at the top of the PNG colour scale (m/s).
+    #[serde(default = "d_png_speed")]
+    pub png_speed_max_m_s: f64,
+}
+
+fn d_formats() -> Vec<Format> {
+    vec![Format::Vtu, Format::Png, Format::Csv]
+}
+fn d_png_width() -> u32 {
+    1000
+}
+fn d_png_speed() -> f64 {
+    2.0
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            times_s: vec![],
+            interval_s: None,
+            formats: d_formats(),
+            probes_m: vec![],
+            front_layer_depth_m: None,
+            front_x_min_m: None,
+            png_width_px: d_png_width(),
+            png_speed_max_m_s: d_png_speed(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBlock {
+    /// Lower-left corner (m).
+    pub min_m: [f64; 2],
+    /// Upper-right corner (m).
+    pub max_m: [f64; 2],
+    /// Initial velocity (m/s).
+    #[serde(default)]
+    pub velocity_m_s: [f64; 2],
+    /// Start from hydrostatic pressure below this block's top (true) or at rest pressure 0.
+    #[serde(default = "d_true")]
+    pub hydrostatic: bool,
+}
+
+fn d_true() -> bool {
+    true
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Face {
+    Left,
+    Right,
+    Bottom,
+    Top,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallType {
+    /// Layers of dummy particles outside the faces of an inner rectangle (a tank, plates).
+    Box,
+    /// A filled rectangle of dummy particles (a gate, an obstacle).
+    Block,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wall {
+    #[serde(rename = "type")]
+    pub kind: WallType,
+    /// `box`: the inner (fluid-side) rectangle; `block`: the filled rectangle (m).
+    pub min_m: [f64; 2],
+    pub max_m: [f64; 2],
+    /// `box` only: which faces carry walls (default all four).
+    #[serde(default)]
+    pub faces: Option<Vec<Face>>,
+    /// Prescribed motion; absent: fixed.
+    #[serde(default)]
+    pub motion: Option<Motion>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Motion {
+    /// Time the motion starts (s).
+    #[serde(default)]
+    pub start_s: f64,
+    /// Velocity at start (m/s).
+    pub velocity_m_s: [f64; 2],
+    /// Constant acceleration after start (m/s^2).
+    #[serde(default)]
+    pub acceleration_m_s2: [f64; 2],
+    /// Stop once this distance is travelled (m); absent: never.
+    #[serde(default)]
+    pub stop_after_m: Option<f64>,
+}
+
+impl Motion {
+    /// Displacement and velocity at time t (closed form, so every backend agrees).
+    pub fn at(&self, t: f64) -> ([f64; 2], [f64; 2]) {
+        let tau = (t - self.start_s).max(0.0);
+        let v0 = self.velocity_m_s;
+        let a = self.acceleration_m_s2;
+        let disp = |tau: f64| -> [f64; 2] {
+            [v0[0] * tau + 0.5 * a[0] * tau * tau, v0[1] * tau + 0.5 * a[1] * tau * tau]
+        };
+        let vel = |tau: f64| -> [f64; 2] { [v0[0] + a[0] * tau, v0[1] + a[1] * tau] };
+        let d = disp(tau);
+        let dist = (d[0] * d[0] + d[1] * d[1]).sqrt();
+        match self.stop_after_m {
+            Some(stop) if dist >= stop => {
+                // time at which the travelled distance reaches `stop` (bisection: monotone for
+                // the motions a case can describe: speed never reverses before the stop)
+                let (mut lo, mut hi) = (0.0, tau);
+                for _ in 0..80 {
+                    let mid = 0.5 * (lo + hi);
+                    let dm = disp(mid);
+                    if (dm[0] * dm[0] + dm[1] * dm[1]).sqrt() < stop {
+                        lo = mid
+                    } else {
+                        hi = mid
+                    }
+                }
+                (disp(hi), [0.0, 0.0])
+            }
+            _ => (d, if t >= self.start_s { vel(tau) } else { [0.0, 0.0] }),
+        }
+    }
+}
+
+/// Overrides from the command line, applied before the checks.
+#[derive(Clone, Debug, Default)]
+pub struct Overrides {
+    pub dr_m: Option<f64>,
+    pub t_end_s: Option<f64>,
+    pub kernel: Option<KernelKind>,
+    pub integrator: Option<Integrator>,
+    pub closure: Option<ClosureKind>,
+}
+
+impl Case {
+    /// Read, parse and check a case file.
+    pub fn load(path: &Path, ov: &Overrides) -> Result<Case, CaseError> {
+        let src = std::fs::read_to_string(path)
+            .map_err(|e| CaseError::Io { path: path.display().to_string(), source: e })?;
+        Case::parse(&src, &path.display().to_string(), ov)
+    }
+
+    pub fn parse(src: &str, file: &str, ov: &Overrides) -> Result<Case, CaseError> {
+        let mut case: Case = toml::from_str(src).map_err(|e| CaseError::Parse {
+            file: file.to_string(),
+            message: e.to_string().trim_end().replace('\n', "\n  "),
+        })?;
+        if let Some(dr) = ov.dr_m {
+            case.numerics.dr_m = dr;
+        }
+        if let Some(t) = ov.t_end_s {
+            case.case.t_end_s = t;
+        }
+        if let Some(k) = ov.kernel {
+            case.numerics.kernel = k;
+        }
+        if let Some(i) = ov.integrator {
+            case.numerics.integrator = i;
+        }
+        if let Some(c) = ov.closure {
+            case.closure.kind = c;
+        }
+        case.check().map_err(|(key, message)| CaseError::Invalid {
+            file: file.to_string(),
+            line: locate_or_parent(src, &key),
+            key,
+            message,
+        })?;
+        Ok(case)
+    }
+
+    pub fn h(&self) -> f64 {
+        self.numerics.h_over_dr * self.numerics.dr_m
+    }
+
+    pub fn support_radius(&self) -> f64 {
+        self.numerics.kernel.support() as f64 * self.h()
+    }
+
+    /// Dummy-wall layers: enough to fill the kernel support.
+    pub fn wall_layers(&self) -> usize {
+        (self.support_radius() / self.numerics.dr_m - 1e-9).ceil() as usize
+    }
+
+    /// Output times in (0, t_end], sorted, t = 0 included.
+    pub fn output_times(&self) -> Vec<f64> {
+        let t_end = self.case.t_end_s;
+        let mut v: Vec<f64> = vec![0.0];
+        if !self.output.times_s.is_empty() {
+            v.extend(self.output.times_s.iter().copied().filter(|&t| t > 0.0 && t <= t_end + 1e-12));
+        } else if let Some(dt) = self.output.interval_s {
+            let n = (t_end / dt + 1e-9).floor() as usize;
+            v.extend((1..=n).map(|i| i as f64 * dt));
+        }
+        if *v.last().unwrap() < t_end - 1e-12 {
+            v.push(t_end);
+        }
+        v.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        v
+    }
+
+    /// Semantic checks: (key path, message).
+    fn check(&self) -> Result<(), (String, String)> {
+        let err = |k: &str, m: String| Err((k.to_string(), m));
+        // every float finite
+        for (k, v) in self.floats() {
+            if !v.is_finite() {
+                return err(&k, format!("must be a finite number, got {v}"));
+            }
+        }
+        if self.case.version != CASE_VERSION {
+            return err(
+                "case.version",
+                format!("unsupported case version {}; this build reads version {CASE_VERSION}", self.case.version),
+            );
+        }
+        if self.case.name.trim().is_empty()
+            || !self.case.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
+            return err("case.name", "must be a non-empty name of letters, digits, '_' or '-'".into());
+        }
+        if self.case.t_end_s <= 0.0 {
+            return err("case.t_end_s", format!("must be > 0 s, got {}", self.case.t_end_s));
+        }
+        let n = &self.numerics;
+        if n.dr_m <= 0.0 {
+            return err("numerics.dr_m", format!("particle spacing must be > 0 m, got {}", n.dr_m));
+        }
+        if !(1.0..=1.8).contains(&n.h_over_dr) {
+            return err("numerics.h_over_dr", format!("must lie in 1.0..=1.8, got {}", n.h_over_dr));
+        }
+        if !(n.cfl > 0.0 && n.cfl <= 1.0) {
+            return err("numerics.cfl", format!("must lie in (0, 1], got {}", n.cfl));
+        }
+        if !(n.delta >= 0.0 && n.delta <= 1.0) {
+            return err("numerics.delta", format!("must lie in [0, 1], got {}", n.delta));
+        }
+        if n.dt_max_s <= 0.0 {
+            return err("numerics.dt_max_s", format!("must be > 0 s, got {}", n.dt_max_s));
+        }
+        let f = &self.fluid;
+        if f.rho0_kg_m3 <= 0.0 {
+            return err("fluid.rho0_kg_m3", format!("must be > 0, got {}", f.rho0_kg_m3));
+        }
+        if f.nu0_m2_s < 0.0 {
+            return err("fluid.nu0_m2_s", format!("must be >= 0, got {}", f.nu0_m2_s));
+        }
+        if f.c0_m_s <= 0.0 {
+            return err("fluid.c0_m_s", format!("must be > 0 m/s, got {}", f.c0_m_s));
+        }
+        if f.gamma < 1.0 {
+            return err("fluid.gamma", format!("must be >= 1, got {}", f.gamma));
+        }
+        let d = &self.domain;
+        if !(d.max_m[0] > d.min_m[0] && d.max_m[1] > d.min_m[1]) {
+            return err("domain.max_m", "must lie above and right of domain.min_m".into());
+        }
+        let r = self.support_radius();
+        if d.periodic_x && (d.max_m[0] - d.min_m[0]) < 3.0 * r {
+            return err(
+                "domain.max_m",
+                format!("a periodic domain must be at least 3 kernel supports ({:.4} m) wide", 3.0 * r),
+            );
+        }
+        let cells = ((d.max_m[0] - d.min_m[0]) / r).ceil() * ((d.max_m[1] - d.min_m[1]) / r).ceil();
+        if cells > 5e7 {
+            return err("numerics.dr_m", format!("the domain would need {cells:.0} cells; use a larger dr"));
+        }
+        if self.fluid_block.is_empty() {
+            return err("fluid_block", "the case has no [[fluid_block]]: empty geometry".into());
+        }
+        let inside = |p: [f64; 2]| {
+            p[0] >= d.min_m[0] - 1e-12 && p[0] <= d.max_m[0] + 1e-12 && p[1] >= d.min_m[1] - 1e-12 && p[1] <= d.max_m[1] + 1e-12
+        };
+        let solids = self.wall_rects();
+        for (i, b) in self.fluid_block.iter().enumerate() {
+            let key = format!("fluid_block[{i}].max_m");
+            if !(b.max_m[0] > b.min_m[0] && b.max_m[1] > b.min_m[1]) {
+                return err(&key, "must lie above and right of min_m".into());
+            }
+            if (b.max_m[0] - b.min_m[0]) < n.dr_m || (b.max_m[1] - b.min_m[1]) < n.dr_m {
+                return err(&key, format!("the block is thinner than one particle spacing ({} m)", n.dr_m));
+            }
+            if !inside(b.min_m) || !inside(b.max_m) {
+                return err(&format!("fluid_block[{i}].min_m"), "the block lies (partly) outside the domain box".into());
+            }
+            for s in solids.iter() {
+                if overlap(b.min_m, b.max_m, s.0, s.1, 1e-9) {
+                    return err(
+                        &format!("fluid_block[{i}].min_m"),
+                        format!("fluid block {i} overlaps wall {} (wall[{}] with its dummy layers)", s.2, s.2),
+                    );
+                }
+            }
+        }
+        for (i, w) in self.wall.iter().enumerate() {
+            if !(w.max_m[0] > w.min_m[0] && w.max_m[1] > w.min_m[1]) {
+                return err(&format!("wall[{i}].max_m"), "must lie above and right of min_m".into());
+            }
+            match w.kind {
+                WallType::Block => {
+                    if w.faces.is_some() {
+                        return err(&format!("wall[{i}].faces"), "only a `box` wall has faces".into());
+                    }
+                    let thin = (w.max_m[0] - w.min_m[0]).min(w.max_m[1] - w.min_m[1]);
+                    if thin < r - 1e-9 {
+                        return err(
+                            &format!("wall[{i}].max_m"),
+                            format!("a block wall must be at least one kernel support thick ({r:.4} m), got {thin:.4} m"),
+                        );
+                    }
+                }
+                WallType::Box => {
+                    if matches!(&w.faces, Some(f) if f.is_empty()) {
+                        return err(&format!("wall[{i}].faces"), "a box needs at least one face".into());
+                    }
+                }
+            }
+            if let Some(m) = &w.motion {
+                if let Some(s) = m.stop_after_m {
+                    if s <= 0.0 {
+                        return err(&format!("wall[{i}].motion.stop_after_m"), "must be > 0 m".into());
+                    }
+                }
+            }
+        }
+        let o = &self.output;
+        if let Some(dt) = o.interval_s {
+            if dt <= 0.0 {
+                return err("output.interval_s", format!("must be > 0 s, got {dt}"));
+            }
+        }
+        if o.times_s.iter().any(|&t| t < 0.0) {
+            return err("output.times_s", "output times must be >= 0 s".into());
+        }
+        if !(16..=8192).contains(&o.png_width_px) {
+            return err("output.png_width_px", "must lie in 16..=8192".into());
+        }
+        if o.png_speed_max_m_s <= 0.0 {
+            return err("output.png_speed_max_m_s", "must be > 0 m/s".into());
+        }
+        for (i, p) in o.probes_m.iter().enumerate() {
+            if !inside(*p) {
+                return err("output.probes_m", format!("probe {i} at {p:?} lies outside the domain box"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Solid rectangles filled with dummy particles: (min, max, wall index).
+    pub fn wall_rects(&self) -> Vec<([f64; 2], [f64; 2], usize)> {
+        let l = self.wall_layers() as f64 * self.numerics.dr_m;
+        let mut v = vec![];
+        for (i, w) in self.wall.iter().enumerate() {
+            match w.kind {
+                WallType::Block => v.push((w.min_m, w.max_m, i)),
+                WallType::Box => {
+                    let faces = w.faces.clone().unwrap_or(vec![Face::Left, Face::Right, Face::Bottom, Face::Top]);
+                    let (a, b) = (w.min_m, w.max_m);
+                    let has = |f| faces.contains(&f);
+                    // extent along each face includes the corners when the adjacent face exists
+                    let x0 = if has(Face::Left) { a[0] - l } else { a[0] };
+                    let x1 = if has(Face::Right) { b[0] + l } else { b[0] };
+                    let y0 = if has(Face::Bottom) { a[1] - l } else { a[1] };
+                    let y1 = if has(Face::Top) { b[1] + l } else { b[1] };
+                    if has(Face::Left) {
+                        v.push(([a[0] - l, y0], [a[0], y1], i));
+                    }
+                    if has(Face::Right) {
+                        v.push(([b[0], y0], [b[0] + l, y1], i));
+                    }
+                    if has(Face::Bottom) {
+                        v.push(([x0, a[1] - l], [x1, a[1]], i));
+                    }
+                    if has(Face::Top) {
+                        v.push(([x0, b[1]], [x1, b[1] + l], i));
+                    }
+                }
+            }
+        }
+        v
+    }
+
+    /// All float values with their key paths (for the finiteness check).
+    fn floats(&self) -> Vec<(String, f64)> {
+        let mut v: Vec<(String, f64)> = vec![
+            ("case.t_end_s".into(), self.case.t_end_s),
+            ("fluid.rho0_kg_m3".into(), self.fluid.rho0_kg_m3),
+            ("fluid.nu0_m2_s".into(), self.fluid.nu0_m2_s),
+            ("fluid.c0_m_s".into(), self.fluid.c0_m_s),
+            ("fluid.gamma".into(), self.fluid.gamma),
+            ("numerics.dr_m".into(), self.numerics.dr_m),
+            ("numerics.h_over_dr".into(), self.numerics.h_over_dr),
+            ("numerics.cfl".into(), self.numerics.cfl),
+            ("numerics.delta".into(), self.numerics.delta),
+            ("numerics.dt_max_s".into(), self.numerics.dt_max_s),
+            ("output.png_speed_max_m_s".into(), self.output.png_speed_max_m_s),
+        ];
+        let pair = |v: &mut Vec<(String, f64)>, k: String, p: [f64; 2]| {
+            v.push((k.clone(), p[0]));
+            v.push((k, p[1]));
+        };
+        pair(&mut v, "fluid.gravity_m_s2".into(), self.fluid.gravity_m_s2);
+        pair(&mut v, "domain.min_m".into(), self.domain.min_m);
+        pair(&mut v, "domain.max_m".into(), self.domain.max_m);
+        for (i, b) in self.fluid_block.iter().enumerate() {
+            pair(&mut v, format!("fluid_block[{i}].min_m"), b.min_m);
+            pair(&mut v, format!("fluid_block[{i}].max_m"), b.max_m);
+            pair(&mut v, format!("fluid_block[{i}].velocity_m_s"), b.velocity_m_s);
+        }
+        for (i, w) in self.wall.iter().enumerate() {
+            pair(&mut v, format!("wall[{i}].min_m"), w.min_m);
+            pair(&mut v, format!("wall[{i}].max_m"), w.max_m);
+            if let Some(m) = &w.motion {
+                v.push((format!("wall[{i}].motion.start_s"), m.start_s));
+                pair(&mut v, format!("wall[{i}].motion.velocity_m_s"), m.velocity_m_s);
+                pair(&mut v, format!("wall[{i}].motion.acceleration_m_s2"), m.acceleration_m_s2);
+                if let Some(s) = m.stop_after_m {
+                    v.push((format!("wall[{i}].motion.stop_after_m"), s));
+                }
+            }
+        }
+        for &t in &self.output.times_s {
+            v.push(("output.times_s".into(), t));
+        }
+        if let Some(t) = self.output.interval_s {
+            v.push(("output.interval_s".into(), t));
+        }
+        for p in &self.output.probes_m {
+            pair(&mut v, "output.probes_m".into(), *p);
+        }
+        if let Some(t) = self.output.front_layer_depth_m {
+            v.push(("output.front_layer_depth_m".into(), t));
+        }
+        if let Some(t) = self.output.front_x_min_m {
+            v.push(("output.front_x_min_m".into(), t));
+        }
+        v
+    }
+}
+
+fn overlap(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2], tol: f64) -> bool {
+    a0[0] < b1[0] - tol && b0[0] < a1[0] - tol && a0[1] < b1[1] - tol && b0[1] < a1[1] - tol
+}
+
+/// Line of a key path, else of its nearest parent, else 1.
+pub fn locate_or_parent(src: &str, path: &str) -> usize {
+    let mut p = path.to_string();
+    loop {
+        if let Some(l) = locate(src, &p) {
+            return l;
+        }
+        match p.rfind('.') {
+            Some(i) => p.truncate(i),
+            None => return 1,
+        }
+    }
+}
+
+/// Line (1-based) of a key path such as `numerics.dr_m`, `fluid_block[1].min_m` or
+/// `wall[0].motion.start_s` in a TOML source; falls back to its table's header line.
+pub fn locate(src: &str, path: &str) -> Option<usize> {
+    // split "a[1].b.c" into table part and key
+    let parts: Vec<&str> = path.split('.').collect();
+    let (key, tables) = parts.split_last()?;
+    // normalise tables to (name, index) list
+    let want: Vec<(String, Option<usize>)> = tables
+        .iter()
+        .map(|t| match t.find('[') {
+            Some(i) => (t[..i].to_string(), t[i + 1..t.len() - 1].parse().ok()),
+            None => (t.to_string(), None),
+        })
+        .collect();
+    let mut counts: std::collections::HashMap<String, usize> = Default::default();
+    let mut current: Vec<(String, Option<usize>)> = vec![];
+    let mut header_line = None;
+    // a key path with no table (top-level) or a table name alone
+    let table_alone: Vec<(String, Option<usize>)> = {
+        let mut w = want.clone();
+        let k = key.to_string();
+        match k.find('[') {
+            Some(i) => w.push((k[..i].to_string(), k[i + 1..k.len() - 1].parse().ok())),
+            None => w.push((k, None)),
+        }
+        w
+    };
+    for (ln, raw) in src.lines().enumerate() {
+        let line = raw.trim();
+        if let Some(rest) = line.strip_prefix("[[") {
+            let name = rest.split("]]").next().unwrap_or("").trim().to_string();
+            let c = counts.entry(name.clone()).or_insert(0);
+            current = name.split('.').map(|s| (s.trim().to_string(), None)).collect();
+            if let Some(last) = current.last_mut() {
+                last.1 = Some(*c);
+            }
+            *c += 1;
+            // nested tables like [wall.motion] refer to the latest [[wall]]
+        } else if let Some(rest) = line.strip_prefix('[') {
+            let name = rest.split(']').next().unwrap_or("").trim().to_string();
+            let segs: Vec<&str> = name.split('.').collect();
+            current = segs
+                .iter()
+                .map(|s| {
+                    let s = s.trim().to_string();
+                    let idx = counts.get(&s).map(|c| c.saturating_sub(1));
+                    (s, idx)
+                })
+                .collect();
+        } else if let Some((k, _)) = line.split_once('=') {
+            if current == want && k.trim().trim_matches('"') == *key {
+                return Some(ln + 1);
+            }
+            continue;
+        } else {
+            continue;
+        }
+        let cur_plain: Vec<(String, Option<usize>)> = current.clone();
+        if cur_plain == want && header_line.is_none() {
+            header_line = Some(ln + 1);
+        }
+        if cur_plain == table_alone {
+            header_line = Some(ln + 1);
+        }
+    }
+    header_line
+}

@@ -1,0 +1,71 @@
+//! Twin of shaders/bin_count.wgsl, bin_scan.wgsl, bin_scatter.wgsl: the counting sort by cell.
+
+use super::Grid;
+use crate::geometry::OUT;
+use crate::params::SimParams;
+
+/// Cell of a position, or u32::MAX outside the cell grid.
+#[inline]
+pub fn cell_of(prm: &SimParams, p: [f32; 2]) -> u32 {
+    let fx = (p[0] - prm.domain_min[0]) / prm.cell_size[0];
+    let fy = (p[1] - prm.domain_min[1]) / prm.cell_size[1];
+    if !(fx >= 0.0 && fy >= 0.0) {
+        return u32::MAX;
+    }
+    let (cx, cy) = (fx as u32, fy as u32);
+    // a particle exactly on the upper edge belongs to the last cell
+    let cx = if cx == prm.ncell[0] && p[0] <= prm.domain_max[0] { cx - 1 } else { cx };
+    let cy = if cy == prm.ncell[1] && p[1] <= prm.domain_max[1] { cy - 1 } else { cy };
+    if cx >= prm.ncell[0] || cy >= prm.ncell[1] {
+        return u32::MAX;
+    }
+    cy * prm.ncell[0] + cx
+}
+
+/// bin_count: cell of every particle and the number of particles per cell.
+pub fn bin_count(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], cell: &mut [u32], counts: &mut [u32]) {
+    counts.iter_mut().for_each(|c| *c = 0);
+    for i in 0..pos.len() {
+        let c = if kind[i] == OUT { u32::MAX } else { cell_of(prm, pos[i]) };
+        cell[i] = c;
+        if c != u32::MAX {
+            counts[c as usize] += 1;
+        }
+    }
+}
+
+/// bin_scan: exclusive prefix sum, with the total appended (len = counts.len() + 1).
+pub fn bin_scan(counts: &[u32], start: &mut Vec<u32>) {
+    start.clear();
+    start.reserve(counts.len() + 1);
+    let mut acc = 0u32;
+    for &c in counts {
+        start.push(acc);
+        acc += c;
+    }
+    start.push(acc);
+}
+
+/// bin_scatter: particle indices grouped by cell, ascending index inside each cell.
+pub fn bin_scatter(cell: &[u32], start: &[u32], sorted: &mut Vec<u32>) {
+    let mut cursor: Vec<u32> = start[..start.len() - 1].to_vec();
+    sorted.clear();
+    sorted.resize(*start.last().unwrap() as usize, 0);
+    for (i, &c) in cell.iter().enumerate() {
+        if c != u32::MAX {
+            let k = &mut cursor[c as usize];
+            sorted[*k as usize] = i as u32;
+            *k += 1;
+        }
+    }
+}
+
+/// The three binning passes in order.
+pub fn bin(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], grid: &mut Grid) {
+    let ncell = (prm.ncell[0] * prm.ncell[1]) as usize;
+    grid.cell.resize(pos.len(), 0);
+    let mut counts = vec![0u32; ncell];
+    bin_count(prm, pos, kind, &mut grid.cell, &mut counts);
+    bin_scan(&counts, &mut grid.start);
+    bin_scatter(&grid.cell, &grid.start, &mut grid.sorted);
+}

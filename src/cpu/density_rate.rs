@@ -1,0 +1,50 @@
+//! Twin of shaders/density_rate.wgsl: continuity with optional density diffusion.
+//! d rho_a/dt = sum_b m_b u_ab . grad_a w_ab + D_a (PHYSICS.md sections 2 and 2.3).
+
+use super::Grid;
+use crate::geometry::FLUID;
+use crate::params::SimParams;
+use rayon::prelude::*;
+
+/// drho/dt of every fluid particle (0 for the others). Walls enter with their own (prescribed)
+/// velocity and mass; diffusion acts on fluid-fluid pairs only.
+#[allow(clippy::too_many_arguments)]
+pub fn density_rate(
+    prm: &SimParams,
+    grid: &Grid,
+    pos: &[[f32; 2]],
+    vel: &[[f32; 2]],
+    rho: &[f32],
+    mass: &[f32],
+    kind: &[u32],
+    drho: &mut [f32],
+) {
+    let k = prm.kernel();
+    drho.par_iter_mut().enumerate().for_each(|(a, out)| {
+        if kind[a] != FLUID {
+            *out = 0.0;
+            return;
+        }
+        let (ua, ra) = (vel[a], rho[a]);
+        let rha = if prm.diffusion == 2 { prm.rho_hydro(pos[a][1]) } else { 0.0 };
+        let mut s = 0f32;
+        let mut d = 0f32;
+        grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
+            if b == a {
+                return;
+            }
+            let gf = k.grad_factor(r2.sqrt());
+            let (gx, gy) = (gf * dx, gf * dy);
+            s += mass[b] * ((ua[0] - vel[b][0]) * gx + (ua[1] - vel[b][1]) * gy);
+            if prm.diffusion != 0 && kind[b] == FLUID {
+                let fab = (dx * gx + dy * gy) / (r2 + prm.eta2);
+                let mut drab = ra - rho[b];
+                if prm.diffusion == 2 {
+                    drab -= rha - prm.rho_hydro(pos[b][1]);
+                }
+                d += mass[b] / rho[b] * drab * fab;
+            }
+        });
+        *out = s + prm.diff_coef * 2.0 * d;
+    });
+}

@@ -1,0 +1,167 @@
+//! The CPU reference solver: runs the passes of one step in the order the GPU schedule will.
+
+use super::bin::bin;
+use super::density_rate::density_rate;
+use super::dt_reduce::dt_reduce;
+use super::flag_out::flag_out;
+use super::forces::forces;
+use super::gate_motion::{body_states, gate_motion, BodyState};
+use super::integrate::{corrector, euler_position, euler_velocity, predictor};
+use super::periodic_wrap::periodic_wrap;
+use super::wall_extrapolation::wall_extrapolation;
+use super::Grid;
+use crate::case::{Case, Integrator, Motion};
+use crate::geometry::{self, Particles, FLUID};
+use crate::params::SimParams;
+
+pub struct CpuSolver {
+    pub prm: SimParams,
+    pub ps: Particles,
+    pub grid: Grid,
+    /// Viscous-term velocity (no-slip extrapolation on walls).
+    pub uw: Vec<[f32; 2]>,
+    pub acc: Vec<[f32; 2]>,
+    pub drho: Vec<f32>,
+    pub t: f64,
+    pub step: u64,
+    pub escaped: usize,
+    integrator: Integrator,
+    motions: Vec<Motion>,
+    nu_max: f32,
+    vel_n: Vec<[f32; 2]>,
+    rho_n: Vec<f32>,
+}
+
+impl CpuSolver {
+    pub fn new(case: &Case) -> CpuSolver {
+        let ps = geometry::build(case);
+        let y_ref = case.fluid_block.iter().map(|b| b.max_m[1]).fold(f64::MIN, f64::max);
+        let prm = SimParams::new(case, ps.len(), y_ref);
+        CpuSolver::from_particles(case, ps, prm)
+    }
+
+    pub fn from_particles(case: &Case, ps: Particles, prm: SimParams) -> CpuSolver {
+        let n = ps.len();
+        let mut s = CpuSolver {
+            prm,
+            uw: ps.vel.clone(),
+            ps,
+            grid: Grid::default(),
+            acc: vec![[0.0; 2]; n],
+            drho: vec![0.0; n],
+            t: 0.0,
+            step: 0,
+            escaped: 0,
+            integrator: case.numerics.integrator,
+            motions: geometry::moving_walls(case),
+            nu_max: case.fluid.nu0_m2_s as f32,
+            vel_n: vec![],
+            rho_n: vec![],
+        };
+        s.move_walls(0.0);
+        s.prepare(0.0);
+        s
+    }
+
+    fn bodies(&self, t: f64) -> Vec<BodyState> {
+        body_states(&self.motions, t)
+    }
+
+    fn move_walls(&mut self, t: f64) {
+        let bodies = self.bodies(t);
+        let ps = &mut self.ps;
+        gate_motion(&self.prm, &bodies, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
+    }
+
+    /// periodic_wrap, flag_out, bin, wall_extrapolation at time t.
+    pub fn prepare(&mut self, t: f64) {
+        let prm = &self.prm;
+        let ps = &mut self.ps;
+        periodic_wrap(prm, &mut ps.pos);
+        self.escaped += flag_out(prm, &ps.pos, &mut ps.kind);
+        bin(prm, &ps.pos, &ps.kind, &mut self.grid);
+        let bodies = body_states(&self.motions, t);
+        wall_extrapolation(
+            prm, &self.grid, &bodies, &ps.pos, &ps.vel, &ps.kind, &ps.body, &mut ps.p, &mut ps.rho, &mut self.uw,
+        );
+    }
+
+    fn rates(&mut self, with_density: bool) {
+        let ps = &self.ps;
+        if with_density {
+            density_rate(&self.prm, &self.grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &mut self.drho);
+        }
+        forces(&self.prm, &self.grid, &ps.pos, &self.uw, &ps.rho, &ps.p, &ps.mass, &ps.kind, &mut self.acc);
+    }
+
+    /// One time step, dt capped at `dt_cap` (to land on output times). Assumes `prepare` was
+    /// called for the current state (the constructor and every step leave it so).
+    pub fn advance(&mut self, dt_cap: f64) -> f64 {
+        let t = self.t;
+        match self.integrator {
+            Integrator::SymplecticEuler => {
+                self.rates(false);
+                let (dt, _, _) = dt_reduce(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, self.nu_max);
+                let dt = (dt as f64).min(dt_cap) as f32;
+                let ps = &mut self.ps;
+                euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel);
+                density_rate(&self.prm, &self.grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &mut self.drho);
+                euler_position(&self.prm, dt, &ps.kind, &ps.vel, &self.drho, &mut ps.pos, &mut ps.rho, &mut ps.p);
+                self.finish(t + dt as f64)
+            }
+            Integrator::Symplectic => {
+                self.rates(true);
+                let (dt, _, _) = dt_reduce(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, self.nu_max);
+                let dt = (dt as f64).min(dt_cap) as f32;
+                self.vel_n.clone_from(&self.ps.vel);
+                self.rho_n.clone_from(&self.ps.rho);
+                {
+                    let ps = &mut self.ps;
+                    predictor(&self.prm, dt, &ps.kind, &self.acc, &self.drho, &mut ps.pos, &mut ps.vel, &mut ps.rho, &mut ps.p);
+                }
+                let th = t + 0.5 * dt as f64;
+                self.move_walls(th);
+                self.prepare(th);
+                self.rates(true);
+                let ps = &mut self.ps;
+                corrector(
+                    &self.prm, dt, &ps.kind, &self.acc, &self.drho, &self.vel_n, &self.rho_n, &mut ps.pos, &mut ps.vel,
+                    &mut ps.rho, &mut ps.p,
+                );
+                self.finish(t + dt as f64)
+            }
+        }
+    }
+
+    fn finish(&mut self, t: f64) -> f64 {
+        let dt = t - self.t;
+        self.t = t;
+        self.step += 1;
+        self.move_walls(t);
+        self.prepare(t);
+        dt
+    }
+
+    /// First non-finite fluid field: (field name, particle index).
+    pub fn find_nan(&self) -> Option<(&'static str, usize)> {
+        let ps = &self.ps;
+        for i in 0..ps.len() {
+            if ps.kind[i] != FLUID {
+                continue;
+            }
+            if !(ps.pos[i][0].is_finite() && ps.pos[i][1].is_finite()) {
+                return Some(("position", i));
+            }
+            if !(ps.vel[i][0].is_finite() && ps.vel[i][1].is_finite()) {
+                return Some(("velocity", i));
+            }
+            if !ps.rho[i].is_finite() {
+                return Some(("density", i));
+            }
+            if !ps.p[i].is_finite() {
+                return Some(("pressure", i));
+            }
+        }
+        None
+    }
+}

@@ -1,0 +1,153 @@
+//! Particle generation: fluid blocks on a lattice of spacing dr, dummy-wall layers, the gate.
+
+use crate::case::{Case, Face, WallType};
+
+/// Particle kinds (keep in sync with shaders/common/params.wgsl).
+pub const FLUID: u32 = 0;
+pub const WALL: u32 = 1;
+/// A fluid particle that left the domain box: excluded from every pass from then on.
+pub const OUT: u32 = 2;
+/// Body index of a fixed wall (or of a fluid particle).
+pub const NO_BODY: u32 = u32::MAX;
+
+/// Particle arrays (structure of arrays, f32 as on the GPU).
+#[derive(Clone, Debug, Default)]
+pub struct Particles {
+    pub pos: Vec<[f32; 2]>,
+    pub vel: Vec<[f32; 2]>,
+    pub rho: Vec<f32>,
+    pub p: Vec<f32>,
+    pub mass: Vec<f32>,
+    pub kind: Vec<u32>,
+    /// Index into the case's moving walls for gate particles, NO_BODY otherwise.
+    pub body: Vec<u32>,
+    /// Initial position (moving walls follow pos0 + displacement(t)).
+    pub pos0: Vec<[f32; 2]>,
+}
+
+impl Particles {
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    fn push(&mut self, pos: [f64; 2], vel: [f64; 2], rho: f64, p: f64, mass: f64, kind: u32, body: u32) {
+        let p2 = [pos[0] as f32, pos[1] as f32];
+        self.pos.push(p2);
+        self.pos0.push(p2);
+        self.vel.push([vel[0] as f32, vel[1] as f32]);
+        self.rho.push(rho as f32);
+        self.p.push(p as f32);
+        self.mass.push(mass as f32);
+        self.kind.push(kind);
+        self.body.push(body);
+    }
+
+    pub fn count(&self, kind: u32) -> usize {
+        self.kind.iter().filter(|&&k| k == kind).count()
+    }
+}
+
+/// Lattice coordinates of n cells of spacing dr starting at `a` going in direction `dir`.
+fn lattice(a: f64, n: usize, dr: f64, dir: f64) -> impl Iterator<Item = f64> {
+    (0..n).map(move |i| a + dir * (i as f64 + 0.5) * dr)
+}
+
+fn count(len: f64, dr: f64) -> usize {
+    ((len / dr) - 1e-6).round().max(1.0) as usize
+}
+
+/// Build all particles of a (checked) case.
+pub fn build(case: &Case) -> Particles {
+    let dr = case.numerics.dr_m;
+    let rho0 = case.fluid.rho0_kg_m3;
+    let gamma = case.fluid.gamma;
+    let b = rho0 * case.fluid.c0_m_s * case.fluid.c0_m_s / gamma;
+    let g = case.fluid.gravity_m_s2[1].abs();
+    let mut ps = Particles::default();
+    for blk in &case.fluid_block {
+        let nx = count(blk.max_m[0] - blk.min_m[0], dr);
+        let ny = count(blk.max_m[1] - blk.min_m[1], dr);
+        for y in lattice(blk.min_m[1], ny, dr, 1.0) {
+            for x in lattice(blk.min_m[0], nx, dr, 1.0) {
+                let p = if blk.hydrostatic { rho0 * g * (blk.max_m[1] - y).max(0.0) } else { 0.0 };
+                let rho = rho0 * (p / b + 1.0).powf(1.0 / gamma);
+                ps.push([x, y], blk.velocity_m_s, rho, p, rho * dr * dr, FLUID, NO_BODY);
+            }
+        }
+    }
+    let layers = case.wall_layers();
+    let mut body = 0u32;
+    for w in &case.wall {
+        let bid = if w.motion.is_some() {
+            body += 1;
+            body - 1
+        } else {
+            NO_BODY
+        };
+        let mut pts: Vec<[f64; 2]> = vec![];
+        let (a, bb) = (w.min_m, w.max_m);
+        match w.kind {
+            WallType::Block => {
+                let nx = count(bb[0] - a[0], dr);
+                let ny = count(bb[1] - a[1], dr);
+                for y in lattice(a[1], ny, dr, 1.0) {
+                    for x in lattice(a[0], nx, dr, 1.0) {
+                        pts.push([x, y]);
+                    }
+                }
+            }
+            WallType::Box => {
+                let faces = w.faces.clone().unwrap_or(vec![Face::Left, Face::Right, Face::Bottom, Face::Top]);
+                let has = |f| faces.contains(&f);
+                let nx = count(bb[0] - a[0], dr);
+                let ny = count(bb[1] - a[1], dr);
+                let mut xs: Vec<f64> = vec![];
+                if has(Face::Left) {
+                    xs.extend(lattice(a[0], layers, dr, -1.0));
+                }
+                xs.extend(lattice(a[0], nx, dr, 1.0));
+                if has(Face::Right) {
+                    xs.extend(lattice(bb[0], layers, dr, 1.0));
+                }
+                let ys_inner: Vec<f64> = lattice(a[1], ny, dr, 1.0).collect();
+                if has(Face::Bottom) {
+                    for y in lattice(a[1], layers, dr, -1.0) {
+                        pts.extend(xs.iter().map(|&x| [x, y]));
+                    }
+                }
+                if has(Face::Top) {
+                    for y in lattice(bb[1], layers, dr, 1.0) {
+                        pts.extend(xs.iter().map(|&x| [x, y]));
+                    }
+                }
+                if has(Face::Left) {
+                    for &y in &ys_inner {
+                        pts.extend(lattice(a[0], layers, dr, -1.0).map(|x| [x, y]));
+                    }
+                }
+                if has(Face::Right) {
+                    for &y in &ys_inner {
+                        pts.extend(lattice(bb[0], layers, dr, 1.0).map(|x| [x, y]));
+                    }
+                }
+            }
+        }
+        let v0 = match &w.motion {
+            Some(m) if m.start_s <= 0.0 => m.velocity_m_s,
+            _ => [0.0, 0.0],
+        };
+        for p in pts {
+            ps.push(p, v0, rho0, 0.0, rho0 * dr * dr, WALL, bid);
+        }
+    }
+    ps
+}
+
+/// The moving walls of a case in body order.
+pub fn moving_walls(case: &Case) -> Vec<crate::case::Motion> {
+    case.wall.iter().filter_map(|w| w.motion.clone()).collect()
+}

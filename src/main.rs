@@ -1,0 +1,144 @@
+//! The `remous` command line: run, info.
+
+use anyhow::Context;
+use clap::{Args, Parser, Subcommand};
+use remous::case::{Case, CaseError, ClosureKind, Integrator, Overrides};
+use remous::kernel::KernelKind;
+use remous::{Backend, RunOptions};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// remous: 2D weakly-compressible SPH for turbulent free-surface flows.
+#[derive(Parser)]
+#[command(version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run a case file and write its outputs (VTU+PVD, PNG, CSV, run.json).
+    Run(RunArgs),
+    /// Print what this build can run on: backends, kernels, integrators, closures.
+    Info,
+}
+
+/// Options that change the case (shared by run and, later, bench).
+#[derive(Args, Clone)]
+struct CaseArgs {
+    /// The case file (TOML, `[case] version = 1`).
+    case: PathBuf,
+    /// Turbulence closure, overriding `[closure] type`.
+    #[arg(long, value_enum)]
+    closure: Option<ClosureKind>,
+    /// SPH kernel, overriding `numerics.kernel`.
+    #[arg(long, value_enum)]
+    kernel: Option<KernelKind>,
+    /// Time integrator, overriding `numerics.integrator`.
+    #[arg(long, value_enum)]
+    integrator: Option<Integrator>,
+    /// Particle spacing in metres, overriding `numerics.dr_m` (geometry is re-lattices).
+    #[arg(long, value_name = "METRES")]
+    dr: Option<f64>,
+    /// End time in seconds, overriding `case.t_end_s`.
+    #[arg(long, value_name = "SECONDS")]
+    t_end: Option<f64>,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    #[command(flatten)]
+    case: CaseArgs,
+    /// Compute backend.
+    #[arg(long, value_enum, default_value = "cpu")]
+    backend: Backend,
+    /// Output folder (default runs/<case>-<closure>/).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Overwrite the outputs in an existing non-empty folder.
+    #[arg(long)]
+    force: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+impl CaseArgs {
+    fn load(&self) -> Result<Case, CaseError> {
+        let ov = Overrides {
+            dr_m: self.dr,
+            t_end_s: self.t_end,
+            kernel: self.kernel,
+            integrator: self.integrator,
+            closure: self.closure,
+        };
+        Case::load(&self.case, &ov)
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.cmd {
+        Cmd::Info => {
+            info();
+            ExitCode::SUCCESS
+        }
+        Cmd::Run(a) => {
+            // a bad case: message, exit status 2, nothing written
+            let case = match a.case.load() {
+                Ok(c) => c,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let out = a.out.clone().unwrap_or_else(|| {
+                PathBuf::from("runs").join(format!("{}-{}", case.case.name, case.closure.kind.name()))
+            });
+            let opts = RunOptions {
+                out_dir: out.clone(),
+                backend: a.backend,
+                force: a.force,
+                progress: !a.quiet,
+                case_file: Some(a.case.case.clone()),
+            };
+            match remous::run(&case, &opts).with_context(|| format!("run of {}", a.case.case.display())) {
+                Ok(s) => {
+                    eprintln!(
+                        "{}: {} particles, {} steps to t = {:.4} s in {:.1} s ({:.3e} particle-steps/s), {} escaped; outputs in {}",
+                        s.case,
+                        s.particles,
+                        s.steps,
+                        s.t_reached_s,
+                        s.wall_time_s,
+                        s.particle_steps_per_second,
+                        s.escaped_particles,
+                        out.display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    let code = match e.downcast_ref::<remous::RunError>() {
+                        Some(remous::RunError::OutputExists(_)) | Some(remous::RunError::NoGpu) => 2,
+                        _ => 1,
+                    };
+                    eprintln!("error: {e:#}");
+                    ExitCode::from(code)
+                }
+            }
+        }
+    }
+}
+
+fn info() {
+    println!("remous {}", env!("CARGO_PKG_VERSION"));
+    println!("backends:");
+    println!("  cpu  Rust reference path, {} threads (rayon)", rayon::current_num_threads());
+    println!("  gpu  not part of this build yet");
+    let names = |v: Vec<&str>| v.join(", ");
+    println!("kernels: {}", names(KernelKind::ALL.iter().map(|k| k.name()).collect()));
+    println!("integrators: symplectic (default), symplectic-euler");
+    println!("density diffusion: none (default), molteni, fourtakas");
+    println!("closures: {}", names(vec![ClosureKind::Laminar.name()]));
+}

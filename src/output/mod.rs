@@ -1,0 +1,37 @@
+//! Snapshot writers behind one trait: VTU + PVD (ParaView), PNG frames, CSV tables.
+
+pub mod csv;
+pub mod font;
+pub mod png;
+pub mod vtu;
+
+use crate::geometry::Particles;
+use crate::params::SimParams;
+use std::path::Path;
+
+/// What a writer gets at an output time.
+pub struct Snapshot<'a> {
+    pub index: usize,
+    pub t: f64,
+    pub prm: &'a SimParams,
+    pub ps: &'a Particles,
+    /// Free-surface flag per particle (fluid only).
+    pub surface: &'a [bool],
+    /// Front position (m), PHYSICS.md section 5.
+    pub front: Option<f64>,
+    /// Extra per-particle scalar fields (closure fields when present).
+    pub fields: Vec<(&'static str, Vec<f32>)>,
+}
+
+pub trait SnapshotWriter {
+    fn write(&mut self, dir: &Path, snap: &Snapshot) -> std::io::Result<()>;
+    /// Called once after the last snapshot (and after a failure).
+    fn finish(&mut self, _dir: &Path) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Speed of a particle.
+pub fn speed(v: [f32; 2]) -> f32 {
+    (v[0] * v[0] + v[1] * v[1]).sqrt()
+}

@@ -1,0 +1,129 @@
+//! The uniform block every pass reads. Keep in sync with shaders/common/params.wgsl (GPU path):
+//! `#[repr(C)]`, 4-byte fields only, size a multiple of 16.
+
+use crate::case::{Case, DensityDiffusion};
+use crate::kernel::Kernel;
+use bytemuck::{Pod, Zeroable};
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
+pub struct SimParams {
+    pub h: f32,
+    pub inv_h: f32,
+    /// Kernel support radius R.
+    pub radius: f32,
+    /// KernelKind::code().
+    pub kernel: u32,
+
+    pub rho0: f32,
+    /// Tait B = rho0 c0^2 / gamma.
+    pub b_eos: f32,
+    pub gamma: f32,
+    pub c0: f32,
+
+    pub gx: f32,
+    pub gy: f32,
+    pub nu0: f32,
+    /// eta^2 = 0.01 h^2 (regularisation of F_ab).
+    pub eta2: f32,
+
+    pub dr: f32,
+    /// delta h c0 (density-diffusion coefficient), 0 when off.
+    pub diff_coef: f32,
+    /// 0 none, 1 molteni, 2 fourtakas.
+    pub diffusion: u32,
+    /// Reference level of the hydrostatic density for fourtakas (initial top of the fluid).
+    pub y_ref: f32,
+
+    pub domain_min: [f32; 2],
+    pub domain_max: [f32; 2],
+
+    pub cell_size: [f32; 2],
+    pub ncell: [u32; 2],
+
+    pub periodic: u32,
+    pub n_particles: u32,
+    pub cfl: f32,
+    pub dt_max: f32,
+}
+
+impl SimParams {
+    pub fn new(case: &Case, n_particles: usize, y_ref: f64) -> SimParams {
+        let h = case.h();
+        let kernel = Kernel::new(case.numerics.kernel, h as f32);
+        let d = &case.domain;
+        let r = kernel.radius as f64;
+        let lx = d.max_m[0] - d.min_m[0];
+        let ly = d.max_m[1] - d.min_m[1];
+        // periodic: an integer number of cells spans the period exactly
+        let ncx = if d.periodic_x { (lx / r).floor().max(3.0) } else { (lx / r).ceil().max(1.0) };
+        let ncy = (ly / r).ceil().max(1.0);
+        let csx = if d.periodic_x { lx / ncx } else { r };
+        let n = &case.numerics;
+        let f = &case.fluid;
+        SimParams {
+            h: h as f32,
+            inv_h: (1.0 / h) as f32,
+            radius: kernel.radius,
+            kernel: case.numerics.kernel.code(),
+            rho0: f.rho0_kg_m3 as f32,
+            b_eos: (f.rho0_kg_m3 * f.c0_m_s * f.c0_m_s / f.gamma) as f32,
+            gamma: f.gamma as f32,
+            c0: f.c0_m_s as f32,
+            gx: f.gravity_m_s2[0] as f32,
+            gy: f.gravity_m_s2[1] as f32,
+            nu0: f.nu0_m2_s as f32,
+            eta2: (0.01 * h * h) as f32,
+            dr: n.dr_m as f32,
+            diff_coef: match n.density_diffusion {
+                DensityDiffusion::None => 0.0,
+                _ => (n.delta * h * f.c0_m_s) as f32,
+            },
+            diffusion: match n.density_diffusion {
+                DensityDiffusion::None => 0,
+                DensityDiffusion::Molteni => 1,
+                DensityDiffusion::Fourtakas => 2,
+            },
+            y_ref: y_ref as f32,
+            domain_min: [d.min_m[0] as f32, d.min_m[1] as f32],
+            domain_max: [d.max_m[0] as f32, d.max_m[1] as f32],
+            cell_size: [csx as f32, r as f32],
+            ncell: [ncx as u32, ncy as u32],
+            periodic: d.periodic_x as u32,
+            n_particles: n_particles as u32,
+            cfl: n.cfl as f32,
+            dt_max: n.dt_max_s as f32,
+        }
+    }
+
+    pub fn kernel(&self) -> Kernel {
+        let kind = match self.kernel {
+            0 => crate::kernel::KernelKind::Quartic,
+            1 => crate::kernel::KernelKind::WendlandC2,
+            _ => crate::kernel::KernelKind::Cubic,
+        };
+        Kernel::new(kind, self.h)
+    }
+
+    pub fn period(&self) -> f32 {
+        self.domain_max[0] - self.domain_min[0]
+    }
+
+    /// Tait equation of state.
+    #[inline]
+    pub fn eos(&self, rho: f32) -> f32 {
+        self.b_eos * ((rho / self.rho0).powf(self.gamma) - 1.0)
+    }
+
+    /// Inverse of the Tait equation (guarded against p <= -B).
+    #[inline]
+    pub fn eos_inv(&self, p: f32) -> f32 {
+        self.rho0 * (p / self.b_eos + 1.0).max(1e-3).powf(1.0 / self.gamma)
+    }
+
+    /// Hydrostatic density at height y (fourtakas).
+    #[inline]
+    pub fn rho_hydro(&self, y: f32) -> f32 {
+        self.eos_inv(self.rho0 * self.gy.abs() * (self.y_ref - y))
+    }
+}
