@@ -23,6 +23,8 @@ pub struct Particles {
     pub body: Vec<u32>,
     /// Initial position (moving walls follow pos0 + displacement(t)).
     pub pos0: Vec<[f32; 2]>,
+    /// 1 for gate particles: fluid left and right of the particle gets its own Adami pressure.
+    pub two_sided: Vec<u32>,
 }
 
 impl Particles {
@@ -34,7 +36,18 @@ impl Particles {
         self.pos.is_empty()
     }
 
-    fn push(&mut self, pos: [f64; 2], vel: [f64; 2], rho: f64, p: f64, mass: f64, kind: u32, body: u32) {
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &mut self,
+        pos: [f64; 2],
+        vel: [f64; 2],
+        rho: f64,
+        p: f64,
+        mass: f64,
+        kind: u32,
+        body: u32,
+        two_sided: bool,
+    ) {
         let p2 = [pos[0] as f32, pos[1] as f32];
         self.pos.push(p2);
         self.pos0.push(p2);
@@ -44,6 +57,7 @@ impl Particles {
         self.mass.push(mass as f32);
         self.kind.push(kind);
         self.body.push(body);
+        self.two_sided.push(two_sided as u32);
     }
 
     pub fn count(&self, kind: u32) -> usize {
@@ -68,14 +82,41 @@ pub fn build(case: &Case) -> Particles {
     let b = rho0 * case.fluid.c0_m_s * case.fluid.c0_m_s / gamma;
     let g = case.fluid.gravity_m_s2[1].abs();
     let mut ps = Particles::default();
+    let gates: Vec<([f64; 2], [f64; 2])> = case
+        .wall
+        .iter()
+        .filter(|w| w.kind == WallType::Gate)
+        .map(|w| w.rect(case))
+        .collect();
+    let carved = |x: f64, y: f64| {
+        gates
+            .iter()
+            .any(|(a, b)| x > a[0] && x < b[0] && y > a[1] && y < b[1])
+    };
     for blk in &case.fluid_block {
         let nx = count(blk.max_m[0] - blk.min_m[0], dr);
         let ny = count(blk.max_m[1] - blk.min_m[1], dr);
         for y in lattice(blk.min_m[1], ny, dr, 1.0) {
             for x in lattice(blk.min_m[0], nx, dr, 1.0) {
-                let p = if blk.hydrostatic { rho0 * g * (blk.max_m[1] - y).max(0.0) } else { 0.0 };
+                if carved(x, y) {
+                    continue;
+                }
+                let p = if blk.hydrostatic {
+                    rho0 * g * (blk.max_m[1] - y).max(0.0)
+                } else {
+                    0.0
+                };
                 let rho = rho0 * (p / b + 1.0).powf(1.0 / gamma);
-                ps.push([x, y], blk.velocity_m_s, rho, p, rho * dr * dr, FLUID, NO_BODY);
+                ps.push(
+                    [x, y],
+                    blk.velocity_m_s,
+                    rho,
+                    p,
+                    rho * dr * dr,
+                    FLUID,
+                    NO_BODY,
+                    false,
+                );
             }
         }
     }
@@ -89,9 +130,9 @@ pub fn build(case: &Case) -> Particles {
             NO_BODY
         };
         let mut pts: Vec<[f64; 2]> = vec![];
-        let (a, bb) = (w.min_m, w.max_m);
+        let (a, bb) = w.rect(case);
         match w.kind {
-            WallType::Block => {
+            WallType::Block | WallType::Gate => {
                 let nx = count(bb[0] - a[0], dr);
                 let ny = count(bb[1] - a[1], dr);
                 for y in lattice(a[1], ny, dr, 1.0) {
@@ -101,7 +142,12 @@ pub fn build(case: &Case) -> Particles {
                 }
             }
             WallType::Box => {
-                let faces = w.faces.clone().unwrap_or(vec![Face::Left, Face::Right, Face::Bottom, Face::Top]);
+                let faces = w.faces.clone().unwrap_or(vec![
+                    Face::Left,
+                    Face::Right,
+                    Face::Bottom,
+                    Face::Top,
+                ]);
                 let has = |f| faces.contains(&f);
                 let nx = count(bb[0] - a[0], dr);
                 let ny = count(bb[1] - a[1], dr);
@@ -141,7 +187,16 @@ pub fn build(case: &Case) -> Particles {
             _ => [0.0, 0.0],
         };
         for p in pts {
-            ps.push(p, v0, rho0, 0.0, rho0 * dr * dr, WALL, bid);
+            ps.push(
+                p,
+                v0,
+                rho0,
+                0.0,
+                rho0 * dr * dr,
+                WALL,
+                bid,
+                w.kind == WallType::Gate,
+            );
         }
     }
     ps

@@ -16,7 +16,11 @@ pub enum KernelKind {
 }
 
 impl KernelKind {
-    pub const ALL: [KernelKind; 3] = [KernelKind::Quartic, KernelKind::WendlandC2, KernelKind::Cubic];
+    pub const ALL: [KernelKind; 3] = [
+        KernelKind::Quartic,
+        KernelKind::WendlandC2,
+        KernelKind::Cubic,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -64,7 +68,13 @@ impl Kernel {
             KernelKind::WendlandC2 => 7.0 / (4.0 * pi * h2),
             KernelKind::Cubic => 10.0 / (7.0 * pi * h2),
         };
-        Kernel { kind, h, inv_h: 1.0 / h, radius: kind.support() * h, sigma }
+        Kernel {
+            kind,
+            h,
+            inv_h: 1.0 / h,
+            radius: kind.support() * h,
+            sigma,
+        }
     }
 
     /// w(r).

@@ -56,7 +56,11 @@ impl SimParams {
         let lx = d.max_m[0] - d.min_m[0];
         let ly = d.max_m[1] - d.min_m[1];
         // periodic: an integer number of cells spans the period exactly
-        let ncx = if d.periodic_x { (lx / r).floor().max(3.0) } else { (lx / r).ceil().max(1.0) };
+        let ncx = if d.periodic_x {
+            (lx / r).floor().max(3.0)
+        } else {
+            (lx / r).ceil().max(1.0)
+        };
         let ncy = (ly / r).ceil().max(1.0);
         let csx = if d.periodic_x { lx / ncx } else { r };
         let n = &case.numerics;

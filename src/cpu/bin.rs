@@ -14,8 +14,16 @@ pub fn cell_of(prm: &SimParams, p: [f32; 2]) -> u32 {
     }
     let (cx, cy) = (fx as u32, fy as u32);
     // a particle exactly on the upper edge belongs to the last cell
-    let cx = if cx == prm.ncell[0] && p[0] <= prm.domain_max[0] { cx - 1 } else { cx };
-    let cy = if cy == prm.ncell[1] && p[1] <= prm.domain_max[1] { cy - 1 } else { cy };
+    let cx = if cx == prm.ncell[0] && p[0] <= prm.domain_max[0] {
+        cx - 1
+    } else {
+        cx
+    };
+    let cy = if cy == prm.ncell[1] && p[1] <= prm.domain_max[1] {
+        cy - 1
+    } else {
+        cy
+    };
     if cx >= prm.ncell[0] || cy >= prm.ncell[1] {
         return u32::MAX;
     }
@@ -23,10 +31,20 @@ pub fn cell_of(prm: &SimParams, p: [f32; 2]) -> u32 {
 }
 
 /// bin_count: cell of every particle and the number of particles per cell.
-pub fn bin_count(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], cell: &mut [u32], counts: &mut [u32]) {
+pub fn bin_count(
+    prm: &SimParams,
+    pos: &[[f32; 2]],
+    kind: &[u32],
+    cell: &mut [u32],
+    counts: &mut [u32],
+) {
     counts.iter_mut().for_each(|c| *c = 0);
     for i in 0..pos.len() {
-        let c = if kind[i] == OUT { u32::MAX } else { cell_of(prm, pos[i]) };
+        let c = if kind[i] == OUT {
+            u32::MAX
+        } else {
+            cell_of(prm, pos[i])
+        };
         cell[i] = c;
         if c != u32::MAX {
             counts[c as usize] += 1;

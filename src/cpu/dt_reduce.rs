@@ -5,7 +5,13 @@ use crate::geometry::FLUID;
 use crate::params::SimParams;
 
 /// (dt, max |u|, max |a|) over fluid particles; `nu_max` is the largest total viscosity.
-pub fn dt_reduce(prm: &SimParams, vel: &[[f32; 2]], acc: &[[f32; 2]], kind: &[u32], nu_max: f32) -> (f32, f32, f32) {
+pub fn dt_reduce(
+    prm: &SimParams,
+    vel: &[[f32; 2]],
+    acc: &[[f32; 2]],
+    kind: &[u32],
+    nu_max: f32,
+) -> (f32, f32, f32) {
     let (mut umax2, mut amax2) = (0f32, 0f32);
     for i in 0..vel.len() {
         if kind[i] != FLUID {

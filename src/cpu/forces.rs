@@ -8,7 +8,8 @@ use crate::params::SimParams;
 use rayon::prelude::*;
 
 /// Acceleration of every fluid particle (0 for the others). `uw` is the viscous-term velocity
-/// (the Adami no-slip extrapolation for walls, u for fluid).
+/// (the Adami no-slip extrapolation for walls, u for fluid); a fluid particle right of a
+/// two-sided wall particle takes that particle's `right` (p, rho, uw) instead.
 #[allow(clippy::too_many_arguments)]
 pub fn forces(
     prm: &SimParams,
@@ -19,6 +20,8 @@ pub fn forces(
     p: &[f32],
     mass: &[f32],
     kind: &[u32],
+    two_sided: &[u32],
+    right: &[[f32; 4]],
     acc: &mut [[f32; 2]],
 ) {
     let k = prm.kernel();
@@ -37,12 +40,17 @@ pub fn forces(
             }
             let gf = k.grad_factor(r2.sqrt());
             let (gx, gy) = (gf * dx, gf * dy);
-            let rb = rho[b];
-            let pt = mass[b] * (pa + p[b] / (rb * rb));
+            let (pb, rb, ub) = if two_sided[b] != 0 && dx > 0.0 {
+                let r = right[b];
+                (r[0], r[1], [r[2], r[3]])
+            } else {
+                (p[b], rho[b], uw[b])
+            };
+            let pt = mass[b] * (pa + pb / (rb * rb));
             let fab = (dx * gx + dy * gy) / (r2 + prm.eta2);
             let vis = mass[b] * (mua + rb * prm.nu0) / (ra * rb) * fab;
-            ax += -pt * gx + vis * (ua[0] - uw[b][0]);
-            ay += -pt * gy + vis * (ua[1] - uw[b][1]);
+            ax += -pt * gx + vis * (ua[0] - ub[0]);
+            ay += -pt * gy + vis * (ua[1] - ub[1]);
         });
         *out = [ax, ay];
     });

@@ -21,7 +21,11 @@ pub fn body_states(motions: &[Motion], t: f64) -> Vec<BodyState> {
         .map(|m| {
             let (d, v) = m.at(t);
             let moving = v[0] != 0.0 || v[1] != 0.0;
-            let a = if moving && t >= m.start_s { m.acceleration_m_s2 } else { [0.0, 0.0] };
+            let a = if moving && t >= m.start_s {
+                m.acceleration_m_s2
+            } else {
+                [0.0, 0.0]
+            };
             BodyState {
                 disp: [d[0] as f32, d[1] as f32],
                 vel: [v[0] as f32, v[1] as f32],

@@ -20,6 +20,8 @@ pub struct CpuSolver {
     pub grid: Grid,
     /// Viscous-term velocity (no-slip extrapolation on walls).
     pub uw: Vec<[f32; 2]>,
+    /// Right-side (p, rho, uw) of two-sided (gate) wall particles.
+    pub right: Vec<[f32; 4]>,
     pub acc: Vec<[f32; 2]>,
     pub drho: Vec<f32>,
     pub t: f64,
@@ -35,7 +37,11 @@ pub struct CpuSolver {
 impl CpuSolver {
     pub fn new(case: &Case) -> CpuSolver {
         let ps = geometry::build(case);
-        let y_ref = case.fluid_block.iter().map(|b| b.max_m[1]).fold(f64::MIN, f64::max);
+        let y_ref = case
+            .fluid_block
+            .iter()
+            .map(|b| b.max_m[1])
+            .fold(f64::MIN, f64::max);
         let prm = SimParams::new(case, ps.len(), y_ref);
         CpuSolver::from_particles(case, ps, prm)
     }
@@ -45,6 +51,7 @@ impl CpuSolver {
         let mut s = CpuSolver {
             prm,
             uw: ps.vel.clone(),
+            right: vec![[0.0; 4]; n],
             ps,
             grid: Grid::default(),
             acc: vec![[0.0; 2]; n],
@@ -70,7 +77,15 @@ impl CpuSolver {
     fn move_walls(&mut self, t: f64) {
         let bodies = self.bodies(t);
         let ps = &mut self.ps;
-        gate_motion(&self.prm, &bodies, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
+        gate_motion(
+            &self.prm,
+            &bodies,
+            &ps.pos0,
+            &ps.kind,
+            &ps.body,
+            &mut ps.pos,
+            &mut ps.vel,
+        );
     }
 
     /// periodic_wrap, flag_out, bin, wall_extrapolation at time t.
@@ -82,16 +97,48 @@ impl CpuSolver {
         bin(prm, &ps.pos, &ps.kind, &mut self.grid);
         let bodies = body_states(&self.motions, t);
         wall_extrapolation(
-            prm, &self.grid, &bodies, &ps.pos, &ps.vel, &ps.kind, &ps.body, &mut ps.p, &mut ps.rho, &mut self.uw,
+            prm,
+            &self.grid,
+            &bodies,
+            &ps.pos,
+            &ps.vel,
+            &ps.kind,
+            &ps.body,
+            &ps.two_sided,
+            &mut ps.p,
+            &mut ps.rho,
+            &mut self.uw,
+            &mut self.right,
         );
     }
 
     fn rates(&mut self, with_density: bool) {
         let ps = &self.ps;
         if with_density {
-            density_rate(&self.prm, &self.grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &mut self.drho);
+            density_rate(
+                &self.prm,
+                &self.grid,
+                &ps.pos,
+                &ps.vel,
+                &ps.rho,
+                &ps.mass,
+                &ps.kind,
+                &mut self.drho,
+            );
         }
-        forces(&self.prm, &self.grid, &ps.pos, &self.uw, &ps.rho, &ps.p, &ps.mass, &ps.kind, &mut self.acc);
+        forces(
+            &self.prm,
+            &self.grid,
+            &ps.pos,
+            &self.uw,
+            &ps.rho,
+            &ps.p,
+            &ps.mass,
+            &ps.kind,
+            &ps.two_sided,
+            &self.right,
+            &mut self.acc,
+        );
     }
 
     /// One time step, dt capped at `dt_cap` (to land on output times). Assumes `prepare` was
@@ -101,23 +148,63 @@ impl CpuSolver {
         match self.integrator {
             Integrator::SymplecticEuler => {
                 self.rates(false);
-                let (dt, _, _) = dt_reduce(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, self.nu_max);
+                let (dt, _, _) = dt_reduce(
+                    &self.prm,
+                    &self.ps.vel,
+                    &self.acc,
+                    &self.ps.kind,
+                    self.nu_max,
+                );
                 let dt = (dt as f64).min(dt_cap) as f32;
                 let ps = &mut self.ps;
                 euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel);
-                density_rate(&self.prm, &self.grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &mut self.drho);
-                euler_position(&self.prm, dt, &ps.kind, &ps.vel, &self.drho, &mut ps.pos, &mut ps.rho, &mut ps.p);
+                density_rate(
+                    &self.prm,
+                    &self.grid,
+                    &ps.pos,
+                    &ps.vel,
+                    &ps.rho,
+                    &ps.mass,
+                    &ps.kind,
+                    &mut self.drho,
+                );
+                euler_position(
+                    &self.prm,
+                    dt,
+                    &ps.kind,
+                    &ps.vel,
+                    &self.drho,
+                    &mut ps.pos,
+                    &mut ps.rho,
+                    &mut ps.p,
+                );
                 self.finish(t + dt as f64)
             }
             Integrator::Symplectic => {
                 self.rates(true);
-                let (dt, _, _) = dt_reduce(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, self.nu_max);
+                let (dt, _, _) = dt_reduce(
+                    &self.prm,
+                    &self.ps.vel,
+                    &self.acc,
+                    &self.ps.kind,
+                    self.nu_max,
+                );
                 let dt = (dt as f64).min(dt_cap) as f32;
                 self.vel_n.clone_from(&self.ps.vel);
                 self.rho_n.clone_from(&self.ps.rho);
                 {
                     let ps = &mut self.ps;
-                    predictor(&self.prm, dt, &ps.kind, &self.acc, &self.drho, &mut ps.pos, &mut ps.vel, &mut ps.rho, &mut ps.p);
+                    predictor(
+                        &self.prm,
+                        dt,
+                        &ps.kind,
+                        &self.acc,
+                        &self.drho,
+                        &mut ps.pos,
+                        &mut ps.vel,
+                        &mut ps.rho,
+                        &mut ps.p,
+                    );
                 }
                 let th = t + 0.5 * dt as f64;
                 self.move_walls(th);
@@ -125,8 +212,17 @@ impl CpuSolver {
                 self.rates(true);
                 let ps = &mut self.ps;
                 corrector(
-                    &self.prm, dt, &ps.kind, &self.acc, &self.drho, &self.vel_n, &self.rho_n, &mut ps.pos, &mut ps.vel,
-                    &mut ps.rho, &mut ps.p,
+                    &self.prm,
+                    dt,
+                    &ps.kind,
+                    &self.acc,
+                    &self.drho,
+                    &self.vel_n,
+                    &self.rho_n,
+                    &mut ps.pos,
+                    &mut ps.vel,
+                    &mut ps.rho,
+                    &mut ps.p,
                 );
                 self.finish(t + dt as f64)
             }
@@ -140,6 +236,14 @@ impl CpuSolver {
         self.move_walls(t);
         self.prepare(t);
         dt
+    }
+
+    /// Advance to time t exactly (the last step is shortened to land on it).
+    pub fn run_to(&mut self, t: f64) {
+        let eps = 1e-9 * t.max(1.0);
+        while self.t < t - eps {
+            self.advance(t - self.t);
+        }
     }
 
     /// First non-finite fluid field: (field name, particle index).

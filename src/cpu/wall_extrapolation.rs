@@ -1,5 +1,10 @@
 //! Twin of shaders/wall_extrapolation.wgsl: Adami et al. (2012) dummy-wall pressure and
 //! density, and the no-slip velocity used by the viscous term (PHYSICS.md section 3).
+//!
+//! p_w = [sum_f p_f w_wf + (g - a_w) . sum_f rho_f r_wf w_wf] / sum_f w_wf, rho_w = EOS^-1(p_w),
+//! u_w = 2 u_wall - sum_f u_f w_wf / sum_f w_wf. A gate particle (two-sided) sums the fluid on
+//! its left (x_f <= x_w) and on its right (x_f > x_w) separately, so the pressures of the two
+//! faces of a thin plate do not mix; a fluid particle then sees the value of its own side.
 
 use super::Grid;
 use crate::cpu::gate_motion::BodyState;
@@ -7,9 +12,37 @@ use crate::geometry::{FLUID, NO_BODY, WALL};
 use crate::params::SimParams;
 use rayon::prelude::*;
 
-/// For every binned wall particle: p_w, rho_w and u_w (viscous-term velocity). For fluid
-/// particles u_w = u. A wall particle with no fluid neighbour keeps p = 0, rho = rho0 and
-/// u_w = its own velocity.
+/// Per-side sums.
+#[derive(Clone, Copy, Default)]
+struct Sums {
+    w: f32,
+    pw: f32,
+    rx: f32,
+    ry: f32,
+    ux: f32,
+    uy: f32,
+}
+
+impl Sums {
+    /// (p_w, rho_w, u_w); a side with no fluid keeps p = 0, rho = rho0, u_w = u_wall.
+    fn finish(&self, prm: &SimParams, g: [f32; 2], u_wall: [f32; 2]) -> [f32; 4] {
+        if self.w > 0.0 {
+            let pw = (self.pw + g[0] * self.rx + g[1] * self.ry) / self.w;
+            [
+                pw,
+                prm.eos_inv(pw),
+                2.0 * u_wall[0] - self.ux / self.w,
+                2.0 * u_wall[1] - self.uy / self.w,
+            ]
+        } else {
+            [0.0, prm.rho0, u_wall[0], u_wall[1]]
+        }
+    }
+}
+
+/// For every binned wall particle: p, rho and uw (left or only side) and `right` =
+/// (p, rho, uw_x, uw_y) of the right side (a copy of the left for one-sided walls). For fluid
+/// particles uw = u.
 #[allow(clippy::too_many_arguments)]
 pub fn wall_extrapolation(
     prm: &SimParams,
@@ -19,50 +52,63 @@ pub fn wall_extrapolation(
     vel: &[[f32; 2]],
     kind: &[u32],
     body: &[u32],
+    two_sided: &[u32],
     p: &mut [f32],
     rho: &mut [f32],
     uw: &mut [[f32; 2]],
+    right: &mut [[f32; 4]],
 ) {
     let k = prm.kernel();
     let (p_in, rho_in): (&[f32], &[f32]) = (p, rho);
-    let out: Vec<Option<(f32, f32, [f32; 2])>> = (0..pos.len())
+    let out: Vec<Option<([f32; 4], [f32; 4])>> = (0..pos.len())
         .into_par_iter()
         .map(|w| {
             if kind[w] != WALL {
                 return None;
             }
-            let acc = if body[w] == NO_BODY { [0.0, 0.0] } else { bodies[body[w] as usize].acc };
-            let (gx, gy) = (prm.gx - acc[0], prm.gy - acc[1]);
-            let (mut sw, mut spw, mut srx, mut sry, mut sux, mut suy) = (0f32, 0f32, 0f32, 0f32, 0f32, 0f32);
+            let acc = if body[w] == NO_BODY {
+                [0.0, 0.0]
+            } else {
+                bodies[body[w] as usize].acc
+            };
+            let g = [prm.gx - acc[0], prm.gy - acc[1]];
+            let split = two_sided[w] != 0;
+            let mut s = [Sums::default(); 2];
             grid.for_neighbours(prm, pos, w, |f, dx, dy, r2| {
                 if kind[f] != FLUID {
                     return;
                 }
+                let side = (split && dx < 0.0) as usize;
                 let wf = k.w(r2.sqrt());
-                sw += wf;
-                spw += p_in[f] * wf;
-                srx += rho_in[f] * dx * wf;
-                sry += rho_in[f] * dy * wf;
-                sux += vel[f][0] * wf;
-                suy += vel[f][1] * wf;
+                let t = &mut s[side];
+                t.w += wf;
+                t.pw += p_in[f] * wf;
+                t.rx += rho_in[f] * dx * wf;
+                t.ry += rho_in[f] * dy * wf;
+                t.ux += vel[f][0] * wf;
+                t.uy += vel[f][1] * wf;
             });
-            if sw > 0.0 {
-                let pw = (spw + gx * srx + gy * sry) / sw;
-                let u = [2.0 * vel[w][0] - sux / sw, 2.0 * vel[w][1] - suy / sw];
-                Some((pw, prm.eos_inv(pw), u))
+            let left = s[0].finish(prm, g, vel[w]);
+            let rt = if split {
+                s[1].finish(prm, g, vel[w])
             } else {
-                Some((0.0, prm.rho0, vel[w]))
-            }
+                left
+            };
+            Some((left, rt))
         })
         .collect();
     for (i, o) in out.into_iter().enumerate() {
         match o {
-            Some((pw, rw, u)) => {
-                p[i] = pw;
-                rho[i] = rw;
-                uw[i] = u;
+            Some((l, r)) => {
+                p[i] = l[0];
+                rho[i] = l[1];
+                uw[i] = [l[2], l[3]];
+                right[i] = r;
             }
-            None => uw[i] = vel[i],
+            None => {
+                uw[i] = vel[i];
+                right[i] = [p[i], rho[i], vel[i][0], vel[i][1]];
+            }
         }
     }
 }
