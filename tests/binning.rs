@@ -1,0 +1,133 @@
+//! The counting sort by cell (bin_count, bin_scan, bin_scatter) against a plain sort, on random
+//! particles (some outside the grid, some flagged out), and the neighbour gather against brute
+//! force, across a periodic seam.
+
+use remous::case::{Case, Overrides};
+use remous::cpu::bin::{bin, bin_scan, cell_of};
+use remous::cpu::{min_image, Grid};
+use remous::geometry::{FLUID, OUT};
+use remous::params::SimParams;
+
+/// Small deterministic generator (xorshift), so the tests need no extra crate.
+pub struct Rng(u64);
+impl Rng {
+    pub fn f(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+fn params(periodic: bool) -> SimParams {
+    let src = format!(
+        r#"
+[case]
+version = 1
+name = "t"
+t_end_s = 1.0
+[domain]
+min_m = [0.0, 0.0]
+max_m = [1.0, 0.5]
+periodic_x = {periodic}
+[fluid]
+c0_m_s = 10.0
+[numerics]
+dr_m = 0.01
+[[fluid_block]]
+min_m = [0.1, 0.1]
+max_m = [0.2, 0.2]
+"#
+    );
+    let case = Case::parse(&src, "t.toml", &Overrides::default()).unwrap();
+    SimParams::new(&case, 0, 0.2)
+}
+
+#[test]
+fn scan_of_a_length_that_is_no_multiple_of_a_workgroup() {
+    let counts: Vec<u32> = (0..1000u32).map(|i| (i * 7919) % 13).collect();
+    let mut start = vec![];
+    bin_scan(&counts, &mut start);
+    assert_eq!(start.len(), counts.len() + 1);
+    let mut acc = 0;
+    for (i, c) in counts.iter().enumerate() {
+        assert_eq!(start[i], acc);
+        acc += c;
+    }
+    assert_eq!(*start.last().unwrap(), acc);
+}
+
+#[test]
+fn counting_sort_equals_a_stable_sort_by_cell() {
+    let prm = params(false);
+    let mut rng = Rng(0x9e3779b97f4a7c15);
+    let n = 5000;
+    let pos: Vec<[f32; 2]> = (0..n)
+        .map(|_| [rng.f() * 1.2 - 0.1, rng.f() * 0.6 - 0.05])
+        .collect();
+    let kind: Vec<u32> = (0..n)
+        .map(|i| if i % 97 == 0 { OUT } else { FLUID })
+        .collect();
+    let mut grid = Grid::default();
+    bin(&prm, &pos, &kind, &mut grid);
+    let mut want: Vec<(u32, u32)> = (0..n as u32)
+        .filter_map(|i| {
+            let c = if kind[i as usize] == OUT {
+                u32::MAX
+            } else {
+                cell_of(&prm, pos[i as usize])
+            };
+            (c != u32::MAX).then_some((c, i))
+        })
+        .collect();
+    want.sort(); // by cell, then index: the deterministic in-cell order
+    let got: Vec<(u32, u32)> = grid
+        .sorted
+        .iter()
+        .map(|&i| (grid.cell[i as usize], i))
+        .collect();
+    assert_eq!(got, want);
+    assert!(
+        want.len() < n && want.len() > n / 2,
+        "some particles lie outside the grid"
+    );
+    for c in 0..(prm.ncell[0] * prm.ncell[1]) as usize {
+        for &i in &grid.sorted[grid.start[c] as usize..grid.start[c + 1] as usize] {
+            assert_eq!(grid.cell[i as usize] as usize, c);
+        }
+    }
+    // twice gives the same lists
+    let mut again = Grid::default();
+    bin(&prm, &pos, &kind, &mut again);
+    assert_eq!(again.sorted, grid.sorted);
+}
+
+#[test]
+fn neighbour_gather_finds_exactly_the_pairs_within_the_support() {
+    for periodic in [false, true] {
+        let prm = params(periodic);
+        let mut rng = Rng(12345);
+        let n = 3000;
+        let pos: Vec<[f32; 2]> = (0..n).map(|_| [rng.f() * 0.999, rng.f() * 0.499]).collect();
+        let kind = vec![FLUID; n];
+        let mut grid = Grid::default();
+        bin(&prm, &pos, &kind, &mut grid);
+        let r2max = prm.radius * prm.radius;
+        for a in (0..n).step_by(7) {
+            let mut got = vec![];
+            grid.for_neighbours(&prm, &pos, a, |b, _, _, _| got.push(b));
+            got.sort();
+            let want: Vec<usize> = (0..n)
+                .filter(|&b| {
+                    let mut dx = pos[a][0] - pos[b][0];
+                    if periodic {
+                        dx = min_image(dx, prm.period());
+                    }
+                    let dy = pos[a][1] - pos[b][1];
+                    dx * dx + dy * dy < r2max
+                })
+                .collect();
+            assert_eq!(got, want, "particle {a}, periodic {periodic}");
+        }
+    }
+}

@@ -1,0 +1,201 @@
+//! The `remous` binary: outputs of a run, run.json, the .pvd index, bad input, folder safety.
+
+mod common;
+use assert_cmd::Command;
+use std::path::Path;
+
+fn remous() -> Command {
+    Command::cargo_bin("remous").unwrap()
+}
+
+fn small_run(out: &Path) {
+    remous()
+        .args([
+            "run",
+            common::case_path("janosi_d38").to_str().unwrap(),
+            "--dr",
+            "0.01",
+            "--t-end",
+            "0.02",
+            "--out",
+        ])
+        .arg(out)
+        .assert()
+        .success();
+}
+
+#[test]
+fn run_writes_every_output() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
+    small_run(&out);
+    for f in [
+        "particles_0000.vtu",
+        "particles_0001.vtu",
+        "particles.pvd",
+        "frame_0000.png",
+        "frame_0001.png",
+        "surface_0000.csv",
+        "surface_0001.csv",
+        "front.csv",
+        "energy.csv",
+        "probes.csv",
+        "run.json",
+    ] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    for key in [
+        "case",
+        "version",
+        "backend",
+        "adapter",
+        "closure",
+        "particles",
+        "steps",
+        "dt_min",
+        "dt_max",
+        "wall_time_s",
+        "particle_steps_per_second",
+        "escaped_particles",
+    ] {
+        assert!(json.get(key).is_some(), "run.json lacks {key}");
+    }
+    assert_eq!(json["case"], "janosi_d38");
+    assert_eq!(json["backend"], "cpu");
+    assert_eq!(json["status"], "completed");
+    assert!(json["steps"].as_u64().unwrap() > 0);
+    assert!(
+        json["dt_min"].as_f64().unwrap() > 0.0
+            && json["dt_min"].as_f64() <= json["dt_max"].as_f64()
+    );
+    // the .pvd lists every .vtu, in time order
+    let pvd = std::fs::read_to_string(out.join("particles.pvd")).unwrap();
+    let mut vtus: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".vtu"))
+        .collect();
+    vtus.sort();
+    assert_eq!(vtus.len(), 2);
+    for v in &vtus {
+        assert!(
+            pvd.contains(&format!("file=\"{v}\"")),
+            "{v} not in the .pvd"
+        );
+    }
+    // front.csv: header, then t and x as the first two columns at every output time
+    let front = std::fs::read_to_string(out.join("front.csv")).unwrap();
+    let mut lines = front.lines();
+    assert!(lines.next().unwrap().starts_with("t_s,front_x_m"));
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 2);
+    assert!(rows[1].starts_with("0.020000,"));
+    // the PNG decodes
+    let dec = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(out.join("frame_0001.png")).unwrap(),
+    ));
+    let info = dec.read_info().unwrap();
+    assert_eq!(info.info().width, 1000);
+}
+
+#[test]
+fn identical_runs_give_identical_snapshots() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    small_run(&a);
+    small_run(&b);
+    for f in [
+        "particles_0001.vtu",
+        "surface_0001.csv",
+        "front.csv",
+        "energy.csv",
+        "frame_0001.png",
+    ] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+}
+
+#[test]
+fn a_bad_case_exits_2_names_key_and_line_and_writes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("never");
+    let bad = common::root().join("tests/bad_cases/negative_dr.toml");
+    remous()
+        .args(["run", bad.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains(
+            "negative_dr.toml:16: `numerics.dr_m`: particle spacing must be > 0 m",
+        ));
+    assert!(!out.exists(), "a bad case must write nothing");
+}
+
+#[test]
+fn a_non_empty_output_folder_is_refused_without_force() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let case = common::case_path("janosi_d38");
+    let args = [
+        "run",
+        case.to_str().unwrap(),
+        "--dr",
+        "0.01",
+        "--t-end",
+        "0.005",
+        "--out",
+    ];
+    remous()
+        .args(args)
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("--force"));
+    assert!(!out.join("run.json").exists());
+    remous()
+        .args(args)
+        .arg(&out)
+        .arg("--force")
+        .assert()
+        .success();
+    assert!(out.join("run.json").exists());
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine",
+        "--force only replaces remous outputs"
+    );
+}
+
+#[test]
+fn an_unknown_name_lists_the_valid_ones() {
+    let case = common::case_path("janosi_d38");
+    remous()
+        .args(["run", case.to_str().unwrap(), "--kernel", "gauss"])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("quartic").and(predicates::str::contains("wendland-c2")));
+    remous()
+        .args(["run", case.to_str().unwrap(), "--closure", "k-omega"])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("laminar"));
+}
+
+#[test]
+fn info_lists_backends_and_models() {
+    remous()
+        .arg("info")
+        .assert()
+        .success()
+        .stdout(predicates::str::contains("cpu").and(predicates::str::contains("quartic")));
+}
+
+use predicates::prelude::PredicateBooleanExt;
