@@ -13,19 +13,11 @@ pub const CASE_VERSION: u32 = 1;
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
     #[error("cannot read case file {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    Io { path: String, source: std::io::Error },
     #[error("{file}: {message}")]
     Parse { file: String, message: String },
     #[error("{file}:{line}: `{key}`: {message}")]
-    Invalid {
-        file: String,
-        line: usize,
-        key: String,
-        message: String,
-    },
+    Invalid { file: String, line: usize, key: String, message: String },
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -349,19 +341,10 @@ impl Wall {
         match self.kind {
             WallType::Gate => {
                 let x = self.x_m.unwrap_or(0.0);
-                let l = self
-                    .layers
-                    .map(|l| l as usize)
-                    .unwrap_or(case.gate_layers()) as f64;
-                (
-                    [x, self.y_min_m.unwrap_or(0.0)],
-                    [x + l * case.numerics.dr_m, self.y_max_m.unwrap_or(0.0)],
-                )
+                let l = self.layers.map(|l| l as usize).unwrap_or(case.gate_layers()) as f64;
+                ([x, self.y_min_m.unwrap_or(0.0)], [x + l * case.numerics.dr_m, self.y_max_m.unwrap_or(0.0)])
             }
-            _ => (
-                self.min_m.unwrap_or([0.0; 2]),
-                self.max_m.unwrap_or([0.0; 2]),
-            ),
+            _ => (self.min_m.unwrap_or([0.0; 2]), self.max_m.unwrap_or([0.0; 2])),
         }
     }
 }
@@ -383,45 +366,34 @@ pub struct Motion {
 }
 
 impl Motion {
-    /// Displacement and velocity at time t (closed form, so every backend agrees).
-    pub fn at(&self, t: f64) -> ([f64; 2], [f64; 2]) {
-        let tau = (t - self.start_s).max(0.0);
-        let v0 = self.velocity_m_s;
-        let a = self.acceleration_m_s2;
-        let disp = |tau: f64| -> [f64; 2] {
-            [
-                v0[0] * tau + 0.5 * a[0] * tau * tau,
-                v0[1] * tau + 0.5 * a[1] * tau * tau,
-            ]
+    /// Time at which the travelled distance reaches `stop_after_m` (infinite without a stop).
+    /// Bisection: the motions a case describes do not reverse before they stop.
+    pub fn stop_time(&self) -> f64 {
+        let Some(stop) = self.stop_after_m else { return f64::INFINITY };
+        let dist = |tau: f64| {
+            let d = [
+                self.velocity_m_s[0] * tau + 0.5 * self.acceleration_m_s2[0] * tau * tau,
+                self.velocity_m_s[1] * tau + 0.5 * self.acceleration_m_s2[1] * tau * tau,
+            ];
+            (d[0] * d[0] + d[1] * d[1]).sqrt()
         };
-        let vel = |tau: f64| -> [f64; 2] { [v0[0] + a[0] * tau, v0[1] + a[1] * tau] };
-        let d = disp(tau);
-        let dist = (d[0] * d[0] + d[1] * d[1]).sqrt();
-        match self.stop_after_m {
-            Some(stop) if dist >= stop => {
-                // time at which the travelled distance reaches `stop` (bisection: monotone for
-                // the motions a case can describe: speed never reverses before the stop)
-                let (mut lo, mut hi) = (0.0, tau);
-                for _ in 0..80 {
-                    let mid = 0.5 * (lo + hi);
-                    let dm = disp(mid);
-                    if (dm[0] * dm[0] + dm[1] * dm[1]).sqrt() < stop {
-                        lo = mid
-                    } else {
-                        hi = mid
-                    }
-                }
-                (disp(hi), [0.0, 0.0])
+        let mut hi = 1.0;
+        while dist(hi) < stop {
+            hi *= 2.0;
+            if hi > 1e12 {
+                return f64::INFINITY;
             }
-            _ => (
-                d,
-                if t >= self.start_s {
-                    vel(tau)
-                } else {
-                    [0.0, 0.0]
-                },
-            ),
         }
+        let mut lo = 0.0;
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if dist(mid) < stop {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        self.start_s + hi
     }
 }
 
@@ -438,10 +410,8 @@ pub struct Overrides {
 impl Case {
     /// Read, parse and check a case file.
     pub fn load(path: &Path, ov: &Overrides) -> Result<Case, CaseError> {
-        let src = std::fs::read_to_string(path).map_err(|e| CaseError::Io {
-            path: path.display().to_string(),
-            source: e,
-        })?;
+        let src =
+            std::fs::read_to_string(path).map_err(|e| CaseError::Io { path: path.display().to_string(), source: e })?;
         Case::parse(&src, &path.display().to_string(), ov)
     }
 
@@ -490,9 +460,7 @@ impl Case {
     /// Default gate thickness in layers: fluid on one face stays out of the support of fluid
     /// on the other (pair distance (layers + 1) dr >= R).
     pub fn gate_layers(&self) -> usize {
-        ((self.support_radius() / self.numerics.dr_m - 1.0) - 1e-9)
-            .ceil()
-            .max(1.0) as usize
+        ((self.support_radius() / self.numerics.dr_m - 1.0) - 1e-9).ceil().max(1.0) as usize
     }
 
     /// Output times in (0, t_end], sorted, t = 0 included.
@@ -500,13 +468,7 @@ impl Case {
         let t_end = self.case.t_end_s;
         let mut v: Vec<f64> = vec![0.0];
         if !self.output.times_s.is_empty() {
-            v.extend(
-                self.output
-                    .times_s
-                    .iter()
-                    .copied()
-                    .filter(|&t| t > 0.0 && t <= t_end + 1e-12),
-            );
+            v.extend(self.output.times_s.iter().copied().filter(|&t| t > 0.0 && t <= t_end + 1e-12));
         } else if let Some(dt) = self.output.interval_s {
             let n = (t_end / dt + 1e-9).floor() as usize;
             v.extend((1..=n).map(|i| i as f64 * dt));
@@ -530,70 +492,39 @@ impl Case {
         if self.case.version != CASE_VERSION {
             return err(
                 "case.version",
-                format!(
-                    "unsupported case version {}; this build reads version {CASE_VERSION}",
-                    self.case.version
-                ),
+                format!("unsupported case version {}; this build reads version {CASE_VERSION}", self.case.version),
             );
         }
         if self.case.name.trim().is_empty()
-            || !self
-                .case
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            || !self.case.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
         {
-            return err(
-                "case.name",
-                "must be a non-empty name of letters, digits, '_' or '-'".into(),
-            );
+            return err("case.name", "must be a non-empty name of letters, digits, '_' or '-'".into());
         }
         if self.case.t_end_s <= 0.0 {
-            return err(
-                "case.t_end_s",
-                format!("must be > 0 s, got {}", self.case.t_end_s),
-            );
+            return err("case.t_end_s", format!("must be > 0 s, got {}", self.case.t_end_s));
         }
         let n = &self.numerics;
         if n.dr_m <= 0.0 {
-            return err(
-                "numerics.dr_m",
-                format!("particle spacing must be > 0 m, got {}", n.dr_m),
-            );
+            return err("numerics.dr_m", format!("particle spacing must be > 0 m, got {}", n.dr_m));
         }
         if !(1.0..=1.8).contains(&n.h_over_dr) {
-            return err(
-                "numerics.h_over_dr",
-                format!("must lie in 1.0..=1.8, got {}", n.h_over_dr),
-            );
+            return err("numerics.h_over_dr", format!("must lie in 1.0..=1.8, got {}", n.h_over_dr));
         }
         if !(n.cfl > 0.0 && n.cfl <= 1.0) {
             return err("numerics.cfl", format!("must lie in (0, 1], got {}", n.cfl));
         }
         if !(n.delta >= 0.0 && n.delta <= 1.0) {
-            return err(
-                "numerics.delta",
-                format!("must lie in [0, 1], got {}", n.delta),
-            );
+            return err("numerics.delta", format!("must lie in [0, 1], got {}", n.delta));
         }
         if n.dt_max_s <= 0.0 {
-            return err(
-                "numerics.dt_max_s",
-                format!("must be > 0 s, got {}", n.dt_max_s),
-            );
+            return err("numerics.dt_max_s", format!("must be > 0 s, got {}", n.dt_max_s));
         }
         let f = &self.fluid;
         if f.rho0_kg_m3 <= 0.0 {
-            return err(
-                "fluid.rho0_kg_m3",
-                format!("must be > 0, got {}", f.rho0_kg_m3),
-            );
+            return err("fluid.rho0_kg_m3", format!("must be > 0, got {}", f.rho0_kg_m3));
         }
         if f.nu0_m2_s < 0.0 {
-            return err(
-                "fluid.nu0_m2_s",
-                format!("must be >= 0, got {}", f.nu0_m2_s),
-            );
+            return err("fluid.nu0_m2_s", format!("must be >= 0, got {}", f.nu0_m2_s));
         }
         if f.c0_m_s <= 0.0 {
             return err("fluid.c0_m_s", format!("must be > 0 m/s, got {}", f.c0_m_s));
@@ -603,33 +534,21 @@ impl Case {
         }
         let d = &self.domain;
         if !(d.max_m[0] > d.min_m[0] && d.max_m[1] > d.min_m[1]) {
-            return err(
-                "domain.max_m",
-                "must lie above and right of domain.min_m".into(),
-            );
+            return err("domain.max_m", "must lie above and right of domain.min_m".into());
         }
         let r = self.support_radius();
         if d.periodic_x && (d.max_m[0] - d.min_m[0]) < 3.0 * r {
             return err(
                 "domain.max_m",
-                format!(
-                    "a periodic domain must be at least 3 kernel supports ({:.4} m) wide",
-                    3.0 * r
-                ),
+                format!("a periodic domain must be at least 3 kernel supports ({:.4} m) wide", 3.0 * r),
             );
         }
         let cells = ((d.max_m[0] - d.min_m[0]) / r).ceil() * ((d.max_m[1] - d.min_m[1]) / r).ceil();
         if cells > 5e7 {
-            return err(
-                "numerics.dr_m",
-                format!("the domain would need {cells:.0} cells; use a larger dr"),
-            );
+            return err("numerics.dr_m", format!("the domain would need {cells:.0} cells; use a larger dr"));
         }
         if self.fluid_block.is_empty() {
-            return err(
-                "fluid_block",
-                "the case has no [[fluid_block]]: empty geometry".into(),
-            );
+            return err("fluid_block", "the case has no [[fluid_block]]: empty geometry".into());
         }
         let inside = |p: [f64; 2]| {
             p[0] >= d.min_m[0] - 1e-12
@@ -644,13 +563,7 @@ impl Case {
                 return err(&key, "must lie above and right of min_m".into());
             }
             if (b.max_m[0] - b.min_m[0]) < n.dr_m || (b.max_m[1] - b.min_m[1]) < n.dr_m {
-                return err(
-                    &key,
-                    format!(
-                        "the block is thinner than one particle spacing ({} m)",
-                        n.dr_m
-                    ),
-                );
+                return err(&key, format!("the block is thinner than one particle spacing ({} m)", n.dr_m));
             }
             if !inside(b.min_m) || !inside(b.max_m) {
                 return err(
@@ -662,21 +575,14 @@ impl Case {
                 if overlap(b.min_m, b.max_m, s.0, s.1, 1e-9) {
                     return err(
                         &format!("fluid_block[{i}].min_m"),
-                        format!(
-                            "fluid block {i} overlaps wall {} (wall[{}] with its dummy layers)",
-                            s.2, s.2
-                        ),
+                        format!("fluid block {i} overlaps wall {} (wall[{}] with its dummy layers)", s.2, s.2),
                     );
                 }
             }
         }
         for (i, w) in self.wall.iter().enumerate() {
             let k = |name: &str| format!("wall[{i}].{name}");
-            let box_keys = [
-                ("min_m", w.min_m.is_some()),
-                ("max_m", w.max_m.is_some()),
-                ("faces", w.faces.is_some()),
-            ];
+            let box_keys = [("min_m", w.min_m.is_some()), ("max_m", w.max_m.is_some()), ("faces", w.faces.is_some())];
             let gate_keys = [
                 ("x_m", w.x_m.is_some()),
                 ("y_min_m", w.y_min_m.is_some()),
@@ -684,51 +590,28 @@ impl Case {
                 ("layers", w.layers.is_some()),
             ];
             let (need, forbid): (&[&str], Vec<&str>) = match w.kind {
-                WallType::Box => (
-                    &["min_m", "max_m"],
-                    gate_keys.iter().filter(|g| g.1).map(|g| g.0).collect(),
-                ),
-                WallType::Block => (
-                    &["min_m", "max_m"],
-                    gate_keys
-                        .iter()
-                        .chain(&box_keys[2..])
-                        .filter(|g| g.1)
-                        .map(|g| g.0)
-                        .collect(),
-                ),
-                WallType::Gate => (
-                    &["x_m", "y_min_m", "y_max_m"],
-                    box_keys.iter().filter(|g| g.1).map(|g| g.0).collect(),
-                ),
+                WallType::Box => (&["min_m", "max_m"], gate_keys.iter().filter(|g| g.1).map(|g| g.0).collect()),
+                WallType::Block => {
+                    (&["min_m", "max_m"], gate_keys.iter().chain(&box_keys[2..]).filter(|g| g.1).map(|g| g.0).collect())
+                }
+                WallType::Gate => {
+                    (&["x_m", "y_min_m", "y_max_m"], box_keys.iter().filter(|g| g.1).map(|g| g.0).collect())
+                }
             };
             let kind_name = format!("{:?}", w.kind).to_lowercase();
             if let Some(f) = forbid.first() {
                 return err(&k(f), format!("a `{kind_name}` wall takes no `{f}`"));
             }
             for key in need {
-                let present = box_keys
-                    .iter()
-                    .chain(&gate_keys)
-                    .any(|g| g.0 == *key && g.1);
+                let present = box_keys.iter().chain(&gate_keys).any(|g| g.0 == *key && g.1);
                 if !present {
-                    return err(
-                        &format!("wall[{i}]"),
-                        format!("a `{kind_name}` wall needs `{key}`"),
-                    );
+                    return err(&format!("wall[{i}]"), format!("a `{kind_name}` wall needs `{key}`"));
                 }
             }
             let (a, b) = w.rect(self);
             if !(b[0] > a[0] && b[1] > a[1]) {
-                let key = if w.kind == WallType::Gate {
-                    k("y_max_m")
-                } else {
-                    k("max_m")
-                };
-                return err(
-                    &key,
-                    "the wall's upper bound must lie above (and right of) its lower bound".into(),
-                );
+                let key = if w.kind == WallType::Gate { k("y_max_m") } else { k("max_m") };
+                return err(&key, "the wall's upper bound must lie above (and right of) its lower bound".into());
             }
             match w.kind {
                 WallType::Block => {
@@ -750,7 +633,10 @@ impl Case {
                         if (l as usize) < self.gate_layers() {
                             return err(
                                 &k("layers"),
-                                format!("{l} layers let the fluid see across the gate; at least {} are needed at this h", self.gate_layers()),
+                                format!(
+                                    "{l} layers let the fluid see across the gate; at least {} are needed at this h",
+                                    self.gate_layers()
+                                ),
                             );
                         }
                     }
@@ -759,10 +645,7 @@ impl Case {
             if let Some(m) = &w.motion {
                 if let Some(s) = m.stop_after_m {
                     if s <= 0.0 {
-                        return err(
-                            &format!("wall[{i}].motion.stop_after_m"),
-                            "must be > 0 m".into(),
-                        );
+                        return err(&format!("wall[{i}].motion.stop_after_m"), "must be > 0 m".into());
                     }
                 }
             }
@@ -784,10 +667,7 @@ impl Case {
         }
         for (i, p) in o.probes_m.iter().enumerate() {
             if !inside(*p) {
-                return err(
-                    "output.probes_m",
-                    format!("probe {i} at {p:?} lies outside the domain box"),
-                );
+                return err("output.probes_m", format!("probe {i} at {p:?} lies outside the domain box"));
             }
         }
         Ok(())
@@ -803,12 +683,7 @@ impl Case {
                 WallType::Gate => {}
                 WallType::Block => v.push((w.rect(self).0, w.rect(self).1, i)),
                 WallType::Box => {
-                    let faces = w.faces.clone().unwrap_or(vec![
-                        Face::Left,
-                        Face::Right,
-                        Face::Bottom,
-                        Face::Top,
-                    ]);
+                    let faces = w.faces.clone().unwrap_or(vec![Face::Left, Face::Right, Face::Bottom, Face::Top]);
                     let (a, b) = w.rect(self);
                     let has = |f| faces.contains(&f);
                     // extent along each face includes the corners when the adjacent face exists
@@ -847,10 +722,7 @@ impl Case {
             ("numerics.cfl".into(), self.numerics.cfl),
             ("numerics.delta".into(), self.numerics.delta),
             ("numerics.dt_max_s".into(), self.numerics.dt_max_s),
-            (
-                "output.png_speed_max_m_s".into(),
-                self.output.png_speed_max_m_s,
-            ),
+            ("output.png_speed_max_m_s".into(), self.output.png_speed_max_m_s),
         ];
         let pair = |v: &mut Vec<(String, f64)>, k: String, p: [f64; 2]| {
             v.push((k.clone(), p[0]));
@@ -862,11 +734,7 @@ impl Case {
         for (i, b) in self.fluid_block.iter().enumerate() {
             pair(&mut v, format!("fluid_block[{i}].min_m"), b.min_m);
             pair(&mut v, format!("fluid_block[{i}].max_m"), b.max_m);
-            pair(
-                &mut v,
-                format!("fluid_block[{i}].velocity_m_s"),
-                b.velocity_m_s,
-            );
+            pair(&mut v, format!("fluid_block[{i}].velocity_m_s"), b.velocity_m_s);
         }
         for (i, w) in self.wall.iter().enumerate() {
             if let Some(p) = w.min_m {
@@ -875,27 +743,15 @@ impl Case {
             if let Some(p) = w.max_m {
                 pair(&mut v, format!("wall[{i}].max_m"), p);
             }
-            for (name, x) in [
-                ("x_m", w.x_m),
-                ("y_min_m", w.y_min_m),
-                ("y_max_m", w.y_max_m),
-            ] {
+            for (name, x) in [("x_m", w.x_m), ("y_min_m", w.y_min_m), ("y_max_m", w.y_max_m)] {
                 if let Some(x) = x {
                     v.push((format!("wall[{i}].{name}"), x));
                 }
             }
             if let Some(m) = &w.motion {
                 v.push((format!("wall[{i}].motion.start_s"), m.start_s));
-                pair(
-                    &mut v,
-                    format!("wall[{i}].motion.velocity_m_s"),
-                    m.velocity_m_s,
-                );
-                pair(
-                    &mut v,
-                    format!("wall[{i}].motion.acceleration_m_s2"),
-                    m.acceleration_m_s2,
-                );
+                pair(&mut v, format!("wall[{i}].motion.velocity_m_s"), m.velocity_m_s);
+                pair(&mut v, format!("wall[{i}].motion.acceleration_m_s2"), m.acceleration_m_s2);
                 if let Some(s) = m.stop_after_m {
                     v.push((format!("wall[{i}].motion.stop_after_m"), s));
                 }
@@ -970,10 +826,7 @@ pub fn locate(src: &str, path: &str) -> Option<usize> {
         if let Some(rest) = line.strip_prefix("[[") {
             let name = rest.split("]]").next().unwrap_or("").trim().to_string();
             let c = counts.entry(name.clone()).or_insert(0);
-            current = name
-                .split('.')
-                .map(|s| (s.trim().to_string(), None))
-                .collect();
+            current = name.split('.').map(|s| (s.trim().to_string(), None)).collect();
             if let Some(last) = current.last_mut() {
                 last.1 = Some(*c);
             }

@@ -82,17 +82,9 @@ pub fn build(case: &Case) -> Particles {
     let b = rho0 * case.fluid.c0_m_s * case.fluid.c0_m_s / gamma;
     let g = case.fluid.gravity_m_s2[1].abs();
     let mut ps = Particles::default();
-    let gates: Vec<([f64; 2], [f64; 2])> = case
-        .wall
-        .iter()
-        .filter(|w| w.kind == WallType::Gate)
-        .map(|w| w.rect(case))
-        .collect();
-    let carved = |x: f64, y: f64| {
-        gates
-            .iter()
-            .any(|(a, b)| x > a[0] && x < b[0] && y > a[1] && y < b[1])
-    };
+    let gates: Vec<([f64; 2], [f64; 2])> =
+        case.wall.iter().filter(|w| w.kind == WallType::Gate).map(|w| w.rect(case)).collect();
+    let carved = |x: f64, y: f64| gates.iter().any(|(a, b)| x > a[0] && x < b[0] && y > a[1] && y < b[1]);
     for blk in &case.fluid_block {
         let nx = count(blk.max_m[0] - blk.min_m[0], dr);
         let ny = count(blk.max_m[1] - blk.min_m[1], dr);
@@ -101,22 +93,9 @@ pub fn build(case: &Case) -> Particles {
                 if carved(x, y) {
                     continue;
                 }
-                let p = if blk.hydrostatic {
-                    rho0 * g * (blk.max_m[1] - y).max(0.0)
-                } else {
-                    0.0
-                };
+                let p = if blk.hydrostatic { rho0 * g * (blk.max_m[1] - y).max(0.0) } else { 0.0 };
                 let rho = rho0 * (p / b + 1.0).powf(1.0 / gamma);
-                ps.push(
-                    [x, y],
-                    blk.velocity_m_s,
-                    rho,
-                    p,
-                    rho * dr * dr,
-                    FLUID,
-                    NO_BODY,
-                    false,
-                );
+                ps.push([x, y], blk.velocity_m_s, rho, p, rho * dr * dr, FLUID, NO_BODY, false);
             }
         }
     }
@@ -142,12 +121,7 @@ pub fn build(case: &Case) -> Particles {
                 }
             }
             WallType::Box => {
-                let faces = w.faces.clone().unwrap_or(vec![
-                    Face::Left,
-                    Face::Right,
-                    Face::Bottom,
-                    Face::Top,
-                ]);
+                let faces = w.faces.clone().unwrap_or(vec![Face::Left, Face::Right, Face::Bottom, Face::Top]);
                 let has = |f| faces.contains(&f);
                 let nx = count(bb[0] - a[0], dr);
                 let ny = count(bb[1] - a[1], dr);
@@ -187,16 +161,7 @@ pub fn build(case: &Case) -> Particles {
             _ => [0.0, 0.0],
         };
         for p in pts {
-            ps.push(
-                p,
-                v0,
-                rho0,
-                0.0,
-                rho0 * dr * dr,
-                WALL,
-                bid,
-                w.kind == WallType::Gate,
-            );
+            ps.push(p, v0, rho0, 0.0, rho0 * dr * dr, WALL, bid, w.kind == WallType::Gate);
         }
     }
     ps

@@ -16,11 +16,7 @@ pub enum KernelKind {
 }
 
 impl KernelKind {
-    pub const ALL: [KernelKind; 3] = [
-        KernelKind::Quartic,
-        KernelKind::WendlandC2,
-        KernelKind::Cubic,
-    ];
+    pub const ALL: [KernelKind; 3] = [KernelKind::Quartic, KernelKind::WendlandC2, KernelKind::Cubic];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -68,13 +64,7 @@ impl Kernel {
             KernelKind::WendlandC2 => 7.0 / (4.0 * pi * h2),
             KernelKind::Cubic => 10.0 / (7.0 * pi * h2),
         };
-        Kernel {
-            kind,
-            h,
-            inv_h: 1.0 / h,
-            radius: kind.support() * h,
-            sigma,
-        }
+        Kernel { kind, h, inv_h: 1.0 / h, radius: kind.support() * h, sigma }
     }
 
     /// w(r).
@@ -99,7 +89,7 @@ impl Kernel {
             KernelKind::Cubic => {
                 let a = pos(2.0 - q);
                 let b = pos(1.0 - q);
-                self.sigma * 0.25 * (a * a * a - 4.0 * b * b * b)
+                self.sigma * 0.25 * (a * a * a - 4.0 * (b * b * b))
             }
         }
     }
@@ -114,7 +104,7 @@ impl Kernel {
                 let a = pos(2.5 - q);
                 let b = pos(1.5 - q);
                 let c = pos(0.5 - q);
-                -4.0 * s * (a * a * a - 5.0 * b * b * b + 10.0 * c * c * c)
+                -4.0 * s * (a * a * a - 5.0 * (b * b * b) + 10.0 * (c * c * c))
             }
             KernelKind::WendlandC2 => {
                 if q >= 2.0 {
@@ -122,13 +112,13 @@ impl Kernel {
                 } else {
                     let t = 1.0 - 0.5 * q;
                     // d/dq [(1-q/2)^4 (2q+1)] = -5 q (1-q/2)^3
-                    -5.0 * s * q * t * t * t
+                    -5.0 * s * q * (t * t * t)
                 }
             }
             KernelKind::Cubic => {
                 let a = pos(2.0 - q);
                 let b = pos(1.0 - q);
-                -0.75 * s * (a * a - 4.0 * b * b)
+                -0.75 * s * (a * a - 4.0 * (b * b))
             }
         }
     }

@@ -7,6 +7,7 @@ pub mod analysis;
 pub mod case;
 pub mod cpu;
 pub mod geometry;
+pub mod gpu;
 pub mod kernel;
 pub mod output;
 pub mod params;
@@ -37,18 +38,9 @@ pub enum RunError {
     #[error("the GPU backend is not part of this build yet; use --backend cpu")]
     NoGpu,
     #[error("non-finite {field} at step {step}, t = {t:.6} s (particle {particle}); last good snapshot written as {snapshot}")]
-    NonFinite {
-        field: &'static str,
-        step: u64,
-        t: f64,
-        particle: usize,
-        snapshot: String,
-    },
+    NonFinite { field: &'static str, step: u64, t: f64, particle: usize, snapshot: String },
     #[error("i/o error in {path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
 }
 
 /// How a run is carried out.
@@ -93,19 +85,13 @@ pub struct RunSummary {
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
-    move |source| RunError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
+    move |source| RunError::Io { path: path.to_path_buf(), source }
 }
 
 /// Prepare the output folder: refuse a non-empty one unless `force`.
 pub fn prepare_out_dir(dir: &Path, force: bool) -> Result<(), RunError> {
     if dir.exists() {
-        let non_empty = std::fs::read_dir(dir)
-            .map_err(io_err(dir))?
-            .next()
-            .is_some();
+        let non_empty = std::fs::read_dir(dir).map_err(io_err(dir))?.next().is_some();
         if non_empty && !force {
             return Err(RunError::OutputExists(dir.to_path_buf()));
         }
@@ -115,9 +101,7 @@ pub fn prepare_out_dir(dir: &Path, force: bool) -> Result<(), RunError> {
                 let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
                 let ours = name == "run.json"
                     || name == "particles.pvd"
-                    || ["particles_", "frame_", "surface_"]
-                        .iter()
-                        .any(|s| name.starts_with(s))
+                    || ["particles_", "frame_", "surface_"].iter().any(|s| name.starts_with(s))
                     || ["front.csv", "energy.csv", "probes.csv"].contains(&name);
                 if ours && p.is_file() {
                     std::fs::remove_file(&p).map_err(io_err(&p))?;
@@ -131,16 +115,10 @@ pub fn prepare_out_dir(dir: &Path, force: bool) -> Result<(), RunError> {
 /// Free-surface flags and front position of the current state.
 pub fn surface_and_front(case: &Case, s: &CpuSolver) -> (Vec<bool>, Option<f64>) {
     let div = analysis::position_divergence(&s.prm, &s.grid, &s.ps);
-    let surface: Vec<bool> = (0..s.ps.len())
-        .map(|i| s.ps.kind[i] == geometry::FLUID && div[i] < analysis::SURFACE_DIV)
-        .collect();
+    let surface: Vec<bool> =
+        (0..s.ps.len()).map(|i| s.ps.kind[i] == geometry::FLUID && div[i] < analysis::SURFACE_DIV).collect();
     let bulk = analysis::bulk_cluster(&s.prm, &s.grid, &s.ps);
-    let front = analysis::front_position(
-        &s.ps,
-        &bulk,
-        case.output.front_layer_depth_m,
-        case.output.front_x_min_m,
-    );
+    let front = analysis::front_position(&s.ps, &bulk, case.output.front_layer_depth_m, case.output.front_x_min_m);
     (surface, front)
 }
 
@@ -184,8 +162,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
     summary.steps = s.step;
     summary.escaped_particles = s.escaped;
     summary.wall_time_s = start.elapsed().as_secs_f64();
-    summary.particle_steps_per_second =
-        summary.particles as f64 * s.step as f64 / summary.wall_time_s.max(1e-9);
+    summary.particle_steps_per_second = summary.particles as f64 * s.step as f64 / summary.wall_time_s.max(1e-9);
     if !summary.dt_min.is_finite() {
         summary.dt_min = 0.0;
     }
@@ -217,38 +194,21 @@ fn run_loop(
             case::Format::Csv => writers.push(Box::new(SurfaceWriter)),
         }
     }
-    writers.push(Box::new(
-        SeriesWriter::create(dir, case.output.probes_m.clone()).map_err(io_err(dir))?,
-    ));
+    writers.push(Box::new(SeriesWriter::create(dir, case.output.probes_m.clone()).map_err(io_err(dir))?));
     let times = case.output_times();
     let t_end = case.case.t_end_s;
     let pb = if opts.progress {
-        indicatif::ProgressBar::with_draw_target(
-            Some((t_end * 1e6) as u64),
-            indicatif::ProgressDrawTarget::stderr(),
-        )
+        indicatif::ProgressBar::with_draw_target(Some((t_end * 1e6) as u64), indicatif::ProgressDrawTarget::stderr())
     } else {
         indicatif::ProgressBar::hidden()
     };
     pb.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {percent:>3}% {msg} ETA {eta}")
-            .expect("valid template"),
+        indicatif::ProgressStyle::with_template("{bar:30} {percent:>3}% {msg} ETA {eta}").expect("valid template"),
     );
     let wall = Instant::now();
-    let write = |s: &CpuSolver,
-                 index: usize,
-                 writers: &mut Vec<Box<dyn SnapshotWriter>>|
-     -> Result<(), RunError> {
+    let write = |s: &CpuSolver, index: usize, writers: &mut Vec<Box<dyn SnapshotWriter>>| -> Result<(), RunError> {
         let (surface, front) = surface_and_front(case, s);
-        let snap = Snapshot {
-            index,
-            t: s.t,
-            prm: &s.prm,
-            ps: &s.ps,
-            surface: &surface,
-            front,
-            fields: vec![],
-        };
+        let snap = Snapshot { index, t: s.t, prm: &s.prm, ps: &s.ps, surface: &surface, front, fields: vec![] };
         for w in writers.iter_mut() {
             w.write(dir, &snap).map_err(io_err(dir))?;
         }
@@ -271,10 +231,7 @@ fn run_loop(
                 last_good = (s.ps.clone(), s.t);
                 pb.set_position((s.t * 1e6) as u64);
                 let rate = s.step as f64 / wall.elapsed().as_secs_f64().max(1e-9);
-                pb.set_message(format!(
-                    "t = {:.4} s, step {}, {:.0} steps/s",
-                    s.t, s.step, rate
-                ));
+                pb.set_message(format!("t = {:.4} s, step {}, {:.0} steps/s", s.t, s.step, rate));
             }
         }
         if let Some(e) = nan_check(case, s, &last_good, dir, index) {
@@ -307,15 +264,7 @@ fn nan_check(
     let mut good = CpuSolver::from_particles(case, last_good.0.clone(), s.prm);
     good.t = last_good.1;
     let (surface, front) = surface_and_front(case, &good);
-    let snap = Snapshot {
-        index,
-        t: good.t,
-        prm: &good.prm,
-        ps: &good.ps,
-        surface: &surface,
-        front,
-        fields: vec![],
-    };
+    let snap = Snapshot { index, t: good.t, prm: &good.prm, ps: &good.ps, surface: &surface, front, fields: vec![] };
     let _ = index;
     let name = "particles_last_good.vtu".to_string();
     let written = output::vtu::write_vtu(&dir.join(&name), &snap).is_ok();
@@ -324,10 +273,6 @@ fn nan_check(
         step: s.step,
         t: s.t,
         particle,
-        snapshot: if written {
-            name
-        } else {
-            "nothing (write failed)".into()
-        },
+        snapshot: if written { name } else { "nothing (write failed)".into() },
     })
 }

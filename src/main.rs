@@ -94,11 +94,7 @@ fn main() -> ExitCode {
                 }
             };
             let out = a.out.clone().unwrap_or_else(|| {
-                PathBuf::from("runs").join(format!(
-                    "{}-{}",
-                    case.case.name,
-                    case.closure.kind.name()
-                ))
+                PathBuf::from("runs").join(format!("{}-{}", case.case.name, case.closure.kind.name()))
             });
             let opts = RunOptions {
                 out_dir: out.clone(),
@@ -107,9 +103,7 @@ fn main() -> ExitCode {
                 progress: !a.quiet,
                 case_file: Some(a.case.case.clone()),
             };
-            match remous::run(&case, &opts)
-                .with_context(|| format!("run of {}", a.case.case.display()))
-            {
+            match remous::run(&case, &opts).with_context(|| format!("run of {}", a.case.case.display())) {
                 Ok(s) => {
                     eprintln!(
                         "{}: {} particles, {} steps to t = {:.4} s in {:.1} s ({:.3e} particle-steps/s), {} escaped; outputs in {}",
@@ -126,9 +120,7 @@ fn main() -> ExitCode {
                 }
                 Err(e) => {
                     let code = match e.downcast_ref::<remous::RunError>() {
-                        Some(remous::RunError::OutputExists(_)) | Some(remous::RunError::NoGpu) => {
-                            2
-                        }
+                        Some(remous::RunError::OutputExists(_)) | Some(remous::RunError::NoGpu) => 2,
                         _ => 1,
                     };
                     eprintln!("error: {e:#}");
@@ -142,16 +134,10 @@ fn main() -> ExitCode {
 fn info() {
     println!("remous {}", env!("CARGO_PKG_VERSION"));
     println!("backends:");
-    println!(
-        "  cpu  Rust reference path, {} threads (rayon)",
-        rayon::current_num_threads()
-    );
+    println!("  cpu  Rust reference path, {} threads (rayon)", rayon::current_num_threads());
     println!("  gpu  not part of this build yet");
     let names = |v: Vec<&str>| v.join(", ");
-    println!(
-        "kernels: {}",
-        names(KernelKind::ALL.iter().map(|k| k.name()).collect())
-    );
+    println!("kernels: {}", names(KernelKind::ALL.iter().map(|k| k.name()).collect()));
     println!("integrators: symplectic (default), symplectic-euler");
     println!("density diffusion: none (default), molteni, fourtakas");
     println!("closures: {}", names(vec![ClosureKind::Laminar.name()]));

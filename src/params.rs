@@ -45,6 +45,13 @@ pub struct SimParams {
     pub n_particles: u32,
     pub cfl: f32,
     pub dt_max: f32,
+
+    /// Number of moving walls (GpuMotion entries).
+    pub n_bodies: u32,
+    /// Largest total kinematic viscosity (viscous time-step limit).
+    pub nu_max: f32,
+    pub n_cells: u32,
+    pub _pad: u32,
 }
 
 impl SimParams {
@@ -56,11 +63,7 @@ impl SimParams {
         let lx = d.max_m[0] - d.min_m[0];
         let ly = d.max_m[1] - d.min_m[1];
         // periodic: an integer number of cells spans the period exactly
-        let ncx = if d.periodic_x {
-            (lx / r).floor().max(3.0)
-        } else {
-            (lx / r).ceil().max(1.0)
-        };
+        let ncx = if d.periodic_x { (lx / r).floor().max(3.0) } else { (lx / r).ceil().max(1.0) };
         let ncy = (ly / r).ceil().max(1.0);
         let csx = if d.periodic_x { lx / ncx } else { r };
         let n = &case.numerics;
@@ -97,6 +100,10 @@ impl SimParams {
             n_particles: n_particles as u32,
             cfl: n.cfl as f32,
             dt_max: n.dt_max_s as f32,
+            n_bodies: case.wall.iter().filter(|w| w.motion.is_some()).count() as u32,
+            nu_max: f.nu0_m2_s as f32,
+            n_cells: (ncx * ncy) as u32,
+            _pad: 0,
         }
     }
 
@@ -116,7 +123,14 @@ impl SimParams {
     /// Tait equation of state.
     #[inline]
     pub fn eos(&self, rho: f32) -> f32 {
-        self.b_eos * ((rho / self.rho0).powf(self.gamma) - 1.0)
+        let x = rho / self.rho0;
+        let xg = if self.gamma == 7.0 {
+            let x2 = x * x;
+            x2 * x2 * x2 * x
+        } else {
+            x.powf(self.gamma)
+        };
+        self.b_eos * (xg - 1.0)
     }
 
     /// Inverse of the Tait equation (guarded against p <= -B).
@@ -129,5 +143,30 @@ impl SimParams {
     #[inline]
     pub fn rho_hydro(&self, y: f32) -> f32 {
         self.eos_inv(self.rho0 * self.gy.abs() * (self.y_ref - y))
+    }
+}
+
+/// The GPU's status block. Keep in sync with shaders/common/state.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq, Default)]
+pub struct GpuState {
+    pub t_hi: f32,
+    pub t_lo: f32,
+    pub dt: f32,
+    pub t_out: f32,
+    pub t_eval: f32,
+    pub step: u32,
+    pub escaped: u32,
+    /// nan_check result: u32::MAX when every field is finite.
+    pub nan: u32,
+    pub umax: f32,
+    pub amax: f32,
+    pub _p0: u32,
+    pub _p1: u32,
+}
+
+impl GpuState {
+    pub fn t(&self) -> f64 {
+        self.t_hi as f64 + self.t_lo as f64
     }
 }

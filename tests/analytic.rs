@@ -51,10 +51,7 @@ fn couette(y: f64, t: f64, v0: f64, l: f64, nu: f64) -> f64 {
     for n in 1..400 {
         let nf = n as f64;
         let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
-        u += 2.0 * v0 / (nf * PI)
-            * sign
-            * (nf * PI * y / l).sin()
-            * (-nu * nf * nf * PI * PI * t / (l * l)).exp();
+        u += 2.0 * v0 / (nf * PI) * sign * (nf * PI * y / l).sin() * (-nu * nf * nf * PI * PI * t / (l * l)).exp();
     }
     u
 }
@@ -85,10 +82,7 @@ fn profile_errors(name: &str, exact: &dyn Fn(f64, f64) -> f64) -> Vec<(f64, f64)
 #[test]
 fn poiseuille_start_up_matches_the_series_solution() {
     let errs = profile_errors("poiseuille", &|y, t| poiseuille(y, t, 1e-4, 1e-3, 1e-6));
-    assert!(
-        errs.len() >= 3 && errs.last().unwrap().0 >= 1.0,
-        "three times up to steady state"
-    );
+    assert!(errs.len() >= 3 && errs.last().unwrap().0 >= 1.0, "three times up to steady state");
     for (t, e) in errs {
         assert!(e < 0.03, "Poiseuille at t = {t}: L2 error {e}");
     }

@@ -26,16 +26,9 @@ fn every_bad_case_fails_with_its_message_and_line() {
             Ok(_) => panic!("{path:?} parsed, but should fail with {expect:?}"),
             Err(e) => e.to_string(),
         };
-        assert!(
-            err.contains(expect),
-            "{path:?}: got {err:?}, want {expect:?}"
-        );
-        let names_line = err.contains(&format!("case.toml:{line}:"))
-            || err.contains(&format!("at line {line},"));
-        assert!(
-            names_line,
-            "{path:?}: the message should name line {line}: {err}"
-        );
+        assert!(err.contains(expect), "{path:?}: got {err:?}, want {expect:?}");
+        let names_line = err.contains(&format!("case.toml:{line}:")) || err.contains(&format!("at line {line},"));
+        assert!(names_line, "{path:?}: the message should name line {line}: {err}");
         n += 1;
     }
     assert!(n >= 15, "only {n} bad cases");
@@ -55,8 +48,5 @@ fn the_line_locator_finds_nested_and_array_keys() {
     assert_eq!(remous::case::locate(src, "case.version"), Some(2));
     assert_eq!(remous::case::locate(src, "wall[1].x_m"), Some(9));
     assert_eq!(remous::case::locate(src, "wall[0].type"), Some(5));
-    assert_eq!(
-        remous::case::locate(src, "wall[1].motion.start_s"),
-        Some(11)
-    );
+    assert_eq!(remous::case::locate(src, "wall[1].motion.start_s"), Some(11));
 }

@@ -62,35 +62,20 @@ fn counting_sort_equals_a_stable_sort_by_cell() {
     let prm = params(false);
     let mut rng = Rng(0x9e3779b97f4a7c15);
     let n = 5000;
-    let pos: Vec<[f32; 2]> = (0..n)
-        .map(|_| [rng.f() * 1.2 - 0.1, rng.f() * 0.6 - 0.05])
-        .collect();
-    let kind: Vec<u32> = (0..n)
-        .map(|i| if i % 97 == 0 { OUT } else { FLUID })
-        .collect();
+    let pos: Vec<[f32; 2]> = (0..n).map(|_| [rng.f() * 1.2 - 0.1, rng.f() * 0.6 - 0.05]).collect();
+    let kind: Vec<u32> = (0..n).map(|i| if i % 97 == 0 { OUT } else { FLUID }).collect();
     let mut grid = Grid::default();
     bin(&prm, &pos, &kind, &mut grid);
     let mut want: Vec<(u32, u32)> = (0..n as u32)
         .filter_map(|i| {
-            let c = if kind[i as usize] == OUT {
-                u32::MAX
-            } else {
-                cell_of(&prm, pos[i as usize])
-            };
+            let c = if kind[i as usize] == OUT { u32::MAX } else { cell_of(&prm, pos[i as usize]) };
             (c != u32::MAX).then_some((c, i))
         })
         .collect();
     want.sort(); // by cell, then index: the deterministic in-cell order
-    let got: Vec<(u32, u32)> = grid
-        .sorted
-        .iter()
-        .map(|&i| (grid.cell[i as usize], i))
-        .collect();
+    let got: Vec<(u32, u32)> = grid.sorted.iter().map(|&i| (grid.cell[i as usize], i)).collect();
     assert_eq!(got, want);
-    assert!(
-        want.len() < n && want.len() > n / 2,
-        "some particles lie outside the grid"
-    );
+    assert!(want.len() < n && want.len() > n / 2, "some particles lie outside the grid");
     for c in 0..(prm.ncell[0] * prm.ncell[1]) as usize {
         for &i in &grid.sorted[grid.start[c] as usize..grid.start[c + 1] as usize] {
             assert_eq!(grid.cell[i as usize] as usize, c);

@@ -10,15 +10,7 @@ fn remous() -> Command {
 
 fn small_run(out: &Path) {
     remous()
-        .args([
-            "run",
-            common::case_path("janosi_d38").to_str().unwrap(),
-            "--dr",
-            "0.01",
-            "--t-end",
-            "0.02",
-            "--out",
-        ])
+        .args(["run", common::case_path("janosi_d38").to_str().unwrap(), "--dr", "0.01", "--t-end", "0.02", "--out"])
         .arg(out)
         .assert()
         .success();
@@ -66,10 +58,7 @@ fn run_writes_every_output() {
     assert_eq!(json["backend"], "cpu");
     assert_eq!(json["status"], "completed");
     assert!(json["steps"].as_u64().unwrap() > 0);
-    assert!(
-        json["dt_min"].as_f64().unwrap() > 0.0
-            && json["dt_min"].as_f64() <= json["dt_max"].as_f64()
-    );
+    assert!(json["dt_min"].as_f64().unwrap() > 0.0 && json["dt_min"].as_f64() <= json["dt_max"].as_f64());
     // the .pvd lists every .vtu, in time order
     let pvd = std::fs::read_to_string(out.join("particles.pvd")).unwrap();
     let mut vtus: Vec<String> = std::fs::read_dir(&out)
@@ -80,10 +69,7 @@ fn run_writes_every_output() {
     vtus.sort();
     assert_eq!(vtus.len(), 2);
     for v in &vtus {
-        assert!(
-            pvd.contains(&format!("file=\"{v}\"")),
-            "{v} not in the .pvd"
-        );
+        assert!(pvd.contains(&format!("file=\"{v}\"")), "{v} not in the .pvd");
     }
     // front.csv: header, then t and x as the first two columns at every output time
     let front = std::fs::read_to_string(out.join("front.csv")).unwrap();
@@ -93,9 +79,7 @@ fn run_writes_every_output() {
     assert_eq!(rows.len(), 2);
     assert!(rows[1].starts_with("0.020000,"));
     // the PNG decodes
-    let dec = png::Decoder::new(std::io::BufReader::new(
-        std::fs::File::open(out.join("frame_0001.png")).unwrap(),
-    ));
+    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(out.join("frame_0001.png")).unwrap()));
     let info = dec.read_info().unwrap();
     assert_eq!(info.info().width, 1000);
 }
@@ -106,18 +90,8 @@ fn identical_runs_give_identical_snapshots() {
     let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
     small_run(&a);
     small_run(&b);
-    for f in [
-        "particles_0001.vtu",
-        "surface_0001.csv",
-        "front.csv",
-        "energy.csv",
-        "frame_0001.png",
-    ] {
-        assert_eq!(
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-            "{f} differs"
-        );
+    for f in ["particles_0001.vtu", "surface_0001.csv", "front.csv", "energy.csv", "frame_0001.png"] {
+        assert_eq!(std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap(), "{f} differs");
     }
 }
 
@@ -131,9 +105,7 @@ fn a_bad_case_exits_2_names_key_and_line_and_writes_nothing() {
         .arg(&out)
         .assert()
         .code(2)
-        .stderr(predicates::str::contains(
-            "negative_dr.toml:16: `numerics.dr_m`: particle spacing must be > 0 m",
-        ));
+        .stderr(predicates::str::contains("negative_dr.toml:16: `numerics.dr_m`: particle spacing must be > 0 m"));
     assert!(!out.exists(), "a bad case must write nothing");
 }
 
@@ -144,34 +116,12 @@ fn a_non_empty_output_folder_is_refused_without_force() {
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
     let case = common::case_path("janosi_d38");
-    let args = [
-        "run",
-        case.to_str().unwrap(),
-        "--dr",
-        "0.01",
-        "--t-end",
-        "0.005",
-        "--out",
-    ];
-    remous()
-        .args(args)
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("--force"));
+    let args = ["run", case.to_str().unwrap(), "--dr", "0.01", "--t-end", "0.005", "--out"];
+    remous().args(args).arg(&out).assert().code(2).stderr(predicates::str::contains("--force"));
     assert!(!out.join("run.json").exists());
-    remous()
-        .args(args)
-        .arg(&out)
-        .arg("--force")
-        .assert()
-        .success();
+    remous().args(args).arg(&out).arg("--force").assert().success();
     assert!(out.join("run.json").exists());
-    assert_eq!(
-        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
-        "mine",
-        "--force only replaces remous outputs"
-    );
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine", "--force only replaces remous outputs");
 }
 
 #[test]

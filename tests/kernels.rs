@@ -3,11 +3,7 @@
 
 use remous::kernel::{Kernel, KernelKind};
 
-fn lattice_sums(
-    kind: KernelKind,
-    h_over_dr: f32,
-    offset: [f32; 2],
-) -> (f64, [f64; 2], [[f64; 2]; 2]) {
+fn lattice_sums(kind: KernelKind, h_over_dr: f32, offset: [f32; 2]) -> (f64, [f64; 2], [[f64; 2]; 2]) {
     let dr = 1.0f32;
     let k = Kernel::new(kind, h_over_dr * dr);
     let n = (k.radius / dr).ceil() as i32 + 2;
@@ -36,21 +32,12 @@ fn lattice_sums(
 fn check(kind: KernelKind, h: f32, off: [f32; 2], tol_sum: f64, tol_grad: f64, tol_moment: f64) {
     let (s, g, m) = lattice_sums(kind, h, off);
     let name = kind.name();
-    assert!(
-        (s - 1.0).abs() < tol_sum,
-        "{name} h/dr {h} {off:?}: sum V w = {s}"
-    );
-    assert!(
-        g[0].abs() < tol_grad && g[1].abs() < tol_grad,
-        "{name} h/dr {h} {off:?}: sum V grad w = {g:?}"
-    );
+    assert!((s - 1.0).abs() < tol_sum, "{name} h/dr {h} {off:?}: sum V w = {s}");
+    assert!(g[0].abs() < tol_grad && g[1].abs() < tol_grad, "{name} h/dr {h} {off:?}: sum V grad w = {g:?}");
     for a in 0..2 {
         for b in 0..2 {
             let want = if a == b { -1.0 } else { 0.0 };
-            assert!(
-                (m[a][b] - want).abs() < tol_moment,
-                "{name} h/dr {h} {off:?}: first moment {m:?}"
-            );
+            assert!((m[a][b] - want).abs() < tol_moment, "{name} h/dr {h} {off:?}: first moment {m:?}");
         }
     }
 }

@@ -72,23 +72,14 @@ pub fn bulk_cluster(prm: &SimParams, grid: &Grid, ps: &Particles) -> Vec<bool> {
             size[r] += 1;
         }
     }
-    let root = (0..n)
-        .max_by_key(|&i| (size[i], std::cmp::Reverse(i)))
-        .unwrap_or(0);
-    (0..n)
-        .map(|i| ps.kind[i] == FLUID && find(&mut parent, i) == root)
-        .collect()
+    let root = (0..n).max_by_key(|&i| (size[i], std::cmp::Reverse(i))).unwrap_or(0);
+    (0..n).map(|i| ps.kind[i] == FLUID && find(&mut parent, i) == root).collect()
 }
 
 /// Front position (PHYSICS.md section 5): on a wet bed of depth d, the largest x of a bulk
 /// fluid particle standing more than 1 cm above the layer; on a dry bed the largest x of the
 /// bulk. Only x >= x_min counts. None when nothing qualifies.
-pub fn front_position(
-    ps: &Particles,
-    bulk: &[bool],
-    layer_depth: Option<f64>,
-    x_min: Option<f64>,
-) -> Option<f64> {
+pub fn front_position(ps: &Particles, bulk: &[bool], layer_depth: Option<f64>, x_min: Option<f64>) -> Option<f64> {
     let ymin = layer_depth.map(|d| d + 0.01);
     let mut best: Option<f64> = None;
     for i in 0..ps.len() {

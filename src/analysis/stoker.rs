@@ -29,14 +29,8 @@ mod tests {
     #[test]
     fn physics_md_values() {
         let (h2, _, s) = wet_dam_break(0.15, 0.018, 9.81);
-        assert!(
-            (h2 - 0.0634).abs() < 2e-4 && (s - 1.186).abs() < 2e-3,
-            "{h2} {s}"
-        );
+        assert!((h2 - 0.0634).abs() < 2e-4 && (s - 1.186).abs() < 2e-3, "{h2} {s}");
         let (h2, _, s) = wet_dam_break(0.15, 0.038, 9.81);
-        assert!(
-            (h2 - 0.0832).abs() < 2e-4 && (s - 1.141).abs() < 2e-3,
-            "{h2} {s}"
-        );
+        assert!((h2 - 0.0832).abs() < 2e-4 && (s - 1.141).abs() < 2e-3, "{h2} {s}");
     }
 }

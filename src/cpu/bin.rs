@@ -1,4 +1,5 @@
-//! Twin of shaders/bin_count.wgsl, bin_scan.wgsl, bin_scatter.wgsl: the counting sort by cell.
+//! Twin of shaders/bin_count.wgsl, bin_scan_local.wgsl + bin_scan_add.wgsl, bin_scatter.wgsl and
+//! bin_sort_cells.wgsl: the counting sort by cell.
 
 use super::Grid;
 use crate::geometry::OUT;
@@ -14,16 +15,8 @@ pub fn cell_of(prm: &SimParams, p: [f32; 2]) -> u32 {
     }
     let (cx, cy) = (fx as u32, fy as u32);
     // a particle exactly on the upper edge belongs to the last cell
-    let cx = if cx == prm.ncell[0] && p[0] <= prm.domain_max[0] {
-        cx - 1
-    } else {
-        cx
-    };
-    let cy = if cy == prm.ncell[1] && p[1] <= prm.domain_max[1] {
-        cy - 1
-    } else {
-        cy
-    };
+    let cx = if cx == prm.ncell[0] && p[0] <= prm.domain_max[0] { cx - 1 } else { cx };
+    let cy = if cy == prm.ncell[1] && p[1] <= prm.domain_max[1] { cy - 1 } else { cy };
     if cx >= prm.ncell[0] || cy >= prm.ncell[1] {
         return u32::MAX;
     }
@@ -31,20 +24,10 @@ pub fn cell_of(prm: &SimParams, p: [f32; 2]) -> u32 {
 }
 
 /// bin_count: cell of every particle and the number of particles per cell.
-pub fn bin_count(
-    prm: &SimParams,
-    pos: &[[f32; 2]],
-    kind: &[u32],
-    cell: &mut [u32],
-    counts: &mut [u32],
-) {
+pub fn bin_count(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], cell: &mut [u32], counts: &mut [u32]) {
     counts.iter_mut().for_each(|c| *c = 0);
     for i in 0..pos.len() {
-        let c = if kind[i] == OUT {
-            u32::MAX
-        } else {
-            cell_of(prm, pos[i])
-        };
+        let c = if kind[i] == OUT { u32::MAX } else { cell_of(prm, pos[i]) };
         cell[i] = c;
         if c != u32::MAX {
             counts[c as usize] += 1;
@@ -52,16 +35,47 @@ pub fn bin_count(
     }
 }
 
-/// bin_scan: exclusive prefix sum, with the total appended (len = counts.len() + 1).
+/// Block size of one scan level (the shader's workgroup size).
+pub const SCAN_BLOCK: usize = 256;
+
+/// One scan level: exclusive scan of each block of SCAN_BLOCK values in place, block totals to
+/// `sums` (len = number of blocks).
+pub fn bin_scan_local(data: &mut [u32], sums: &mut [u32]) {
+    for (b, chunk) in data.chunks_mut(SCAN_BLOCK).enumerate() {
+        let mut acc = 0u32;
+        for v in chunk.iter_mut() {
+            let x = *v;
+            *v = acc;
+            acc += x;
+        }
+        sums[b] = acc;
+    }
+}
+
+/// Second half of a level: add the scanned block totals back to each block.
+pub fn bin_scan_add(data: &mut [u32], sums: &[u32]) {
+    for (b, chunk) in data.chunks_mut(SCAN_BLOCK).enumerate() {
+        chunk.iter_mut().for_each(|v| *v += sums[b]);
+    }
+}
+
+/// Exclusive prefix sum by levels of bin_scan_local / bin_scan_add (the shader's schedule).
+pub fn bin_scan_levels(data: &mut [u32]) {
+    let nb = data.len().div_ceil(SCAN_BLOCK).max(1);
+    let mut sums = vec![0u32; nb];
+    bin_scan_local(data, &mut sums);
+    if nb > 1 {
+        bin_scan_levels(&mut sums);
+        bin_scan_add(data, &sums);
+    }
+}
+
+/// Exclusive prefix sum of the counts, with the total appended (len = counts.len() + 1).
 pub fn bin_scan(counts: &[u32], start: &mut Vec<u32>) {
     start.clear();
-    start.reserve(counts.len() + 1);
-    let mut acc = 0u32;
-    for &c in counts {
-        start.push(acc);
-        acc += c;
-    }
-    start.push(acc);
+    start.extend_from_slice(counts);
+    start.push(0);
+    bin_scan_levels(start);
 }
 
 /// bin_scatter: particle indices grouped by cell, ascending index inside each cell.
@@ -78,7 +92,15 @@ pub fn bin_scatter(cell: &[u32], start: &[u32], sorted: &mut Vec<u32>) {
     }
 }
 
-/// The three binning passes in order.
+/// Ascending particle index inside each cell (already so after the sequential scatter here;
+/// the GPU's atomic scatter needs it).
+pub fn bin_sort_cells(start: &[u32], sorted: &mut [u32]) {
+    for c in 0..start.len() - 1 {
+        sorted[start[c] as usize..start[c + 1] as usize].sort_unstable();
+    }
+}
+
+/// The binning passes in order.
 pub fn bin(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], grid: &mut Grid) {
     let ncell = (prm.ncell[0] * prm.ncell[1]) as usize;
     grid.cell.resize(pos.len(), 0);

@@ -26,11 +26,7 @@ pub fn density_rate(
             return;
         }
         let (ua, ra) = (vel[a], rho[a]);
-        let rha = if prm.diffusion == 2 {
-            prm.rho_hydro(pos[a][1])
-        } else {
-            0.0
-        };
+        let rha = if prm.diffusion == 2 { prm.rho_hydro(pos[a][1]) } else { 0.0 };
         let mut s = 0f32;
         let mut d = 0f32;
         grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {

@@ -1,33 +1,49 @@
-//! Twin of shaders/dt_reduce.wgsl: the adaptive time step of PHYSICS.md section 2.2,
-//! dt = min(C h/(c0 + max|u|), 0.25 sqrt(h/max|a|), 0.125 h^2/max nu, dt_max).
+//! Twin of shaders/dt_reduce.wgsl and dt_final.wgsl: the adaptive time step of PHYSICS.md
+//! section 2.2, dt = min(C h/(c0 + max|u|), 0.25 sqrt(h/max|a|), 0.125 h^2/max nu, dt_max).
 
 use crate::geometry::FLUID;
 use crate::params::SimParams;
 
-/// (dt, max |u|, max |a|) over fluid particles; `nu_max` is the largest total viscosity.
-pub fn dt_reduce(
-    prm: &SimParams,
-    vel: &[[f32; 2]],
-    acc: &[[f32; 2]],
-    kind: &[u32],
-    nu_max: f32,
-) -> (f32, f32, f32) {
-    let (mut umax2, mut amax2) = (0f32, 0f32);
+/// First stage: (max |u|^2, max |a|^2) over the fluid particles of a range.
+pub fn dt_reduce(vel: &[[f32; 2]], acc: &[[f32; 2]], kind: &[u32]) -> [f32; 2] {
+    let (mut u2, mut a2) = (0f32, 0f32);
     for i in 0..vel.len() {
         if kind[i] != FLUID {
             continue;
         }
         let (u, a) = (vel[i], acc[i]);
-        umax2 = umax2.max(u[0] * u[0] + u[1] * u[1]);
-        amax2 = amax2.max(a[0] * a[0] + a[1] * a[1]);
+        u2 = u2.max(u[0] * u[0] + u[1] * u[1]);
+        a2 = a2.max(a[0] * a[0] + a[1] * a[1]);
     }
-    let (umax, amax) = (umax2.sqrt(), amax2.sqrt());
+    [u2, a2]
+}
+
+/// Second stage: reduce the partials and form dt, capped by `remaining` (time to the next
+/// output); 0 once that is reached. Returns (dt, max|u|, max|a|).
+pub fn dt_final(prm: &SimParams, partials: &[[f32; 2]], remaining: f32, t_out: f32) -> (f32, f32, f32) {
+    let (mut u2, mut a2) = (0f32, 0f32);
+    for p in partials {
+        u2 = u2.max(p[0]);
+        a2 = a2.max(p[1]);
+    }
+    let (umax, amax) = (u2.sqrt(), a2.sqrt());
     let mut dt = prm.cfl * prm.h / (prm.c0 + umax);
     if amax > 0.0 {
         dt = dt.min(0.25 * (prm.h / amax).sqrt());
     }
-    if nu_max > 0.0 {
-        dt = dt.min(0.125 * prm.h * prm.h / nu_max);
+    if prm.nu_max > 0.0 {
+        dt = dt.min(0.125 * prm.h * prm.h / prm.nu_max);
     }
-    (dt.min(prm.dt_max), umax, amax)
+    dt = dt.min(prm.dt_max);
+    if remaining <= 1e-9 * t_out.max(1.0) {
+        dt = 0.0;
+    } else {
+        dt = dt.min(remaining);
+    }
+    (dt, umax, amax)
+}
+
+/// The uncapped step of the current state (both stages over all particles).
+pub fn dt_step(prm: &SimParams, vel: &[[f32; 2]], acc: &[[f32; 2]], kind: &[u32]) -> f32 {
+    dt_final(prm, &[dt_reduce(vel, acc, kind)], f32::MAX, 1.0).0
 }

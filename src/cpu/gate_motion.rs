@@ -1,44 +1,66 @@
 //! Twin of shaders/gate_motion.wgsl: moving walls follow their prescribed motion,
-//! pos = pos0 + displacement(t) (closed form), vel = velocity(t).
+//! pos = pos0 + displacement(t), vel = velocity(t), in closed form from the motion's start,
+//! stop time, initial velocity and acceleration (f32, as the shader computes it).
 
 use crate::case::Motion;
 use crate::geometry::{NO_BODY, WALL};
 use crate::params::SimParams;
+use bytemuck::{Pod, Zeroable};
 
-/// Per-body displacement, velocity and acceleration at time t, in f32 as the shaders get them.
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+/// A moving wall's motion as the shaders get it. Keep in sync with shaders/common/params.wgsl.
 #[repr(C)]
-pub struct BodyState {
-    pub disp: [f32; 2],
-    pub vel: [f32; 2],
-    pub acc: [f32; 2],
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
+pub struct GpuMotion {
+    pub start: f32,
+    /// Time the wall stops (its lift height reached); f32::MAX when it never does.
+    pub t_stop: f32,
+    pub v0: [f32; 2],
+    pub a: [f32; 2],
     pub _pad: [f32; 2],
 }
 
-pub fn body_states(motions: &[Motion], t: f64) -> Vec<BodyState> {
-    motions
-        .iter()
-        .map(|m| {
-            let (d, v) = m.at(t);
-            let moving = v[0] != 0.0 || v[1] != 0.0;
-            let a = if moving && t >= m.start_s {
-                m.acceleration_m_s2
-            } else {
-                [0.0, 0.0]
-            };
-            BodyState {
-                disp: [d[0] as f32, d[1] as f32],
-                vel: [v[0] as f32, v[1] as f32],
-                acc: [a[0] as f32, a[1] as f32],
-                _pad: [0.0; 2],
-            }
-        })
-        .collect()
+impl GpuMotion {
+    pub fn from_case(m: &Motion) -> GpuMotion {
+        let t_stop = m.stop_time();
+        GpuMotion {
+            start: m.start_s as f32,
+            t_stop: if t_stop.is_finite() { t_stop as f32 } else { f32::MAX },
+            v0: [m.velocity_m_s[0] as f32, m.velocity_m_s[1] as f32],
+            a: [m.acceleration_m_s2[0] as f32, m.acceleration_m_s2[1] as f32],
+            _pad: [0.0; 2],
+        }
+    }
+
+    /// (displacement, velocity, acceleration) at time t.
+    #[inline]
+    pub fn at(&self, t: f32) -> [[f32; 2]; 3] {
+        if t <= self.start {
+            return [[0.0; 2]; 3];
+        }
+        let tau = t.min(self.t_stop) - self.start;
+        let d = [self.v0[0] * tau + 0.5 * self.a[0] * tau * tau, self.v0[1] * tau + 0.5 * self.a[1] * tau * tau];
+        if t >= self.t_stop {
+            return [d, [0.0; 2], [0.0; 2]];
+        }
+        [d, [self.v0[0] + self.a[0] * tau, self.v0[1] + self.a[1] * tau], self.a]
+    }
 }
 
+/// Acceleration of a wall particle's body at time t (zero for fixed walls).
+#[inline]
+pub fn body_acc(motions: &[GpuMotion], body: u32, t: f32) -> [f32; 2] {
+    if body == NO_BODY {
+        [0.0, 0.0]
+    } else {
+        motions[body as usize].at(t)[2]
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
 pub fn gate_motion(
     prm: &SimParams,
-    bodies: &[BodyState],
+    motions: &[GpuMotion],
+    t: f32,
     pos0: &[[f32; 2]],
     kind: &[u32],
     body: &[u32],
@@ -49,13 +71,13 @@ pub fn gate_motion(
         if kind[i] != WALL || body[i] == NO_BODY {
             continue;
         }
-        let b = bodies[body[i] as usize];
-        let mut x = pos0[i][0] + b.disp[0];
+        let [d, v, _] = motions[body[i] as usize].at(t);
+        let mut x = pos0[i][0] + d[0];
         if prm.periodic != 0 {
             let (x0, l) = (prm.domain_min[0], prm.period());
             x -= l * ((x - x0) / l).floor();
         }
-        pos[i] = [x, pos0[i][1] + b.disp[1]];
-        vel[i] = b.vel;
+        pos[i] = [x, pos0[i][1] + d[1]];
+        vel[i] = v;
     }
 }

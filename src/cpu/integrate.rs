@@ -1,11 +1,11 @@
-//! Twin of shaders/integrate.wgsl: the two time integrators of PHYSICS.md section 2.1, with
+//! Twin of shaders/integrate_*.wgsl: the two time integrators of PHYSICS.md section 2.1, with
 //! the equation of state applied to the new densities. Fluid particles only.
 
 use crate::geometry::FLUID;
 use crate::params::SimParams;
 
 /// Symplectic Euler, first half: u^{n+1} = u^n + dt a^n.
-pub fn euler_velocity(dt: f32, kind: &[u32], acc: &[[f32; 2]], vel: &mut [[f32; 2]]) {
+pub fn integrate_euler_velocity(dt: f32, kind: &[u32], acc: &[[f32; 2]], vel: &mut [[f32; 2]]) {
     for i in 0..vel.len() {
         if kind[i] == FLUID {
             vel[i][0] += dt * acc[i][0];
@@ -15,7 +15,7 @@ pub fn euler_velocity(dt: f32, kind: &[u32], acc: &[[f32; 2]], vel: &mut [[f32; 
 }
 
 /// Symplectic Euler, second half: x^{n+1} = x^n + dt u^{n+1}, rho^{n+1} = rho^n + dt drho.
-pub fn euler_position(
+pub fn integrate_euler_position(
     prm: &SimParams,
     dt: f32,
     kind: &[u32],
@@ -37,7 +37,7 @@ pub fn euler_position(
 
 /// Symplectic predictor (half step) from state n saved in (pos_n, vel_n, rho_n).
 #[allow(clippy::too_many_arguments)]
-pub fn predictor(
+pub fn integrate_predictor(
     prm: &SimParams,
     dt: f32,
     kind: &[u32],
@@ -65,7 +65,7 @@ pub fn predictor(
 /// x^{n+1} = x^{n+1/2} + dt/2 u^{n+1}, rho^{n+1} = rho^n (2 - e)/(2 + e),
 /// e = -dt drho^{n+1/2}/rho^{n+1/2}.
 #[allow(clippy::too_many_arguments)]
-pub fn corrector(
+pub fn integrate_corrector(
     prm: &SimParams,
     dt: f32,
     kind: &[u32],

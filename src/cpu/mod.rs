@@ -8,7 +8,9 @@ pub mod flag_out;
 pub mod forces;
 pub mod gate_motion;
 pub mod integrate;
+pub mod nan_check;
 pub mod periodic_wrap;
+pub mod time;
 pub mod wall_extrapolation;
 
 mod solver;
@@ -31,13 +33,7 @@ impl Grid {
     /// Call `f(b, dx, dy, r2)` for every binned particle b with r2 = |r_a - r_b|^2 < R^2
     /// (b = a included, with r2 = 0). (dx, dy) = r_a - r_b, minimum image across a periodic seam.
     #[inline]
-    pub fn for_neighbours(
-        &self,
-        prm: &SimParams,
-        pos: &[[f32; 2]],
-        a: usize,
-        mut f: impl FnMut(usize, f32, f32, f32),
-    ) {
+    pub fn for_neighbours(&self, prm: &SimParams, pos: &[[f32; 2]], a: usize, mut f: impl FnMut(usize, f32, f32, f32)) {
         let c = self.cell[a];
         if c == u32::MAX {
             return;

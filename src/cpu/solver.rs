@@ -2,15 +2,15 @@
 
 use super::bin::bin;
 use super::density_rate::density_rate;
-use super::dt_reduce::dt_reduce;
+use super::dt_reduce::dt_step;
 use super::flag_out::flag_out;
 use super::forces::forces;
-use super::gate_motion::{body_states, gate_motion, BodyState};
-use super::integrate::{corrector, euler_position, euler_velocity, predictor};
+use super::gate_motion::{gate_motion, GpuMotion};
+use super::integrate::{integrate_corrector, integrate_euler_position, integrate_euler_velocity, integrate_predictor};
 use super::periodic_wrap::periodic_wrap;
 use super::wall_extrapolation::wall_extrapolation;
 use super::Grid;
-use crate::case::{Case, Integrator, Motion};
+use crate::case::{Case, Integrator};
 use crate::geometry::{self, Particles, FLUID};
 use crate::params::SimParams;
 
@@ -28,8 +28,7 @@ pub struct CpuSolver {
     pub step: u64,
     pub escaped: usize,
     integrator: Integrator,
-    motions: Vec<Motion>,
-    nu_max: f32,
+    pub motions: Vec<GpuMotion>,
     vel_n: Vec<[f32; 2]>,
     rho_n: Vec<f32>,
 }
@@ -37,11 +36,7 @@ pub struct CpuSolver {
 impl CpuSolver {
     pub fn new(case: &Case) -> CpuSolver {
         let ps = geometry::build(case);
-        let y_ref = case
-            .fluid_block
-            .iter()
-            .map(|b| b.max_m[1])
-            .fold(f64::MIN, f64::max);
+        let y_ref = case.fluid_block.iter().map(|b| b.max_m[1]).fold(f64::MIN, f64::max);
         let prm = SimParams::new(case, ps.len(), y_ref);
         CpuSolver::from_particles(case, ps, prm)
     }
@@ -60,8 +55,7 @@ impl CpuSolver {
             step: 0,
             escaped: 0,
             integrator: case.numerics.integrator,
-            motions: geometry::moving_walls(case),
-            nu_max: case.fluid.nu0_m2_s as f32,
+            motions: geometry::moving_walls(case).iter().map(GpuMotion::from_case).collect(),
             vel_n: vec![],
             rho_n: vec![],
         };
@@ -70,22 +64,9 @@ impl CpuSolver {
         s
     }
 
-    fn bodies(&self, t: f64) -> Vec<BodyState> {
-        body_states(&self.motions, t)
-    }
-
     fn move_walls(&mut self, t: f64) {
-        let bodies = self.bodies(t);
         let ps = &mut self.ps;
-        gate_motion(
-            &self.prm,
-            &bodies,
-            &ps.pos0,
-            &ps.kind,
-            &ps.body,
-            &mut ps.pos,
-            &mut ps.vel,
-        );
+        gate_motion(&self.prm, &self.motions, t as f32, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
     }
 
     /// periodic_wrap, flag_out, bin, wall_extrapolation at time t.
@@ -95,11 +76,11 @@ impl CpuSolver {
         periodic_wrap(prm, &mut ps.pos);
         self.escaped += flag_out(prm, &ps.pos, &mut ps.kind);
         bin(prm, &ps.pos, &ps.kind, &mut self.grid);
-        let bodies = body_states(&self.motions, t);
         wall_extrapolation(
             prm,
             &self.grid,
-            &bodies,
+            &self.motions,
+            t as f32,
             &ps.pos,
             &ps.vel,
             &ps.kind,
@@ -115,16 +96,7 @@ impl CpuSolver {
     fn rates(&mut self, with_density: bool) {
         let ps = &self.ps;
         if with_density {
-            density_rate(
-                &self.prm,
-                &self.grid,
-                &ps.pos,
-                &ps.vel,
-                &ps.rho,
-                &ps.mass,
-                &ps.kind,
-                &mut self.drho,
-            );
+            density_rate(&self.prm, &self.grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &mut self.drho);
         }
         forces(
             &self.prm,
@@ -148,27 +120,12 @@ impl CpuSolver {
         match self.integrator {
             Integrator::SymplecticEuler => {
                 self.rates(false);
-                let (dt, _, _) = dt_reduce(
-                    &self.prm,
-                    &self.ps.vel,
-                    &self.acc,
-                    &self.ps.kind,
-                    self.nu_max,
-                );
+                let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind);
                 let dt = (dt as f64).min(dt_cap) as f32;
                 let ps = &mut self.ps;
-                euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel);
-                density_rate(
-                    &self.prm,
-                    &self.grid,
-                    &ps.pos,
-                    &ps.vel,
-                    &ps.rho,
-                    &ps.mass,
-                    &ps.kind,
-                    &mut self.drho,
-                );
-                euler_position(
+                integrate_euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel);
+                density_rate(&self.prm, &self.grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &mut self.drho);
+                integrate_euler_position(
                     &self.prm,
                     dt,
                     &ps.kind,
@@ -182,19 +139,13 @@ impl CpuSolver {
             }
             Integrator::Symplectic => {
                 self.rates(true);
-                let (dt, _, _) = dt_reduce(
-                    &self.prm,
-                    &self.ps.vel,
-                    &self.acc,
-                    &self.ps.kind,
-                    self.nu_max,
-                );
+                let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind);
                 let dt = (dt as f64).min(dt_cap) as f32;
                 self.vel_n.clone_from(&self.ps.vel);
                 self.rho_n.clone_from(&self.ps.rho);
                 {
                     let ps = &mut self.ps;
-                    predictor(
+                    integrate_predictor(
                         &self.prm,
                         dt,
                         &ps.kind,
@@ -211,7 +162,7 @@ impl CpuSolver {
                 self.prepare(th);
                 self.rates(true);
                 let ps = &mut self.ps;
-                corrector(
+                integrate_corrector(
                     &self.prm,
                     dt,
                     &ps.kind,

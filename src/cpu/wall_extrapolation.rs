@@ -7,8 +7,8 @@
 //! faces of a thin plate do not mix; a fluid particle then sees the value of its own side.
 
 use super::Grid;
-use crate::cpu::gate_motion::BodyState;
-use crate::geometry::{FLUID, NO_BODY, WALL};
+use crate::cpu::gate_motion::{body_acc, GpuMotion};
+use crate::geometry::{FLUID, WALL};
 use crate::params::SimParams;
 use rayon::prelude::*;
 
@@ -28,12 +28,7 @@ impl Sums {
     fn finish(&self, prm: &SimParams, g: [f32; 2], u_wall: [f32; 2]) -> [f32; 4] {
         if self.w > 0.0 {
             let pw = (self.pw + g[0] * self.rx + g[1] * self.ry) / self.w;
-            [
-                pw,
-                prm.eos_inv(pw),
-                2.0 * u_wall[0] - self.ux / self.w,
-                2.0 * u_wall[1] - self.uy / self.w,
-            ]
+            [pw, prm.eos_inv(pw), 2.0 * u_wall[0] - self.ux / self.w, 2.0 * u_wall[1] - self.uy / self.w]
         } else {
             [0.0, prm.rho0, u_wall[0], u_wall[1]]
         }
@@ -47,7 +42,8 @@ impl Sums {
 pub fn wall_extrapolation(
     prm: &SimParams,
     grid: &Grid,
-    bodies: &[BodyState],
+    motions: &[GpuMotion],
+    t: f32,
     pos: &[[f32; 2]],
     vel: &[[f32; 2]],
     kind: &[u32],
@@ -66,11 +62,7 @@ pub fn wall_extrapolation(
             if kind[w] != WALL {
                 return None;
             }
-            let acc = if body[w] == NO_BODY {
-                [0.0, 0.0]
-            } else {
-                bodies[body[w] as usize].acc
-            };
+            let acc = body_acc(motions, body[w], t);
             let g = [prm.gx - acc[0], prm.gy - acc[1]];
             let split = two_sided[w] != 0;
             let mut s = [Sums::default(); 2];
@@ -89,11 +81,7 @@ pub fn wall_extrapolation(
                 t.uy += vel[f][1] * wf;
             });
             let left = s[0].finish(prm, g, vel[w]);
-            let rt = if split {
-                s[1].finish(prm, g, vel[w])
-            } else {
-                left
-            };
+            let rt = if split { s[1].finish(prm, g, vel[w]) } else { left };
             Some((left, rt))
         })
         .collect();

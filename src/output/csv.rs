@@ -11,9 +11,7 @@ pub struct SurfaceWriter;
 
 impl SnapshotWriter for SurfaceWriter {
     fn write(&mut self, dir: &Path, s: &Snapshot) -> std::io::Result<()> {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(
-            dir.join(format!("surface_{:04}.csv", s.index)),
-        )?);
+        let mut f = std::io::BufWriter::new(std::fs::File::create(dir.join(format!("surface_{:04}.csv", s.index)))?);
         writeln!(f, "x_m,y_m")?;
         for i in 0..s.ps.len() {
             if s.surface[i] {
@@ -56,17 +54,11 @@ impl SeriesWriter {
     pub fn create(dir: &Path, probe_points: Vec<[f64; 2]>) -> std::io::Result<Self> {
         Ok(SeriesWriter {
             front: Series::create(&dir.join("front.csv"), "t_s,front_x_m")?,
-            energy: Series::create(
-                &dir.join("energy.csv"),
-                "t_s,kinetic_J_per_m,potential_J_per_m,mass_kg_per_m",
-            )?,
+            energy: Series::create(&dir.join("energy.csv"), "t_s,kinetic_J_per_m,potential_J_per_m,mass_kg_per_m")?,
             probes: if probe_points.is_empty() {
                 None
             } else {
-                Some(Series::create(
-                    &dir.join("probes.csv"),
-                    "t_s,probe,x_m,y_m,p_Pa,u_m_s,v_m_s",
-                )?)
+                Some(Series::create(&dir.join("probes.csv"), "t_s,probe,x_m,y_m,p_Pa,u_m_s,v_m_s")?)
             },
             probe_points,
         })
@@ -79,23 +71,13 @@ impl SnapshotWriter for SeriesWriter {
         let front = s.front.map_or("nan".to_string(), |x| format!("{x:.6}"));
         self.front.row(&[t.clone(), front])?;
         let (ek, ep, m) = analysis::energy(s.prm, s.ps);
-        self.energy.row(&[
-            t.clone(),
-            format!("{ek:.9e}"),
-            format!("{ep:.9e}"),
-            format!("{m:.9e}"),
-        ])?;
+        self.energy.row(&[t.clone(), format!("{ek:.9e}"), format!("{ep:.9e}"), format!("{m:.9e}")])?;
         if let Some(pr) = &mut self.probes {
             for (k, pt) in self.probe_points.iter().enumerate() {
-                let (p, u) = analysis::probe(s.prm, s.ps, *pt).map_or(
-                    ("nan".into(), ["nan".into(), "nan".into()]),
-                    |(p, u)| {
-                        (
-                            format!("{p:.6e}"),
-                            [format!("{:.6e}", u[0]), format!("{:.6e}", u[1])],
-                        )
-                    },
-                );
+                let (p, u) = analysis::probe(s.prm, s.ps, *pt)
+                    .map_or(("nan".into(), ["nan".into(), "nan".into()]), |(p, u)| {
+                        (format!("{p:.6e}"), [format!("{:.6e}", u[0]), format!("{:.6e}", u[1])])
+                    });
                 pr.row(&[
                     t.clone(),
                     k.to_string(),

@@ -13,19 +13,12 @@ pub struct PngWriter {
 
 /// A perceptually ordered blue-cyan-yellow-red ramp, s in [0, 1].
 pub fn ramp(s: f32) -> [u8; 3] {
-    const STOPS: [[f32; 3]; 5] = [
-        [0.19, 0.07, 0.55],
-        [0.13, 0.45, 0.85],
-        [0.2, 0.8, 0.7],
-        [0.95, 0.85, 0.2],
-        [0.85, 0.1, 0.1],
-    ];
+    const STOPS: [[f32; 3]; 5] =
+        [[0.19, 0.07, 0.55], [0.13, 0.45, 0.85], [0.2, 0.8, 0.7], [0.95, 0.85, 0.2], [0.85, 0.1, 0.1]];
     let s = s.clamp(0.0, 1.0) * 4.0;
     let i = (s.floor() as usize).min(3);
     let f = s - i as f32;
-    let c: Vec<u8> = (0..3)
-        .map(|k| ((STOPS[i][k] * (1.0 - f) + STOPS[i + 1][k] * f) * 255.0) as u8)
-        .collect();
+    let c: Vec<u8> = (0..3).map(|k| ((STOPS[i][k] * (1.0 - f) + STOPS[i + 1][k] * f) * 255.0) as u8).collect();
     [c[0], c[1], c[2]]
 }
 
@@ -53,11 +46,7 @@ impl SnapshotWriter for PngWriter {
                 if s.ps.kind[i] != pass {
                     continue;
                 }
-                let c = if pass == WALL {
-                    [150, 150, 150]
-                } else {
-                    ramp(speed(s.ps.vel[i]) / self.speed_max)
-                };
+                let c = if pass == WALL { [150, 150, 150] } else { ramp(speed(s.ps.vel[i]) / self.speed_max) };
                 let px = ((s.ps.pos[i][0] - x0) * scale) as i64 - dot / 2;
                 let py = plot_h - 1 - ((s.ps.pos[i][1] - y0) * scale) as i64 - dot / 2;
                 for dy in 0..dot {
@@ -79,20 +68,10 @@ impl SnapshotWriter for PngWriter {
         let text_y = plot_h + 22;
         draw_text("0", bx0, text_y, 2, |x, y| put(&mut img, x, y, black));
         let top = format!("{} m/s", trim(self.speed_max));
-        draw_text(&top, bx1 - text_width(&top, 2), text_y, 2, |x, y| {
-            put(&mut img, x, y, black)
-        });
-        draw_text(
-            "|u|",
-            (bx0 + bx1) / 2 - text_width("|u|", 2) / 2,
-            text_y,
-            2,
-            |x, y| put(&mut img, x, y, black),
-        );
+        draw_text(&top, bx1 - text_width(&top, 2), text_y, 2, |x, y| put(&mut img, x, y, black));
+        draw_text("|u|", (bx0 + bx1) / 2 - text_width("|u|", 2) / 2, text_y, 2, |x, y| put(&mut img, x, y, black));
         let tl = format!("t = {:.3} s", s.t);
-        draw_text(&tl, w - text_width(&tl, 2) - 10, plot_h + 10, 2, |x, y| {
-            put(&mut img, x, y, black)
-        });
+        draw_text(&tl, w - text_width(&tl, 2) - 10, plot_h + 10, 2, |x, y| put(&mut img, x, y, black));
         let file = std::fs::File::create(dir.join(format!("frame_{:04}.png", s.index)))?;
         let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
         enc.set_color(png::ColorType::Rgb);
@@ -106,9 +85,6 @@ impl SnapshotWriter for PngWriter {
 fn trim(v: f32) -> String {
     let s = format!("{v:.3}");
     let s = s.trim_end_matches('0');
-    let s = s
-        .strip_suffix('.')
-        .map(|x| format!("{x}.0"))
-        .unwrap_or(s.to_string());
+    let s = s.strip_suffix('.').map(|x| format!("{x}.0")).unwrap_or(s.to_string());
     s
 }

@@ -46,10 +46,7 @@ pub fn write_vtu(path: &Path, s: &Snapshot) -> std::io::Result<()> {
     }
     o.push_str("</DataArray>\n");
     let scalar = |o: &mut String, name: &str, f: &dyn Fn(usize) -> f32| {
-        let _ = writeln!(
-            o,
-            "<DataArray type=\"Float32\" Name=\"{name}\" format=\"ascii\">"
-        );
+        let _ = writeln!(o, "<DataArray type=\"Float32\" Name=\"{name}\" format=\"ascii\">");
         for &i in &idx {
             let _ = writeln!(o, "{:e}", f(i));
         }
@@ -97,10 +94,7 @@ impl VtuWriter {
     fn write_pvd(&self, dir: &Path) -> std::io::Result<()> {
         let mut o = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n");
         for (t, name) in &self.entries {
-            let _ = writeln!(
-                o,
-                "<DataSet timestep=\"{t:.9e}\" group=\"\" part=\"0\" file=\"{name}\"/>"
-            );
+            let _ = writeln!(o, "<DataSet timestep=\"{t:.9e}\" group=\"\" part=\"0\" file=\"{name}\"/>");
         }
         o.push_str("</Collection>\n</VTKFile>\n");
         std::fs::write(dir.join("particles.pvd"), o)

@@ -1,0 +1,30 @@
+// Ascending particle index inside every cell (insertion sort, one thread per cell): makes the
+// cell lists, and so every sum over neighbours, deterministic. Twin: src/cpu/bin.rs bin_sort_cells
+#include "common/params.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(11) var<storage, read> start: array<u32>;
+@group(0) @binding(13) var<storage, read_write> sorted: array<u32>;
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let c = flat_index(wg, nwg, lid, 128u);
+    if (c >= prm.n_cells) {
+        return;
+    }
+    let s = start[c];
+    let e = start[c + 1u];
+    for (var a = s + 1u; a < e; a = a + 1u) {
+        let v = sorted[a];
+        var b = a;
+        loop {
+            if (b <= s || sorted[b - 1u] <= v) {
+                break;
+            }
+            sorted[b] = sorted[b - 1u];
+            b = b - 1u;
+        }
+        sorted[b] = v;
+    }
+}

@@ -1,0 +1,71 @@
+// SPH kernels in 2D; twin of src/kernel.rs. Needs params.wgsl (Params).
+
+fn pos_part(x: f32) -> f32 {
+    return max(x, 0.0);
+}
+
+fn kernel_sigma(prm: Params) -> f32 {
+    let pi = 3.14159265358979;
+    let h2 = prm.h * prm.h;
+    if (prm.kernel == 0u) {
+        return 96.0 / (1199.0 * pi * h2);
+    }
+    if (prm.kernel == 1u) {
+        return 7.0 / (4.0 * pi * h2);
+    }
+    return 10.0 / (7.0 * pi * h2);
+}
+
+fn kernel_w(prm: Params, r: f32) -> f32 {
+    let q = r * prm.inv_h;
+    let s = kernel_sigma(prm);
+    if (prm.kernel == 0u) {
+        let a = pos_part(2.5 - q);
+        let b = pos_part(1.5 - q);
+        let c = pos_part(0.5 - q);
+        let a2 = a * a;
+        let b2 = b * b;
+        let c2 = c * c;
+        return s * (a2 * a2 - 5.0 * (b2 * b2) + 10.0 * (c2 * c2));
+    }
+    if (prm.kernel == 1u) {
+        if (q >= 2.0) {
+            return 0.0;
+        }
+        let t = 1.0 - 0.5 * q;
+        let t2 = t * t;
+        return s * (t2 * t2) * (2.0 * q + 1.0);
+    }
+    let a = pos_part(2.0 - q);
+    let b = pos_part(1.0 - q);
+    return s * 0.25 * (a * a * a - 4.0 * (b * b * b));
+}
+
+fn kernel_dwdr(prm: Params, r: f32) -> f32 {
+    let q = r * prm.inv_h;
+    let s = kernel_sigma(prm) * prm.inv_h;
+    if (prm.kernel == 0u) {
+        let a = pos_part(2.5 - q);
+        let b = pos_part(1.5 - q);
+        let c = pos_part(0.5 - q);
+        return -4.0 * s * (a * a * a - 5.0 * (b * b * b) + 10.0 * (c * c * c));
+    }
+    if (prm.kernel == 1u) {
+        if (q >= 2.0) {
+            return 0.0;
+        }
+        let t = 1.0 - 0.5 * q;
+        return -5.0 * s * q * (t * t * t);
+    }
+    let a = pos_part(2.0 - q);
+    let b = pos_part(1.0 - q);
+    return -0.75 * s * (a * a - 4.0 * (b * b));
+}
+
+// grad_a w_ab = kernel_grad_factor(r) * r_ab
+fn kernel_grad_factor(prm: Params, r: f32) -> f32 {
+    if (r > 1e-12 * prm.h) {
+        return kernel_dwdr(prm, r) / r;
+    }
+    return 0.0;
+}

@@ -1,0 +1,171 @@
+// Shared declarations. Keep in sync with src/params.rs (SimParams), src/gpu/layout.rs
+// (GpuState, GpuMotion) and src/geometry.rs (kinds).
+
+struct Params {
+    h: f32,
+    inv_h: f32,
+    radius: f32,
+    kernel: u32,
+    rho0: f32,
+    b_eos: f32,
+    gamma: f32,
+    c0: f32,
+    gx: f32,
+    gy: f32,
+    nu0: f32,
+    eta2: f32,
+    dr: f32,
+    diff_coef: f32,
+    diffusion: u32,
+    y_ref: f32,
+    domain_min: vec2<f32>,
+    domain_max: vec2<f32>,
+    cell_size: vec2<f32>,
+    ncell: vec2<u32>,
+    periodic: u32,
+    n_particles: u32,
+    cfl: f32,
+    dt_max: f32,
+    n_bodies: u32,
+    nu_max: f32,
+    n_cells: u32,
+    _pad: u32,
+}
+
+// Prescribed motion of a moving wall (closed form; t_stop precomputed on the host).
+struct Motion {
+    start: f32,
+    t_stop: f32,
+    v0: vec2<f32>,
+    a: vec2<f32>,
+    _pad: vec2<f32>,
+}
+
+const FLUID: u32 = 0u;
+const WALL: u32 = 1u;
+const OUT: u32 = 2u;
+const NO_BODY: u32 = 0xffffffu;
+const NONE: u32 = 0xffffffffu;
+
+// rpm.w carries the particle's flags as an exactly representable number (not as bits: GPUs
+// may flush denormals and canonicalise NaNs): kind + 4 two_sided + 8 (body + 1), body + 1 = 0
+// for a fixed wall or fluid. Twin: src/gpu/solver.rs flags().
+fn kind_of(flags: f32) -> u32 {
+    return u32(flags) & 3u;
+}
+fn two_sided_of(flags: f32) -> bool {
+    return ((u32(flags) >> 2u) & 1u) != 0u;
+}
+fn body_of(flags: f32) -> u32 {
+    let b = u32(flags) >> 3u;
+    if (b == 0u) {
+        return NO_BODY;
+    }
+    return b - 1u;
+}
+fn with_kind(flags: f32, k: u32) -> f32 {
+    return f32((u32(flags) & ~3u) | k);
+}
+
+// Linear index of an invocation in a (possibly 2D) dispatch of workgroups of WG threads.
+fn flat_index(wg: vec3<u32>, nwg: vec3<u32>, lid: u32, wg_size: u32) -> u32 {
+    return (wg.y * nwg.x + wg.x) * wg_size + lid;
+}
+
+fn eos(prm: Params, rho: f32) -> f32 {
+    let x = rho / prm.rho0;
+    var xg: f32;
+    if (prm.gamma == 7.0) {
+        let x2 = x * x;
+        xg = x2 * x2 * x2 * x;
+    } else {
+        xg = pow(x, prm.gamma);
+    }
+    return prm.b_eos * (xg - 1.0);
+}
+
+fn eos_inv(prm: Params, p: f32) -> f32 {
+    return prm.rho0 * pow(max(p / prm.b_eos + 1.0, 1e-3), 1.0 / prm.gamma);
+}
+
+fn rho_hydro(prm: Params, y: f32) -> f32 {
+    return eos_inv(prm, prm.rho0 * abs(prm.gy) * (prm.y_ref - y));
+}
+
+fn min_image(dx: f32, period: f32) -> f32 {
+    if (dx > 0.5 * period) {
+        return dx - period;
+    }
+    if (dx < -0.5 * period) {
+        return dx + period;
+    }
+    return dx;
+}
+
+fn period(prm: Params) -> f32 {
+    return prm.domain_max.x - prm.domain_min.x;
+}
+
+// Cell of a position, NONE outside the grid (twin: src/cpu/bin.rs cell_of).
+fn cell_of(prm: Params, p: vec2<f32>) -> u32 {
+    let fx = (p.x - prm.domain_min.x) / prm.cell_size.x;
+    let fy = (p.y - prm.domain_min.y) / prm.cell_size.y;
+    if (!(fx >= 0.0 && fy >= 0.0)) {
+        return NONE;
+    }
+    // f32 -> u32 saturates like Rust's `as` for large values
+    var cx = u32(min(fx, 4.0e9));
+    var cy = u32(min(fy, 4.0e9));
+    if (cx == prm.ncell.x && p.x <= prm.domain_max.x) {
+        cx = cx - 1u;
+    }
+    if (cy == prm.ncell.y && p.y <= prm.domain_max.y) {
+        cy = cy - 1u;
+    }
+    if (cx >= prm.ncell.x || cy >= prm.ncell.y) {
+        return NONE;
+    }
+    return cy * prm.ncell.x + cx;
+}
+
+// Index of the neighbour cell at offset (ox, oy) of cell c, NONE outside the grid; wraps in x
+// when periodic (twin: Grid::for_neighbours).
+fn neighbour_cell(prm: Params, c: u32, ox: i32, oy: i32) -> u32 {
+    let ncx = i32(prm.ncell.x);
+    let ncy = i32(prm.ncell.y);
+    let cx = i32(c % prm.ncell.x);
+    let cy = i32(c / prm.ncell.x);
+    let y = cy + oy;
+    if (y < 0 || y >= ncy) {
+        return NONE;
+    }
+    var x = cx + ox;
+    if (prm.periodic != 0u) {
+        x = (x + ncx) % ncx;
+    } else if (x < 0 || x >= ncx) {
+        return NONE;
+    }
+    return u32(y * ncx + x);
+}
+
+// r_a - r_b with the minimum image across a periodic seam.
+fn separation(prm: Params, pa: vec2<f32>, pb: vec2<f32>) -> vec2<f32> {
+    var dx = pa.x - pb.x;
+    if (prm.periodic != 0u) {
+        dx = min_image(dx, period(prm));
+    }
+    return vec2<f32>(dx, pa.y - pb.y);
+}
+
+// Displacement, velocity and acceleration of a moving wall at time t (twin: gate_motion.rs).
+fn motion_at(m: Motion, t: f32) -> array<vec2<f32>, 3> {
+    if (t <= m.start) {
+        return array<vec2<f32>, 3>(vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0));
+    }
+    let tau = min(t, m.t_stop) - m.start;
+    let d = m.v0 * tau + 0.5 * m.a * tau * tau;
+    if (t >= m.t_stop) {
+        return array<vec2<f32>, 3>(d, vec2<f32>(0.0), vec2<f32>(0.0));
+    }
+    return array<vec2<f32>, 3>(d, m.v0 + m.a * tau, m.a);
+}

@@ -1,0 +1,72 @@
+// Continuity with optional density diffusion (fluid-fluid pairs):
+// d rho_a/dt = sum_b m_b u_ab . grad_a w_ab + delta h c0 2 sum_b V_b (rho_a - rho_b [- hydro]) F_ab.
+// Twin: src/cpu/density_rate.rs
+#include "common/params.wgsl"
+#include "common/kernel.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
+@group(0) @binding(11) var<storage, read> start: array<u32>;
+@group(0) @binding(13) var<storage, read> sorted: array<u32>;
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let a = flat_index(wg, nwg, lid, 128u);
+    if (a >= prm.n_particles) {
+        return;
+    }
+    let ra4 = rpm[a];
+    if (kind_of(ra4.w) != FLUID) {
+        ad[a].z = 0.0;
+        return;
+    }
+    let pa = pv[a];
+    let ra = ra4.x;
+    var rha = 0.0;
+    if (prm.diffusion == 2u) {
+        rha = rho_hydro(prm, pa.y);
+    }
+    var s = 0.0;
+    var dsum = 0.0;
+    let r2max = prm.radius * prm.radius;
+    let c = cell_of(prm, pa.xy);
+    if (c != NONE) {
+        for (var oy = -1; oy <= 1; oy = oy + 1) {
+            for (var ox = -1; ox <= 1; ox = ox + 1) {
+                let cc = neighbour_cell(prm, c, ox, oy);
+                if (cc == NONE) {
+                    continue;
+                }
+                for (var k = start[cc]; k < start[cc + 1u]; k = k + 1u) {
+                    let b = sorted[k];
+                    if (b == a) {
+                        continue;
+                    }
+                    let pb = pv[b];
+                    let d = separation(prm, pa.xy, pb.xy);
+                    let r2 = dot(d, d);
+                    if (r2 >= r2max) {
+                        continue;
+                    }
+                    let rb4 = rpm[b];
+                    let gf = kernel_grad_factor(prm, sqrt(r2));
+                    let gx = gf * d.x;
+                    let gy = gf * d.y;
+                    s += rb4.z * ((pa.z - pb.z) * gx + (pa.w - pb.w) * gy);
+                    if (prm.diffusion != 0u && kind_of(rb4.w) == FLUID) {
+                        let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
+                        var drab = ra - rb4.x;
+                        if (prm.diffusion == 2u) {
+                            drab -= rha - rho_hydro(prm, pb.y);
+                        }
+                        dsum += rb4.z / rb4.x * drab * fab;
+                    }
+                }
+            }
+        }
+    }
+    ad[a].z = s + prm.diff_coef * 2.0 * dsum;
+}

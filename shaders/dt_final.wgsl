@@ -1,0 +1,61 @@
+// Second stage: reduce the partials and set dt = min(C h/(c0+|u|), 0.25 sqrt(h/|a|),
+// 0.125 h^2/nu, dt_max), capped to land on t_out (0 once t_out is reached).
+// Twin: src/cpu/dt_reduce.rs dt_final
+#include "common/params.wgsl"
+#include "common/state.wgsl"
+
+struct ReduceParams {
+    n_partial: u32,
+    _p0: u32,
+    _p1: u32,
+    _p2: u32,
+}
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(1) var<storage, read_write> st: State;
+@group(0) @binding(14) var<storage, read> partial: array<vec4<f32>>;
+@group(0) @binding(18) var<uniform> rp: ReduceParams;
+
+var<workgroup> bu: array<f32, 256>;
+var<workgroup> ba: array<f32, 256>;
+
+@compute @workgroup_size(256)
+fn main(@builtin(local_invocation_index) lid: u32) {
+    var u2 = 0.0;
+    var a2 = 0.0;
+    for (var i = lid; i < rp.n_partial; i = i + 256u) {
+        u2 = max(u2, partial[i].x);
+        a2 = max(a2, partial[i].y);
+    }
+    bu[lid] = u2;
+    ba[lid] = a2;
+    workgroupBarrier();
+    for (var off = 128u; off > 0u; off = off / 2u) {
+        if (lid < off) {
+            bu[lid] = max(bu[lid], bu[lid + off]);
+            ba[lid] = max(ba[lid], ba[lid + off]);
+        }
+        workgroupBarrier();
+    }
+    if (lid == 0u) {
+        let umax = sqrt(bu[0]);
+        let amax = sqrt(ba[0]);
+        var dt = prm.cfl * prm.h / (prm.c0 + umax);
+        if (amax > 0.0) {
+            dt = min(dt, 0.25 * sqrt(prm.h / amax));
+        }
+        if (prm.nu_max > 0.0) {
+            dt = min(dt, 0.125 * prm.h * prm.h / prm.nu_max);
+        }
+        dt = min(dt, prm.dt_max);
+        let remaining = (st.t_out - st.t_hi) - st.t_lo;
+        if (remaining <= 1e-9 * max(st.t_out, 1.0)) {
+            dt = 0.0;
+        } else {
+            dt = min(dt, remaining);
+        }
+        st.dt = dt;
+        st.umax = umax;
+        st.amax = amax;
+    }
+}

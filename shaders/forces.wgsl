@@ -1,0 +1,80 @@
+// Momentum: gravity, pressure and Morris viscous terms; a fluid particle right of a two-sided
+// wall particle takes that particle's right-side (p, rho, u_w). Twin: src/cpu/forces.rs
+#include "common/params.wgsl"
+#include "common/kernel.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read> wr: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
+@group(0) @binding(11) var<storage, read> start: array<u32>;
+@group(0) @binding(13) var<storage, read> sorted: array<u32>;
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let a = flat_index(wg, nwg, lid, 128u);
+    if (a >= prm.n_particles) {
+        return;
+    }
+    let ra4 = rpm[a];
+    if (kind_of(ra4.w) != FLUID) {
+        ad[a] = vec4<f32>(0.0, 0.0, ad[a].z, 0.0);
+        return;
+    }
+    let pa = pv[a];
+    let ua = uw[a].xy;
+    let ra = ra4.x;
+    let pra = ra4.y / (ra * ra);
+    let mua = ra * prm.nu0;
+    var ax = prm.gx;
+    var ay = prm.gy;
+    let r2max = prm.radius * prm.radius;
+    let c = cell_of(prm, pa.xy);
+    if (c != NONE) {
+        for (var oy = -1; oy <= 1; oy = oy + 1) {
+            for (var ox = -1; ox <= 1; ox = ox + 1) {
+                let cc = neighbour_cell(prm, c, ox, oy);
+                if (cc == NONE) {
+                    continue;
+                }
+                for (var k = start[cc]; k < start[cc + 1u]; k = k + 1u) {
+                    let b = sorted[k];
+                    if (b == a) {
+                        continue;
+                    }
+                    let pb4 = pv[b];
+                    let d = separation(prm, pa.xy, pb4.xy);
+                    let r2 = dot(d, d);
+                    if (r2 >= r2max) {
+                        continue;
+                    }
+                    let rb4 = rpm[b];
+                    if (kind_of(rb4.w) == OUT) {
+                        continue;
+                    }
+                    var pb = rb4.y;
+                    var rb = rb4.x;
+                    var ub = uw[b].xy;
+                    if (two_sided_of(rb4.w) && d.x > 0.0) {
+                        let r = wr[b];
+                        pb = r.x;
+                        rb = r.y;
+                        ub = r.zw;
+                    }
+                    let gf = kernel_grad_factor(prm, sqrt(r2));
+                    let gx = gf * d.x;
+                    let gy = gf * d.y;
+                    let pt = rb4.z * (pra + pb / (rb * rb));
+                    let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
+                    let vis = rb4.z * (mua + rb * prm.nu0) / (ra * rb) * fab;
+                    ax += -pt * gx + vis * (ua.x - ub.x);
+                    ay += -pt * gy + vis * (ua.y - ub.y);
+                }
+            }
+        }
+    }
+    ad[a] = vec4<f32>(ax, ay, ad[a].z, 0.0);
+}

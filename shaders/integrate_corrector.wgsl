@@ -1,0 +1,33 @@
+// Symplectic corrector with the mid-step rates: u = u_n + dt a, x += dt/2 u,
+// rho = rho_n (2 - e)/(2 + e), e = -dt drho/rho. Twin: src/cpu/integrate.rs integrate_corrector
+#include "common/params.wgsl"
+#include "common/state.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(1) var<storage, read> st: State;
+@group(0) @binding(3) var<storage, read_write> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read> ad: array<vec4<f32>>;
+@group(0) @binding(8) var<storage, read> sn: array<vec4<f32>>;
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let i = flat_index(wg, nwg, lid, 128u);
+    if (i >= prm.n_particles) {
+        return;
+    }
+    let r = rpm[i];
+    if (kind_of(r.w) != FLUID) {
+        return;
+    }
+    let dt = st.dt;
+    let n = sn[i];
+    let a = ad[i];
+    let u = vec2<f32>(n.x + dt * a.x, n.y + dt * a.y);
+    let p = pv[i];
+    pv[i] = vec4<f32>(p.x + 0.5 * dt * u.x, p.y + 0.5 * dt * u.y, u.x, u.y);
+    let e = -dt * a.z / r.x;
+    let rho = n.z * (2.0 - e) / (2.0 + e);
+    rpm[i] = vec4<f32>(rho, eos(prm, rho), r.z, r.w);
+}

@@ -1,0 +1,28 @@
+// Symplectic Euler, second half: x += dt u, rho += dt drho, p = EOS(rho).
+// Twin: src/cpu/integrate.rs integrate_euler_position
+#include "common/params.wgsl"
+#include "common/state.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(1) var<storage, read> st: State;
+@group(0) @binding(3) var<storage, read_write> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read> ad: array<vec4<f32>>;
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let i = flat_index(wg, nwg, lid, 128u);
+    if (i >= prm.n_particles) {
+        return;
+    }
+    let r = rpm[i];
+    if (kind_of(r.w) != FLUID) {
+        return;
+    }
+    let dt = st.dt;
+    let p = pv[i];
+    pv[i] = vec4<f32>(p.x + dt * p.z, p.y + dt * p.w, p.z, p.w);
+    let rho = r.x + dt * ad[i].z;
+    rpm[i] = vec4<f32>(rho, eos(prm, rho), r.z, r.w);
+}

@@ -1,0 +1,31 @@
+// Symplectic predictor: save state n, then half a step: x += dt/2 u, u += dt/2 a,
+// rho += dt/2 drho. Twin: src/cpu/integrate.rs integrate_predictor
+#include "common/params.wgsl"
+#include "common/state.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(1) var<storage, read> st: State;
+@group(0) @binding(3) var<storage, read_write> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read> ad: array<vec4<f32>>;
+@group(0) @binding(8) var<storage, read_write> sn: array<vec4<f32>>;
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let i = flat_index(wg, nwg, lid, 128u);
+    if (i >= prm.n_particles) {
+        return;
+    }
+    let r = rpm[i];
+    if (kind_of(r.w) != FLUID) {
+        return;
+    }
+    let h = 0.5 * st.dt;
+    let p = pv[i];
+    let a = ad[i];
+    sn[i] = vec4<f32>(p.z, p.w, r.x, 0.0);
+    pv[i] = vec4<f32>(p.x + h * p.z, p.y + h * p.w, p.z + h * a.x, p.w + h * a.y);
+    let rho = r.x + h * a.z;
+    rpm[i] = vec4<f32>(rho, eos(prm, rho), r.z, r.w);
+}

@@ -1,0 +1,50 @@
+// Flags the first non-finite fluid field: nan = 1 position, 2 velocity, 3 density, 4 pressure
+// (the smallest code wins). Twin: src/cpu/nan_check.rs
+#include "common/params.wgsl"
+
+struct StateAtomic {
+    t_hi: f32, t_lo: f32, dt: f32, t_out: f32, t_eval: f32, step: u32,
+    escaped: atomic<u32>,
+    nan: atomic<u32>,
+    umax: f32, amax: f32, _p0: u32, _p1: u32,
+}
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(1) var<storage, read_write> st: StateAtomic;
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+
+fn bad(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let i = flat_index(wg, nwg, lid, 128u);
+    if (i >= prm.n_particles) {
+        return;
+    }
+    let r = rpm[i];
+    if (kind_of(r.w) != FLUID) {
+        return;
+    }
+    let p = pv[i];
+    var code = 0u;
+    if (bad(r.y)) {
+        code = 4u;
+    }
+    if (bad(r.x)) {
+        code = 3u;
+    }
+    if (bad(p.z) || bad(p.w)) {
+        code = 2u;
+    }
+    if (bad(p.x) || bad(p.y)) {
+        code = 1u;
+    }
+    if (code != 0u) {
+        // lowest code, then lowest particle index: (code << 28) | i, kept by atomicMin
+        atomicMin(&st.nan, (code << 28u) | min(i, 0x0fffffffu));
+    }
+}

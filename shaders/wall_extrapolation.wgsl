@@ -1,0 +1,108 @@
+// Adami et al. (2012) dummy-wall pressure, density and no-slip velocity; a two-sided (gate)
+// particle sums the fluid left (x_f <= x_w) and right (x_f > x_w) of it separately.
+// Twin: src/cpu/wall_extrapolation.rs
+#include "common/params.wgsl"
+#include "common/state.wgsl"
+#include "common/kernel.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(1) var<storage, read> st: State;
+@group(0) @binding(2) var<storage, read> motions: array<Motion>;
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read_write> uw: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read_write> wr: array<vec4<f32>>;
+@group(0) @binding(11) var<storage, read> start: array<u32>;
+@group(0) @binding(13) var<storage, read> sorted: array<u32>;
+
+// w, p w, rho dx w, rho dy w, u w, v w
+struct Sums {
+    w: f32,
+    pw: f32,
+    rx: f32,
+    ry: f32,
+    ux: f32,
+    uy: f32,
+}
+
+fn finish(s: Sums, g: vec2<f32>, u_wall: vec2<f32>) -> vec4<f32> {
+    if (s.w > 0.0) {
+        let pw = (s.pw + g.x * s.rx + g.y * s.ry) / s.w;
+        return vec4<f32>(pw, eos_inv(prm, pw), 2.0 * u_wall.x - s.ux / s.w, 2.0 * u_wall.y - s.uy / s.w);
+    }
+    return vec4<f32>(0.0, prm.rho0, u_wall.x, u_wall.y);
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let w = flat_index(wg, nwg, lid, 128u);
+    if (w >= prm.n_particles) {
+        return;
+    }
+    let rw = rpm[w];
+    let pw4 = pv[w];
+    if (kind_of(rw.w) != WALL) {
+        uw[w] = vec4<f32>(pw4.zw, 0.0, 0.0);
+        wr[w] = vec4<f32>(rw.y, rw.x, pw4.z, pw4.w);
+        return;
+    }
+    var acc = vec2<f32>(0.0);
+    let b = body_of(rw.w);
+    if (b != NO_BODY) {
+        acc = motion_at(motions[b], st.t_eval)[2];
+    }
+    let g = vec2<f32>(prm.gx, prm.gy) - acc;
+    let split = two_sided_of(rw.w);
+    var sl = Sums(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    var sr = Sums(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let r2max = prm.radius * prm.radius;
+    let c = cell_of(prm, pw4.xy);
+    if (c != NONE) {
+        for (var oy = -1; oy <= 1; oy = oy + 1) {
+            for (var ox = -1; ox <= 1; ox = ox + 1) {
+                let cc = neighbour_cell(prm, c, ox, oy);
+                if (cc == NONE) {
+                    continue;
+                }
+                for (var k = start[cc]; k < start[cc + 1u]; k = k + 1u) {
+                    let f = sorted[k];
+                    let rf = rpm[f];
+                    if (kind_of(rf.w) != FLUID) {
+                        continue;
+                    }
+                    let pf = pv[f];
+                    let d = separation(prm, pw4.xy, pf.xy);
+                    let r2 = dot(d, d);
+                    if (r2 >= r2max) {
+                        continue;
+                    }
+                    let wf = kernel_w(prm, sqrt(r2));
+                    if (split && d.x < 0.0) {
+                        sr.w += wf;
+                        sr.pw += rf.y * wf;
+                        sr.rx += rf.x * d.x * wf;
+                        sr.ry += rf.x * d.y * wf;
+                        sr.ux += pf.z * wf;
+                        sr.uy += pf.w * wf;
+                    } else {
+                        sl.w += wf;
+                        sl.pw += rf.y * wf;
+                        sl.rx += rf.x * d.x * wf;
+                        sl.ry += rf.x * d.y * wf;
+                        sl.ux += pf.z * wf;
+                        sl.uy += pf.w * wf;
+                    }
+                }
+            }
+        }
+    }
+    let l = finish(sl, g, pw4.zw);
+    var r = l;
+    if (split) {
+        r = finish(sr, g, pw4.zw);
+    }
+    rpm[w] = vec4<f32>(l.y, l.x, rw.z, rw.w);
+    uw[w] = vec4<f32>(l.z, l.w, 0.0, 0.0);
+    wr[w] = r;
+}

@@ -1,0 +1,23 @@
+//! Twin of shaders/time_half.wgsl and time_advance.wgsl: the GPU keeps simulated time as a
+//! compensated f32 pair in its status block (the CPU solver itself keeps f64).
+
+use crate::params::GpuState;
+
+/// t_eval = t + dt/2 (where the corrector's rates are evaluated).
+pub fn time_half(st: &mut GpuState) {
+    st.t_eval = st.t_hi + (st.t_lo + 0.5 * st.dt);
+}
+
+/// t += dt (Neumaier sum), step += 1, t_eval = t; nothing but t_eval when dt = 0.
+pub fn time_advance(st: &mut GpuState) {
+    let dt = st.dt;
+    if dt > 0.0 {
+        let y = dt + st.t_lo;
+        let s = st.t_hi + y;
+        let lo = if st.t_hi.abs() >= y.abs() { (st.t_hi - s) + y } else { (y - s) + st.t_hi };
+        st.t_hi = s;
+        st.t_lo = lo;
+        st.step += 1;
+    }
+    st.t_eval = st.t_hi + st.t_lo;
+}

@@ -1,0 +1,122 @@
+//! Adapter policy and device creation: a real GPU when there is one, else the software adapter
+//! (Vulkan lavapipe, then GL llvmpipe). `WGPU_BACKEND=vulkan|gl` narrows the search.
+
+use std::fmt::Write as _;
+
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    #[error("no GPU adapter found (on Debian: apt-get install mesa-vulkan-drivers libvulkan1 gives the lavapipe software adapter); use --backend cpu")]
+    NoAdapter,
+    #[error("adapter {adapter} offers {have} storage buffers per shader stage; remous needs 8")]
+    TooFewStorageBuffers { adapter: String, have: u32 },
+    #[error("could not open a device on {adapter}: {message}")]
+    Device { adapter: String, message: String },
+    #[error("the run does not fit the adapter {adapter}: {what}; at most about {fits} particles would fit")]
+    TooLarge { adapter: String, what: String, fits: u64 },
+    #[error("GPU error: {0}")]
+    Wgpu(String),
+}
+
+/// What a run needs to know about the adapter it runs on.
+pub struct GpuContext {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+    pub limits: wgpu::Limits,
+    pub timestamps: bool,
+}
+
+fn instance() -> wgpu::Instance {
+    wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
+}
+
+/// Preference order: discrete, integrated, virtual GPU, then software (Vulkan before GL).
+fn rank(info: &wgpu::AdapterInfo) -> u32 {
+    let t = match info.device_type {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Cpu => 3,
+        wgpu::DeviceType::Other => 4,
+    };
+    let b = match info.backend {
+        wgpu::Backend::Vulkan | wgpu::Backend::Metal | wgpu::Backend::Dx12 => 0,
+        wgpu::Backend::Gl => 1,
+        _ => 2,
+    };
+    t * 10 + b
+}
+
+/// Every adapter, best first.
+pub fn adapters() -> Vec<wgpu::Adapter> {
+    let mut v = pollster::block_on(instance().enumerate_adapters(wgpu::Backends::all()));
+    v.sort_by_key(|a| rank(&a.get_info()));
+    v
+}
+
+pub fn is_software(info: &wgpu::AdapterInfo) -> bool {
+    info.device_type == wgpu::DeviceType::Cpu
+}
+
+pub fn describe(info: &wgpu::AdapterInfo) -> String {
+    format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+}
+
+/// The `remous info` report: every adapter with the limits that matter, and which one a run uses.
+pub fn report() -> String {
+    let list = adapters();
+    let mut o = String::new();
+    if list.is_empty() {
+        let _ = writeln!(o, "  gpu  no adapter found");
+        return o;
+    }
+    for (k, a) in list.iter().enumerate() {
+        let i = a.get_info();
+        let l = a.limits();
+        let f = a.features();
+        let _ = writeln!(o, "  gpu  [{k}] {}{}", describe(&i), if k == 0 { "  <- used by --backend gpu" } else { "" });
+        let _ = writeln!(
+            o,
+            "         storage buffers/stage {}, max buffer {} MiB, max storage binding {} MiB, workgroups/dim {}, invocations/workgroup {}, timestamps {}",
+            l.max_storage_buffers_per_shader_stage,
+            l.max_buffer_size >> 20,
+            l.max_storage_buffer_binding_size >> 20,
+            l.max_compute_workgroups_per_dimension,
+            l.max_compute_invocations_per_workgroup,
+            if f.contains(wgpu::Features::TIMESTAMP_QUERY) { "yes" } else { "no" },
+        );
+    }
+    o
+}
+
+impl GpuContext {
+    /// Open the best adapter with its real limits.
+    pub fn new() -> Result<GpuContext, GpuError> {
+        let adapter = adapters().into_iter().next().ok_or(GpuError::NoAdapter)?;
+        let info = adapter.get_info();
+        let limits = adapter.limits();
+        if limits.max_storage_buffers_per_shader_stage < 8 {
+            return Err(GpuError::TooFewStorageBuffers {
+                adapter: describe(&info),
+                have: limits.max_storage_buffers_per_shader_stage,
+            });
+        }
+        let want = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES;
+        let features = adapter.features() & want;
+        let desc = wgpu::DeviceDescriptor {
+            label: Some("remous"),
+            required_features: features,
+            required_limits: limits.clone(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        };
+        let (device, queue) = pollster::block_on(adapter.request_device(&desc))
+            .map_err(|e| GpuError::Device { adapter: describe(&info), message: e.to_string() })?;
+        Ok(GpuContext { device, queue, timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY), info, limits })
+    }
+
+    pub fn adapter_name(&self) -> String {
+        describe(&self.info)
+    }
+}

@@ -1,0 +1,75 @@
+//! The WGSL sources, compiled into the binary, and the small include step: a line
+//! `#include "common/x.wgsl"` is replaced by that file, once per shader.
+
+/// (name, source) of every compute shader: one entry point `main` per file.
+pub const SHADERS: &[(&str, &str)] = &[
+    ("periodic_wrap", include_str!("../../shaders/periodic_wrap.wgsl")),
+    ("flag_out", include_str!("../../shaders/flag_out.wgsl")),
+    ("gate_motion", include_str!("../../shaders/gate_motion.wgsl")),
+    ("bin_count", include_str!("../../shaders/bin_count.wgsl")),
+    ("bin_scan_local", include_str!("../../shaders/bin_scan_local.wgsl")),
+    ("bin_scan_add", include_str!("../../shaders/bin_scan_add.wgsl")),
+    ("bin_scatter", include_str!("../../shaders/bin_scatter.wgsl")),
+    ("bin_sort_cells", include_str!("../../shaders/bin_sort_cells.wgsl")),
+    ("wall_extrapolation", include_str!("../../shaders/wall_extrapolation.wgsl")),
+    ("density_rate", include_str!("../../shaders/density_rate.wgsl")),
+    ("forces", include_str!("../../shaders/forces.wgsl")),
+    ("dt_reduce", include_str!("../../shaders/dt_reduce.wgsl")),
+    ("dt_final", include_str!("../../shaders/dt_final.wgsl")),
+    ("integrate_euler_velocity", include_str!("../../shaders/integrate_euler_velocity.wgsl")),
+    ("integrate_euler_position", include_str!("../../shaders/integrate_euler_position.wgsl")),
+    ("integrate_predictor", include_str!("../../shaders/integrate_predictor.wgsl")),
+    ("integrate_corrector", include_str!("../../shaders/integrate_corrector.wgsl")),
+    ("time_half", include_str!("../../shaders/time_half.wgsl")),
+    ("time_advance", include_str!("../../shaders/time_advance.wgsl")),
+    ("nan_check", include_str!("../../shaders/nan_check.wgsl")),
+];
+
+const COMMON: &[(&str, &str)] = &[
+    ("common/params.wgsl", include_str!("../../shaders/common/params.wgsl")),
+    ("common/state.wgsl", include_str!("../../shaders/common/state.wgsl")),
+    ("common/kernel.wgsl", include_str!("../../shaders/common/kernel.wgsl")),
+];
+
+/// The source of shader `name` with its includes resolved; None for an unknown name.
+pub fn source(name: &str) -> Option<String> {
+    let src = SHADERS.iter().find(|s| s.0 == name)?.1;
+    let mut seen = vec![];
+    Some(resolve(src, &mut seen))
+}
+
+fn resolve(src: &str, seen: &mut Vec<String>) -> String {
+    let mut out = String::with_capacity(src.len() * 2);
+    for line in src.lines() {
+        if let Some(rest) = line.trim().strip_prefix("#include") {
+            let name = rest.trim().trim_matches('"').to_string();
+            if !seen.contains(&name) {
+                let inc = COMMON
+                    .iter()
+                    .find(|c| c.0 == name)
+                    .unwrap_or_else(|| panic!("shader include {name} is not in gpu::shaders::COMMON"))
+                    .1;
+                seen.push(name);
+                out.push_str(&resolve(inc, seen));
+            }
+        } else {
+            out.push_str(line);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The binding numbers a shader declares (for building its bind group).
+pub fn bindings(src: &str) -> Vec<u32> {
+    let mut v: Vec<u32> = src
+        .match_indices("@binding(")
+        .filter_map(|(i, m)| {
+            let rest = &src[i + m.len()..];
+            rest[..rest.find(')')?].trim().parse().ok()
+        })
+        .collect();
+    v.sort();
+    v.dedup();
+    v
+}

@@ -1,0 +1,547 @@
+//! The GPU host: buffers, pipelines and the fixed list of passes of one step. Many steps go into
+//! one submission; dt is reduced and used on the GPU; the host maps the small status block once
+//! per batch and reads particles back only at output times.
+
+use super::context::{GpuContext, GpuError};
+use super::shaders;
+use crate::case::{Case, Integrator};
+use crate::cpu::bin::SCAN_BLOCK;
+use crate::cpu::gate_motion::GpuMotion;
+use crate::geometry::{self, Particles, NO_BODY};
+use crate::params::{GpuState, SimParams};
+use bytemuck::{Pod, Zeroable};
+use std::collections::HashMap;
+use wgpu::util::DeviceExt;
+
+/// Binding numbers shared by every shader (see shaders/*.wgsl).
+pub mod bind {
+    pub const PARAMS: u32 = 0;
+    pub const STATE: u32 = 1;
+    pub const MOTIONS: u32 = 2;
+    /// (x, y, u, v)
+    pub const PV: u32 = 3;
+    /// (rho, p, mass, flags)
+    pub const RPM: u32 = 4;
+    /// (u_w, v_w, 0, 0): viscous-term velocity
+    pub const UW: u32 = 5;
+    /// right side of two-sided walls: (p, rho, u_w, v_w)
+    pub const WR: u32 = 6;
+    /// (ax, ay, drho/dt, 0)
+    pub const AD: u32 = 7;
+    /// state n of the predictor: (u, v, rho, 0)
+    pub const SN: u32 = 8;
+    /// initial positions (x0, y0, 0, 0)
+    pub const P0: u32 = 9;
+    pub const CELL: u32 = 10;
+    pub const START: u32 = 11;
+    pub const CURSOR: u32 = 12;
+    pub const SORTED: u32 = 13;
+    pub const PARTIAL: u32 = 14;
+    pub const SCAN_DATA: u32 = 15;
+    pub const SCAN_SUMS: u32 = 16;
+    pub const SCAN_PARAMS: u32 = 17;
+    pub const REDUCE_PARAMS: u32 = 18;
+}
+
+const WG: u32 = 128;
+const REDUCE_WG: u32 = 256;
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct Count4 {
+    n: u32,
+    _p: [u32; 3],
+}
+
+/// Particle flags as the shaders read them from rpm.w: kind + 4 two_sided + 8 (body + 1), an
+/// integer-valued float (exact below 2^24, so up to 2^21 - 1 moving walls).
+pub fn flags(kind: u32, two_sided: u32, body: u32) -> f32 {
+    let b = if body == NO_BODY { 0 } else { body + 1 };
+    (kind | (two_sided << 2) | (b << 3)) as f32
+}
+
+/// The kind back from rpm.w.
+pub fn kind_of_flags(f: f32) -> u32 {
+    (f as u32) & 3
+}
+
+/// One dispatch of the step list.
+#[derive(Clone, Copy)]
+enum Size {
+    Particles,
+    Cells,
+    Groups(u32),
+    One,
+}
+
+struct Pass {
+    name: &'static str,
+    pipeline: usize,
+    bind_group: wgpu::BindGroup,
+    size: Size,
+}
+
+/// The GPU solver. Public fields are read by the tests and the bench.
+pub struct GpuSolver {
+    pub ctx: GpuContext,
+    pub prm: SimParams,
+    pub n: usize,
+    pub integrator: Integrator,
+    buffers: HashMap<u32, wgpu::Buffer>,
+    scan_levels: Vec<(wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, u32)>,
+    pipelines: Vec<(String, wgpu::ComputePipeline)>,
+    passes: HashMap<String, Pass>,
+    scan_passes: Vec<Pass>,
+    n_partial: u32,
+    /// Host copy of what does not change on the GPU: masses are read back, bodies and initial
+    /// positions kept here.
+    template: Particles,
+    pub bytes: u64,
+}
+
+fn storage(device: &wgpu::Device, label: &str, data: &[u8], min: u64) -> wgpu::Buffer {
+    let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
+    let size = (data.len() as u64).max(min).max(16).div_ceil(16) * 16;
+    if data.is_empty() {
+        device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false })
+    } else {
+        let mut bytes = data.to_vec();
+        bytes.resize(size as usize, 0);
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: &bytes, usage })
+    }
+}
+
+impl GpuSolver {
+    /// Build the solver for a case on the best adapter.
+    pub fn new(case: &Case) -> Result<GpuSolver, GpuError> {
+        let ps = geometry::build(case);
+        let y_ref = case.fluid_block.iter().map(|b| b.max_m[1]).fold(f64::MIN, f64::max);
+        let prm = SimParams::new(case, ps.len(), y_ref);
+        let motions: Vec<GpuMotion> = geometry::moving_walls(case).iter().map(GpuMotion::from_case).collect();
+        let ctx = GpuContext::new()?;
+        let mut s = GpuSolver::with_context(ctx, prm, &ps, &motions, case.numerics.integrator)?;
+        s.run_pass("gate_motion");
+        Ok(s)
+    }
+
+    /// Build on a given context from a particle state (the tests use random states).
+    pub fn with_context(
+        ctx: GpuContext,
+        prm: SimParams,
+        ps: &Particles,
+        motions: &[GpuMotion],
+        integrator: Integrator,
+    ) -> Result<GpuSolver, GpuError> {
+        let n = ps.len();
+        let ncell = prm.n_cells as usize;
+        // fit check before any allocation: the largest binding is a vec4 array of n entries
+        let max_bind = ctx.limits.max_storage_buffer_binding_size.min(ctx.limits.max_buffer_size);
+        let need = 16 * n as u64;
+        if need > max_bind {
+            return Err(GpuError::TooLarge {
+                adapter: ctx.adapter_name(),
+                what: format!("{n} particles need a {need}-byte storage binding, the adapter allows {max_bind}"),
+                fits: max_bind / 16,
+            });
+        }
+        if 4 * (ncell as u64 + 1) > max_bind {
+            return Err(GpuError::TooLarge {
+                adapter: ctx.adapter_name(),
+                what: format!("{ncell} cells exceed the largest storage binding"),
+                fits: n as u64 * max_bind / (4 * (ncell as u64 + 1)),
+            });
+        }
+        let groups = (n as u64).div_ceil(WG as u64);
+        let max_dim = ctx.limits.max_compute_workgroups_per_dimension as u64;
+        if groups > max_dim * max_dim {
+            return Err(GpuError::TooLarge {
+                adapter: ctx.adapter_name(),
+                what: "the dispatch is larger than the adapter's workgroup grid".into(),
+                fits: max_dim * max_dim * WG as u64,
+            });
+        }
+        let dev = &ctx.device;
+        let mut prm = prm;
+        prm.n_particles = n as u32;
+        prm.n_bodies = motions.len() as u32;
+        let mut buffers = HashMap::new();
+        let uniform = |label: &str, bytes: &[u8]| {
+            dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytes,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            })
+        };
+        buffers.insert(bind::PARAMS, uniform("params", bytemuck::bytes_of(&prm)));
+        let st = GpuState { nan: u32::MAX, ..Default::default() };
+        buffers.insert(bind::STATE, storage(dev, "state", bytemuck::bytes_of(&st), 0));
+        let mut mot = motions.to_vec();
+        if mot.is_empty() {
+            mot.push(GpuMotion::default()); // zero-size bindings are errors
+        }
+        buffers.insert(bind::MOTIONS, storage(dev, "motions", bytemuck::cast_slice(&mot), 0));
+        let v4 = 16 * n as u64;
+        for (b, label) in [
+            (bind::PV, "pv"),
+            (bind::RPM, "rpm"),
+            (bind::UW, "uw"),
+            (bind::WR, "wr"),
+            (bind::AD, "ad"),
+            (bind::SN, "sn"),
+            (bind::P0, "p0"),
+        ] {
+            buffers.insert(b, storage(dev, label, &[], v4));
+        }
+        buffers.insert(bind::CELL, storage(dev, "cell", &[], 4 * n as u64));
+        buffers.insert(bind::SORTED, storage(dev, "sorted", &[], 4 * n as u64));
+        buffers.insert(bind::START, storage(dev, "start", &[], 4 * (ncell as u64 + 1)));
+        buffers.insert(bind::CURSOR, storage(dev, "cursor", &[], 4 * (ncell as u64 + 1)));
+        let n_partial = (n as u32).div_ceil(REDUCE_WG).clamp(1, 256);
+        buffers.insert(bind::PARTIAL, storage(dev, "partial", &[], 16 * n_partial as u64));
+        buffers.insert(
+            bind::REDUCE_PARAMS,
+            uniform("reduce params", bytemuck::bytes_of(&Count4 { n: n_partial, _p: [0; 3] })),
+        );
+        // scan levels: level 0 scans START in place (ncell + 1 values)
+        let mut scan_levels = vec![];
+        let mut len = ncell as u32 + 1;
+        loop {
+            let nb = len.div_ceil(SCAN_BLOCK as u32);
+            let sums = storage(dev, "scan sums", &[], 4 * nb as u64);
+            let sp = uniform("scan params", bytemuck::bytes_of(&Count4 { n: len, _p: [0; 3] }));
+            let data = if scan_levels.is_empty() {
+                buffers[&bind::START].clone()
+            } else {
+                let prev: &(wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, u32) = scan_levels.last().unwrap();
+                prev.1.clone()
+            };
+            scan_levels.push((data, sums, sp, len));
+            if nb <= 1 {
+                break;
+            }
+            len = nb;
+        }
+        // pipelines
+        let mut pipelines = vec![];
+        for (name, _) in shaders::SHADERS {
+            let src = shaders::source(name).expect("listed shader");
+            let module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(name),
+                source: wgpu::ShaderSource::Wgsl(src.into()),
+            });
+            let pipeline = dev.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(name),
+                layout: None,
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+            pipelines.push((name.to_string(), pipeline));
+        }
+        let bytes =
+            buffers.values().map(|b| b.size()).sum::<u64>() + scan_levels.iter().map(|l| l.1.size()).sum::<u64>();
+        let mut s = GpuSolver {
+            ctx,
+            prm,
+            n,
+            integrator,
+            buffers,
+            scan_levels,
+            pipelines,
+            passes: HashMap::new(),
+            scan_passes: vec![],
+            n_partial,
+            template: ps.clone(),
+            bytes,
+        };
+        s.build_passes();
+        s.upload(ps);
+        Ok(s)
+    }
+
+    fn pipeline_index(&self, name: &str) -> usize {
+        self.pipelines.iter().position(|p| p.0 == name).unwrap_or_else(|| panic!("no shader {name}"))
+    }
+
+    fn bind_group(&self, name: &str, over: &[(u32, &wgpu::Buffer)]) -> wgpu::BindGroup {
+        let k = self.pipeline_index(name);
+        let src = shaders::source(name).unwrap();
+        let entries: Vec<wgpu::BindGroupEntry> = shaders::bindings(&src)
+            .into_iter()
+            .map(|b| {
+                let buf = over.iter().find(|o| o.0 == b).map(|o| o.1).unwrap_or_else(|| &self.buffers[&b]);
+                wgpu::BindGroupEntry { binding: b, resource: buf.as_entire_binding() }
+            })
+            .collect();
+        self.ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(name),
+            layout: &self.pipelines[k].1.get_bind_group_layout(0),
+            entries: &entries,
+        })
+    }
+
+    fn build_passes(&mut self) {
+        let sizes: [(&'static str, Size); 18] = [
+            ("periodic_wrap", Size::Particles),
+            ("flag_out", Size::Particles),
+            ("gate_motion", Size::Particles),
+            ("bin_count", Size::Particles),
+            ("bin_scatter", Size::Particles),
+            ("bin_sort_cells", Size::Cells),
+            ("wall_extrapolation", Size::Particles),
+            ("density_rate", Size::Particles),
+            ("forces", Size::Particles),
+            ("dt_reduce", Size::Groups(self.n_partial)),
+            ("dt_final", Size::One),
+            ("integrate_euler_velocity", Size::Particles),
+            ("integrate_euler_position", Size::Particles),
+            ("integrate_predictor", Size::Particles),
+            ("integrate_corrector", Size::Particles),
+            ("time_half", Size::One),
+            ("time_advance", Size::One),
+            ("nan_check", Size::Particles),
+        ];
+        for (name, size) in sizes {
+            let bg = self.bind_group(name, &[]);
+            let p = Pass { name, pipeline: self.pipeline_index(name), bind_group: bg, size };
+            self.passes.insert(name.to_string(), p);
+        }
+        // scan: local passes up the levels, add passes back down
+        let mut scan = vec![];
+        for l in &self.scan_levels {
+            let bg = self.bind_group(
+                "bin_scan_local",
+                &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)],
+            );
+            let groups = l.3.div_ceil(SCAN_BLOCK as u32);
+            scan.push(Pass {
+                name: "bin_scan_local",
+                pipeline: self.pipeline_index("bin_scan_local"),
+                bind_group: bg,
+                size: Size::Groups(groups),
+            });
+        }
+        for l in self.scan_levels.iter().rev() {
+            let groups = l.3.div_ceil(SCAN_BLOCK as u32);
+            if groups <= 1 {
+                continue;
+            }
+            let bg = self.bind_group(
+                "bin_scan_add",
+                &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)],
+            );
+            scan.push(Pass {
+                name: "bin_scan_add",
+                pipeline: self.pipeline_index("bin_scan_add"),
+                bind_group: bg,
+                size: Size::Groups(groups),
+            });
+        }
+        self.scan_passes = scan;
+    }
+
+    fn groups(&self, size: Size) -> (u32, u32) {
+        let g = match size {
+            Size::Particles => (self.n as u32).div_ceil(WG),
+            Size::Cells => self.prm.n_cells.div_ceil(WG),
+            Size::Groups(g) => g,
+            Size::One => 1,
+        }
+        .max(1);
+        let max = self.ctx.limits.max_compute_workgroups_per_dimension.min(65535);
+        if g <= max {
+            (g, 1)
+        } else {
+            (max, g.div_ceil(max))
+        }
+    }
+
+    fn dispatch(&self, cp: &mut wgpu::ComputePass, p: &Pass) {
+        cp.set_pipeline(&self.pipelines[p.pipeline].1);
+        cp.set_bind_group(0, &p.bind_group, &[]);
+        let (x, y) = self.groups(p.size);
+        cp.dispatch_workgroups(x, y, 1);
+    }
+
+    fn dispatch_names(&self, enc: &mut wgpu::CommandEncoder, names: &[&str]) {
+        let mut cp = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: None, timestamp_writes: None });
+        for n in names {
+            let p = &self.passes[*n];
+            debug_assert_eq!(p.name, *n);
+            self.dispatch(&mut cp, p);
+        }
+    }
+
+    /// Binning: clear, count, scan, copy to the cursors, scatter, sort inside cells.
+    fn encode_bin(&self, enc: &mut wgpu::CommandEncoder) {
+        enc.clear_buffer(&self.buffers[&bind::START], 0, None);
+        {
+            let mut cp =
+                enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("bin"), timestamp_writes: None });
+            self.dispatch(&mut cp, &self.passes["bin_count"]);
+            for p in &self.scan_passes {
+                self.dispatch(&mut cp, p);
+            }
+        }
+        let size = self.buffers[&bind::START].size();
+        enc.copy_buffer_to_buffer(&self.buffers[&bind::START], 0, &self.buffers[&bind::CURSOR], 0, size);
+        self.dispatch_names(enc, &["bin_scatter", "bin_sort_cells"]);
+    }
+
+    /// periodic_wrap, flag_out, binning, wall_extrapolation (at st.t_eval).
+    fn encode_prepare(&self, enc: &mut wgpu::CommandEncoder) {
+        self.dispatch_names(enc, &["periodic_wrap", "flag_out"]);
+        self.encode_bin(enc);
+        self.dispatch_names(enc, &["wall_extrapolation"]);
+    }
+
+    /// One time step: the fixed list of passes of the integrator.
+    pub fn encode_step(&self, enc: &mut wgpu::CommandEncoder) {
+        self.encode_prepare(enc);
+        match self.integrator {
+            Integrator::SymplecticEuler => self.dispatch_names(
+                enc,
+                &[
+                    "forces",
+                    "dt_reduce",
+                    "dt_final",
+                    "integrate_euler_velocity",
+                    "density_rate",
+                    "integrate_euler_position",
+                    "time_advance",
+                    "gate_motion",
+                ],
+            ),
+            Integrator::Symplectic => {
+                self.dispatch_names(
+                    enc,
+                    &[
+                        "density_rate",
+                        "forces",
+                        "dt_reduce",
+                        "dt_final",
+                        "integrate_predictor",
+                        "time_half",
+                        "gate_motion",
+                    ],
+                );
+                self.encode_prepare(enc);
+                self.dispatch_names(
+                    enc,
+                    &["density_rate", "forces", "integrate_corrector", "time_advance", "gate_motion"],
+                );
+            }
+        }
+    }
+
+    /// Run one named pass (or, for "bin", the whole binning) on the current buffers.
+    pub fn run_pass(&mut self, name: &str) {
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        match name {
+            "bin" => self.encode_bin(&mut enc),
+            "bin_scan" => {
+                let mut cp = enc.begin_compute_pass(&Default::default());
+                for p in &self.scan_passes {
+                    self.dispatch(&mut cp, p);
+                }
+            }
+            "prepare" => self.encode_prepare(&mut enc),
+            "step" => self.encode_step(&mut enc),
+            _ => self.dispatch_names(&mut enc, &[name]),
+        }
+        self.ctx.queue.submit([enc.finish()]);
+    }
+
+    /// Submit `steps` steps in one submission, then a NaN check; returns the status block.
+    pub fn advance_batch(&mut self, steps: u32) -> GpuState {
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        for _ in 0..steps {
+            self.encode_step(&mut enc);
+        }
+        self.dispatch_names(&mut enc, &["nan_check"]);
+        self.ctx.queue.submit([enc.finish()]);
+        self.state()
+    }
+
+    /// Set the next output time (dt is capped to land on it).
+    pub fn set_t_out(&mut self, t_out: f64) {
+        self.ctx.queue.write_buffer(&self.buffers[&bind::STATE], 12, bytemuck::bytes_of(&(t_out as f32)));
+    }
+
+    pub fn write_state(&mut self, st: &GpuState) {
+        self.ctx.queue.write_buffer(&self.buffers[&bind::STATE], 0, bytemuck::bytes_of(st));
+    }
+
+    pub fn write_buffer<T: Pod>(&mut self, binding: u32, data: &[T]) {
+        self.ctx.queue.write_buffer(&self.buffers[&binding], 0, bytemuck::cast_slice(data));
+    }
+
+    /// Copy a buffer back (blocking).
+    pub fn read_buffer<T: Pod>(&self, binding: u32) -> Vec<T> {
+        self.read_raw(&self.buffers[&binding])
+    }
+
+    pub fn read_raw<T: Pod>(&self, buf: &wgpu::Buffer) -> Vec<T> {
+        let dev = &self.ctx.device;
+        let size = buf.size();
+        let staging = dev.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut enc = dev.create_command_encoder(&Default::default());
+        enc.copy_buffer_to_buffer(buf, 0, &staging, 0, size);
+        self.ctx.queue.submit([enc.finish()]);
+        let slice = staging.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |r| r.expect("map a readback buffer"));
+        dev.poll(wgpu::PollType::wait_indefinitely()).expect("device poll");
+        let data = slice.get_mapped_range().expect("mapped range");
+        let v = bytemuck::cast_slice(&data).to_vec();
+        drop(data);
+        staging.unmap();
+        v
+    }
+
+    pub fn state(&self) -> GpuState {
+        self.read_buffer::<GpuState>(bind::STATE)[0]
+    }
+
+    /// Upload a particle state (all per-particle buffers).
+    pub fn upload(&mut self, ps: &Particles) {
+        assert_eq!(ps.len(), self.n);
+        let pv: Vec<[f32; 4]> = (0..self.n).map(|i| [ps.pos[i][0], ps.pos[i][1], ps.vel[i][0], ps.vel[i][1]]).collect();
+        let rpm: Vec<[f32; 4]> = (0..self.n)
+            .map(|i| [ps.rho[i], ps.p[i], ps.mass[i], flags(ps.kind[i], ps.two_sided[i], ps.body[i])])
+            .collect();
+        let p0: Vec<[f32; 4]> = (0..self.n).map(|i| [ps.pos0[i][0], ps.pos0[i][1], 0.0, 0.0]).collect();
+        let uw: Vec<[f32; 4]> = (0..self.n).map(|i| [ps.vel[i][0], ps.vel[i][1], 0.0, 0.0]).collect();
+        self.write_buffer(bind::PV, &pv);
+        self.write_buffer(bind::RPM, &rpm);
+        self.write_buffer(bind::P0, &p0);
+        self.write_buffer(bind::UW, &uw);
+        self.template = ps.clone();
+    }
+
+    /// Read the particle state back.
+    pub fn download(&self) -> Particles {
+        let pv: Vec<[f32; 4]> = self.read_buffer(bind::PV);
+        let rpm: Vec<[f32; 4]> = self.read_buffer(bind::RPM);
+        let mut ps = self.template.clone();
+        for i in 0..self.n {
+            ps.pos[i] = [pv[i][0], pv[i][1]];
+            ps.vel[i] = [pv[i][2], pv[i][3]];
+            ps.rho[i] = rpm[i][0];
+            ps.p[i] = rpm[i][1];
+            ps.mass[i] = rpm[i][2];
+            ps.kind[i] = kind_of_flags(rpm[i][3]);
+        }
+        ps
+    }
+
+    /// GPU memory of the run, per particle.
+    pub fn bytes_per_particle(&self) -> f64 {
+        self.bytes as f64 / self.n.max(1) as f64
+    }
+}

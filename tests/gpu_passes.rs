@@ -1,0 +1,362 @@
+//! Every shader pass against its CPU twin on random but valid particle states: fluid with
+//! jittered positions, random velocities and densities, a tank, a moving (accelerating)
+//! two-sided gate, and a periodic channel whose fluid straddles the seam. Binning must agree
+//! exactly; float fields to a relative 1e-5 of each field's largest magnitude.
+//!
+//! These tests need a GPU adapter (lavapipe in CI). Without one they fail, unless
+//! REMOUS_SKIP_GPU=1 says to skip them.
+
+mod common;
+use remous::case::{Case, Integrator, Overrides};
+use remous::cpu::bin::{bin, bin_scan};
+use remous::cpu::gate_motion::GpuMotion;
+use remous::cpu::{self, Grid};
+use remous::geometry::{self, Particles, FLUID, OUT, WALL};
+use remous::gpu::context::GpuContext;
+use remous::gpu::solver::{bind, GpuSolver};
+use remous::params::{GpuState, SimParams};
+
+struct Rng(u64);
+impl Rng {
+    fn f(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+    fn sym(&mut self) -> f32 {
+        2.0 * self.f() - 1.0
+    }
+}
+
+fn context() -> Option<GpuContext> {
+    match GpuContext::new() {
+        Ok(c) => Some(c),
+        Err(e) if std::env::var("REMOUS_SKIP_GPU").as_deref() == Ok("1") => {
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+        Err(e) => panic!("{e} (set REMOUS_SKIP_GPU=1 to skip the GPU tests)"),
+    }
+}
+
+const TANK: &str = r#"
+[case]
+version = 1
+name = "random"
+t_end_s = 1.0
+[domain]
+min_m = [-0.05, -0.05]
+max_m = [1.05, 0.6]
+[fluid]
+c0_m_s = 20.0
+nu0_m2_s = 1.0e-3
+[numerics]
+dr_m = 0.01
+density_diffusion = "fourtakas"
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.8, 0.3]
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [1.0, 0.5]
+faces = ["left", "right", "bottom"]
+[[wall]]
+type = "gate"
+x_m = 0.4
+y_min_m = 0.02
+y_max_m = 0.4
+motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5], acceleration_m_s2 = [0.0, 2.0], stop_after_m = 1.0 }
+"#;
+
+const CHANNEL: &str = r#"
+[case]
+version = 1
+name = "random_periodic"
+t_end_s = 1.0
+[domain]
+min_m = [0.0, -0.05]
+max_m = [0.6, 0.35]
+periodic_x = true
+[fluid]
+c0_m_s = 20.0
+nu0_m2_s = 1.0e-3
+gravity_m_s2 = [0.5, -9.81]
+[numerics]
+dr_m = 0.01
+density_diffusion = "molteni"
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.6, 0.3]
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [0.6, 0.3]
+faces = ["bottom"]
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [0.6, 0.3]
+faces = ["top"]
+motion = { velocity_m_s = [0.3, 0.0] }
+"#;
+
+/// A random valid state of a case: jittered fluid, random velocities and densities.
+fn random_state(src: &str, seed: u64) -> (Case, SimParams, Particles, Vec<GpuMotion>) {
+    let case = Case::parse(src, "random.toml", &Overrides::default()).unwrap();
+    let mut ps = geometry::build(&case);
+    let mut rng = Rng(seed);
+    let dr = case.numerics.dr_m as f32;
+    let prm = SimParams::new(&case, ps.len(), 0.3);
+    for i in 0..ps.len() {
+        if ps.kind[i] == FLUID {
+            ps.pos[i][0] += 0.3 * dr * rng.sym();
+            ps.pos[i][1] += 0.3 * dr * rng.sym();
+            ps.vel[i] = [0.5 * rng.sym(), 0.5 * rng.sym()];
+            ps.rho[i] = prm.rho0 * (1.0 + 0.01 * rng.sym());
+            ps.p[i] = prm.eos(ps.rho[i]);
+        }
+    }
+    let motions = geometry::moving_walls(&case).iter().map(GpuMotion::from_case).collect();
+    (case, prm, ps, motions)
+}
+
+fn solver(ctx: GpuContext, prm: SimParams, ps: &Particles, motions: &[GpuMotion]) -> GpuSolver {
+    GpuSolver::with_context(ctx, prm, ps, motions, Integrator::Symplectic).unwrap()
+}
+
+/// max |g - c| / max |c| over a field.
+fn rel(g: &[f32], c: &[f32]) -> f32 {
+    let scale = c.iter().fold(0f32, |m, x| m.max(x.abs())).max(1e-30);
+    g.iter().zip(c).fold(0f32, |m, (a, b)| m.max((a - b).abs())) / scale
+}
+
+fn assert_close(what: &str, g: &[f32], c: &[f32], tol: f32) {
+    assert_eq!(g.len(), c.len(), "{what}: lengths");
+    let e = rel(g, c);
+    println!("{what}: relative difference {e:.3e}");
+    assert!(e <= tol, "{what}: GPU and CPU differ by {e:.3e} (tolerance {tol:.0e})");
+}
+
+fn col(v: &[[f32; 4]], k: usize, n: usize) -> Vec<f32> {
+    v[..n].iter().map(|x| x[k]).collect()
+}
+
+fn state_with_time(t: f32, dt: f32) -> GpuState {
+    GpuState { t_hi: t, t_eval: t, dt, t_out: 10.0, nan: u32::MAX, ..Default::default() }
+}
+
+#[test]
+fn binning_and_scan_are_exact() {
+    let Some(ctx) = context() else { return };
+    for src in [TANK, CHANNEL] {
+        let (_, prm, ps, motions) = random_state(src, 7);
+        let mut g = solver(ctx_clone_or_new(&ctx), prm, &ps, &motions);
+        g.run_pass("bin");
+        let mut grid = Grid::default();
+        bin(&prm, &ps.pos, &ps.kind, &mut grid);
+        let cell: Vec<u32> = g.read_buffer(bind::CELL);
+        let start: Vec<u32> = g.read_buffer(bind::START);
+        let sorted: Vec<u32> = g.read_buffer(bind::SORTED);
+        assert_eq!(&cell[..ps.len()], &grid.cell[..], "cells");
+        assert_eq!(&start[..grid.start.len()], &grid.start[..], "cell starts");
+        assert_eq!(&sorted[..grid.sorted.len()], &grid.sorted[..], "sorted indices");
+        // the multi-level scan on random counts; ncell + 1 is no multiple of 256
+        let n = prm.n_cells as usize + 1;
+        assert!(n % 256 != 0);
+        let mut rng = Rng(99);
+        let counts: Vec<u32> = (0..n).map(|_| (rng.f() * 20.0) as u32).collect();
+        g.write_buffer(bind::START, &counts);
+        g.run_pass("bin_scan");
+        let got: Vec<u32> = g.read_buffer(bind::START);
+        let mut want = vec![];
+        bin_scan(&counts[..n - 1], &mut want);
+        assert_eq!(&got[..n - 1], &want[..n - 1], "scan");
+    }
+}
+
+/// Contexts cannot be cloned; every solver opens its own.
+fn ctx_clone_or_new(_ctx: &GpuContext) -> GpuContext {
+    GpuContext::new().unwrap()
+}
+
+/// Bin on both sides and run wall_extrapolation, density_rate and forces; compare each.
+fn neighbour_passes(src: &str, seed: u64) {
+    let Some(ctx) = context() else { return };
+    let (_, prm, mut ps, motions) = random_state(src, seed);
+    let t = 0.05f32;
+    let mut g = solver(ctx, prm, &ps, &motions);
+    g.write_state(&state_with_time(t, 1e-4));
+    g.run_pass("gate_motion");
+    cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
+    let pv: Vec<[f32; 4]> = g.read_buffer(bind::PV);
+    let n = ps.len();
+    assert_close("gate_motion x", &col(&pv, 0, n), &ps.pos.iter().map(|p| p[0]).collect::<Vec<_>>(), 1e-6);
+    assert_close("gate_motion y", &col(&pv, 1, n), &ps.pos.iter().map(|p| p[1]).collect::<Vec<_>>(), 1e-6);
+    assert_close("gate_motion v", &col(&pv, 3, n), &ps.vel.iter().map(|p| p[1]).collect::<Vec<_>>(), 1e-6);
+
+    g.run_pass("bin");
+    let mut grid = Grid::default();
+    bin(&prm, &ps.pos, &ps.kind, &mut grid);
+    g.run_pass("wall_extrapolation");
+    let mut uw = vec![[0f32; 2]; n];
+    let mut right = vec![[0f32; 4]; n];
+    cpu::wall_extrapolation::wall_extrapolation(
+        &prm,
+        &grid,
+        &motions,
+        t,
+        &ps.pos,
+        &ps.vel,
+        &ps.kind,
+        &ps.body,
+        &ps.two_sided,
+        &mut ps.p,
+        &mut ps.rho,
+        &mut uw,
+        &mut right,
+    );
+    let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
+    let guw: Vec<[f32; 4]> = g.read_buffer(bind::UW);
+    let gwr: Vec<[f32; 4]> = g.read_buffer(bind::WR);
+    let walls: Vec<usize> = (0..n).filter(|&i| ps.kind[i] == WALL).collect();
+    let pick = |v: &[f32]| walls.iter().map(|&i| v[i]).collect::<Vec<f32>>();
+    assert_close("wall pressure", &pick(&col(&rpm, 1, n)), &pick(&ps.p), 1e-5);
+    assert_close("wall density", &pick(&col(&rpm, 0, n)), &pick(&ps.rho), 1e-5);
+    assert_close("wall u_w", &col(&guw, 0, n), &uw.iter().map(|u| u[0]).collect::<Vec<_>>(), 1e-5);
+    assert_close("wall v_w", &col(&guw, 1, n), &uw.iter().map(|u| u[1]).collect::<Vec<_>>(), 1e-5);
+    for k in 0..4 {
+        assert_close(
+            &format!("wall right side {k}"),
+            &col(&gwr, k, n),
+            &right.iter().map(|r| r[k]).collect::<Vec<_>>(),
+            1e-5,
+        );
+    }
+
+    g.run_pass("density_rate");
+    g.run_pass("forces");
+    let mut drho = vec![0f32; n];
+    let mut acc = vec![[0f32; 2]; n];
+    cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &mut drho);
+    cpu::forces::forces(&prm, &grid, &ps.pos, &uw, &ps.rho, &ps.p, &ps.mass, &ps.kind, &ps.two_sided, &right, &mut acc);
+    let ad: Vec<[f32; 4]> = g.read_buffer(bind::AD);
+    assert_close("density rate", &col(&ad, 2, n), &drho, 1e-5);
+    assert_close("acceleration x", &col(&ad, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>(), 1e-5);
+    assert_close("acceleration y", &col(&ad, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>(), 1e-5);
+
+    // dt reduction
+    g.run_pass("dt_reduce");
+    g.run_pass("dt_final");
+    let st = g.state();
+    let (dt, umax, amax) = cpu::dt_reduce::dt_final(
+        &prm,
+        &[cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind)],
+        st.t_out - st.t_hi - st.t_lo,
+        st.t_out,
+    );
+    assert_close("dt", &[st.dt], &[dt], 1e-5);
+    assert_close("max |u|", &[st.umax], &[umax], 1e-6);
+    assert_close("max |a|", &[st.amax], &[amax], 1e-5);
+}
+
+#[test]
+fn wall_density_force_and_dt_passes_match_in_a_tank_with_a_gate() {
+    neighbour_passes(TANK, 11);
+}
+
+#[test]
+fn wall_density_force_and_dt_passes_match_across_a_periodic_seam() {
+    neighbour_passes(CHANNEL, 23);
+}
+
+#[test]
+fn integrators_wrap_flag_time_and_nan_passes_match() {
+    let Some(ctx) = context() else { return };
+    let (_, prm, ps, motions) = random_state(CHANNEL, 5);
+    let n = ps.len();
+    let mut rng = Rng(3);
+    let acc: Vec<[f32; 2]> = (0..n).map(|_| [rng.sym() * 5.0, rng.sym() * 5.0]).collect();
+    let drho: Vec<f32> = (0..n).map(|_| rng.sym() * 50.0).collect();
+    let ad: Vec<[f32; 4]> = (0..n).map(|i| [acc[i][0], acc[i][1], drho[i], 0.0]).collect();
+    let dt = 2e-4f32;
+    let mut g = solver(ctx, prm, &ps, &motions);
+    let fields =
+        |g: &GpuSolver| -> (Vec<[f32; 4]>, Vec<[f32; 4]>) { (g.read_buffer(bind::PV), g.read_buffer(bind::RPM)) };
+    let compare = |what: &str, g: &GpuSolver, c: &Particles| {
+        let (pv, rpm) = fields(g);
+        assert_close(&format!("{what} x"), &col(&pv, 0, n), &c.pos.iter().map(|p| p[0]).collect::<Vec<_>>(), 1e-6);
+        assert_close(&format!("{what} y"), &col(&pv, 1, n), &c.pos.iter().map(|p| p[1]).collect::<Vec<_>>(), 1e-6);
+        assert_close(&format!("{what} u"), &col(&pv, 2, n), &c.vel.iter().map(|p| p[0]).collect::<Vec<_>>(), 1e-6);
+        assert_close(&format!("{what} v"), &col(&pv, 3, n), &c.vel.iter().map(|p| p[1]).collect::<Vec<_>>(), 1e-6);
+        assert_close(&format!("{what} rho"), &col(&rpm, 0, n), &c.rho, 1e-6);
+        assert_close(&format!("{what} p"), &col(&rpm, 1, n), &c.p, 1e-5);
+    };
+    use remous::cpu::integrate::*;
+    // symplectic Euler, both halves
+    let mut c = ps.clone();
+    g.upload(&ps);
+    g.write_buffer(bind::AD, &ad);
+    g.write_state(&state_with_time(0.1, dt));
+    g.run_pass("integrate_euler_velocity");
+    g.run_pass("integrate_euler_position");
+    integrate_euler_velocity(dt, &c.kind, &acc, &mut c.vel);
+    integrate_euler_position(&prm, dt, &c.kind, &c.vel, &drho, &mut c.pos, &mut c.rho, &mut c.p);
+    compare("symplectic Euler", &g, &c);
+    // predictor then corrector
+    let mut c = ps.clone();
+    g.upload(&ps);
+    g.run_pass("integrate_predictor");
+    let (vel_n, rho_n) = (c.vel.clone(), c.rho.clone());
+    integrate_predictor(&prm, dt, &c.kind, &acc, &drho, &mut c.pos, &mut c.vel, &mut c.rho, &mut c.p);
+    compare("predictor", &g, &c);
+    g.run_pass("integrate_corrector");
+    integrate_corrector(&prm, dt, &c.kind, &acc, &drho, &vel_n, &rho_n, &mut c.pos, &mut c.vel, &mut c.rho, &mut c.p);
+    compare("corrector", &g, &c);
+    // periodic wrap and the out-of-domain flag, on particles pushed across the seam and out
+    let mut c = ps.clone();
+    for i in (0..n).step_by(13) {
+        c.pos[i][0] += if i % 2 == 0 { 0.61 } else { -0.6 };
+    }
+    for i in (0..n).step_by(101) {
+        if c.kind[i] == FLUID {
+            c.pos[i][1] = 0.5; // above the domain box
+        }
+    }
+    g.upload(&c);
+    g.run_pass("periodic_wrap");
+    g.run_pass("flag_out");
+    cpu::periodic_wrap::periodic_wrap(&prm, &mut c.pos);
+    let flagged = cpu::flag_out::flag_out(&prm, &c.pos, &mut c.kind);
+    assert!(flagged > 0);
+    let (pv, rpm) = fields(&g);
+    assert_close("wrapped x", &col(&pv, 0, n), &c.pos.iter().map(|p| p[0]).collect::<Vec<_>>(), 1e-6);
+    let kinds: Vec<u32> = rpm[..n].iter().map(|r| remous::gpu::solver::kind_of_flags(r[3])).collect();
+    assert_eq!(kinds, c.kind, "flags");
+    assert!(kinds.contains(&OUT));
+    assert_eq!(g.state().escaped as usize, flagged);
+    // time passes
+    let mut st = state_with_time(0.3, 1.7e-4);
+    st.t_lo = 3e-9;
+    g.write_state(&st);
+    g.run_pass("time_half");
+    cpu::time::time_half(&mut st);
+    assert_eq!(g.state(), st, "time_half");
+    for _ in 0..3 {
+        g.run_pass("time_advance");
+        cpu::time::time_advance(&mut st);
+    }
+    assert_eq!(g.state(), st, "time_advance");
+    // nan check
+    let mut c = ps.clone();
+    let k = (0..n).find(|&i| c.kind[i] == FLUID && i > 100).unwrap();
+    c.rho[k] = f32::NAN;
+    c.vel[k + 3][1] = f32::INFINITY;
+    g.upload(&c);
+    g.write_state(&state_with_time(0.1, dt));
+    g.run_pass("nan_check");
+    let want = cpu::nan_check::nan_check(&c);
+    assert_eq!(g.state().nan, want);
+    assert_eq!(want >> 28, 2, "velocity is reported before density");
+}
