@@ -6,7 +6,7 @@ struct StateAtomic {
     t_hi: f32, t_lo: f32, dt: f32, t_out: f32, t_eval: f32, step: u32,
     escaped: atomic<u32>,
     nan: atomic<u32>,
-    umax: f32, amax: f32, _p0: u32, _p1: u32,
+    umax: f32, amax: f32, dt_min: f32, dt_max: f32,
 }
 
 @group(0) @binding(0) var<uniform> prm: Params;

@@ -1,4 +1,4 @@
-// End of a step: t += dt (compensated sum), step += 1, t_eval = t; nothing when dt = 0 (the
+// End of a step: t += dt (compensated sum), step += 1, dt range, t_eval = t; nothing when dt = 0 (the
 // output time is reached and the rest of the batch idles). Twin: src/cpu/time.rs time_advance
 #include "common/state.wgsl"
 
@@ -20,6 +20,8 @@ fn main() {
         st.t_hi = s;
         st.t_lo = lo;
         st.step = st.step + 1u;
+        st.dt_min = min(st.dt_min, dt);
+        st.dt_max = max(st.dt_max, dt);
     }
     st.t_eval = st.t_hi + st.t_lo;
 }

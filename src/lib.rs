@@ -13,11 +13,13 @@ pub mod output;
 pub mod params;
 
 use case::Case;
-use cpu::CpuSolver;
+use cpu::{CpuSolver, Grid};
+use gpu::solver::GpuSolver;
 use output::csv::{SeriesWriter, SurfaceWriter};
 use output::png::PngWriter;
 use output::vtu::VtuWriter;
 use output::{Snapshot, SnapshotWriter};
+use params::SimParams;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -27,7 +29,7 @@ use std::time::Instant;
 pub enum Backend {
     /// The Rust reference path on all CPU cores.
     Cpu,
-    /// WGSL compute shaders through wgpu (not in this build yet).
+    /// WGSL compute shaders through wgpu: a real GPU if there is one, else a software adapter.
     Gpu,
 }
 
@@ -35,8 +37,10 @@ pub enum Backend {
 pub enum RunError {
     #[error("output folder {0} exists and is not empty (pass --force to overwrite)")]
     OutputExists(PathBuf),
-    #[error("the GPU backend is not part of this build yet; use --backend cpu")]
-    NoGpu,
+    #[error(transparent)]
+    Gpu(#[from] gpu::context::GpuError),
+    #[error("the time step collapsed to 0 at t = {t:.6} s (step {step}) before the output time {t_out} s")]
+    Stalled { t: f64, step: u64, t_out: f64 },
     #[error("non-finite {field} at step {step}, t = {t:.6} s (particle {particle}); last good snapshot written as {snapshot}")]
     NonFinite { field: &'static str, step: u64, t: f64, particle: usize, snapshot: String },
     #[error("i/o error in {path}: {source}")]
@@ -112,44 +116,144 @@ pub fn prepare_out_dir(dir: &Path, force: bool) -> Result<(), RunError> {
     std::fs::create_dir_all(dir).map_err(io_err(dir))
 }
 
-/// Free-surface flags and front position of the current state.
-pub fn surface_and_front(case: &Case, s: &CpuSolver) -> (Vec<bool>, Option<f64>) {
-    let div = analysis::position_divergence(&s.prm, &s.grid, &s.ps);
+/// Free-surface flags and front position of a state (its grid binned for that state).
+pub fn surface_and_front(
+    case: &Case,
+    prm: &SimParams,
+    grid: &Grid,
+    ps: &geometry::Particles,
+) -> (Vec<bool>, Option<f64>) {
+    let div = analysis::position_divergence(prm, grid, ps);
     let surface: Vec<bool> =
-        (0..s.ps.len()).map(|i| s.ps.kind[i] == geometry::FLUID && div[i] < analysis::SURFACE_DIV).collect();
-    let bulk = analysis::bulk_cluster(&s.prm, &s.grid, &s.ps);
-    let front = analysis::front_position(&s.ps, &bulk, case.output.front_layer_depth_m, case.output.front_x_min_m);
+        (0..ps.len()).map(|i| ps.kind[i] == geometry::FLUID && div[i] < analysis::SURFACE_DIV).collect();
+    let bulk = analysis::bulk_cluster(prm, grid, ps);
+    let front = analysis::front_position(ps, &bulk, case.output.front_layer_depth_m, case.output.front_x_min_m);
     (surface, front)
+}
+
+/// A state at an output time, on the host: particles and their cell list.
+pub struct HostState {
+    pub t: f64,
+    pub prm: SimParams,
+    pub ps: geometry::Particles,
+    pub grid: Grid,
+}
+
+impl HostState {
+    pub fn new(t: f64, prm: SimParams, ps: geometry::Particles) -> HostState {
+        let mut grid = Grid::default();
+        cpu::bin::bin(&prm, &ps.pos, &ps.kind, &mut grid);
+        HostState { t, prm, ps, grid }
+    }
+}
+
+/// Either backend behind one face: advance to a time, report, hand back the state.
+pub enum Engine {
+    Cpu(Box<CpuSolver>),
+    Gpu(Box<GpuSolver>),
+}
+
+/// Progress seen by a running engine: (simulated time, steps).
+pub type Progress<'a> = &'a mut dyn FnMut(f64, u64);
+
+impl Engine {
+    pub fn new(case: &Case, backend: Backend) -> Result<Engine, RunError> {
+        Ok(match backend {
+            Backend::Cpu => Engine::Cpu(Box::new(CpuSolver::new(case))),
+            Backend::Gpu => Engine::Gpu(Box::new(GpuSolver::new(case)?)),
+        })
+    }
+
+    pub fn adapter(&self) -> String {
+        match self {
+            Engine::Cpu(_) => "cpu".into(),
+            Engine::Gpu(g) => g.ctx.adapter_name(),
+        }
+    }
+
+    pub fn particles(&self) -> usize {
+        match self {
+            Engine::Cpu(c) => c.ps.len(),
+            Engine::Gpu(g) => g.n,
+        }
+    }
+
+    /// (t, steps, escaped, dt_min, dt_max)
+    pub fn status(&self) -> (f64, u64, usize, f64, f64) {
+        match self {
+            Engine::Cpu(c) => (c.t, c.step, c.escaped, c.dt_min, c.dt_max),
+            Engine::Gpu(g) => {
+                let st = g.state();
+                let dt_min = if st.dt_min == f32::MAX { 0.0 } else { st.dt_min as f64 };
+                (st.t(), st.step as u64, st.escaped as usize, dt_min, st.dt_max as f64)
+            }
+        }
+    }
+
+    /// Advance to `t_out`. On a non-finite field: Err((field, particle)).
+    pub fn advance_to(&mut self, t_out: f64, progress: Progress) -> Result<(), (&'static str, usize)> {
+        match self {
+            Engine::Cpu(c) => {
+                let eps = 1e-9 * t_out.max(1.0);
+                while c.t < t_out - eps {
+                    c.advance(t_out - c.t);
+                    if c.step % 50 == 0 {
+                        if let Some(bad) = c.find_nan() {
+                            return Err(bad);
+                        }
+                        progress(c.t, c.step);
+                    }
+                }
+                match c.find_nan() {
+                    Some(bad) => Err(bad),
+                    None => Ok(()),
+                }
+            }
+            Engine::Gpu(g) => g.run_to(t_out, &mut |st| progress(st.t(), st.step as u64)).map(|_| ()),
+        }
+    }
+
+    /// The current state on the host.
+    pub fn host_state(&self) -> HostState {
+        match self {
+            Engine::Cpu(c) => HostState { t: c.t, prm: c.prm, ps: c.ps.clone(), grid: c.grid.clone() },
+            Engine::Gpu(g) => HostState::new(g.state().t(), g.prm, g.download()),
+        }
+    }
 }
 
 /// Run a checked case to its end time, writing every output into `opts.out_dir`.
 pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
-    if opts.backend == Backend::Gpu {
-        return Err(RunError::NoGpu);
+    // open the backend before touching the output folder: a run that cannot start writes nothing
+    let mut engine = Engine::new(case, opts.backend)?;
+    if let Engine::Gpu(g) = &engine {
+        if gpu::context::is_software(&g.ctx.info) {
+            eprintln!("note: running on the software adapter {} (no GPU found)", g.ctx.adapter_name());
+        }
     }
     prepare_out_dir(&opts.out_dir, opts.force)?;
     let dir = opts.out_dir.as_path();
     let start = Instant::now();
-    let mut s = CpuSolver::new(case);
+    let ps0 = geometry::build(case);
     let mut summary = RunSummary {
         case: case.case.name.clone(),
         case_file: opts.case_file.as_ref().map(|p| p.display().to_string()),
         version: env!("CARGO_PKG_VERSION").to_string(),
         case_version: case.case.version,
         backend: opts.backend,
-        adapter: "cpu".into(),
+        adapter: engine.adapter(),
         closure: case.closure.kind.name().into(),
         kernel: case.numerics.kernel.name().into(),
         integrator: case.numerics.integrator.name().into(),
         density_diffusion: case.numerics.density_diffusion.name().into(),
         dr_m: case.numerics.dr_m,
-        particles: s.ps.len(),
-        fluid_particles: s.ps.count(geometry::FLUID),
-        wall_particles: s.ps.count(geometry::WALL),
+        particles: engine.particles(),
+        fluid_particles: ps0.count(geometry::FLUID),
+        wall_particles: ps0.count(geometry::WALL),
         t_end_s: case.case.t_end_s,
         t_reached_s: 0.0,
         steps: 0,
-        dt_min: f64::INFINITY,
+        dt_min: 0.0,
         dt_max: 0.0,
         wall_time_s: 0.0,
         particle_steps_per_second: 0.0,
@@ -157,15 +261,15 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
         snapshots: 0,
         status: "running".into(),
     };
-    let result = run_loop(case, opts, &mut s, &mut summary, dir);
-    summary.t_reached_s = s.t;
-    summary.steps = s.step;
-    summary.escaped_particles = s.escaped;
+    let result = run_loop(case, opts, &mut engine, &mut summary, dir);
+    let (t, steps, escaped, dt_min, dt_max) = engine.status();
+    summary.t_reached_s = t;
+    summary.steps = steps;
+    summary.escaped_particles = escaped;
+    summary.dt_min = dt_min;
+    summary.dt_max = dt_max;
     summary.wall_time_s = start.elapsed().as_secs_f64();
-    summary.particle_steps_per_second = summary.particles as f64 * s.step as f64 / summary.wall_time_s.max(1e-9);
-    if !summary.dt_min.is_finite() {
-        summary.dt_min = 0.0;
-    }
+    summary.particle_steps_per_second = summary.particles as f64 * steps as f64 / summary.wall_time_s.max(1e-9);
     summary.status = match &result {
         Ok(()) => "completed".into(),
         Err(e) => format!("failed: {e}"),
@@ -179,7 +283,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
 fn run_loop(
     case: &Case,
     opts: &RunOptions,
-    s: &mut CpuSolver,
+    engine: &mut Engine,
     sum: &mut RunSummary,
     dir: &Path,
 ) -> Result<(), RunError> {
@@ -195,7 +299,6 @@ fn run_loop(
         }
     }
     writers.push(Box::new(SeriesWriter::create(dir, case.output.probes_m.clone()).map_err(io_err(dir))?));
-    let times = case.output_times();
     let t_end = case.case.t_end_s;
     let pb = if opts.progress {
         indicatif::ProgressBar::with_draw_target(Some((t_end * 1e6) as u64), indicatif::ProgressDrawTarget::stderr())
@@ -206,73 +309,52 @@ fn run_loop(
         indicatif::ProgressStyle::with_template("{bar:30} {percent:>3}% {msg} ETA {eta}").expect("valid template"),
     );
     let wall = Instant::now();
-    let write = |s: &CpuSolver, index: usize, writers: &mut Vec<Box<dyn SnapshotWriter>>| -> Result<(), RunError> {
-        let (surface, front) = surface_and_front(case, s);
-        let snap = Snapshot { index, t: s.t, prm: &s.prm, ps: &s.ps, surface: &surface, front, fields: vec![] };
-        for w in writers.iter_mut() {
-            w.write(dir, &snap).map_err(io_err(dir))?;
-        }
-        Ok(())
+    let mut progress = |t: f64, step: u64| {
+        pb.set_position((t * 1e6) as u64);
+        let rate = step as f64 / wall.elapsed().as_secs_f64().max(1e-9);
+        pb.set_message(format!("t = {t:.4} s, step {step}, {rate:.0} steps/s"));
     };
-    let mut last_good = (s.ps.clone(), s.t);
-    let check_every = 50u64;
+    let mut last_good: Option<HostState> = None;
     let mut result = Ok(());
-    'outer: for (index, &t_out) in times.iter().enumerate() {
-        let eps = 1e-9 * t_out.max(1.0);
-        while s.t < t_out - eps {
-            let dt = s.advance(t_out - s.t);
-            sum.dt_min = sum.dt_min.min(dt);
-            sum.dt_max = sum.dt_max.max(dt);
-            if s.step % check_every == 0 {
-                if let Some(e) = nan_check(case, s, &last_good, dir, index) {
-                    result = Err(e);
-                    break 'outer;
+    for (index, &t_out) in case.output_times().iter().enumerate() {
+        if let Err((field, particle)) = engine.advance_to(t_out, &mut progress) {
+            let (t, step, ..) = engine.status();
+            let snapshot = match &last_good {
+                Some(h) => {
+                    let (surface, front) = surface_and_front(case, &h.prm, &h.grid, &h.ps);
+                    let snap =
+                        Snapshot { index, t: h.t, prm: &h.prm, ps: &h.ps, surface: &surface, front, fields: vec![] };
+                    let name = "particles_last_good.vtu".to_string();
+                    match output::vtu::write_vtu(&dir.join(&name), &snap) {
+                        Ok(()) => format!("{name} (t = {:.6} s)", h.t),
+                        Err(_) => "nothing (write failed)".into(),
+                    }
                 }
-                last_good = (s.ps.clone(), s.t);
-                pb.set_position((s.t * 1e6) as u64);
-                let rate = s.step as f64 / wall.elapsed().as_secs_f64().max(1e-9);
-                pb.set_message(format!("t = {:.4} s, step {}, {:.0} steps/s", s.t, s.step, rate));
-            }
-        }
-        if let Some(e) = nan_check(case, s, &last_good, dir, index) {
-            result = Err(e);
+                None => "nothing (no good state yet)".into(),
+            };
+            result = Err(RunError::NonFinite { field, step, t, particle, snapshot });
             break;
         }
-        last_good = (s.ps.clone(), s.t);
-        if let Err(e) = write(s, index, &mut writers) {
+        let (t, step, ..) = engine.status();
+        if t < t_out - 1e-6 * t_out.max(1.0) {
+            result = Err(RunError::Stalled { t, step, t_out });
+            break;
+        }
+        let h = engine.host_state();
+        let (surface, front) = surface_and_front(case, &h.prm, &h.grid, &h.ps);
+        let snap = Snapshot { index, t: h.t, prm: &h.prm, ps: &h.ps, surface: &surface, front, fields: vec![] };
+        let written: Result<(), RunError> =
+            writers.iter_mut().try_for_each(|w| w.write(dir, &snap).map_err(io_err(dir)));
+        if let Err(e) = written {
             result = Err(e);
             break;
         }
         sum.snapshots += 1;
+        last_good = Some(h);
     }
     pb.finish_and_clear();
     for w in writers.iter_mut() {
         w.finish(dir).map_err(io_err(dir))?;
     }
     result
-}
-
-/// On a non-finite field: write the last good state as a snapshot and return the error.
-fn nan_check(
-    case: &Case,
-    s: &CpuSolver,
-    last_good: &(geometry::Particles, f64),
-    dir: &Path,
-    index: usize,
-) -> Option<RunError> {
-    let (field, particle) = s.find_nan()?;
-    let mut good = CpuSolver::from_particles(case, last_good.0.clone(), s.prm);
-    good.t = last_good.1;
-    let (surface, front) = surface_and_front(case, &good);
-    let snap = Snapshot { index, t: good.t, prm: &good.prm, ps: &good.ps, surface: &surface, front, fields: vec![] };
-    let _ = index;
-    let name = "particles_last_good.vtu".to_string();
-    let written = output::vtu::write_vtu(&dir.join(&name), &snap).is_ok();
-    Some(RunError::NonFinite {
-        field,
-        step: s.step,
-        t: s.t,
-        particle,
-        snapshot: if written { name } else { "nothing (write failed)".into() },
-    })
 }

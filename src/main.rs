@@ -51,7 +51,7 @@ struct RunArgs {
     #[command(flatten)]
     case: CaseArgs,
     /// Compute backend.
-    #[arg(long, value_enum, default_value = "cpu")]
+    #[arg(long, value_enum, default_value = "gpu")]
     backend: Backend,
     /// Output folder (default runs/<case>-<closure>/).
     #[arg(long, value_name = "DIR")]
@@ -120,7 +120,7 @@ fn main() -> ExitCode {
                 }
                 Err(e) => {
                     let code = match e.downcast_ref::<remous::RunError>() {
-                        Some(remous::RunError::OutputExists(_)) | Some(remous::RunError::NoGpu) => 2,
+                        Some(remous::RunError::OutputExists(_)) => 2,
                         _ => 1,
                     };
                     eprintln!("error: {e:#}");
@@ -135,7 +135,7 @@ fn info() {
     println!("remous {}", env!("CARGO_PKG_VERSION"));
     println!("backends:");
     println!("  cpu  Rust reference path, {} threads (rayon)", rayon::current_num_threads());
-    println!("  gpu  not part of this build yet");
+    print!("{}", remous::gpu::context::report());
     let names = |v: Vec<&str>| v.join(", ");
     println!("kernels: {}", names(KernelKind::ALL.iter().map(|k| k.name()).collect()));
     println!("integrators: symplectic (default), symplectic-euler");

@@ -161,11 +161,17 @@ pub struct GpuState {
     pub nan: u32,
     pub umax: f32,
     pub amax: f32,
-    pub _p0: u32,
-    pub _p1: u32,
+    /// Smallest and largest dt taken so far.
+    pub dt_min: f32,
+    pub dt_max: f32,
 }
 
 impl GpuState {
+    /// The state a run starts from.
+    pub fn initial() -> GpuState {
+        GpuState { nan: u32::MAX, dt_min: f32::MAX, ..Default::default() }
+    }
+
     pub fn t(&self) -> f64 {
         self.t_hi as f64 + self.t_lo as f64
     }

@@ -15,7 +15,7 @@ fn janosi_d38_front_speed_and_no_leak() {
     let mut fronts = vec![];
     for t in [0.3, 0.4, 0.5, 0.6] {
         s.run_to(t);
-        let (_, front) = remous::surface_and_front(&case, &s);
+        let (_, front) = remous::surface_and_front(&case, &s.prm, &s.grid, &s.ps);
         fronts.push((t, front.expect("a front exists")));
     }
     // least-squares slope of x_front(t)

@@ -144,7 +144,7 @@ fn col(v: &[[f32; 4]], k: usize, n: usize) -> Vec<f32> {
 }
 
 fn state_with_time(t: f32, dt: f32) -> GpuState {
-    GpuState { t_hi: t, t_eval: t, dt, t_out: 10.0, nan: u32::MAX, ..Default::default() }
+    GpuState { t_hi: t, t_eval: t, dt, t_out: 10.0, ..GpuState::initial() }
 }
 
 #[test]

@@ -16,6 +16,7 @@ struct State {
     nan: u32,
     umax: f32,
     amax: f32,
-    _p0: u32,
-    _p1: u32,
+    // smallest and largest dt taken so far (time_advance)
+    dt_min: f32,
+    dt_max: f32,
 }

@@ -27,6 +27,8 @@ pub struct CpuSolver {
     pub t: f64,
     pub step: u64,
     pub escaped: usize,
+    pub dt_min: f64,
+    pub dt_max: f64,
     integrator: Integrator,
     pub motions: Vec<GpuMotion>,
     vel_n: Vec<[f32; 2]>,
@@ -54,6 +56,8 @@ impl CpuSolver {
             t: 0.0,
             step: 0,
             escaped: 0,
+            dt_min: 0.0,
+            dt_max: 0.0,
             integrator: case.numerics.integrator,
             motions: geometry::moving_walls(case).iter().map(GpuMotion::from_case).collect(),
             vel_n: vec![],
@@ -182,6 +186,8 @@ impl CpuSolver {
 
     fn finish(&mut self, t: f64) -> f64 {
         let dt = t - self.t;
+        self.dt_min = if self.step == 0 { dt } else { self.dt_min.min(dt) };
+        self.dt_max = self.dt_max.max(dt);
         self.t = t;
         self.step += 1;
         self.move_walls(t);

@@ -18,6 +18,8 @@ pub fn time_advance(st: &mut GpuState) {
         st.t_hi = s;
         st.t_lo = lo;
         st.step += 1;
+        st.dt_min = st.dt_min.min(dt);
+        st.dt_max = st.dt_max.max(dt);
     }
     st.t_eval = st.t_hi + st.t_lo;
 }

@@ -173,7 +173,7 @@ impl GpuSolver {
             })
         };
         buffers.insert(bind::PARAMS, uniform("params", bytemuck::bytes_of(&prm)));
-        let st = GpuState { nan: u32::MAX, ..Default::default() };
+        let st = GpuState::initial();
         buffers.insert(bind::STATE, storage(dev, "state", bytemuck::bytes_of(&st), 0));
         let mut mot = motions.to_vec();
         if mot.is_empty() {
@@ -462,6 +462,36 @@ impl GpuSolver {
         self.dispatch_names(&mut enc, &["nan_check"]);
         self.ctx.queue.submit([enc.finish()]);
         self.state()
+    }
+
+    /// Advance to the output time `t_out` in batches of steps; the host reads only the status
+    /// block between batches. Err((field, particle)) when a field turns non-finite.
+    pub fn run_to(
+        &mut self,
+        t_out: f64,
+        progress: &mut dyn FnMut(&GpuState),
+    ) -> Result<GpuState, (&'static str, usize)> {
+        self.set_t_out(t_out);
+        let mut st = self.state();
+        let eps = 1e-9 * t_out.max(1.0);
+        let mut batch = 8u32;
+        while st.t() < t_out - eps {
+            let before = st.step;
+            st = self.advance_batch(batch);
+            if st.nan != u32::MAX {
+                return Err((crate::cpu::nan_check::field_name(st.nan), (st.nan & 0x0fff_ffff) as usize));
+            }
+            progress(&st);
+            let done = st.step - before;
+            if done == batch && st.dt > 0.0 {
+                // aim the next batch at the output time, so few idle steps follow it
+                let left = ((t_out - st.t()) / st.dt as f64).ceil() as u32 + 1;
+                batch = left.clamp(1, 200);
+            } else if done == 0 {
+                break; // dt collapsed to 0 before t_out: reported by the caller
+            }
+        }
+        Ok(st)
     }
 
     /// Set the next output time (dt is capped to land on it).
