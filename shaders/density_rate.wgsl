@@ -7,6 +7,8 @@
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+// uw.z: hydrostatic density of fluid particles (wall_extrapolation)
+@group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
@@ -25,22 +27,17 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     let pa = pv[a];
     let ra = ra4.x;
-    var rha = 0.0;
-    if (prm.diffusion == 2u) {
-        rha = rho_hydro(prm, pa.y);
-    }
+    let rha = uw[a].z;
     var s = 0.0;
     var dsum = 0.0;
     let r2max = prm.radius * prm.radius;
     let c = cell_of(prm, pa.xy);
     if (c != NONE) {
         for (var oy = -1; oy <= 1; oy = oy + 1) {
-            for (var ox = -1; ox <= 1; ox = ox + 1) {
-                let cc = neighbour_cell(prm, c, ox, oy);
-                if (cc == NONE) {
-                    continue;
-                }
-                for (var k = start[cc]; k < start[cc + 1u]; k = k + 1u) {
+            let runs = row_runs(prm, c, oy);
+            for (var g = 0; g < 2; g = g + 1) {
+                let kend = start[runs[g].y];
+                for (var k = start[runs[g].x]; k < kend; k = k + 1u) {
                     let b = sorted[k];
                     if (b == a) {
                         continue;
@@ -60,7 +57,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                         let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
                         var drab = ra - rb4.x;
                         if (prm.diffusion == 2u) {
-                            drab -= rha - rho_hydro(prm, pb.y);
+                            drab -= rha - uw[b].z;
                         }
                         dsum += rb4.z / rb4.x * drab * fab;
                     }

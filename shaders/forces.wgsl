@@ -35,12 +35,10 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let c = cell_of(prm, pa.xy);
     if (c != NONE) {
         for (var oy = -1; oy <= 1; oy = oy + 1) {
-            for (var ox = -1; ox <= 1; ox = ox + 1) {
-                let cc = neighbour_cell(prm, c, ox, oy);
-                if (cc == NONE) {
-                    continue;
-                }
-                for (var k = start[cc]; k < start[cc + 1u]; k = k + 1u) {
+            let runs = row_runs(prm, c, oy);
+            for (var g = 0; g < 2; g = g + 1) {
+                let kend = start[runs[g].y];
+                for (var k = start[runs[g].x]; k < kend; k = k + 1u) {
                     let b = sorted[k];
                     if (b == a) {
                         continue;

@@ -1,5 +1,6 @@
 // Adami et al. (2012) dummy-wall pressure, density and no-slip velocity; a two-sided (gate)
-// particle sums the fluid left (x_f <= x_w) and right (x_f > x_w) of it separately.
+// particle sums the fluid left (x_f <= x_w) and right (x_f > x_w) of it separately. Fluid
+// particles get u_w = u and, for fourtakas diffusion, their hydrostatic density in uw.z.
 // Twin: src/cpu/wall_extrapolation.rs
 #include "common/params.wgsl"
 #include "common/state.wgsl"
@@ -43,7 +44,12 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let rw = rpm[w];
     let pw4 = pv[w];
     if (kind_of(rw.w) != WALL) {
-        uw[w] = vec4<f32>(pw4.zw, 0.0, 0.0);
+        // fluid: u_w = u, and the hydrostatic density for fourtakas diffusion, once per particle
+        var rh = 0.0;
+        if (prm.diffusion == 2u) {
+            rh = rho_hydro(prm, pw4.y);
+        }
+        uw[w] = vec4<f32>(pw4.zw, rh, 0.0);
         wr[w] = vec4<f32>(rw.y, rw.x, pw4.z, pw4.w);
         return;
     }
@@ -60,12 +66,10 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let c = cell_of(prm, pw4.xy);
     if (c != NONE) {
         for (var oy = -1; oy <= 1; oy = oy + 1) {
-            for (var ox = -1; ox <= 1; ox = ox + 1) {
-                let cc = neighbour_cell(prm, c, ox, oy);
-                if (cc == NONE) {
-                    continue;
-                }
-                for (var k = start[cc]; k < start[cc + 1u]; k = k + 1u) {
+            let runs = row_runs(prm, c, oy);
+            for (var g = 0; g < 2; g = g + 1) {
+                let kend = start[runs[g].y];
+                for (var k = start[runs[g].x]; k < kend; k = k + 1u) {
                     let f = sorted[k];
                     let rf = rpm[f];
                     if (kind_of(rf.w) != FLUID) {

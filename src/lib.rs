@@ -4,6 +4,7 @@
 //! snapshots written by [`run`] into a run folder.
 
 pub mod analysis;
+pub mod bench;
 pub mod case;
 pub mod cpu;
 pub mod geometry;

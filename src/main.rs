@@ -20,7 +20,9 @@ struct Cli {
 enum Cmd {
     /// Run a case file and write its outputs (VTU+PVD, PNG, CSV, run.json).
     Run(RunArgs),
-    /// Print what this build can run on: backends, kernels, integrators, closures.
+    /// Time steps of a case after a warm-up: ms per step, particle-steps/s, memory, ms per pass.
+    Bench(BenchArgs),
+    /// Print what this build can run on: backends, adapters and limits, kernels, closures.
     Info,
 }
 
@@ -64,6 +66,24 @@ struct RunArgs {
     quiet: bool,
 }
 
+#[derive(Args)]
+struct BenchArgs {
+    #[command(flatten)]
+    case: CaseArgs,
+    /// Backends to time (repeat or comma-separate).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "gpu")]
+    backend: Vec<Backend>,
+    /// Timed steps.
+    #[arg(long, default_value_t = 200)]
+    steps: u64,
+    /// Untimed steps first.
+    #[arg(long, default_value_t = 20)]
+    warmup: u64,
+    /// Also write the figures as JSON (a list of objects).
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+}
+
 impl CaseArgs {
     fn load(&self) -> Result<Case, CaseError> {
         let ov = Overrides {
@@ -82,6 +102,38 @@ fn main() -> ExitCode {
     match cli.cmd {
         Cmd::Info => {
             info();
+            ExitCode::SUCCESS
+        }
+        Cmd::Bench(a) => {
+            let case = match a.case.load() {
+                Ok(c) => c,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let mut rows = vec![];
+            for b in &a.backend {
+                match remous::bench::bench(&case, *b, a.steps, a.warmup) {
+                    Ok(r) => rows.push(r),
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(1);
+                    }
+                }
+            }
+            println!("{} (dr = {} m):", case.case.name, case.numerics.dr_m);
+            for r in &rows {
+                println!("  {:?}: {}", r.backend, r.adapter);
+            }
+            print!("{}", remous::bench::table(&rows));
+            if let Some(path) = &a.json {
+                let json = serde_json::to_string_pretty(&rows).expect("rows serialise");
+                if let Err(e) = std::fs::write(path, json + "\n") {
+                    eprintln!("error: cannot write {}: {e}", path.display());
+                    return ExitCode::from(1);
+                }
+            }
             ExitCode::SUCCESS
         }
         Cmd::Run(a) => {

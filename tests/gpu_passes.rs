@@ -202,6 +202,7 @@ fn neighbour_passes(src: &str, seed: u64) {
     g.run_pass("wall_extrapolation");
     let mut uw = vec![[0f32; 2]; n];
     let mut right = vec![[0f32; 4]; n];
+    let mut rho_h = vec![0f32; n];
     cpu::wall_extrapolation::wall_extrapolation(
         &prm,
         &grid,
@@ -216,6 +217,7 @@ fn neighbour_passes(src: &str, seed: u64) {
         &mut ps.rho,
         &mut uw,
         &mut right,
+        &mut rho_h,
     );
     let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
     let guw: Vec<[f32; 4]> = g.read_buffer(bind::UW);
@@ -226,6 +228,7 @@ fn neighbour_passes(src: &str, seed: u64) {
     assert_close("wall density", &pick(&col(&rpm, 0, n)), &pick(&ps.rho), 1e-5);
     assert_close("wall u_w", &col(&guw, 0, n), &uw.iter().map(|u| u[0]).collect::<Vec<_>>(), 1e-5);
     assert_close("wall v_w", &col(&guw, 1, n), &uw.iter().map(|u| u[1]).collect::<Vec<_>>(), 1e-5);
+    assert_close("hydrostatic density", &col(&guw, 2, n), &rho_h, 1e-6);
     for k in 0..4 {
         assert_close(
             &format!("wall right side {k}"),
@@ -239,7 +242,7 @@ fn neighbour_passes(src: &str, seed: u64) {
     g.run_pass("forces");
     let mut drho = vec![0f32; n];
     let mut acc = vec![[0f32; 2]; n];
-    cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &mut drho);
+    cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
     cpu::forces::forces(&prm, &grid, &ps.pos, &uw, &ps.rho, &ps.p, &ps.mass, &ps.kind, &ps.two_sided, &right, &mut acc);
     let ad: Vec<[f32; 4]> = g.read_buffer(bind::AD);
     assert_close("density rate", &col(&ad, 2, n), &drho, 1e-5);

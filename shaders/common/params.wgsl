@@ -128,24 +128,36 @@ fn cell_of(prm: Params, p: vec2<f32>) -> u32 {
     return cy * prm.ncell.x + cx;
 }
 
-// Index of the neighbour cell at offset (ox, oy) of cell c, NONE outside the grid; wraps in x
-// when periodic (twin: Grid::for_neighbours).
-fn neighbour_cell(prm: Params, c: u32, ox: i32, oy: i32) -> u32 {
+// The cells of row oy around cell c as up to two runs of consecutive cells,
+// (first, last + 1) each, (0, 0) when empty; a run's particles are
+// sorted[start[first]..start[last + 1]]. Wraps in x when periodic.
+// Twin: src/cpu/mod.rs Grid::row_runs.
+fn row_runs(prm: Params, c: u32, oy: i32) -> array<vec2<u32>, 2> {
+    var runs = array<vec2<u32>, 2>(vec2<u32>(0u), vec2<u32>(0u));
     let ncx = i32(prm.ncell.x);
     let ncy = i32(prm.ncell.y);
     let cx = i32(c % prm.ncell.x);
-    let cy = i32(c / prm.ncell.x);
-    let y = cy + oy;
+    let y = i32(c / prm.ncell.x) + oy;
     if (y < 0 || y >= ncy) {
-        return NONE;
+        return runs;
     }
-    var x = cx + ox;
+    let row = u32(y * ncx);
     if (prm.periodic != 0u) {
-        x = (x + ncx) % ncx;
-    } else if (x < 0 || x >= ncx) {
-        return NONE;
+        if (cx == 0) {
+            runs[0] = vec2<u32>(row + u32(ncx - 1), row + u32(ncx));
+            runs[1] = vec2<u32>(row, row + 2u);
+        } else if (cx == ncx - 1) {
+            runs[0] = vec2<u32>(row + u32(cx - 1), row + u32(ncx));
+            runs[1] = vec2<u32>(row, row + 1u);
+        } else {
+            runs[0] = vec2<u32>(row + u32(cx - 1), row + u32(cx + 2));
+        }
+    } else {
+        let x0 = max(cx - 1, 0);
+        let x1 = min(cx + 1, ncx - 1);
+        runs[0] = vec2<u32>(row + u32(x0), row + u32(x1 + 1));
     }
-    return u32(y * ncx + x);
+    return runs;
 }
 
 // r_a - r_b with the minimum image across a periodic seam.

@@ -7,7 +7,8 @@ use crate::params::SimParams;
 use rayon::prelude::*;
 
 /// drho/dt of every fluid particle (0 for the others). Walls enter with their own (prescribed)
-/// velocity and mass; diffusion acts on fluid-fluid pairs only.
+/// velocity and mass; diffusion acts on fluid-fluid pairs only. `rho_h` is the hydrostatic
+/// density of each fluid particle (fourtakas), from wall_extrapolation.
 #[allow(clippy::too_many_arguments)]
 pub fn density_rate(
     prm: &SimParams,
@@ -17,6 +18,7 @@ pub fn density_rate(
     rho: &[f32],
     mass: &[f32],
     kind: &[u32],
+    rho_h: &[f32],
     drho: &mut [f32],
 ) {
     let k = prm.kernel();
@@ -26,7 +28,7 @@ pub fn density_rate(
             return;
         }
         let (ua, ra) = (vel[a], rho[a]);
-        let rha = if prm.diffusion == 2 { prm.rho_hydro(pos[a][1]) } else { 0.0 };
+        let rha = rho_h[a];
         let mut s = 0f32;
         let mut d = 0f32;
         grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
@@ -40,7 +42,7 @@ pub fn density_rate(
                 let fab = (dx * gx + dy * gy) / (r2 + prm.eta2);
                 let mut drab = ra - rho[b];
                 if prm.diffusion == 2 {
-                    drab -= rha - prm.rho_hydro(pos[b][1]);
+                    drab -= rha - rho_h[b];
                 }
                 d += mass[b] / rho[b] * drab * fab;
             }

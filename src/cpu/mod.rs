@@ -30,36 +30,54 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// The cells of row `oy` around cell `c` as up to two runs of consecutive cells
+    /// (first, last + 1), (0, 0) when empty; wraps in x when periodic. Twin of row_runs in
+    /// shaders/common/params.wgsl.
+    #[inline]
+    pub fn row_runs(prm: &SimParams, c: u32, oy: i32) -> [(u32, u32); 2] {
+        let mut runs = [(0, 0); 2];
+        let ncx = prm.ncell[0] as i32;
+        let ncy = prm.ncell[1] as i32;
+        let cx = (c % prm.ncell[0]) as i32;
+        let y = (c / prm.ncell[0]) as i32 + oy;
+        if y < 0 || y >= ncy {
+            return runs;
+        }
+        let row = (y * ncx) as u32;
+        if prm.periodic != 0 {
+            if cx == 0 {
+                runs[0] = (row + (ncx - 1) as u32, row + ncx as u32);
+                runs[1] = (row, row + 2);
+            } else if cx == ncx - 1 {
+                runs[0] = (row + (cx - 1) as u32, row + ncx as u32);
+                runs[1] = (row, row + 1);
+            } else {
+                runs[0] = (row + (cx - 1) as u32, row + (cx + 2) as u32);
+            }
+        } else {
+            let x0 = (cx - 1).max(0);
+            let x1 = (cx + 1).min(ncx - 1);
+            runs[0] = (row + x0 as u32, row + (x1 + 1) as u32);
+        }
+        runs
+    }
+
     /// Call `f(b, dx, dy, r2)` for every binned particle b with r2 = |r_a - r_b|^2 < R^2
     /// (b = a included, with r2 = 0). (dx, dy) = r_a - r_b, minimum image across a periodic seam.
+    /// Visits the three rows of cells around a's cell as runs of consecutive cells.
     #[inline]
     pub fn for_neighbours(&self, prm: &SimParams, pos: &[[f32; 2]], a: usize, mut f: impl FnMut(usize, f32, f32, f32)) {
         let c = self.cell[a];
         if c == u32::MAX {
             return;
         }
-        let ncx = prm.ncell[0] as i32;
-        let ncy = prm.ncell[1] as i32;
-        let cx = (c % prm.ncell[0]) as i32;
-        let cy = (c / prm.ncell[0]) as i32;
         let r2max = prm.radius * prm.radius;
         let pa = pos[a];
         let period = prm.period();
         let periodic = prm.periodic != 0;
         for oy in -1..=1 {
-            let y = cy + oy;
-            if y < 0 || y >= ncy {
-                continue;
-            }
-            for ox in -1..=1 {
-                let mut x = cx + ox;
-                if periodic {
-                    x = (x + ncx) % ncx;
-                } else if x < 0 || x >= ncx {
-                    continue;
-                }
-                let cc = (y * ncx + x) as usize;
-                let (s, e) = (self.start[cc] as usize, self.start[cc + 1] as usize);
+            for (first, end) in Grid::row_runs(prm, c, oy) {
+                let (s, e) = (self.start[first as usize] as usize, self.start[end as usize] as usize);
                 for &b in &self.sorted[s..e] {
                     let b = b as usize;
                     let pb = pos[b];

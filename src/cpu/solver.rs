@@ -22,6 +22,8 @@ pub struct CpuSolver {
     pub uw: Vec<[f32; 2]>,
     /// Right-side (p, rho, uw) of two-sided (gate) wall particles.
     pub right: Vec<[f32; 4]>,
+    /// Hydrostatic density of fluid particles (fourtakas diffusion).
+    pub rho_h: Vec<f32>,
     pub acc: Vec<[f32; 2]>,
     pub drho: Vec<f32>,
     pub t: f64,
@@ -49,6 +51,7 @@ impl CpuSolver {
             prm,
             uw: ps.vel.clone(),
             right: vec![[0.0; 4]; n],
+            rho_h: vec![0.0; n],
             ps,
             grid: Grid::default(),
             acc: vec![[0.0; 2]; n],
@@ -94,13 +97,24 @@ impl CpuSolver {
             &mut ps.rho,
             &mut self.uw,
             &mut self.right,
+            &mut self.rho_h,
         );
     }
 
     fn rates(&mut self, with_density: bool) {
         let ps = &self.ps;
         if with_density {
-            density_rate(&self.prm, &self.grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &mut self.drho);
+            density_rate(
+                &self.prm,
+                &self.grid,
+                &ps.pos,
+                &ps.vel,
+                &ps.rho,
+                &ps.mass,
+                &ps.kind,
+                &self.rho_h,
+                &mut self.drho,
+            );
         }
         forces(
             &self.prm,
@@ -128,7 +142,17 @@ impl CpuSolver {
                 let dt = (dt as f64).min(dt_cap) as f32;
                 let ps = &mut self.ps;
                 integrate_euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel);
-                density_rate(&self.prm, &self.grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &mut self.drho);
+                density_rate(
+                    &self.prm,
+                    &self.grid,
+                    &ps.pos,
+                    &ps.vel,
+                    &ps.rho,
+                    &ps.mass,
+                    &ps.kind,
+                    &self.rho_h,
+                    &mut self.drho,
+                );
                 integrate_euler_position(
                     &self.prm,
                     dt,
@@ -193,6 +217,14 @@ impl CpuSolver {
         self.move_walls(t);
         self.prepare(t);
         dt
+    }
+
+    /// Host memory held by the solver's arrays (bytes).
+    pub fn bytes(&self) -> usize {
+        let ps = &self.ps;
+        let per = ps.len() * (8 + 8 + 4 + 4 + 4 + 4 + 4 + 8 + 4) + self.uw.len() * 8 + self.right.len() * 16;
+        let more = self.acc.len() * 8 + self.drho.len() * 4 + self.vel_n.len() * 8 + self.rho_n.len() * 4;
+        per + more + 4 * (self.grid.cell.len() + self.grid.start.len() + self.grid.sorted.len())
     }
 
     /// Advance to time t exactly (the last step is shortened to land on it).

@@ -37,7 +37,7 @@ impl Sums {
 
 /// For every binned wall particle: p, rho and uw (left or only side) and `right` =
 /// (p, rho, uw_x, uw_y) of the right side (a copy of the left for one-sided walls). For fluid
-/// particles uw = u.
+/// particles uw = u, and `rho_h` their hydrostatic density (fourtakas diffusion; 0 otherwise).
 #[allow(clippy::too_many_arguments)]
 pub fn wall_extrapolation(
     prm: &SimParams,
@@ -53,6 +53,7 @@ pub fn wall_extrapolation(
     rho: &mut [f32],
     uw: &mut [[f32; 2]],
     right: &mut [[f32; 4]],
+    rho_h: &mut [f32],
 ) {
     let k = prm.kernel();
     let (p_in, rho_in): (&[f32], &[f32]) = (p, rho);
@@ -95,6 +96,7 @@ pub fn wall_extrapolation(
             }
             None => {
                 uw[i] = vel[i];
+                rho_h[i] = if prm.diffusion == 2 { prm.rho_hydro(pos[i][1]) } else { 0.0 };
                 right[i] = [p[i], rho[i], vel[i][0], vel[i][1]];
             }
         }

@@ -74,6 +74,13 @@ enum Size {
     One,
 }
 
+/// Timestamp profiler of one step (adapters with timestamp queries inside passes).
+struct Prof {
+    qs: wgpu::QuerySet,
+    labels: Vec<&'static str>,
+    cap: u32,
+}
+
 struct Pass {
     name: &'static str,
     pipeline: usize,
@@ -97,6 +104,7 @@ pub struct GpuSolver {
     /// positions kept here.
     template: Particles,
     pub bytes: u64,
+    prof: std::cell::RefCell<Option<Prof>>,
 }
 
 fn storage(device: &wgpu::Device, label: &str, data: &[u8], min: u64) -> wgpu::Buffer {
@@ -254,6 +262,7 @@ impl GpuSolver {
             n_partial,
             template: ps.clone(),
             bytes,
+            prof: std::cell::RefCell::new(None),
         };
         s.build_passes();
         s.upload(ps);
@@ -361,7 +370,56 @@ impl GpuSolver {
         cp.set_pipeline(&self.pipelines[p.pipeline].1);
         cp.set_bind_group(0, &p.bind_group, &[]);
         let (x, y) = self.groups(p.size);
-        cp.dispatch_workgroups(x, y, 1);
+        let mut prof = self.prof.borrow_mut();
+        match prof.as_mut() {
+            Some(pr) if (pr.labels.len() as u32) < pr.cap => {
+                let k = 2 * pr.labels.len() as u32;
+                cp.write_timestamp(&pr.qs, k);
+                cp.dispatch_workgroups(x, y, 1);
+                cp.write_timestamp(&pr.qs, k + 1);
+                pr.labels.push(p.name);
+            }
+            _ => cp.dispatch_workgroups(x, y, 1),
+        }
+    }
+
+    /// Milliseconds per pass over one step, from timestamp queries; None where the adapter has
+    /// no timestamps inside passes. Repeated passes (the two evaluations of the symplectic
+    /// scheme, the scan levels) are summed under their name, in first-seen order.
+    pub fn profile_step(&mut self) -> Option<Vec<(&'static str, f64)>> {
+        if !self.ctx.device.features().contains(wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES) {
+            return None;
+        }
+        let cap = 256u32;
+        let qs = self.ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("profile"),
+            ty: wgpu::QueryType::Timestamp,
+            count: 2 * cap,
+        });
+        *self.prof.borrow_mut() = Some(Prof { qs, labels: vec![], cap });
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        self.encode_step(&mut enc);
+        let pr = self.prof.borrow_mut().take().expect("profiler set");
+        let n = 2 * pr.labels.len() as u32;
+        let resolve = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("timestamps"),
+            size: 8 * n.max(2) as u64,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        enc.resolve_query_set(&pr.qs, 0..n, &resolve, 0);
+        self.ctx.queue.submit([enc.finish()]);
+        let ticks: Vec<u64> = self.read_raw(&resolve);
+        let period = self.ctx.queue.get_timestamp_period() as f64;
+        let mut out: Vec<(&'static str, f64)> = vec![];
+        for (k, name) in pr.labels.iter().enumerate() {
+            let ms = ticks[2 * k + 1].saturating_sub(ticks[2 * k]) as f64 * period * 1e-6;
+            match out.iter_mut().find(|o| o.0 == *name) {
+                Some(o) => o.1 += ms,
+                None => out.push((name, ms)),
+            }
+        }
+        Some(out)
     }
 
     fn dispatch_names(&self, enc: &mut wgpu::CommandEncoder, names: &[&str]) {

@@ -1,0 +1,102 @@
+//! `remous bench`: cost per step of a case on a backend, after a warm-up.
+
+use crate::case::Case;
+use crate::{Backend, Engine, RunError};
+use std::time::Instant;
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BenchRow {
+    pub case: String,
+    pub backend: Backend,
+    pub adapter: String,
+    pub closure: String,
+    pub kernel: String,
+    pub integrator: String,
+    pub particles: usize,
+    pub steps: u64,
+    pub ms_per_step: f64,
+    pub particle_steps_per_second: f64,
+    pub bytes_per_particle: f64,
+    /// (pass, ms per step) from timestamp queries on the GPU; empty where not measured.
+    pub passes: Vec<(String, f64)>,
+}
+
+/// Warm up, then time `steps` steps. Output times do not apply: the run is not capped.
+pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<BenchRow, RunError> {
+    let mut engine = Engine::new(case, backend)?;
+    let (ms, bytes, passes) = match &mut engine {
+        Engine::Cpu(c) => {
+            for _ in 0..warmup {
+                c.advance(f64::MAX);
+            }
+            let t0 = Instant::now();
+            for _ in 0..steps {
+                c.advance(f64::MAX);
+            }
+            let ms = t0.elapsed().as_secs_f64() * 1e3 / steps as f64;
+            (ms, c.bytes() as f64 / c.ps.len() as f64, vec![])
+        }
+        Engine::Gpu(g) => {
+            g.set_t_out(1e30);
+            g.advance_batch(warmup as u32);
+            let t0 = Instant::now();
+            let mut left = steps;
+            while left > 0 {
+                let k = left.min(200);
+                g.advance_batch(k as u32);
+                left -= k;
+            }
+            let ms = t0.elapsed().as_secs_f64() * 1e3 / steps as f64;
+            let passes = g.profile_step().unwrap_or_default().into_iter().map(|(n, t)| (n.to_string(), t)).collect();
+            (ms, g.bytes_per_particle(), passes)
+        }
+    };
+    let n = engine.particles();
+    Ok(BenchRow {
+        case: case.case.name.clone(),
+        backend,
+        adapter: engine.adapter(),
+        closure: case.closure.kind.name().into(),
+        kernel: case.numerics.kernel.name().into(),
+        integrator: case.numerics.integrator.name().into(),
+        particles: n,
+        steps,
+        ms_per_step: ms,
+        particle_steps_per_second: n as f64 / (ms * 1e-3),
+        bytes_per_particle: bytes,
+        passes,
+    })
+}
+
+/// The table `remous bench` prints.
+pub fn table(rows: &[BenchRow]) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{:<8} {:<12} {:<14} {:<17} {:>10} {:>11} {:>16} {:>10}",
+        "backend", "closure", "kernel", "integrator", "particles", "ms/step", "particle-steps/s", "B/particle"
+    );
+    for r in rows {
+        let _ = writeln!(
+            o,
+            "{:<8} {:<12} {:<14} {:<17} {:>10} {:>11.3} {:>16.3e} {:>10.0}",
+            format!("{:?}", r.backend).to_lowercase(),
+            r.closure,
+            r.kernel,
+            r.integrator,
+            r.particles,
+            r.ms_per_step,
+            r.particle_steps_per_second,
+            r.bytes_per_particle
+        );
+        if !r.passes.is_empty() {
+            let total: f64 = r.passes.iter().map(|p| p.1).sum();
+            let _ = writeln!(o, "  ms per pass (timestamps, one step; sum {total:.3} ms):");
+            for (name, ms) in &r.passes {
+                let _ = writeln!(o, "    {name:<26} {ms:>9.3}");
+            }
+        }
+    }
+    o
+}
