@@ -26,8 +26,11 @@ pub struct GpuContext {
     pub timestamps: bool,
 }
 
-fn instance() -> wgpu::Instance {
-    wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
+/// An instance for some backends; `WGPU_BACKEND` (vulkan, gl, ...) narrows them further.
+fn instance(backends: wgpu::Backends) -> wgpu::Instance {
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+    desc.backends &= backends;
+    wgpu::Instance::new(desc)
 }
 
 /// Preference order: discrete, integrated, virtual GPU, then software (Vulkan before GL).
@@ -47,11 +50,25 @@ fn rank(info: &wgpu::AdapterInfo) -> u32 {
     t * 10 + b
 }
 
-/// Every adapter, best first.
-pub fn adapters() -> Vec<wgpu::Adapter> {
-    let mut v = pollster::block_on(instance().enumerate_adapters(wgpu::Backends::all()));
+/// Every adapter of the given backends, best first.
+fn adapters_of(backends: wgpu::Backends) -> Vec<wgpu::Adapter> {
+    let mut v = pollster::block_on(instance(backends).enumerate_adapters(backends));
     v.sort_by_key(|a| rank(&a.get_info()));
     v
+}
+
+/// Every adapter, best first (GL included: probing it may print EGL warnings).
+pub fn adapters() -> Vec<wgpu::Adapter> {
+    adapters_of(wgpu::Backends::all())
+}
+
+/// The adapter a run uses: the best of Vulkan, Metal and DX12, and GL only when none of
+/// those has one (GL's probing is slow and noisy).
+pub fn best_adapter() -> Option<wgpu::Adapter> {
+    adapters_of(wgpu::Backends::PRIMARY)
+        .into_iter()
+        .next()
+        .or_else(|| adapters_of(wgpu::Backends::GL).into_iter().next())
 }
 
 pub fn is_software(info: &wgpu::AdapterInfo) -> bool {
@@ -65,6 +82,7 @@ pub fn describe(info: &wgpu::AdapterInfo) -> String {
 /// The `remous info` report: every adapter with the limits that matter, and which one a run uses.
 pub fn report() -> String {
     let list = adapters();
+    let used = best_adapter().map(|a| a.get_info());
     let mut o = String::new();
     if list.is_empty() {
         let _ = writeln!(o, "  gpu  no adapter found");
@@ -74,7 +92,8 @@ pub fn report() -> String {
         let i = a.get_info();
         let l = a.limits();
         let f = a.features();
-        let _ = writeln!(o, "  gpu  [{k}] {}{}", describe(&i), if k == 0 { "  <- used by --backend gpu" } else { "" });
+        let mark = if used.as_ref() == Some(&i) { "  <- used by --backend gpu" } else { "" };
+        let _ = writeln!(o, "  gpu  [{k}] {}{mark}", describe(&i));
         let _ = writeln!(
             o,
             "         storage buffers/stage {}, max buffer {} MiB, max storage binding {} MiB, workgroups/dim {}, invocations/workgroup {}, timestamps {}",
@@ -92,7 +111,7 @@ pub fn report() -> String {
 impl GpuContext {
     /// Open the best adapter with its real limits.
     pub fn new() -> Result<GpuContext, GpuError> {
-        let adapter = adapters().into_iter().next().ok_or(GpuError::NoAdapter)?;
+        let adapter = best_adapter().ok_or(GpuError::NoAdapter)?;
         let info = adapter.get_info();
         let limits = adapter.limits();
         if limits.max_storage_buffers_per_shader_stage < 8 {

@@ -1,0 +1,79 @@
+//! Whole runs on the GPU path: agreement with the CPU path on the gate case, and bit-identical
+//! repeated runs. Need a GPU adapter (lavapipe in CI); REMOUS_SKIP_GPU=1 skips them.
+
+mod common;
+use remous::case::Overrides;
+use remous::{analysis, Backend, Engine};
+
+fn gpu_available() -> bool {
+    match remous::gpu::context::GpuContext::new() {
+        Ok(_) => true,
+        Err(e) if std::env::var("REMOUS_SKIP_GPU").as_deref() == Ok("1") => {
+            eprintln!("skipping GPU test: {e}");
+            false
+        }
+        Err(e) => panic!("{e} (set REMOUS_SKIP_GPU=1 to skip the GPU tests)"),
+    }
+}
+
+/// janosi_d38 at dr = 5 mm to t = 0.3 s: fronts within one dr, energies within 1 %.
+#[test]
+fn janosi_d38_gpu_follows_the_cpu_path() {
+    if !gpu_available() {
+        return;
+    }
+    let ov = Overrides { dr_m: Some(0.005), ..Default::default() };
+    let case = common::load("janosi_d38", ov);
+    let dr = case.numerics.dr_m;
+    let mut runs = vec![];
+    for backend in [Backend::Cpu, Backend::Gpu] {
+        let mut e = Engine::new(&case, backend).unwrap();
+        let mut rows = vec![];
+        for t in [0.1, 0.2, 0.3] {
+            e.advance_to(t, &mut |_, _| {}).expect("finite fields");
+            let h = e.host_state();
+            let (_, front) = remous::surface_and_front(&case, &h.prm, &h.grid, &h.ps);
+            let (ek, ep, m) = analysis::energy(&h.prm, &h.ps);
+            rows.push((h.t, front.unwrap(), ek, ep, m));
+        }
+        runs.push(rows);
+    }
+    for (c, g) in runs[0].iter().zip(&runs[1]) {
+        println!(
+            "t = {:.3}: front cpu {:.4} gpu {:.4}; kinetic cpu {:.4} gpu {:.4}; potential cpu {:.4} gpu {:.4}",
+            c.0, c.1, g.1, c.2, g.2, c.3, g.3
+        );
+        assert!((c.0 - g.0).abs() < 1e-6, "times {} {}", c.0, g.0);
+        assert!((c.1 - g.1).abs() <= dr, "front differs by more than dr at t = {}", c.0);
+        assert!((c.2 - g.2).abs() <= 0.01 * c.2, "kinetic energy differs by more than 1 % at t = {}", c.0);
+        assert!((c.3 - g.3).abs() <= 0.01 * c.3, "potential energy differs by more than 1 % at t = {}", c.0);
+        assert!((c.4 - g.4).abs() <= 1e-6 * c.4, "mass");
+    }
+}
+
+/// Two GPU runs of the same case through the CLI give identical snapshot files.
+#[test]
+fn gpu_runs_are_bit_identical() {
+    if !gpu_available() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let case = common::case_path("janosi_d38");
+    for d in ["a", "b"] {
+        assert_cmd::Command::cargo_bin("remous")
+            .unwrap()
+            .args(["run", case.to_str().unwrap(), "--backend", "gpu", "--dr", "0.01", "--t-end", "0.05", "--out"])
+            .arg(tmp.path().join(d))
+            .assert()
+            .success();
+    }
+    for f in ["particles_0001.vtu", "surface_0001.csv", "front.csv", "energy.csv", "frame_0001.png"] {
+        let a = std::fs::read(tmp.path().join("a").join(f)).unwrap();
+        let b = std::fs::read(tmp.path().join("b").join(f)).unwrap();
+        assert!(a == b, "{f} differs between two identical GPU runs");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("a/run.json")).unwrap()).unwrap();
+    assert_eq!(json["backend"], "gpu");
+    assert_ne!(json["adapter"], "cpu");
+}
