@@ -10,7 +10,17 @@ fn remous() -> Command {
 
 fn small_run(out: &Path) {
     remous()
-        .args(["run", common::case_path("janosi_d38").to_str().unwrap(), "--dr", "0.01", "--t-end", "0.02", "--out"])
+        .args([
+            "run",
+            common::case_path("janosi_d38").to_str().unwrap(),
+            "--backend",
+            "cpu",
+            "--dr",
+            "0.01",
+            "--t-end",
+            "0.02",
+        ])
+        .arg("--out")
         .arg(out)
         .assert()
         .success();
@@ -116,7 +126,7 @@ fn a_non_empty_output_folder_is_refused_without_force() {
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
     let case = common::case_path("janosi_d38");
-    let args = ["run", case.to_str().unwrap(), "--dr", "0.01", "--t-end", "0.005", "--out"];
+    let args = ["run", case.to_str().unwrap(), "--backend", "cpu", "--dr", "0.01", "--t-end", "0.005", "--out"];
     remous().args(args).arg(&out).assert().code(2).stderr(predicates::str::contains("--force"));
     assert!(!out.join("run.json").exists());
     remous().args(args).arg(&out).arg("--force").assert().success();

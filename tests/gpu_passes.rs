@@ -363,3 +363,16 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     assert_eq!(g.state().nan, want);
     assert_eq!(want >> 28, 2, "velocity is reported before density");
 }
+
+#[test]
+fn a_run_too_large_for_the_adapter_is_refused_with_the_count_that_fits() {
+    let Some(mut ctx) = context() else { return };
+    let (_, prm, ps, motions) = random_state(TANK, 1);
+    // pretend the adapter allows 16 KiB per storage binding: 1024 vec4 particles
+    ctx.limits.max_storage_buffer_binding_size = 16 * 1024;
+    let err = match GpuSolver::with_context(ctx, prm, &ps, &motions, Integrator::Symplectic) {
+        Ok(_) => panic!("a too-large run started"),
+        Err(e) => e.to_string(),
+    };
+    assert!(err.contains("at most about 1024 particles would fit"), "{err}");
+}
