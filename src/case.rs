@@ -177,29 +177,156 @@ fn d_dt_max() -> f64 {
     1.0
 }
 
-/// Turbulence closure selector (only `laminar` in this version; the closures issue adds the
-/// paper's five).
+/// Turbulence closure selector (PHYSICS.md section 4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum ClosureKind {
     /// Molecular viscosity only.
     #[default]
     Laminar,
+    /// Constant eddy viscosity `nu_t_m2_s`.
+    Constant,
+    /// nu_T = L_m^2 S.
+    MixingLength,
+    /// k-L model: k transported, eps = C_mu^(3/4) k^(3/2) / L_m.
+    OneEquation,
+    /// k and eps transported, nu_T = C_mu k^2 / eps.
+    KEpsilon,
+    /// Explicit algebraic (tensor) eddy viscosity on k and eps (Wallin & Johansson 2000, 2D).
+    Nonlinear,
 }
 
 impl ClosureKind {
+    pub const ALL: [ClosureKind; 6] = [
+        ClosureKind::Laminar,
+        ClosureKind::Constant,
+        ClosureKind::MixingLength,
+        ClosureKind::OneEquation,
+        ClosureKind::KEpsilon,
+        ClosureKind::Nonlinear,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             ClosureKind::Laminar => "laminar",
+            ClosureKind::Constant => "constant",
+            ClosureKind::MixingLength => "mixing-length",
+            ClosureKind::OneEquation => "one-equation",
+            ClosureKind::KEpsilon => "k-epsilon",
+            ClosureKind::Nonlinear => "nonlinear",
         }
+    }
+
+    /// Closures that transport k (and add the (2/3) rho k pressure).
+    pub fn has_k(self) -> bool {
+        matches!(self, ClosureKind::OneEquation | ClosureKind::KEpsilon | ClosureKind::Nonlinear)
+    }
+
+    /// Closures that transport eps.
+    pub fn has_eps(self) -> bool {
+        matches!(self, ClosureKind::KEpsilon | ClosureKind::Nonlinear)
+    }
+
+    /// GPU code (keep in sync with shaders/common/params.wgsl).
+    pub fn code(self) -> u32 {
+        self as u32
     }
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize, Default)]
+/// `[closure]`: the model and its constants; defaults from PHYSICS.md section 4.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Closure {
     #[serde(rename = "type", default)]
     pub kind: ClosureKind,
+    /// `constant`: the eddy viscosity (m^2/s).
+    #[serde(default = "d_nu_t")]
+    pub nu_t_m2_s: f64,
+    /// Mixing length (m); default the particle spacing dr.
+    #[serde(default)]
+    pub l_m_m: Option<f64>,
+    /// Production form of the k-models: "limited" (KPROD 2, default) or "plain" (nu_T S^2).
+    #[serde(default = "d_production")]
+    pub production: crate::closure::Production,
+    #[serde(default = "d_c_mu")]
+    pub c_mu: f64,
+    #[serde(default = "d_sigma_k")]
+    pub sigma_k: f64,
+    #[serde(default = "d_sigma_eps")]
+    pub sigma_eps: f64,
+    #[serde(default = "d_c_eps1")]
+    pub c_eps1: f64,
+    #[serde(default = "d_c_eps2")]
+    pub c_eps2: f64,
+    /// Non-linear model constants.
+    #[serde(default = "d_b0")]
+    pub b0: f64,
+    #[serde(default = "d_b1")]
+    pub b1: f64,
+    #[serde(default = "d_b3")]
+    pub b3: f64,
+    /// Initial k (m^2/s^2); default (0.002 c0)^2.
+    #[serde(default)]
+    pub k0_m2_s2: Option<f64>,
+    /// Initial eps (m^2/s^3); default from nu_T0 = C_mu k0^2/eps0 = 10 nu0 (k-epsilon, nonlinear).
+    #[serde(default)]
+    pub eps0_m2_s3: Option<f64>,
+}
+
+fn d_nu_t() -> f64 {
+    3.0e-4
+}
+fn d_production() -> crate::closure::Production {
+    crate::closure::Production::Limited
+}
+fn d_c_mu() -> f64 {
+    0.09
+}
+fn d_sigma_k() -> f64 {
+    1.0
+}
+fn d_sigma_eps() -> f64 {
+    1.3
+}
+fn d_c_eps1() -> f64 {
+    1.44
+}
+fn d_c_eps2() -> f64 {
+    1.92
+}
+fn d_b0() -> f64 {
+    0.8
+}
+fn d_b1() -> f64 {
+    4.0 / 9.0
+}
+fn d_b3() -> f64 {
+    8.0 / 15.0
+}
+
+impl Default for Closure {
+    fn default() -> Self {
+        toml::from_str("").expect("defaults")
+    }
+}
+
+impl Closure {
+    pub fn l_m(&self, dr: f64) -> f64 {
+        self.l_m_m.unwrap_or(dr)
+    }
+
+    pub fn k0(&self, c0: f64) -> f64 {
+        self.k0_m2_s2.unwrap_or((0.002 * c0) * (0.002 * c0))
+    }
+
+    /// eps0: given, else from eq. 9 (one-equation) or nu_T0 = 10 nu0 (k-epsilon, nonlinear).
+    pub fn eps0(&self, c0: f64, nu0: f64, dr: f64) -> f64 {
+        let k0 = self.k0(c0);
+        self.eps0_m2_s3.unwrap_or(match self.kind {
+            ClosureKind::OneEquation => self.c_mu.powf(0.75) * k0.powf(1.5) / self.l_m(dr),
+            _ => self.c_mu * k0 * k0 / (10.0 * nu0.max(1e-12)),
+        })
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -649,6 +776,34 @@ impl Case {
                     }
                 }
             }
+        }
+        let c = &self.closure;
+        for (key, v) in [
+            ("closure.nu_t_m2_s", c.nu_t_m2_s),
+            ("closure.c_mu", c.c_mu),
+            ("closure.sigma_k", c.sigma_k),
+            ("closure.sigma_eps", c.sigma_eps),
+            ("closure.c_eps1", c.c_eps1),
+            ("closure.c_eps2", c.c_eps2),
+            ("closure.b0", c.b0),
+            ("closure.b1", c.b1),
+            ("closure.b3", c.b3),
+        ] {
+            if !v.is_finite() || v < 0.0 || (v == 0.0 && key != "closure.nu_t_m2_s") {
+                return err(key, format!("must be a finite number > 0, got {v}"));
+            }
+        }
+        for (key, v) in
+            [("closure.l_m_m", c.l_m_m), ("closure.k0_m2_s2", c.k0_m2_s2), ("closure.eps0_m2_s3", c.eps0_m2_s3)]
+        {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return err(key, format!("must be a finite number > 0, got {v}"));
+                }
+            }
+        }
+        if c.c_eps2 <= 1.0 {
+            return err("closure.c_eps2", format!("must be > 1, got {}", c.c_eps2));
         }
         let o = &self.output;
         if let Some(dt) = o.interval_s {

@@ -6,6 +6,7 @@
 pub mod analysis;
 pub mod bench;
 pub mod case;
+pub mod closure;
 pub mod cpu;
 pub mod geometry;
 pub mod gpu;
@@ -40,6 +41,8 @@ pub enum RunError {
     OutputExists(PathBuf),
     #[error(transparent)]
     Gpu(#[from] gpu::context::GpuError),
+    #[error("the `{0}` closure runs on the CPU path only in this version; use --backend cpu")]
+    ClosureNotOnGpu(&'static str),
     #[error("the time step collapsed to 0 at t = {t:.6} s (step {step}) before the output time {t_out} s")]
     Stalled { t: f64, step: u64, t_out: f64 },
     #[error("non-finite {field} at step {step}, t = {t:.6} s (particle {particle}); last good snapshot written as {snapshot}")]
@@ -138,13 +141,15 @@ pub struct HostState {
     pub prm: SimParams,
     pub ps: geometry::Particles,
     pub grid: Grid,
+    /// Closure fields (nu_t, k, eps, production, stress_ratio, ...).
+    pub fields: Vec<(&'static str, Vec<f32>)>,
 }
 
 impl HostState {
     pub fn new(t: f64, prm: SimParams, ps: geometry::Particles) -> HostState {
         let mut grid = Grid::default();
         cpu::bin::bin(&prm, &ps.pos, &ps.kind, &mut grid);
-        HostState { t, prm, ps, grid }
+        HostState { t, prm, ps, grid, fields: vec![] }
     }
 }
 
@@ -161,6 +166,9 @@ impl Engine {
     pub fn new(case: &Case, backend: Backend) -> Result<Engine, RunError> {
         Ok(match backend {
             Backend::Cpu => Engine::Cpu(Box::new(CpuSolver::new(case))),
+            Backend::Gpu if case.closure.kind != case::ClosureKind::Laminar => {
+                return Err(RunError::ClosureNotOnGpu(case.closure.kind.name()));
+            }
             Backend::Gpu => Engine::Gpu(Box::new(GpuSolver::new(case)?)),
         })
     }
@@ -217,7 +225,9 @@ impl Engine {
     /// The current state on the host.
     pub fn host_state(&self) -> HostState {
         match self {
-            Engine::Cpu(c) => HostState { t: c.t, prm: c.prm, ps: c.ps.clone(), grid: c.grid.clone() },
+            Engine::Cpu(c) => {
+                HostState { t: c.t, prm: c.prm, ps: c.ps.clone(), grid: c.grid.clone(), fields: c.closure_fields() }
+            }
             Engine::Gpu(g) => HostState::new(g.state().t(), g.prm, g.download()),
         }
     }
@@ -343,7 +353,8 @@ fn run_loop(
         }
         let h = engine.host_state();
         let (surface, front) = surface_and_front(case, &h.prm, &h.grid, &h.ps);
-        let snap = Snapshot { index, t: h.t, prm: &h.prm, ps: &h.ps, surface: &surface, front, fields: vec![] };
+        let snap =
+            Snapshot { index, t: h.t, prm: &h.prm, ps: &h.ps, surface: &surface, front, fields: h.fields.clone() };
         let written: Result<(), RunError> =
             writers.iter_mut().try_for_each(|w| w.write(dir, &snap).map_err(io_err(dir)));
         if let Err(e) = written {

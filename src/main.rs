@@ -172,7 +172,7 @@ fn main() -> ExitCode {
                 }
                 Err(e) => {
                     let code = match e.downcast_ref::<remous::RunError>() {
-                        Some(remous::RunError::OutputExists(_)) => 2,
+                        Some(remous::RunError::OutputExists(_)) | Some(remous::RunError::ClosureNotOnGpu(_)) => 2,
                         _ => 1,
                     };
                     eprintln!("error: {e:#}");
@@ -192,5 +192,8 @@ fn info() {
     println!("kernels: {}", names(KernelKind::ALL.iter().map(|k| k.name()).collect()));
     println!("integrators: symplectic (default), symplectic-euler");
     println!("density diffusion: none (default), molteni, fourtakas");
-    println!("closures: {}", names(vec![ClosureKind::Laminar.name()]));
+    println!(
+        "closures: {} (GPU path: laminar only in this version)",
+        names(ClosureKind::ALL.iter().map(|c| c.name()).collect())
+    );
 }

@@ -243,7 +243,22 @@ fn neighbour_passes(src: &str, seed: u64) {
     let mut drho = vec![0f32; n];
     let mut acc = vec![[0f32; 2]; n];
     cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
-    cpu::forces::forces(&prm, &grid, &ps.pos, &uw, &ps.rho, &ps.p, &ps.mass, &ps.kind, &ps.two_sided, &right, &mut acc);
+    let mut ratio = vec![0f32; n];
+    cpu::forces::forces(
+        &prm,
+        &grid,
+        &ps.pos,
+        &uw,
+        &ps.rho,
+        &ps.p,
+        &ps.mass,
+        &ps.kind,
+        &ps.two_sided,
+        &right,
+        None,
+        &mut acc,
+        &mut ratio,
+    );
     let ad: Vec<[f32; 4]> = g.read_buffer(bind::AD);
     assert_close("density rate", &col(&ad, 2, n), &drho, 1e-5);
     assert_close("acceleration x", &col(&ad, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>(), 1e-5);

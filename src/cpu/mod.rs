@@ -2,6 +2,7 @@
 //! structure (a gather over the 3x3 cells around each particle), same f32 formulas.
 
 pub mod bin;
+pub mod closure;
 pub mod density_rate;
 pub mod dt_reduce;
 pub mod flag_out;
@@ -11,6 +12,8 @@ pub mod integrate;
 pub mod nan_check;
 pub mod periodic_wrap;
 pub mod time;
+pub mod turbulence;
+pub mod velocity_gradient;
 pub mod wall_extrapolation;
 
 mod solver;

@@ -1,16 +1,19 @@
 //! The CPU reference solver: runs the passes of one step in the order the GPU schedule will.
 
 use super::bin::bin;
+use super::closure::{closure, ClosureParams};
 use super::density_rate::density_rate;
 use super::dt_reduce::dt_step;
 use super::flag_out::flag_out;
-use super::forces::forces;
+use super::forces::{forces, Turbulence};
 use super::gate_motion::{gate_motion, GpuMotion};
 use super::integrate::{integrate_corrector, integrate_euler_position, integrate_euler_velocity, integrate_predictor};
 use super::periodic_wrap::periodic_wrap;
+use super::turbulence::{turbulence_diffusion, turbulence_update, wall_turbulence};
+use super::velocity_gradient::velocity_gradient;
 use super::wall_extrapolation::wall_extrapolation;
 use super::Grid;
-use crate::case::{Case, Integrator};
+use crate::case::{Case, ClosureKind, Integrator};
 use crate::geometry::{self, Particles, FLUID};
 use crate::params::SimParams;
 
@@ -35,6 +38,14 @@ pub struct CpuSolver {
     pub motions: Vec<GpuMotion>,
     vel_n: Vec<[f32; 2]>,
     rho_n: Vec<f32>,
+    /// The closure and its per-particle state: velocity gradient, (nu_iso, nu_anti, k, eps),
+    /// production, (D_k, D_eps), and the Reynolds-stress to pressure force ratio.
+    pub cp: ClosureParams,
+    pub grad: Vec<[f32; 4]>,
+    pub nu_k: Vec<[f32; 4]>,
+    pub production: Vec<f32>,
+    pub dturb: Vec<[f32; 2]>,
+    pub ratio: Vec<f32>,
 }
 
 impl CpuSolver {
@@ -65,7 +76,15 @@ impl CpuSolver {
             motions: geometry::moving_walls(case).iter().map(GpuMotion::from_case).collect(),
             vel_n: vec![],
             rho_n: vec![],
+            cp: ClosureParams::new(case),
+            grad: vec![[0.0; 4]; n],
+            nu_k: vec![[0.0; 4]; n],
+            production: vec![0.0; n],
+            dturb: vec![[0.0; 2]; n],
+            ratio: vec![0.0; n],
         };
+        let (k0, eps0) = if s.cp.kind.has_k() { (s.cp.k0, s.cp.eps0) } else { (0.0, 0.0) };
+        s.nu_k.iter_mut().for_each(|t| *t = [0.0, 0.0, k0, eps0]);
         s.move_walls(0.0);
         s.prepare(0.0);
         s
@@ -101,8 +120,49 @@ impl CpuSolver {
         );
     }
 
+    /// The closure passes at the current state: velocity gradient, eddy viscosity and production,
+    /// wall values, k and eps diffusion; and the viscous time-step limit that follows.
+    fn closure_passes(&mut self) {
+        if self.cp.kind == ClosureKind::Laminar {
+            return;
+        }
+        let ps = &self.ps;
+        velocity_gradient(&self.prm, &self.grid, &ps.pos, &self.uw, &ps.rho, &ps.mass, &ps.kind, &mut self.grad);
+        closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production);
+        wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k);
+        if self.cp.kind.has_k() {
+            turbulence_diffusion(
+                &self.prm,
+                &self.cp,
+                &self.grid,
+                &ps.pos,
+                &ps.rho,
+                &ps.mass,
+                &ps.kind,
+                &self.nu_k,
+                &mut self.dturb,
+            );
+        }
+        let nu_t = (0..ps.len())
+            .filter(|&i| ps.kind[i] == FLUID)
+            .map(|i| self.nu_k[i][0].abs() + self.nu_k[i][1].abs())
+            .fold(0f32, f32::max);
+        // the k and eps diffusivities are at most nu0 + nu_T / min(sigma)
+        let sigma = self.cp.sigma_k.min(self.cp.sigma_eps).min(1.0);
+        self.prm.nu_max = self.prm.nu0 + nu_t / sigma;
+    }
+
+    /// k and eps over the step just taken (rates of its start; the positivity-preserving update).
+    fn closure_update(&mut self, dt: f32) {
+        if self.cp.kind.has_k() {
+            turbulence_update(&self.cp, dt, &self.ps.kind, &self.production, &self.dturb, &mut self.nu_k);
+        }
+    }
+
     fn rates(&mut self, with_density: bool) {
         let ps = &self.ps;
+        let turb = (self.cp.kind != ClosureKind::Laminar)
+            .then_some(Turbulence { nu_k: &self.nu_k, k_term: self.cp.kind.has_k() });
         if with_density {
             density_rate(
                 &self.prm,
@@ -127,7 +187,9 @@ impl CpuSolver {
             &ps.kind,
             &ps.two_sided,
             &self.right,
+            turb,
             &mut self.acc,
+            &mut self.ratio,
         );
     }
 
@@ -137,9 +199,11 @@ impl CpuSolver {
         let t = self.t;
         match self.integrator {
             Integrator::SymplecticEuler => {
+                self.closure_passes();
                 self.rates(false);
                 let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind);
                 let dt = (dt as f64).min(dt_cap) as f32;
+                self.closure_update(dt);
                 let ps = &mut self.ps;
                 integrate_euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel);
                 density_rate(
@@ -166,9 +230,12 @@ impl CpuSolver {
                 self.finish(t + dt as f64)
             }
             Integrator::Symplectic => {
+                // the eddy viscosity of the step's start serves both evaluations
+                self.closure_passes();
                 self.rates(true);
                 let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind);
                 let dt = (dt as f64).min(dt_cap) as f32;
+                self.closure_update(dt);
                 self.vel_n.clone_from(&self.ps.vel);
                 self.rho_n.clone_from(&self.ps.rho);
                 {
@@ -217,6 +284,25 @@ impl CpuSolver {
         self.move_walls(t);
         self.prepare(t);
         dt
+    }
+
+    /// Per-particle closure fields for the outputs (empty for laminar).
+    pub fn closure_fields(&self) -> Vec<(&'static str, Vec<f32>)> {
+        if self.cp.kind == ClosureKind::Laminar {
+            return vec![];
+        }
+        let col = |c: usize| self.nu_k.iter().map(|t| t[c]).collect::<Vec<f32>>();
+        let mut v = vec![("nu_t", col(0))];
+        if self.cp.kind == ClosureKind::Nonlinear {
+            v.push(("nu_t_anti", col(1)));
+        }
+        if self.cp.kind.has_k() {
+            v.push(("k", col(2)));
+            v.push(("eps", col(3)));
+        }
+        v.push(("production", self.production.clone()));
+        v.push(("stress_ratio", self.ratio.clone()));
+        v
     }
 
     /// Host memory held by the solver's arrays (bytes).

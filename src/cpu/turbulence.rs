@@ -1,0 +1,103 @@
+//! k and eps beyond the closure formula: dummy walls carry the Shepard average of the fluid's
+//! (nu_iso, nu_anti, k, eps) (PHYSICS.md 4.1; no wall function yet), and the diffusion terms
+//! D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
+//! likewise D_eps with sigma_eps. The free surface gets no condition (the paper's choice).
+
+use super::Grid;
+use crate::cpu::closure::ClosureParams;
+use crate::geometry::{FLUID, WALL};
+use crate::params::SimParams;
+use rayon::prelude::*;
+
+/// Walls: Shepard average of the fluid's (nu_iso, nu_anti, k, eps); no fluid near: zeros with
+/// the floors for k and eps.
+pub fn wall_turbulence(prm: &SimParams, grid: &Grid, pos: &[[f32; 2]], kind: &[u32], nu_k: &mut [[f32; 4]]) {
+    let k = prm.kernel();
+    let src: &[[f32; 4]] = nu_k;
+    let out: Vec<Option<[f32; 4]>> = (0..pos.len())
+        .into_par_iter()
+        .map(|w| {
+            if kind[w] != WALL {
+                return None;
+            }
+            let (mut sw, mut s) = (0f32, [0f32; 4]);
+            grid.for_neighbours(prm, pos, w, |f, _, _, r2| {
+                if kind[f] == FLUID {
+                    let wf = k.w(r2.sqrt());
+                    sw += wf;
+                    for c in 0..4 {
+                        s[c] += wf * src[f][c];
+                    }
+                }
+            });
+            Some(if sw > 0.0 {
+                [s[0] / sw, s[1] / sw, s[2] / sw, s[3] / sw]
+            } else {
+                [0.0, 0.0, crate::closure::K_FLOOR, crate::closure::EPS_FLOOR]
+            })
+        })
+        .collect();
+    for (i, o) in out.into_iter().enumerate() {
+        if let Some(v) = o {
+            nu_k[i] = v;
+        }
+    }
+}
+
+/// (D_k, D_eps) of every fluid particle, over fluid and wall neighbours.
+#[allow(clippy::too_many_arguments)]
+pub fn turbulence_diffusion(
+    prm: &SimParams,
+    cp: &ClosureParams,
+    grid: &Grid,
+    pos: &[[f32; 2]],
+    rho: &[f32],
+    mass: &[f32],
+    kind: &[u32],
+    nu_k: &[[f32; 4]],
+    d: &mut [[f32; 2]],
+) {
+    d.par_iter_mut().enumerate().for_each(|(a, out)| {
+        *out = [0.0; 2];
+        if kind[a] != FLUID {
+            return;
+        }
+        let ta = nu_k[a];
+        let (mk_a, me_a) = (rho[a] * (prm.nu0 + ta[0] / cp.sigma_k), rho[a] * (prm.nu0 + ta[0] / cp.sigma_eps));
+        let (mut dk, mut de) = (0f32, 0f32);
+        let kern = prm.kernel();
+        grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
+            if b == a || !(kind[b] == FLUID || kind[b] == WALL) {
+                return;
+            }
+            let tb = nu_k[b];
+            let gf = kern.grad_factor(r2.sqrt());
+            let fab = gf * (dx * dx + dy * dy) / (r2 + prm.eta2);
+            let c = mass[b] / (rho[a] * rho[b]) * fab;
+            dk += c * (mk_a + rho[b] * (prm.nu0 + tb[0] / cp.sigma_k)) * (ta[2] - tb[2]);
+            de += c * (me_a + rho[b] * (prm.nu0 + tb[0] / cp.sigma_eps)) * (ta[3] - tb[3]);
+        });
+        *out = [dk, de];
+    });
+}
+
+/// Positivity-preserving update of k (and eps for the two-equation models) over dt.
+pub fn turbulence_update(
+    cp: &ClosureParams,
+    dt: f32,
+    kind: &[u32],
+    production: &[f32],
+    d: &[[f32; 2]],
+    nu_k: &mut [[f32; 4]],
+) {
+    nu_k.par_iter_mut().enumerate().for_each(|(a, t)| {
+        if kind[a] != FLUID {
+            return;
+        }
+        let (k, eps) = (t[2], t[3]);
+        t[2] = crate::closure::update_k(k, eps, production[a], d[a][0], dt);
+        if cp.kind.has_eps() {
+            t[3] = crate::closure::update_eps(k, eps, production[a], d[a][1], dt, cp.c_eps1, cp.c_eps2);
+        }
+    });
+}

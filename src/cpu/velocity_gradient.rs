@@ -1,0 +1,46 @@
+//! Velocity gradient (PHYSICS.md section 4, the paper's eq. 5, SPARTACUS gradvit.f), over fluid
+//! and wall neighbours (walls with their no-slip velocity u_w):
+//! (G_a)_ij = du_i/dx_j = -(1/rho_a) sum_b m_b (u_a - u_b)_i (grad_a w_ab)_j.
+//! CPU pass of the closures; its shader comes with the closures on the GPU (a later issue).
+
+use super::Grid;
+use crate::geometry::{FLUID, WALL};
+use crate::params::SimParams;
+use rayon::prelude::*;
+
+/// [G11, G12, G21, G22] of every fluid particle (zeros elsewhere).
+#[allow(clippy::too_many_arguments)]
+pub fn velocity_gradient(
+    prm: &SimParams,
+    grid: &Grid,
+    pos: &[[f32; 2]],
+    uw: &[[f32; 2]],
+    rho: &[f32],
+    mass: &[f32],
+    kind: &[u32],
+    grad: &mut [[f32; 4]],
+) {
+    let k = prm.kernel();
+    grad.par_iter_mut().enumerate().for_each(|(a, out)| {
+        *out = [0.0; 4];
+        if kind[a] != FLUID {
+            return;
+        }
+        let ua = uw[a];
+        let mut g = [0f32; 4];
+        grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
+            if b == a || !(kind[b] == FLUID || kind[b] == WALL) {
+                return;
+            }
+            let gf = k.grad_factor(r2.sqrt());
+            let (gx, gy) = (gf * dx, gf * dy);
+            let (du, dv) = (ua[0] - uw[b][0], ua[1] - uw[b][1]);
+            g[0] += mass[b] * du * gx;
+            g[1] += mass[b] * du * gy;
+            g[2] += mass[b] * dv * gx;
+            g[3] += mass[b] * dv * gy;
+        });
+        let inv = -1.0 / rho[a];
+        *out = [g[0] * inv, g[1] * inv, g[2] * inv, g[3] * inv];
+    });
+}
