@@ -17,6 +17,8 @@ pub struct BenchRow {
     pub ms_per_step: f64,
     pub particle_steps_per_second: f64,
     pub bytes_per_particle: f64,
+    /// ms per step relative to the laminar row of the same backend in the same table.
+    pub cost_vs_laminar: Option<f64>,
     /// (pass, ms per step) from timestamp queries on the GPU; empty where not measured.
     pub passes: Vec<(String, f64)>,
 }
@@ -64,8 +66,18 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
         ms_per_step: ms,
         particle_steps_per_second: n as f64 / (ms * 1e-3),
         bytes_per_particle: bytes,
+        cost_vs_laminar: None,
         passes,
     })
+}
+
+/// Fill in each row's cost relative to the laminar row of its backend.
+pub fn relate_to_laminar(rows: &mut [BenchRow]) {
+    let base: Vec<(Backend, f64)> =
+        rows.iter().filter(|r| r.closure == "laminar").map(|r| (r.backend, r.ms_per_step)).collect();
+    for r in rows.iter_mut() {
+        r.cost_vs_laminar = base.iter().find(|b| b.0 == r.backend).map(|b| r.ms_per_step / b.1);
+    }
 }
 
 /// The table `remous bench` prints.
@@ -74,19 +86,28 @@ pub fn table(rows: &[BenchRow]) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "{:<8} {:<12} {:<14} {:<17} {:>10} {:>11} {:>16} {:>10}",
-        "backend", "closure", "kernel", "integrator", "particles", "ms/step", "particle-steps/s", "B/particle"
+        "{:<8} {:<14} {:<12} {:<17} {:>10} {:>10} {:>9} {:>16} {:>10}",
+        "backend",
+        "closure",
+        "kernel",
+        "integrator",
+        "particles",
+        "ms/step",
+        "x laminar",
+        "particle-steps/s",
+        "B/particle"
     );
     for r in rows {
         let _ = writeln!(
             o,
-            "{:<8} {:<12} {:<14} {:<17} {:>10} {:>11.3} {:>16.3e} {:>10.0}",
+            "{:<8} {:<14} {:<12} {:<17} {:>10} {:>10.3} {:>9} {:>16.3e} {:>10.0}",
             format!("{:?}", r.backend).to_lowercase(),
             r.closure,
             r.kernel,
             r.integrator,
             r.particles,
             r.ms_per_step,
+            r.cost_vs_laminar.map_or("-".to_string(), |c| format!("{c:.2}")),
             r.particle_steps_per_second,
             r.bytes_per_particle
         );

@@ -79,6 +79,9 @@ struct BenchArgs {
     /// Untimed steps first.
     #[arg(long, default_value_t = 20)]
     warmup: u64,
+    /// Closures to time, one row each: names comma-separated, or `all` (overrides --closure).
+    #[arg(long, value_name = "LIST")]
+    closures: Option<String>,
     /// Also write the figures as JSON (a list of objects).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
@@ -112,19 +115,49 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            let mut rows = vec![];
-            for b in &a.backend {
-                match remous::bench::bench(&case, *b, a.steps, a.warmup) {
-                    Ok(r) => rows.push(r),
-                    Err(e) => {
-                        eprintln!("error: {e}");
-                        return ExitCode::from(1);
+            let closures: Vec<ClosureKind> = match a.closures.as_deref() {
+                None => vec![case.closure.kind],
+                Some("all") => ClosureKind::ALL.to_vec(),
+                Some(list) => {
+                    let mut v = vec![];
+                    for name in list.split(',') {
+                        match <ClosureKind as clap::ValueEnum>::from_str(name.trim(), false) {
+                            Ok(c) => v.push(c),
+                            Err(_) => {
+                                let valid: Vec<&str> = ClosureKind::ALL.iter().map(|c| c.name()).collect();
+                                eprintln!("error: unknown closure `{name}`; valid: all, {}", valid.join(", "));
+                                return ExitCode::from(2);
+                            }
+                        }
+                    }
+                    v
+                }
+            };
+            let mut rows: Vec<remous::bench::BenchRow> = vec![];
+            for &c in &closures {
+                let mut cc = case.clone();
+                cc.closure.kind = c;
+                for b in &a.backend {
+                    match remous::bench::bench(&cc, *b, a.steps, a.warmup) {
+                        Ok(r) => rows.push(r),
+                        Err(remous::RunError::ClosureNotOnGpu(name)) => {
+                            eprintln!("note: no GPU row for `{name}` (CPU path only in this version)")
+                        }
+                        Err(e) => {
+                            eprintln!("error: {e}");
+                            return ExitCode::from(1);
+                        }
                     }
                 }
             }
+            remous::bench::relate_to_laminar(&mut rows);
             println!("{} (dr = {} m):", case.case.name, case.numerics.dr_m);
+            let mut seen = vec![];
             for r in &rows {
-                println!("  {:?}: {}", r.backend, r.adapter);
+                if !seen.contains(&r.backend) {
+                    println!("  {:?}: {}", r.backend, r.adapter);
+                    seen.push(r.backend);
+                }
             }
             print!("{}", remous::bench::table(&rows));
             if let Some(path) = &a.json {

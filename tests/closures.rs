@@ -130,3 +130,85 @@ fn nonlinear_cubic_root_matches_a_direct_solve() {
         assert!(((pp as f64) - direct).abs() <= 1e-5 * direct.max(1.0), "x {x} y {y}: cubic {pp}, direct {direct}");
     }
 }
+
+/// Mixing length on a linear shear field u = (gamma y, 0) in a periodic channel: at interior
+/// particles (beyond one kernel support from the plates) nu_T = L_m^2 S with S the SPH
+/// gradient's shear, which is gamma times the lattice's first moment |M_yy| (0.99674 for the
+/// quartic at h = 1.3 dr, see tests/kernels.rs): checked to 1e-5 against that product.
+#[test]
+fn mixing_length_on_a_linear_shear_field() {
+    use remous::case::{Case, Overrides};
+    use remous::cpu::CpuSolver;
+    use remous::geometry::FLUID;
+    let src = r#"
+[case]
+version = 1
+name = "shear"
+t_end_s = 1.0
+[domain]
+min_m = [0.0, -0.05]
+max_m = [0.4, 0.45]
+periodic_x = true
+[fluid]
+c0_m_s = 10.0
+gravity_m_s2 = [0.0, 0.0]
+[numerics]
+dr_m = 0.01
+[closure]
+type = "mixing-length"
+l_m_m = 0.02
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.4, 0.4]
+hydrostatic = false
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [0.4, 0.4]
+faces = ["bottom", "top"]
+"#;
+    let case = Case::parse(src, "shear.toml", &Overrides::default()).unwrap();
+    let gamma = 2.0f32;
+    let mut s = CpuSolver::new(&case);
+    for i in 0..s.ps.len() {
+        s.ps.vel[i] = [gamma * s.ps.pos[i][1], 0.0];
+    }
+    s.prepare(0.0);
+    // the lattice's first moment M_yy = sum_b V_b (y_a - y_b) d/dy w_ab, at a lattice site
+    let k = s.prm.kernel();
+    let dr = case.numerics.dr_m as f32;
+    let mut m_yy = 0f32;
+    for j in -4..=4 {
+        for i in -4..=4 {
+            let (dx, dy) = (-(i as f32) * dr, -(j as f32) * dr);
+            let r = (dx * dx + dy * dy).sqrt();
+            m_yy += dr * dr * dy * k.grad_factor(r) * dy;
+        }
+    }
+    remous::cpu::velocity_gradient::velocity_gradient(
+        &s.prm,
+        &s.grid,
+        &s.ps.pos,
+        &s.uw,
+        &s.ps.rho,
+        &s.ps.mass,
+        &s.ps.kind,
+        &mut s.grad,
+    );
+    remous::cpu::closure::closure(&s.cp, &s.grad, &s.ps.kind, &mut s.nu_k, &mut s.production);
+    let l = 0.02f32;
+    let r = s.prm.radius;
+    let mut n = 0;
+    for i in 0..s.ps.len() {
+        let y = s.ps.pos[i][1];
+        if s.ps.kind[i] != FLUID || y < r || y > 0.4 - r {
+            continue;
+        }
+        let want = l * l * gamma * m_yy.abs();
+        let got = s.nu_k[i][0];
+        assert!((got - want).abs() <= 1e-5 * want, "particle {i} at y = {y}: nu_T = {got}, want {want}");
+        n += 1;
+    }
+    println!("mixing length: |M_yy| = {}, {n} interior particles with nu_T = L^2 gamma |M_yy|", m_yy.abs());
+    assert!(n > 500);
+}

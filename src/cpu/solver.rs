@@ -127,7 +127,9 @@ impl CpuSolver {
             return;
         }
         let ps = &self.ps;
-        velocity_gradient(&self.prm, &self.grid, &ps.pos, &self.uw, &ps.rho, &ps.mass, &ps.kind, &mut self.grad);
+        if self.cp.kind != ClosureKind::Constant {
+            velocity_gradient(&self.prm, &self.grid, &ps.pos, &self.uw, &ps.rho, &ps.mass, &ps.kind, &mut self.grad);
+        }
         closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production);
         wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k);
         if self.cp.kind.has_k() {
@@ -310,7 +312,12 @@ impl CpuSolver {
         let ps = &self.ps;
         let per = ps.len() * (8 + 8 + 4 + 4 + 4 + 4 + 4 + 8 + 4) + self.uw.len() * 8 + self.right.len() * 16;
         let more = self.acc.len() * 8 + self.drho.len() * 4 + self.vel_n.len() * 8 + self.rho_n.len() * 4;
-        per + more + 4 * (self.grid.cell.len() + self.grid.start.len() + self.grid.sorted.len())
+        let closure = self.grad.len() * 16
+            + self.nu_k.len() * 16
+            + self.production.len() * 4
+            + self.dturb.len() * 8
+            + self.ratio.len() * 4;
+        per + more + closure + 4 * (self.grid.cell.len() + self.grid.start.len() + self.grid.sorted.len())
     }
 
     /// Advance to time t exactly (the last step is shortened to land on it).
