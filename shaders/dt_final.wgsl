@@ -1,8 +1,10 @@
 // Second stage: reduce the partials and set dt = min(C h/(c0+|u|), 0.25 sqrt(h/|a|),
-// 0.125 h^2/nu, dt_max), capped to land on t_out (0 once t_out is reached).
+// 0.125 h^2/nu, dt_max), capped to land on t_out (0 once t_out is reached); nu is the larger of
+// nu_max and nu0 + max eddy viscosity / min(sigma_k, sigma_eps, 1).
 // Twin: src/cpu/dt_reduce.rs dt_final
 #include "common/params.wgsl"
 #include "common/state.wgsl"
+#include "common/closure.wgsl"
 
 struct ReduceParams {
     n_partial: u32,
@@ -15,25 +17,31 @@ struct ReduceParams {
 @group(0) @binding(1) var<storage, read_write> st: State;
 @group(0) @binding(14) var<storage, read> partial: array<vec4<f32>>;
 @group(0) @binding(18) var<uniform> rp: ReduceParams;
+@group(0) @binding(22) var<uniform> cp: ClosureP;
 
 var<workgroup> bu: array<f32, 256>;
 var<workgroup> ba: array<f32, 256>;
+var<workgroup> bn: array<f32, 256>;
 
 @compute @workgroup_size(256)
 fn main(@builtin(local_invocation_index) lid: u32) {
     var u2 = 0.0;
     var a2 = 0.0;
+    var nt = 0.0;
     for (var i = lid; i < rp.n_partial; i = i + 256u) {
         u2 = max(u2, partial[i].x);
         a2 = max(a2, partial[i].y);
+        nt = max(nt, partial[i].z);
     }
     bu[lid] = u2;
     ba[lid] = a2;
+    bn[lid] = nt;
     workgroupBarrier();
     for (var off = 128u; off > 0u; off = off / 2u) {
         if (lid < off) {
             bu[lid] = max(bu[lid], bu[lid + off]);
             ba[lid] = max(ba[lid], ba[lid + off]);
+            bn[lid] = max(bn[lid], bn[lid + off]);
         }
         workgroupBarrier();
     }
@@ -44,8 +52,9 @@ fn main(@builtin(local_invocation_index) lid: u32) {
         if (amax > 0.0) {
             dt = min(dt, 0.25 * sqrt(prm.h / amax));
         }
-        if (prm.nu_max > 0.0) {
-            dt = min(dt, 0.125 * prm.h * prm.h / prm.nu_max);
+        let nu = max(prm.nu_max, prm.nu0 + bn[0] / min(min(cp.sigma_k, cp.sigma_eps), 1.0));
+        if (nu > 0.0) {
+            dt = min(dt, 0.125 * prm.h * prm.h / nu);
         }
         dt = min(dt, prm.dt_max);
         let remaining = (st.t_out - st.t_hi) - st.t_lo;

@@ -1,5 +1,5 @@
-// First stage of the time-step reduction: each workgroup's max |u|^2 and |a|^2 over fluid
-// particles (grid-stride loop). Twin: src/cpu/dt_reduce.rs dt_reduce
+// First stage of the time-step reduction: each workgroup's max |u|^2, |a|^2 and eddy
+// viscosity |nu_iso| + |nu_anti| over fluid particles (grid-stride loop). Twin: src/cpu/dt_reduce.rs dt_reduce
 #include "common/params.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
@@ -7,15 +7,18 @@
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read> ad: array<vec4<f32>>;
 @group(0) @binding(14) var<storage, read_write> partial: array<vec4<f32>>;
+@group(0) @binding(20) var<storage, read> nu_k: array<vec4<f32>>;
 
 var<workgroup> bu: array<f32, 256>;
 var<workgroup> ba: array<f32, 256>;
+var<workgroup> bn: array<f32, 256>;
 
 @compute @workgroup_size(256)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     var u2 = 0.0;
     var a2 = 0.0;
+    var nt = 0.0;
     let stride = nwg.x * 256u;
     for (var i = wg.x * 256u + lid; i < prm.n_particles; i = i + stride) {
         if (kind_of(rpm[i].w) == FLUID) {
@@ -23,19 +26,23 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             let a = ad[i].xy;
             u2 = max(u2, dot(u, u));
             a2 = max(a2, dot(a, a));
+            let t = nu_k[i];
+            nt = max(nt, abs(t.x) + abs(t.y));
         }
     }
     bu[lid] = u2;
     ba[lid] = a2;
+    bn[lid] = nt;
     workgroupBarrier();
     for (var off = 128u; off > 0u; off = off / 2u) {
         if (lid < off) {
             bu[lid] = max(bu[lid], bu[lid + off]);
             ba[lid] = max(ba[lid], ba[lid + off]);
+            bn[lid] = max(bn[lid], bn[lid + off]);
         }
         workgroupBarrier();
     }
     if (lid == 0u) {
-        partial[wg.x] = vec4<f32>(bu[0], ba[0], 0.0, 0.0);
+        partial[wg.x] = vec4<f32>(bu[0], ba[0], bn[0], 0.0);
     }
 }

@@ -1,5 +1,7 @@
-// Momentum: gravity, pressure and Morris viscous terms; a fluid particle right of a two-sided
-// wall particle takes that particle's right-side (p, rho, u_w). Twin: src/cpu/forces.rs
+// Momentum: gravity, pressure and Morris viscous terms; with a closure the eddy viscosity
+// (nu_iso I + nu_anti J, J = [[0, 1], [-1, 0]]), the (2/3) rho k term of the k-models, and the
+// ratio |F_turbulent| / |F_pressure| in ad.w. A fluid particle right of a two-sided wall
+// particle takes that particle's right-side (p, rho, u_w). Twin: src/cpu/forces.rs
 #include "common/params.wgsl"
 #include "common/kernel.wgsl"
 
@@ -11,6 +13,7 @@
 @group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
+@group(0) @binding(20) var<storage, read> nu_k: array<vec4<f32>>;
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -24,6 +27,16 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
         ad[a] = vec4<f32>(0.0, 0.0, ad[a].z, 0.0);
         return;
     }
+    let turb = prm.closure != 0u;
+    let k_term = prm.closure >= 3u;
+    var ta = vec4<f32>(0.0);
+    if (turb) {
+        ta = nu_k[a];
+    }
+    var tx = 0.0;
+    var ty = 0.0;
+    var px = 0.0;
+    var py = 0.0;
     let pa = pv[a];
     let ua = uw[a].xy;
     let ra = ra4.x;
@@ -68,11 +81,36 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     let pt = rb4.z * (pra + pb / (rb * rb));
                     let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
                     let vis = rb4.z * (mua + rb * prm.nu0) / (ra * rb) * fab;
-                    ax += -pt * gx + vis * (ua.x - ub.x);
-                    ay += -pt * gy + vis * (ua.y - ub.y);
+                    let ux = ua.x - ub.x;
+                    let uy = ua.y - ub.y;
+                    ax += -pt * gx + vis * ux;
+                    ay += -pt * gy + vis * uy;
+                    if (turb) {
+                        let tb = nu_k[b];
+                        let cc = rb4.z / (ra * rb) * fab;
+                        let iso = cc * (ra * ta.x + rb * tb.x);
+                        let anti = cc * (ra * ta.y + rb * tb.y);
+                        var fx = iso * ux + anti * uy;
+                        var fy = iso * uy - anti * ux;
+                        if (k_term) {
+                            let kt = rb4.z * (2.0 / 3.0) * (ta.z / ra + tb.z / rb);
+                            fx -= kt * gx;
+                            fy -= kt * gy;
+                        }
+                        tx += fx;
+                        ty += fy;
+                        px -= pt * gx;
+                        py -= pt * gy;
+                    }
                 }
             }
         }
     }
-    ad[a] = vec4<f32>(ax, ay, ad[a].z, 0.0);
+    var ratio = 0.0;
+    if (turb) {
+        ax += tx;
+        ay += ty;
+        ratio = sqrt(tx * tx + ty * ty) / max(sqrt(px * px + py * py), 1e-30);
+    }
+    ad[a] = vec4<f32>(ax, ay, ad[a].z, ratio);
 }

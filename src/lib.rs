@@ -41,8 +41,6 @@ pub enum RunError {
     OutputExists(PathBuf),
     #[error(transparent)]
     Gpu(#[from] gpu::context::GpuError),
-    #[error("the `{0}` closure runs on the CPU path only in this version; use --backend cpu")]
-    ClosureNotOnGpu(&'static str),
     #[error("the time step collapsed to 0 at t = {t:.6} s (step {step}) before the output time {t_out} s")]
     Stalled { t: f64, step: u64, t_out: f64 },
     #[error("non-finite {field} at step {step}, t = {t:.6} s (particle {particle}); last good snapshot written as {snapshot}")]
@@ -166,9 +164,6 @@ impl Engine {
     pub fn new(case: &Case, backend: Backend) -> Result<Engine, RunError> {
         Ok(match backend {
             Backend::Cpu => Engine::Cpu(Box::new(CpuSolver::new(case))),
-            Backend::Gpu if case.closure.kind != case::ClosureKind::Laminar => {
-                return Err(RunError::ClosureNotOnGpu(case.closure.kind.name()));
-            }
             Backend::Gpu => Engine::Gpu(Box::new(GpuSolver::new(case)?)),
         })
     }
@@ -228,7 +223,11 @@ impl Engine {
             Engine::Cpu(c) => {
                 HostState { t: c.t, prm: c.prm, ps: c.ps.clone(), grid: c.grid.clone(), fields: c.closure_fields() }
             }
-            Engine::Gpu(g) => HostState::new(g.state().t(), g.prm, g.download()),
+            Engine::Gpu(g) => {
+                let mut h = HostState::new(g.state().t(), g.prm, g.download());
+                h.fields = g.closure_fields();
+                h
+            }
         }
     }
 }

@@ -140,9 +140,6 @@ fn main() -> ExitCode {
                 for b in &a.backend {
                     match remous::bench::bench(&cc, *b, a.steps, a.warmup) {
                         Ok(r) => rows.push(r),
-                        Err(remous::RunError::ClosureNotOnGpu(name)) => {
-                            eprintln!("note: no GPU row for `{name}` (CPU path only in this version)")
-                        }
                         Err(e) => {
                             eprintln!("error: {e}");
                             return ExitCode::from(1);
@@ -205,7 +202,7 @@ fn main() -> ExitCode {
                 }
                 Err(e) => {
                     let code = match e.downcast_ref::<remous::RunError>() {
-                        Some(remous::RunError::OutputExists(_)) | Some(remous::RunError::ClosureNotOnGpu(_)) => 2,
+                        Some(remous::RunError::OutputExists(_)) => 2,
                         _ => 1,
                     };
                     eprintln!("error: {e:#}");
@@ -225,8 +222,5 @@ fn info() {
     println!("kernels: {}", names(KernelKind::ALL.iter().map(|k| k.name()).collect()));
     println!("integrators: symplectic (default), symplectic-euler");
     println!("density diffusion: none (default), molteni, fourtakas");
-    println!(
-        "closures: {} (GPU path: laminar only in this version)",
-        names(ClosureKind::ALL.iter().map(|c| c.name()).collect())
-    );
+    println!("closures: {}", names(ClosureKind::ALL.iter().map(|c| c.name()).collect()));
 }

@@ -51,7 +51,8 @@ pub struct SimParams {
     /// Largest total kinematic viscosity (viscous time-step limit).
     pub nu_max: f32,
     pub n_cells: u32,
-    pub _pad: u32,
+    /// ClosureKind::code().
+    pub closure: u32,
 }
 
 impl SimParams {
@@ -103,7 +104,7 @@ impl SimParams {
             n_bodies: case.wall.iter().filter(|w| w.motion.is_some()).count() as u32,
             nu_max: f.nu0_m2_s as f32,
             n_cells: (ncx * ncy) as u32,
-            _pad: 0,
+            closure: case.closure.kind.code(),
         }
     }
 

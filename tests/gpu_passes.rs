@@ -122,8 +122,14 @@ fn random_state(src: &str, seed: u64) -> (Case, SimParams, Particles, Vec<GpuMot
     (case, prm, ps, motions)
 }
 
+/// Laminar closure constants (the closure passes are tested in tests/gpu_closures.rs).
+fn laminar() -> remous::cpu::closure::ClosureParams {
+    let case = Case::parse(TANK, "t.toml", &Overrides::default()).unwrap();
+    remous::cpu::closure::ClosureParams::new(&case)
+}
+
 fn solver(ctx: GpuContext, prm: SimParams, ps: &Particles, motions: &[GpuMotion]) -> GpuSolver {
-    GpuSolver::with_context(ctx, prm, ps, motions, Integrator::Symplectic).unwrap()
+    GpuSolver::with_context(ctx, prm, ps, motions, Integrator::Symplectic, laminar()).unwrap()
 }
 
 /// max |g - c| / max |c| over a field.
@@ -270,9 +276,10 @@ fn neighbour_passes(src: &str, seed: u64) {
     let st = g.state();
     let (dt, umax, amax) = cpu::dt_reduce::dt_final(
         &prm,
-        &[cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind)],
+        &[cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind, &vec![[0.0; 4]; n])],
         st.t_out - st.t_hi - st.t_lo,
         st.t_out,
+        1.0,
     );
     assert_close("dt", &[st.dt], &[dt], 1e-5);
     assert_close("max |u|", &[st.umax], &[umax], 1e-6);
@@ -385,7 +392,7 @@ fn a_run_too_large_for_the_adapter_is_refused_with_the_count_that_fits() {
     let (_, prm, ps, motions) = random_state(TANK, 1);
     // pretend the adapter allows 16 KiB per storage binding: 1024 vec4 particles
     ctx.limits.max_storage_buffer_binding_size = 16 * 1024;
-    let err = match GpuSolver::with_context(ctx, prm, &ps, &motions, Integrator::Symplectic) {
+    let err = match GpuSolver::with_context(ctx, prm, &ps, &motions, Integrator::Symplectic, laminar()) {
         Ok(_) => panic!("a too-large run started"),
         Err(e) => e.to_string(),
     };

@@ -22,7 +22,23 @@ fn janosi_d38_gpu_follows_the_cpu_path() {
     if !gpu_available() {
         return;
     }
-    let ov = Overrides { dr_m: Some(0.005), ..Default::default() };
+    compare_paths(Overrides { dr_m: Some(0.005), ..Default::default() });
+}
+
+/// The same with the non-linear closure (k, eps and the tensor eddy viscosity), at 8 mm.
+#[test]
+fn janosi_d38_nonlinear_closure_gpu_follows_the_cpu_path() {
+    if !gpu_available() {
+        return;
+    }
+    compare_paths(Overrides {
+        dr_m: Some(0.008),
+        closure: Some(remous::case::ClosureKind::Nonlinear),
+        ..Default::default()
+    });
+}
+
+fn compare_paths(ov: Overrides) {
     let case = common::load("janosi_d38", ov);
     let dr = case.numerics.dr_m;
     let mut runs = vec![];
@@ -35,6 +51,11 @@ fn janosi_d38_gpu_follows_the_cpu_path() {
             let (_, front) = remous::surface_and_front(&case, &h.prm, &h.grid, &h.ps);
             let (ek, ep, m) = analysis::energy(&h.prm, &h.ps);
             rows.push((h.t, front.unwrap(), ek, ep, m));
+            if case.closure.kind.has_k() {
+                let k = &h.fields.iter().find(|f| f.0 == "k").expect("k field").1;
+                let fluid = (0..h.ps.len()).filter(|&i| h.ps.kind[i] == remous::geometry::FLUID);
+                assert!(fluid.clone().all(|i| k[i] > 0.0 && k[i].is_finite()), "k > 0 on {backend:?}");
+            }
         }
         runs.push(rows);
     }

@@ -29,7 +29,9 @@ struct Params {
     n_bodies: u32,
     nu_max: f32,
     n_cells: u32,
-    _pad: u32,
+    // ClosureKind code: 0 laminar, 1 constant, 2 mixing-length, 3 one-equation, 4 k-epsilon,
+    // 5 nonlinear
+    closure: u32,
 }
 
 // Prescribed motion of a moving wall (closed form; t_stop precomputed on the host).

@@ -6,6 +6,28 @@ use crate::closure::{self, invariants, nonlinear::Constants, ClosureOut, Product
 use crate::geometry::FLUID;
 use rayon::prelude::*;
 
+/// The closure constants as the shaders get them. Keep in sync with shaders/common/closure.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GpuClosure {
+    pub kind: u32,
+    pub nu_t: f32,
+    pub l_m: f32,
+    pub c_mu: f32,
+    pub sigma_k: f32,
+    pub sigma_eps: f32,
+    pub c_eps1: f32,
+    pub c_eps2: f32,
+    pub production: u32,
+    pub b0: f32,
+    pub b1: f32,
+    pub b3: f32,
+    pub k0: f32,
+    pub eps0: f32,
+    pub _p0: u32,
+    pub _p1: u32,
+}
+
 /// A closure with its constants, in f32.
 #[derive(Clone, Copy, Debug)]
 pub struct ClosureParams {
@@ -43,6 +65,36 @@ impl ClosureParams {
         }
     }
 
+    pub fn gpu(&self) -> GpuClosure {
+        GpuClosure {
+            kind: self.kind.code(),
+            nu_t: self.nu_t,
+            l_m: self.l_m,
+            c_mu: self.c_mu,
+            sigma_k: self.sigma_k,
+            sigma_eps: self.sigma_eps,
+            c_eps1: self.c_eps1,
+            c_eps2: self.c_eps2,
+            production: match self.production {
+                Production::Plain => 0,
+                Production::Limited => 1,
+            },
+            b0: self.nonlinear.b0,
+            b1: self.nonlinear.b1,
+            b3: self.nonlinear.b3,
+            k0: self.k0,
+            eps0: self.eps0,
+            _p0: 0,
+            _p1: 0,
+        }
+    }
+
+    /// The smallest of sigma_k, sigma_eps and 1: the k and eps diffusivities are at most
+    /// nu0 + nu_T / sigma_min (the viscous time-step limit).
+    pub fn sigma_min(&self) -> f32 {
+        self.sigma_k.min(self.sigma_eps).min(1.0)
+    }
+
     /// The model for one particle.
     pub fn eval(&self, g: [f32; 4], k: f32, eps: f32) -> ClosureOut {
         let inv = invariants(g);
@@ -60,8 +112,75 @@ impl ClosureParams {
 }
 
 /// Per fluid particle: nu_k = (nu_iso, nu_anti, k, eps) and the production; eps is the model's
-/// (algebraic for one-equation, transported otherwise).
+/// (algebraic for one-equation, transported otherwise). Dispatches to the pass of the model.
 pub fn closure(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut [[f32; 4]], production: &mut [f32]) {
+    match cp.kind {
+        ClosureKind::Laminar => {}
+        ClosureKind::Constant => closure_constant(cp, grad, kind, nu_k, production),
+        ClosureKind::MixingLength => closure_mixing_length(cp, grad, kind, nu_k, production),
+        ClosureKind::OneEquation => closure_one_equation(cp, grad, kind, nu_k, production),
+        ClosureKind::KEpsilon => closure_k_epsilon(cp, grad, kind, nu_k, production),
+        ClosureKind::Nonlinear => closure_nonlinear(cp, grad, kind, nu_k, production),
+    }
+}
+
+/// Twin of shaders/closure_constant.wgsl.
+pub fn closure_constant(
+    cp: &ClosureParams,
+    grad: &[[f32; 4]],
+    kind: &[u32],
+    nu_k: &mut [[f32; 4]],
+    production: &mut [f32],
+) {
+    closure_pass(cp, grad, kind, nu_k, production)
+}
+
+/// Twin of shaders/closure_mixing_length.wgsl.
+pub fn closure_mixing_length(
+    cp: &ClosureParams,
+    grad: &[[f32; 4]],
+    kind: &[u32],
+    nu_k: &mut [[f32; 4]],
+    production: &mut [f32],
+) {
+    closure_pass(cp, grad, kind, nu_k, production)
+}
+
+/// Twin of shaders/closure_one_equation.wgsl.
+pub fn closure_one_equation(
+    cp: &ClosureParams,
+    grad: &[[f32; 4]],
+    kind: &[u32],
+    nu_k: &mut [[f32; 4]],
+    production: &mut [f32],
+) {
+    closure_pass(cp, grad, kind, nu_k, production)
+}
+
+/// Twin of shaders/closure_k_epsilon.wgsl.
+pub fn closure_k_epsilon(
+    cp: &ClosureParams,
+    grad: &[[f32; 4]],
+    kind: &[u32],
+    nu_k: &mut [[f32; 4]],
+    production: &mut [f32],
+) {
+    closure_pass(cp, grad, kind, nu_k, production)
+}
+
+/// Twin of shaders/closure_nonlinear.wgsl.
+pub fn closure_nonlinear(
+    cp: &ClosureParams,
+    grad: &[[f32; 4]],
+    kind: &[u32],
+    nu_k: &mut [[f32; 4]],
+    production: &mut [f32],
+) {
+    closure_pass(cp, grad, kind, nu_k, production)
+}
+
+/// The loop every closure pass shares: the model of `cp.kind` at each fluid particle.
+fn closure_pass(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut [[f32; 4]], production: &mut [f32]) {
     nu_k.par_iter_mut().zip(production.par_iter_mut()).enumerate().for_each(|(a, (t, p))| {
         if kind[a] != FLUID {
             return;

@@ -121,7 +121,7 @@ impl CpuSolver {
     }
 
     /// The closure passes at the current state: velocity gradient, eddy viscosity and production,
-    /// wall values, k and eps diffusion; and the viscous time-step limit that follows.
+    /// wall values, k and eps diffusion.
     fn closure_passes(&mut self) {
         if self.cp.kind == ClosureKind::Laminar {
             return;
@@ -145,13 +145,6 @@ impl CpuSolver {
                 &mut self.dturb,
             );
         }
-        let nu_t = (0..ps.len())
-            .filter(|&i| ps.kind[i] == FLUID)
-            .map(|i| self.nu_k[i][0].abs() + self.nu_k[i][1].abs())
-            .fold(0f32, f32::max);
-        // the k and eps diffusivities are at most nu0 + nu_T / min(sigma)
-        let sigma = self.cp.sigma_k.min(self.cp.sigma_eps).min(1.0);
-        self.prm.nu_max = self.prm.nu0 + nu_t / sigma;
     }
 
     /// k and eps over the step just taken (rates of its start; the positivity-preserving update).
@@ -203,7 +196,7 @@ impl CpuSolver {
             Integrator::SymplecticEuler => {
                 self.closure_passes();
                 self.rates(false);
-                let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind);
+                let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, &self.nu_k, self.cp.sigma_min());
                 let dt = (dt as f64).min(dt_cap) as f32;
                 self.closure_update(dt);
                 let ps = &mut self.ps;
@@ -235,7 +228,7 @@ impl CpuSolver {
                 // the eddy viscosity of the step's start serves both evaluations
                 self.closure_passes();
                 self.rates(true);
-                let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind);
+                let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, &self.nu_k, self.cp.sigma_min());
                 let dt = (dt as f64).min(dt_cap) as f32;
                 self.closure_update(dt);
                 self.vel_n.clone_from(&self.ps.vel);

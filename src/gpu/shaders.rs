@@ -23,12 +23,22 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("time_half", include_str!("../../shaders/time_half.wgsl")),
     ("time_advance", include_str!("../../shaders/time_advance.wgsl")),
     ("nan_check", include_str!("../../shaders/nan_check.wgsl")),
+    ("velocity_gradient", include_str!("../../shaders/velocity_gradient.wgsl")),
+    ("closure_constant", include_str!("../../shaders/closure_constant.wgsl")),
+    ("closure_mixing_length", include_str!("../../shaders/closure_mixing_length.wgsl")),
+    ("closure_one_equation", include_str!("../../shaders/closure_one_equation.wgsl")),
+    ("closure_k_epsilon", include_str!("../../shaders/closure_k_epsilon.wgsl")),
+    ("closure_nonlinear", include_str!("../../shaders/closure_nonlinear.wgsl")),
+    ("wall_turbulence", include_str!("../../shaders/wall_turbulence.wgsl")),
+    ("turbulence_diffusion", include_str!("../../shaders/turbulence_diffusion.wgsl")),
+    ("turbulence_update", include_str!("../../shaders/turbulence_update.wgsl")),
 ];
 
 const COMMON: &[(&str, &str)] = &[
     ("common/params.wgsl", include_str!("../../shaders/common/params.wgsl")),
     ("common/state.wgsl", include_str!("../../shaders/common/state.wgsl")),
     ("common/kernel.wgsl", include_str!("../../shaders/common/kernel.wgsl")),
+    ("common/closure.wgsl", include_str!("../../shaders/common/closure.wgsl")),
 ];
 
 /// The source of shader `name` with its includes resolved; None for an unknown name.

@@ -4,8 +4,9 @@
 
 use super::context::{GpuContext, GpuError};
 use super::shaders;
-use crate::case::{Case, Integrator};
+use crate::case::{Case, ClosureKind, Integrator};
 use crate::cpu::bin::SCAN_BLOCK;
+use crate::cpu::closure::ClosureParams;
 use crate::cpu::gate_motion::GpuMotion;
 use crate::geometry::{self, Particles, NO_BODY};
 use crate::params::{GpuState, SimParams};
@@ -41,6 +42,14 @@ pub mod bind {
     pub const SCAN_SUMS: u32 = 16;
     pub const SCAN_PARAMS: u32 = 17;
     pub const REDUCE_PARAMS: u32 = 18;
+    /// velocity gradient (G11, G12, G21, G22)
+    pub const GRAD: u32 = 19;
+    /// (nu_iso, nu_anti, k, eps)
+    pub const NU_K: u32 = 20;
+    /// (production, D_k, D_eps, 0)
+    pub const PROD: u32 = 21;
+    /// closure constants (uniform)
+    pub const CLOSURE: u32 = 22;
 }
 
 const WG: u32 = 128;
@@ -94,6 +103,7 @@ pub struct GpuSolver {
     pub prm: SimParams,
     pub n: usize,
     pub integrator: Integrator,
+    pub cp: ClosureParams,
     buffers: HashMap<u32, wgpu::Buffer>,
     scan_levels: Vec<(wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, u32)>,
     pipelines: Vec<(String, wgpu::ComputePipeline)>,
@@ -127,7 +137,8 @@ impl GpuSolver {
         let prm = SimParams::new(case, ps.len(), y_ref);
         let motions: Vec<GpuMotion> = geometry::moving_walls(case).iter().map(GpuMotion::from_case).collect();
         let ctx = GpuContext::new()?;
-        let mut s = GpuSolver::with_context(ctx, prm, &ps, &motions, case.numerics.integrator)?;
+        let cp = ClosureParams::new(case);
+        let mut s = GpuSolver::with_context(ctx, prm, &ps, &motions, case.numerics.integrator, cp)?;
         s.run_pass("gate_motion");
         Ok(s)
     }
@@ -139,6 +150,7 @@ impl GpuSolver {
         ps: &Particles,
         motions: &[GpuMotion],
         integrator: Integrator,
+        cp: ClosureParams,
     ) -> Result<GpuSolver, GpuError> {
         let n = ps.len();
         let ncell = prm.n_cells as usize;
@@ -197,9 +209,15 @@ impl GpuSolver {
             (bind::AD, "ad"),
             (bind::SN, "sn"),
             (bind::P0, "p0"),
+            (bind::GRAD, "grad"),
+            (bind::PROD, "prod"),
         ] {
             buffers.insert(b, storage(dev, label, &[], v4));
         }
+        let (k0, eps0) = if cp.kind.has_k() { (cp.k0, cp.eps0) } else { (0.0, 0.0) };
+        let nu_k: Vec<[f32; 4]> = vec![[0.0, 0.0, k0, eps0]; n.max(1)];
+        buffers.insert(bind::NU_K, storage(dev, "nu_k", bytemuck::cast_slice(&nu_k), v4));
+        buffers.insert(bind::CLOSURE, uniform("closure", bytemuck::bytes_of(&cp.gpu())));
         buffers.insert(bind::CELL, storage(dev, "cell", &[], 4 * n as u64));
         buffers.insert(bind::SORTED, storage(dev, "sorted", &[], 4 * n as u64));
         buffers.insert(bind::START, storage(dev, "start", &[], 4 * (ncell as u64 + 1)));
@@ -254,6 +272,7 @@ impl GpuSolver {
             prm,
             n,
             integrator,
+            cp,
             buffers,
             scan_levels,
             pipelines,
@@ -291,7 +310,7 @@ impl GpuSolver {
     }
 
     fn build_passes(&mut self) {
-        let sizes: [(&'static str, Size); 18] = [
+        let sizes: [(&'static str, Size); 27] = [
             ("periodic_wrap", Size::Particles),
             ("flag_out", Size::Particles),
             ("gate_motion", Size::Particles),
@@ -310,6 +329,15 @@ impl GpuSolver {
             ("time_half", Size::One),
             ("time_advance", Size::One),
             ("nan_check", Size::Particles),
+            ("velocity_gradient", Size::Particles),
+            ("closure_constant", Size::Particles),
+            ("closure_mixing_length", Size::Particles),
+            ("closure_one_equation", Size::Particles),
+            ("closure_k_epsilon", Size::Particles),
+            ("closure_nonlinear", Size::Particles),
+            ("wall_turbulence", Size::Particles),
+            ("turbulence_diffusion", Size::Particles),
+            ("turbulence_update", Size::Particles),
         ];
         for (name, size) in sizes {
             let bg = self.bind_group(name, &[]);
@@ -454,36 +482,53 @@ impl GpuSolver {
         self.dispatch_names(enc, &["wall_extrapolation"]);
     }
 
+    /// The closure passes of a step's start (none for laminar); twin of CpuSolver's.
+    fn closure_passes(&self) -> Vec<&'static str> {
+        let model = match self.cp.kind {
+            ClosureKind::Laminar => return vec![],
+            ClosureKind::Constant => "closure_constant",
+            ClosureKind::MixingLength => "closure_mixing_length",
+            ClosureKind::OneEquation => "closure_one_equation",
+            ClosureKind::KEpsilon => "closure_k_epsilon",
+            ClosureKind::Nonlinear => "closure_nonlinear",
+        };
+        let mut v = vec![];
+        if self.cp.kind != ClosureKind::Constant {
+            v.push("velocity_gradient");
+        }
+        v.extend([model, "wall_turbulence"]);
+        if self.cp.kind.has_k() {
+            v.push("turbulence_diffusion");
+        }
+        v
+    }
+
     /// One time step: the fixed list of passes of the integrator.
     pub fn encode_step(&self, enc: &mut wgpu::CommandEncoder) {
         self.encode_prepare(enc);
+        let closure = self.closure_passes();
+        self.dispatch_names(enc, &closure);
+        let update: &[&str] = if self.cp.kind.has_k() { &["turbulence_update"] } else { &[] };
         match self.integrator {
-            Integrator::SymplecticEuler => self.dispatch_names(
-                enc,
-                &[
-                    "forces",
-                    "dt_reduce",
-                    "dt_final",
-                    "integrate_euler_velocity",
-                    "density_rate",
-                    "integrate_euler_position",
-                    "time_advance",
-                    "gate_motion",
-                ],
-            ),
-            Integrator::Symplectic => {
+            Integrator::SymplecticEuler => {
+                self.dispatch_names(enc, &["forces", "dt_reduce", "dt_final"]);
+                self.dispatch_names(enc, update);
                 self.dispatch_names(
                     enc,
                     &[
+                        "integrate_euler_velocity",
                         "density_rate",
-                        "forces",
-                        "dt_reduce",
-                        "dt_final",
-                        "integrate_predictor",
-                        "time_half",
+                        "integrate_euler_position",
+                        "time_advance",
                         "gate_motion",
                     ],
                 );
+            }
+            Integrator::Symplectic => {
+                // the eddy viscosity of the step's start serves both evaluations
+                self.dispatch_names(enc, &["density_rate", "forces", "dt_reduce", "dt_final"]);
+                self.dispatch_names(enc, update);
+                self.dispatch_names(enc, &["integrate_predictor", "time_half", "gate_motion"]);
                 self.encode_prepare(enc);
                 self.dispatch_names(
                     enc,
@@ -626,6 +671,28 @@ impl GpuSolver {
             ps.kind[i] = kind_of_flags(rpm[i][3]);
         }
         ps
+    }
+
+    /// The closure fields for the outputs, as the CPU solver names them (empty for laminar).
+    pub fn closure_fields(&self) -> Vec<(&'static str, Vec<f32>)> {
+        if self.cp.kind == ClosureKind::Laminar {
+            return vec![];
+        }
+        let nu_k: Vec<[f32; 4]> = self.read_buffer(bind::NU_K);
+        let prod: Vec<[f32; 4]> = self.read_buffer(bind::PROD);
+        let ad: Vec<[f32; 4]> = self.read_buffer(bind::AD);
+        let col = |v: &[[f32; 4]], c: usize| v[..self.n].iter().map(|t| t[c]).collect::<Vec<f32>>();
+        let mut v = vec![("nu_t", col(&nu_k, 0))];
+        if self.cp.kind == ClosureKind::Nonlinear {
+            v.push(("nu_t_anti", col(&nu_k, 1)));
+        }
+        if self.cp.kind.has_k() {
+            v.push(("k", col(&nu_k, 2)));
+            v.push(("eps", col(&nu_k, 3)));
+        }
+        v.push(("production", col(&prod, 0)));
+        v.push(("stress_ratio", col(&ad, 3)));
+        v
     }
 
     /// GPU memory of the run, per particle.

@@ -1,0 +1,28 @@
+// The `constant` closure: (nu_iso, nu_anti, production, eps) of each fluid particle from its
+// velocity gradient, k and eps. Twin: src/cpu/closure.rs closure_constant (formulas: src/closure/).
+#include "common/params.wgsl"
+#include "common/closure.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+@group(0) @binding(19) var<storage, read> grad: array<vec4<f32>>;
+@group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
+@group(0) @binding(21) var<storage, read_write> prod: array<vec4<f32>>;
+@group(0) @binding(22) var<uniform> cp: ClosureP;
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let a = flat_index(wg, nwg, lid, 128u);
+    if (a >= prm.n_particles || kind_of(rpm[a].w) != FLUID) {
+        return;
+    }
+    let t = nu_k[a];
+    let inv = invariants(grad[a]);
+    let o = vec4<f32>(cp.nu_t, 0.0, 0.0, 0.0);
+    var eps_out = t.w;
+    if (false) {
+        eps_out = max(o.w, EPS_FLOOR);
+    }
+    nu_k[a] = vec4<f32>(o.x, o.y, t.z, eps_out);
+    prod[a].x = o.z;
+}

@@ -1,0 +1,41 @@
+// Closure constants and the shared formulas of the closures. Keep in sync with
+// src/cpu/closure.rs (GpuClosure) and src/closure/*.rs.
+
+struct ClosureP {
+    kind: u32,
+    nu_t: f32,
+    l_m: f32,
+    c_mu: f32,
+    sigma_k: f32,
+    sigma_eps: f32,
+    c_eps1: f32,
+    c_eps2: f32,
+    // 0 plain, 1 limited
+    production: u32,
+    b0: f32,
+    b1: f32,
+    b3: f32,
+    k0: f32,
+    eps0: f32,
+    _p0: u32,
+    _p1: u32,
+}
+
+const EPS_FLOOR: f32 = 1e-10;
+const K_FLOOR: f32 = 1e-10;
+
+// (S, Omega, omega12) of G = (G11, G12, G21, G22). Twin: closure::invariants.
+fn invariants(g: vec4<f32>) -> vec3<f32> {
+    let s12 = 0.5 * (g.y + g.z);
+    let w12 = 0.5 * (g.y - g.z);
+    let ss = g.x * g.x + g.w * g.w + 2.0 * s12 * s12;
+    return vec3<f32>(sqrt(2.0 * ss), sqrt(2.0 * 2.0 * w12 * w12), w12);
+}
+
+// Twin: closure::production.
+fn production_of(cp: ClosureP, nu_t: f32, k: f32, eps: f32, s: f32) -> f32 {
+    if (cp.production == 0u) {
+        return nu_t * s * s;
+    }
+    return min(sqrt(cp.c_mu), cp.c_mu * k * s / max(eps, 1e-30)) * k * s;
+}

@@ -1,0 +1,33 @@
+// Positivity-preserving update of k (and eps for the two-equation models) over dt:
+// k' = (k + dt (P + D_k)) / (1 + dt eps/k), eps' = (eps + dt (D_eps + C1 eps P/k)) / (1 + dt C2 eps/k).
+// Twin: src/cpu/turbulence.rs turbulence_update
+#include "common/params.wgsl"
+#include "common/state.wgsl"
+#include "common/closure.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(1) var<storage, read> st: State;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+@group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
+@group(0) @binding(21) var<storage, read> prod: array<vec4<f32>>;
+@group(0) @binding(22) var<uniform> cp: ClosureP;
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let a = flat_index(wg, nwg, lid, 128u);
+    if (a >= prm.n_particles || kind_of(rpm[a].w) != FLUID) {
+        return;
+    }
+    let dt = st.dt;
+    let t = nu_k[a];
+    let pr = prod[a];
+    let k = t.z;
+    let eps = t.w;
+    let k_new = max((k + dt * (pr.x + pr.y)) / (1.0 + dt * eps / k), K_FLOOR);
+    var eps_new = eps;
+    if (cp.kind == 4u || cp.kind == 5u) {
+        eps_new = max((eps + dt * (pr.z + cp.c_eps1 * eps * pr.x / k)) / (1.0 + dt * cp.c_eps2 * eps / k), EPS_FLOOR);
+    }
+    nu_k[a] = vec4<f32>(t.x, t.y, k_new, eps_new);
+}

@@ -1,0 +1,224 @@
+//! The closure passes on the GPU against their CPU twins, every closure, on random but valid
+//! states (jittered fluid, random velocities, k and eps; a tank with a moving gate): velocity
+//! gradient, the closure, wall values, k/eps diffusion, forces with the eddy viscosity and the
+//! k term, the k/eps update and the time step. Relative 1e-5 of each field's largest value.
+//! Needs a GPU adapter (lavapipe in CI); REMOUS_SKIP_GPU=1 skips.
+
+use remous::case::{Case, ClosureKind, Integrator, Overrides};
+use remous::cpu::bin::bin;
+use remous::cpu::closure::ClosureParams;
+use remous::cpu::gate_motion::GpuMotion;
+use remous::cpu::{self, Grid};
+use remous::geometry::{self, FLUID, WALL};
+use remous::gpu::context::GpuContext;
+use remous::gpu::solver::{bind, GpuSolver};
+use remous::params::{GpuState, SimParams};
+
+struct Rng(u64);
+impl Rng {
+    fn f(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+    fn sym(&mut self) -> f32 {
+        2.0 * self.f() - 1.0
+    }
+}
+
+const TANK: &str = r#"
+[case]
+version = 1
+name = "random"
+t_end_s = 1.0
+[domain]
+min_m = [-0.05, -0.05]
+max_m = [1.05, 0.6]
+[fluid]
+c0_m_s = 20.0
+nu0_m2_s = 1.0e-6
+[numerics]
+dr_m = 0.01
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.8, 0.3]
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [1.0, 0.5]
+faces = ["left", "right", "bottom"]
+[[wall]]
+type = "gate"
+x_m = 0.4
+y_min_m = 0.02
+y_max_m = 0.4
+motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5] }
+"#;
+
+fn rel(g: &[f32], c: &[f32]) -> f32 {
+    let scale = c.iter().fold(0f32, |m, x| m.max(x.abs())).max(1e-30);
+    g.iter().zip(c).fold(0f32, |m, (a, b)| m.max((a - b).abs())) / scale
+}
+
+fn check(what: &str, g: &[f32], c: &[f32], tol: f32) {
+    let e = rel(g, c);
+    println!("{what}: relative difference {e:.3e}");
+    assert!(e <= tol, "{what}: GPU and CPU differ by {e:.3e} (tolerance {tol:.0e})");
+}
+
+fn col(v: &[[f32; 4]], k: usize, n: usize) -> Vec<f32> {
+    v[..n].iter().map(|x| x[k]).collect()
+}
+
+#[test]
+fn every_closure_pass_matches_its_cpu_twin() {
+    if let Err(e) = GpuContext::new() {
+        if std::env::var("REMOUS_SKIP_GPU").as_deref() == Ok("1") {
+            eprintln!("skipping GPU test: {e}");
+            return;
+        }
+        panic!("{e} (set REMOUS_SKIP_GPU=1 to skip the GPU tests)");
+    }
+    for kind in ClosureKind::ALL.into_iter().filter(|k| *k != ClosureKind::Laminar) {
+        println!("== {}", kind.name());
+        let src = format!("{TANK}\n[closure]\ntype = \"{}\"\nl_m_m = 0.01\n", kind.name());
+        let case = Case::parse(&src, "random.toml", &Overrides::default()).unwrap();
+        let mut ps = geometry::build(&case);
+        let n = ps.len();
+        let prm = SimParams::new(&case, n, 0.3);
+        let cp = ClosureParams::new(&case);
+        let motions: Vec<GpuMotion> = geometry::moving_walls(&case).iter().map(GpuMotion::from_case).collect();
+        let mut rng = Rng(42 + kind.code() as u64);
+        let dr = case.numerics.dr_m as f32;
+        let mut nu_k = vec![[0f32; 4]; n];
+        for i in 0..n {
+            if ps.kind[i] == FLUID {
+                ps.pos[i][0] += 0.3 * dr * rng.sym();
+                ps.pos[i][1] += 0.3 * dr * rng.sym();
+                ps.vel[i] = [0.5 * rng.sym(), 0.5 * rng.sym()];
+                ps.rho[i] = prm.rho0 * (1.0 + 0.01 * rng.sym());
+                ps.p[i] = prm.eos(ps.rho[i]);
+                nu_k[i] = [0.0, 0.0, 1e-3 * (0.1 + rng.f()), 1e-2 * (0.1 + rng.f())];
+            }
+        }
+        let ctx = GpuContext::new().unwrap();
+        let mut g = GpuSolver::with_context(ctx, prm, &ps, &motions, Integrator::Symplectic, cp).unwrap();
+        g.write_buffer(bind::NU_K, &nu_k);
+        let t = 0.02f32;
+        let dt = 1e-4f32;
+        g.write_state(&GpuState { t_hi: t, t_eval: t, dt, t_out: 10.0, ..GpuState::initial() });
+        // walls to t, bins, wall extrapolation on both sides
+        g.run_pass("gate_motion");
+        cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
+        g.run_pass("prepare");
+        let mut grid = Grid::default();
+        bin(&prm, &ps.pos, &ps.kind, &mut grid);
+        let (mut uw, mut right, mut rho_h) = (vec![[0f32; 2]; n], vec![[0f32; 4]; n], vec![0f32; n]);
+        cpu::wall_extrapolation::wall_extrapolation(
+            &prm,
+            &grid,
+            &motions,
+            t,
+            &ps.pos,
+            &ps.vel,
+            &ps.kind,
+            &ps.body,
+            &ps.two_sided,
+            &mut ps.p,
+            &mut ps.rho,
+            &mut uw,
+            &mut right,
+            &mut rho_h,
+        );
+        // velocity gradient
+        let mut grad = vec![[0f32; 4]; n];
+        if kind != ClosureKind::Constant {
+            g.run_pass("velocity_gradient");
+            cpu::velocity_gradient::velocity_gradient(
+                &prm, &grid, &ps.pos, &uw, &ps.rho, &ps.mass, &ps.kind, &mut grad,
+            );
+            let gg: Vec<[f32; 4]> = g.read_buffer(bind::GRAD);
+            for c in 0..4 {
+                check(&format!("velocity gradient {c}"), &col(&gg, c, n), &col(&grad, c, n), 1e-5);
+            }
+        }
+        // the closure
+        let pass = format!("closure_{}", kind.name().replace('-', "_"));
+        g.run_pass(&pass);
+        let mut prod = vec![0f32; n];
+        cpu::closure::closure(&cp, &grad, &ps.kind, &mut nu_k, &mut prod);
+        let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
+        let gp: Vec<[f32; 4]> = g.read_buffer(bind::PROD);
+        for (c, name) in [(0, "nu_iso"), (1, "nu_anti"), (3, "eps")] {
+            check(&format!("{pass} {name}"), &col(&gk, c, n), &col(&nu_k, c, n), 1e-5);
+        }
+        check(&format!("{pass} production"), &col(&gp, 0, n), &prod, 1e-5);
+        // wall values
+        g.run_pass("wall_turbulence");
+        cpu::turbulence::wall_turbulence(&prm, &grid, &ps.pos, &ps.kind, &mut nu_k);
+        let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
+        let walls: Vec<usize> = (0..n).filter(|&i| ps.kind[i] == WALL).collect();
+        for c in 0..4 {
+            let pick = |v: &[[f32; 4]]| walls.iter().map(|&i| v[i][c]).collect::<Vec<f32>>();
+            check(&format!("wall turbulence {c}"), &pick(&gk), &pick(&nu_k), 1e-5);
+        }
+        // diffusion of k and eps
+        let mut d = vec![[0f32; 2]; n];
+        if kind.has_k() {
+            g.run_pass("turbulence_diffusion");
+            cpu::turbulence::turbulence_diffusion(
+                &prm, &cp, &grid, &ps.pos, &ps.rho, &ps.mass, &ps.kind, &nu_k, &mut d,
+            );
+            let gp: Vec<[f32; 4]> = g.read_buffer(bind::PROD);
+            check("D_k", &col(&gp, 1, n), &d.iter().map(|x| x[0]).collect::<Vec<_>>(), 1e-5);
+            check("D_eps", &col(&gp, 2, n), &d.iter().map(|x| x[1]).collect::<Vec<_>>(), 1e-5);
+        }
+        // forces with the eddy viscosity (and k term)
+        g.run_pass("forces");
+        let (mut acc, mut ratio) = (vec![[0f32; 2]; n], vec![0f32; n]);
+        let turb = cpu::forces::Turbulence { nu_k: &nu_k, k_term: kind.has_k() };
+        cpu::forces::forces(
+            &prm,
+            &grid,
+            &ps.pos,
+            &uw,
+            &ps.rho,
+            &ps.p,
+            &ps.mass,
+            &ps.kind,
+            &ps.two_sided,
+            &right,
+            Some(turb),
+            &mut acc,
+            &mut ratio,
+        );
+        let ad: Vec<[f32; 4]> = g.read_buffer(bind::AD);
+        check("acceleration x", &col(&ad, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>(), 1e-5);
+        check("acceleration y", &col(&ad, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>(), 1e-5);
+        // the ratio divides by a pressure sum that can nearly cancel (|F_p| small), which
+        // amplifies rounding: 1e-4 here, not 1e-5 (measured up to 1.4e-5); the forces it is made
+        // of are held to 1e-5 just above
+        check("stress ratio", &col(&ad, 3, n), &ratio, 1e-4);
+        // time step with the eddy viscosity
+        g.run_pass("dt_reduce");
+        g.run_pass("dt_final");
+        let st = g.state();
+        let (want, _, _) = cpu::dt_reduce::dt_final(
+            &prm,
+            &[cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind, &nu_k)],
+            st.t_out - st.t_hi - st.t_lo,
+            st.t_out,
+            cp.sigma_min(),
+        );
+        check("dt", &[st.dt], &[want], 1e-5);
+        // k and eps update over that dt
+        if kind.has_k() {
+            g.run_pass("turbulence_update");
+            cpu::turbulence::turbulence_update(&cp, st.dt, &ps.kind, &prod, &d, &mut nu_k);
+            let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
+            check("k update", &col(&gk, 2, n), &col(&nu_k, 2, n), 1e-5);
+            check("eps update", &col(&gk, 3, n), &col(&nu_k, 3, n), 1e-5);
+        }
+    }
+}
