@@ -271,6 +271,28 @@ pub struct Closure {
     /// Initial eps (m^2/s^3); default from nu_T0 = C_mu k0^2/eps0 = 10 nu0 (k-epsilon, nonlinear).
     #[serde(default)]
     pub eps0_m2_s3: Option<f64>,
+    /// Log-law wall function for k and eps (PHYSICS.md 4.1): "smooth" (default), "rough", "none".
+    #[serde(default = "d_wall_function")]
+    pub wall_function: WallFunction,
+    /// Roughness height k_s (m) of the `rough` wall function.
+    #[serde(default)]
+    pub k_s_m: Option<f64>,
+}
+
+/// Wall functions of PHYSICS.md 4.1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallFunction {
+    /// u_t/u* = ln(y u*/nu0)/kappa + 5.2 (viscous sublayer u* = sqrt(nu0 u_t / y) below y+ = 11.06).
+    Smooth,
+    /// u_t/u* = ln(y/k_s)/kappa + 8.5.
+    Rough,
+    /// No wall function: walls carry the fluid's Shepard-averaged k and eps only.
+    None,
+}
+
+fn d_wall_function() -> WallFunction {
+    WallFunction::Smooth
 }
 
 fn d_nu_t() -> f64 {
@@ -801,6 +823,9 @@ impl Case {
                     return err(key, format!("must be a finite number > 0, got {v}"));
                 }
             }
+        }
+        if c.wall_function == WallFunction::Rough && c.k_s_m.is_none() {
+            return err("closure.wall_function", "a `rough` wall function needs `k_s_m`, the roughness height".into());
         }
         if c.c_eps2 <= 1.0 {
             return err("closure.c_eps2", format!("must be > 1, got {}", c.c_eps2));

@@ -212,3 +212,75 @@ faces = ["bottom", "top"]
     println!("mixing length: |M_yy| = {}, {n} interior particles with nu_T = L^2 gamma |M_yy|", m_yy.abs());
     assert!(n > 500);
 }
+
+/// The smooth wall function on a log-law profile u = u* (ln(y u*/nu)/kappa + 5.2) over a flat
+/// bed (periodic channel): first-layer particles (y = dr/2, y+ = 25) get k = u*^2/sqrt(C_mu)
+/// and eps = u*^3/(kappa y); the others keep their k and eps.
+#[test]
+fn smooth_wall_function_recovers_the_friction_velocity() {
+    use remous::case::{Case, Overrides};
+    use remous::cpu::CpuSolver;
+    use remous::geometry::FLUID;
+    let src = r#"
+[case]
+version = 1
+name = "loglaw"
+t_end_s = 1.0
+[domain]
+min_m = [0.0, -0.005]
+max_m = [0.02, 0.025]
+periodic_x = true
+[fluid]
+c0_m_s = 10.0
+nu0_m2_s = 1.0e-6
+gravity_m_s2 = [0.0, 0.0]
+[numerics]
+dr_m = 0.001
+[closure]
+type = "k-epsilon"
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.02, 0.02]
+hydrostatic = false
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [0.02, 0.02]
+faces = ["bottom"]
+"#;
+    let case = Case::parse(src, "loglaw.toml", &Overrides::default()).unwrap();
+    let (u_star, nu, kappa) = (0.05f32, 1e-6f32, 0.41f32);
+    let mut s = CpuSolver::new(&case);
+    for i in 0..s.ps.len() {
+        if s.ps.kind[i] == FLUID {
+            let y = s.ps.pos[i][1];
+            s.ps.vel[i] = [u_star * ((y * u_star / nu).ln() / kappa + 5.2), 0.0];
+        }
+    }
+    s.prepare(0.0);
+    let before = s.nu_k.clone();
+    remous::cpu::wall_function::wall_function(&s.prm, &s.cp, &s.grid, &s.ps.pos, &s.ps.vel, &s.ps.kind, &mut s.nu_k);
+    let (mut first, mut others) = (0, 0);
+    for i in 0..s.ps.len() {
+        if s.ps.kind[i] != FLUID {
+            continue;
+        }
+        let y = s.ps.pos[i][1];
+        if y < 0.001 {
+            let k = u_star * u_star / 0.09f32.sqrt();
+            let eps = u_star.powi(3) / (kappa * y);
+            assert!((s.nu_k[i][2] - k).abs() <= 1e-4 * k, "k = {} want {k}", s.nu_k[i][2]);
+            assert!((s.nu_k[i][3] - eps).abs() <= 1e-4 * eps, "eps = {} want {eps}", s.nu_k[i][3]);
+            first += 1;
+        } else {
+            assert_eq!(s.nu_k[i], before[i], "a particle beyond the first layer changed");
+            others += 1;
+        }
+    }
+    println!("wall function: {first} first-layer particles at y+ = {}, {others} untouched", 0.0005 * u_star / nu);
+    assert_eq!(first, 20);
+    // the viscous sublayer: at y+ < 11.06, u* = sqrt(nu u_t / y)
+    let (u_t, y) = (0.01f32, 0.0005f32);
+    let u = remous::cpu::wall_function::friction_velocity_smooth(u_t, y, nu);
+    assert!((u - (nu * u_t / y).sqrt()).abs() < 1e-9 && y * u / nu < 11.06);
+}

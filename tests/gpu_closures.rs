@@ -143,6 +143,14 @@ fn every_closure_pass_matches_its_cpu_twin() {
                 check(&format!("velocity gradient {c}"), &col(&gg, c, n), &col(&grad, c, n), 1e-5);
             }
         }
+        // the wall function (k-models), before the closure
+        if kind.has_k() {
+            g.run_pass("wall_function");
+            cpu::wall_function::wall_function(&prm, &cp, &grid, &ps.pos, &ps.vel, &ps.kind, &mut nu_k);
+            let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
+            check("wall function k", &col(&gk, 2, n), &col(&nu_k, 2, n), 1e-5);
+            check("wall function eps", &col(&gk, 3, n), &col(&nu_k, 3, n), 1e-5);
+        }
         // the closure
         let pass = format!("closure_{}", kind.name().replace('-', "_"));
         g.run_pass(&pass);

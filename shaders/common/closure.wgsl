@@ -17,8 +17,9 @@ struct ClosureP {
     b3: f32,
     k0: f32,
     eps0: f32,
-    _p0: u32,
-    _p1: u32,
+    // 0 smooth, 1 rough, 2 none
+    wall_function: u32,
+    k_s: f32,
 }
 
 const EPS_FLOOR: f32 = 1e-10;

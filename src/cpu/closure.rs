@@ -1,7 +1,7 @@
 //! The closure pass: from G, k and eps, each particle's eddy viscosity (nu_iso, nu_anti),
 //! production and eps, through the selected model of `crate::closure`.
 
-use crate::case::{Case, ClosureKind};
+use crate::case::{Case, ClosureKind, WallFunction};
 use crate::closure::{self, invariants, nonlinear::Constants, ClosureOut, Production};
 use crate::geometry::FLUID;
 use rayon::prelude::*;
@@ -24,8 +24,9 @@ pub struct GpuClosure {
     pub b3: f32,
     pub k0: f32,
     pub eps0: f32,
-    pub _p0: u32,
-    pub _p1: u32,
+    /// 0 smooth, 1 rough, 2 none
+    pub wall_function: u32,
+    pub k_s: f32,
 }
 
 /// A closure with its constants, in f32.
@@ -43,6 +44,8 @@ pub struct ClosureParams {
     pub nonlinear: Constants,
     pub k0: f32,
     pub eps0: f32,
+    pub wall_function: WallFunction,
+    pub k_s: f32,
 }
 
 impl ClosureParams {
@@ -62,6 +65,8 @@ impl ClosureParams {
             nonlinear: Constants { b0: c.b0 as f32, b1: c.b1 as f32, b3: c.b3 as f32 },
             k0: c.k0(case.fluid.c0_m_s) as f32,
             eps0: c.eps0(case.fluid.c0_m_s, case.fluid.nu0_m2_s, dr) as f32,
+            wall_function: c.wall_function,
+            k_s: c.k_s_m.unwrap_or(0.0) as f32,
         }
     }
 
@@ -84,8 +89,12 @@ impl ClosureParams {
             b3: self.nonlinear.b3,
             k0: self.k0,
             eps0: self.eps0,
-            _p0: 0,
-            _p1: 0,
+            wall_function: match self.wall_function {
+                WallFunction::Smooth => 0,
+                WallFunction::Rough => 1,
+                WallFunction::None => 2,
+            },
+            k_s: self.k_s,
         }
     }
 

@@ -15,6 +15,7 @@ pub mod time;
 pub mod turbulence;
 pub mod velocity_gradient;
 pub mod wall_extrapolation;
+pub mod wall_function;
 
 mod solver;
 pub use solver::CpuSolver;

@@ -12,6 +12,7 @@ use super::periodic_wrap::periodic_wrap;
 use super::turbulence::{turbulence_diffusion, turbulence_update, wall_turbulence};
 use super::velocity_gradient::velocity_gradient;
 use super::wall_extrapolation::wall_extrapolation;
+use super::wall_function::wall_function;
 use super::Grid;
 use crate::case::{Case, ClosureKind, Integrator};
 use crate::geometry::{self, Particles, FLUID};
@@ -130,6 +131,7 @@ impl CpuSolver {
         if self.cp.kind != ClosureKind::Constant {
             velocity_gradient(&self.prm, &self.grid, &ps.pos, &self.uw, &ps.rho, &ps.mass, &ps.kind, &mut self.grad);
         }
+        wall_function(&self.prm, &self.cp, &self.grid, &ps.pos, &ps.vel, &ps.kind, &mut self.nu_k);
         closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production);
         wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k);
         if self.cp.kind.has_k() {

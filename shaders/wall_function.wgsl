@@ -1,0 +1,109 @@
+// The log-law wall function (PHYSICS.md 4.1) for the k-models: first-layer fluid particles get
+// k = u*^2/sqrt(C_mu) and eps = u*^3/(kappa y). See src/cpu/wall_function.rs for the exact
+// form. Twin: src/cpu/wall_function.rs
+#include "common/params.wgsl"
+#include "common/kernel.wgsl"
+#include "common/closure.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+@group(0) @binding(11) var<storage, read> start: array<u32>;
+@group(0) @binding(13) var<storage, read> sorted: array<u32>;
+@group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
+@group(0) @binding(22) var<uniform> cp: ClosureP;
+
+const KAPPA: f32 = 0.41;
+
+fn friction_velocity_smooth(u_t: f32, y: f32, nu: f32) -> f32 {
+    let lam = sqrt(nu * u_t / y);
+    if (y * lam / nu < 11.06) {
+        return lam;
+    }
+    var u = lam;
+    for (var i = 0; i < 30; i = i + 1) {
+        let l = log(y * u / nu) / KAPPA + 5.2;
+        let g = u * l - u_t;
+        let dg = l + 1.0 / KAPPA;
+        let step = g / dg;
+        u = u - step;
+        if (abs(step) <= 1e-7 * u) {
+            break;
+        }
+    }
+    return u;
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    let a = flat_index(wg, nwg, lid, 128u);
+    if (a >= prm.n_particles || kind_of(rpm[a].w) != FLUID || cp.wall_function == 2u || cp.kind < 3u) {
+        return;
+    }
+    let pa = pv[a];
+    var r2min = 3.4e38;
+    var wall_u = vec2<f32>(0.0);
+    var n = vec2<f32>(0.0);
+    let r2max = prm.radius * prm.radius;
+    let c = cell_of(prm, pa.xy);
+    if (c == NONE) {
+        return;
+    }
+    for (var oy = -1; oy <= 1; oy = oy + 1) {
+        let runs = row_runs(prm, c, oy);
+        for (var q = 0; q < 2; q = q + 1) {
+            let kend = start[runs[q].y];
+            for (var k = start[runs[q].x]; k < kend; k = k + 1u) {
+                let b = sorted[k];
+                if (b == a || kind_of(rpm[b].w) != WALL) {
+                    continue;
+                }
+                let pb = pv[b];
+                let d = separation(prm, pa.xy, pb.xy);
+                let r2 = dot(d, d);
+                if (r2 >= r2max) {
+                    continue;
+                }
+                let gf = kernel_grad_factor(prm, sqrt(r2));
+                n.x -= gf * d.x;
+                n.y -= gf * d.y;
+                if (r2 < r2min) {
+                    r2min = r2;
+                    wall_u = pb.zw;
+                }
+            }
+        }
+    }
+    if (r2min == 3.4e38) {
+        return;
+    }
+    let y = max(sqrt(r2min) - 0.5 * prm.dr, 0.1 * prm.dr);
+    let nn = sqrt(n.x * n.x + n.y * n.y);
+    if (y >= prm.dr || nn <= 0.0) {
+        return;
+    }
+    let nx = n.x / nn;
+    let ny = n.y / nn;
+    let ux = pa.z - wall_u.x;
+    let uy = pa.w - wall_u.y;
+    let un = ux * nx + uy * ny;
+    let tx = ux - un * nx;
+    let ty = uy - un * ny;
+    let u_t = sqrt(tx * tx + ty * ty);
+    var u_star = 0.0;
+    if (cp.wall_function == 1u) {
+        let den = log(y / cp.k_s) + 8.5 * KAPPA;
+        if (den > 0.0) {
+            u_star = KAPPA * u_t / den;
+        }
+    } else {
+        u_star = friction_velocity_smooth(u_t, y, prm.nu0);
+    }
+    var t = nu_k[a];
+    t.z = max(u_star * u_star / sqrt(cp.c_mu), K_FLOOR);
+    if (cp.kind == 4u || cp.kind == 5u) {
+        t.w = max(u_star * u_star * u_star / (KAPPA * y), EPS_FLOOR);
+    }
+    nu_k[a] = t;
+}

@@ -1,0 +1,100 @@
+//! Twin of shaders/wall_function.wgsl: the log-law wall function of PHYSICS.md 4.1 for the
+//! k-models. For a fluid particle in the first layer, y < dr, with y its distance to the wall
+//! surface (the nearest dummy particle's distance less dr/2, at least 0.1 dr), n the wall normal
+//! (-sum_w grad_a w_aw, normalised) and u_t the speed of u_a - u_wall along the wall:
+//!   smooth: u_t/u* = ln(y u*/nu0)/kappa + 5.2, solved by Newton; below y+ = 11.06, the viscous
+//!           sublayer u* = sqrt(nu0 u_t / y);
+//!   rough:  u* = kappa u_t / (ln(y/k_s) + 8.5 kappa);
+//! then k = u*^2/sqrt(C_mu) and, for the two-equation models, eps = u*^3/(kappa y), both
+//! floored. It runs before the closure, so the eddy viscosity sees the imposed values.
+
+use super::Grid;
+use crate::cpu::closure::ClosureParams;
+use crate::geometry::{FLUID, WALL};
+use crate::params::SimParams;
+use rayon::prelude::*;
+
+pub const KAPPA: f32 = 0.41;
+
+/// Friction velocity from the tangential speed at distance y (smooth wall).
+pub fn friction_velocity_smooth(u_t: f32, y: f32, nu: f32) -> f32 {
+    let lam = (nu * u_t / y).sqrt();
+    if y * lam / nu < 11.06 {
+        return lam;
+    }
+    // g(u) = u (ln(y u/nu)/kappa + 5.2) - u_t, increasing for y u/nu > 1: Newton from the
+    // sublayer value (which lies left of the root for y+ >= 11.06)
+    let mut u = lam;
+    for _ in 0..30 {
+        let l = (y * u / nu).ln() / KAPPA + 5.2;
+        let g = u * l - u_t;
+        let dg = l + 1.0 / KAPPA;
+        let step = g / dg;
+        u -= step;
+        if step.abs() <= 1e-7 * u {
+            break;
+        }
+    }
+    u
+}
+
+pub fn wall_function(
+    prm: &SimParams,
+    cp: &ClosureParams,
+    grid: &Grid,
+    pos: &[[f32; 2]],
+    vel: &[[f32; 2]],
+    kind: &[u32],
+    nu_k: &mut [[f32; 4]],
+) {
+    let code = cp.gpu().wall_function;
+    if !cp.kind.has_k() || code == 2 {
+        return;
+    }
+    let kern = prm.kernel();
+    nu_k.par_iter_mut().enumerate().for_each(|(a, t)| {
+        if kind[a] != FLUID {
+            return;
+        }
+        let (mut r2min, mut wall_u, mut n) = (f32::MAX, [0f32; 2], [0f32; 2]);
+        grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
+            if kind[b] != WALL || b == a {
+                return;
+            }
+            let gf = kern.grad_factor(r2.sqrt());
+            n[0] -= gf * dx;
+            n[1] -= gf * dy;
+            if r2 < r2min {
+                r2min = r2;
+                wall_u = vel[b];
+            }
+        });
+        if r2min == f32::MAX {
+            return;
+        }
+        let y = (r2min.sqrt() - 0.5 * prm.dr).max(0.1 * prm.dr);
+        let nn = (n[0] * n[0] + n[1] * n[1]).sqrt();
+        if y >= prm.dr || nn <= 0.0 {
+            return;
+        }
+        let (nx, ny) = (n[0] / nn, n[1] / nn);
+        let (ux, uy) = (vel[a][0] - wall_u[0], vel[a][1] - wall_u[1]);
+        let un = ux * nx + uy * ny;
+        let (tx, ty) = (ux - un * nx, uy - un * ny);
+        let u_t = (tx * tx + ty * ty).sqrt();
+        let u_star = if code == 1 {
+            let den = (y / cp.k_s).ln() + 8.5 * KAPPA;
+            if den > 0.0 {
+                KAPPA * u_t / den
+            } else {
+                0.0
+            }
+        } else {
+            friction_velocity_smooth(u_t, y, prm.nu0)
+        };
+        t[2] = (u_star * u_star / cp.c_mu.sqrt()).max(crate::closure::K_FLOOR);
+        if cp.kind.has_eps() {
+            t[3] = (u_star * u_star * u_star / (KAPPA * y)).max(crate::closure::EPS_FLOOR);
+        }
+    });
+}
