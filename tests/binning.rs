@@ -2,22 +2,13 @@
 //! particles (some outside the grid, some flagged out), and the neighbour gather against brute
 //! force, across a periodic seam.
 
+mod common;
+use common::Rng;
 use remous::case::{Case, Overrides};
 use remous::cpu::bin::{bin, bin_scan, cell_of};
 use remous::cpu::{min_image, Grid};
 use remous::geometry::{FLUID, OUT};
 use remous::params::SimParams;
-
-/// Small deterministic generator (xorshift), so the tests need no extra crate.
-pub struct Rng(u64);
-impl Rng {
-    pub fn f(&mut self) -> f32 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 40) as f32 / (1u64 << 24) as f32
-    }
-}
 
 fn params(periodic: bool) -> SimParams {
     let src = format!(

@@ -4,6 +4,8 @@
 //! k term, the k/eps update and the time step. Relative 1e-5 of each field's largest value.
 //! Needs a GPU adapter (lavapipe in CI); REMOUS_SKIP_GPU=1 skips.
 
+mod common;
+use common::{assert_close as check, col, Rng};
 use remous::case::{Case, ClosureKind, Integrator, Overrides};
 use remous::cpu::bin::bin;
 use remous::cpu::closure::ClosureParams;
@@ -13,19 +15,6 @@ use remous::geometry::{self, FLUID, WALL};
 use remous::gpu::context::GpuContext;
 use remous::gpu::solver::{bind, GpuSolver};
 use remous::params::{GpuState, SimParams};
-
-struct Rng(u64);
-impl Rng {
-    fn f(&mut self) -> f32 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn sym(&mut self) -> f32 {
-        2.0 * self.f() - 1.0
-    }
-}
 
 const TANK: &str = r#"
 [case]
@@ -55,21 +44,6 @@ y_min_m = 0.02
 y_max_m = 0.4
 motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5] }
 "#;
-
-fn rel(g: &[f32], c: &[f32]) -> f32 {
-    let scale = c.iter().fold(0f32, |m, x| m.max(x.abs())).max(1e-30);
-    g.iter().zip(c).fold(0f32, |m, (a, b)| m.max((a - b).abs())) / scale
-}
-
-fn check(what: &str, g: &[f32], c: &[f32], tol: f32) {
-    let e = rel(g, c);
-    println!("{what}: relative difference {e:.3e}");
-    assert!(e <= tol, "{what}: GPU and CPU differ by {e:.3e} (tolerance {tol:.0e})");
-}
-
-fn col(v: &[[f32; 4]], k: usize, n: usize) -> Vec<f32> {
-    v[..n].iter().map(|x| x[k]).collect()
-}
 
 #[test]
 fn every_closure_pass_matches_its_cpu_twin() {

@@ -7,6 +7,7 @@
 //! REMOUS_SKIP_GPU=1 says to skip them.
 
 mod common;
+use common::{assert_close, col, Rng};
 use remous::case::{Case, Integrator, Overrides};
 use remous::cpu::bin::{bin, bin_scan};
 use remous::cpu::gate_motion::GpuMotion;
@@ -15,19 +16,6 @@ use remous::geometry::{self, Particles, FLUID, OUT, WALL};
 use remous::gpu::context::GpuContext;
 use remous::gpu::solver::{bind, GpuSolver};
 use remous::params::{GpuState, SimParams};
-
-struct Rng(u64);
-impl Rng {
-    fn f(&mut self) -> f32 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn sym(&mut self) -> f32 {
-        2.0 * self.f() - 1.0
-    }
-}
 
 fn context() -> Option<GpuContext> {
     match GpuContext::new() {
@@ -130,23 +118,6 @@ fn laminar() -> remous::cpu::closure::ClosureParams {
 
 fn solver(ctx: GpuContext, prm: SimParams, ps: &Particles, motions: &[GpuMotion]) -> GpuSolver {
     GpuSolver::with_context(ctx, prm, ps, motions, Integrator::Symplectic, laminar()).unwrap()
-}
-
-/// max |g - c| / max |c| over a field.
-fn rel(g: &[f32], c: &[f32]) -> f32 {
-    let scale = c.iter().fold(0f32, |m, x| m.max(x.abs())).max(1e-30);
-    g.iter().zip(c).fold(0f32, |m, (a, b)| m.max((a - b).abs())) / scale
-}
-
-fn assert_close(what: &str, g: &[f32], c: &[f32], tol: f32) {
-    assert_eq!(g.len(), c.len(), "{what}: lengths");
-    let e = rel(g, c);
-    println!("{what}: relative difference {e:.3e}");
-    assert!(e <= tol, "{what}: GPU and CPU differ by {e:.3e} (tolerance {tol:.0e})");
-}
-
-fn col(v: &[[f32; 4]], k: usize, n: usize) -> Vec<f32> {
-    v[..n].iter().map(|x| x[k]).collect()
 }
 
 fn state_with_time(t: f32, dt: f32) -> GpuState {

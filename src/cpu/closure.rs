@@ -133,60 +133,18 @@ pub fn closure(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut [
     }
 }
 
-/// Twin of shaders/closure_constant.wgsl.
-pub fn closure_constant(
-    cp: &ClosureParams,
-    grad: &[[f32; 4]],
-    kind: &[u32],
-    nu_k: &mut [[f32; 4]],
-    production: &mut [f32],
-) {
-    closure_pass(cp, grad, kind, nu_k, production)
+/// The five closure passes, twins of shaders/closure_<model>.wgsl: each runs the shared loop
+/// below with its model (`cp.kind` selects the formulas of `crate::closure`).
+macro_rules! closure_passes {
+    ($($name:ident),*) => {$(
+        #[doc = concat!("Twin of shaders/", stringify!($name), ".wgsl.")]
+        pub fn $name(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut [[f32; 4]], production: &mut [f32]) {
+            closure_pass(cp, grad, kind, nu_k, production)
+        }
+    )*};
 }
 
-/// Twin of shaders/closure_mixing_length.wgsl.
-pub fn closure_mixing_length(
-    cp: &ClosureParams,
-    grad: &[[f32; 4]],
-    kind: &[u32],
-    nu_k: &mut [[f32; 4]],
-    production: &mut [f32],
-) {
-    closure_pass(cp, grad, kind, nu_k, production)
-}
-
-/// Twin of shaders/closure_one_equation.wgsl.
-pub fn closure_one_equation(
-    cp: &ClosureParams,
-    grad: &[[f32; 4]],
-    kind: &[u32],
-    nu_k: &mut [[f32; 4]],
-    production: &mut [f32],
-) {
-    closure_pass(cp, grad, kind, nu_k, production)
-}
-
-/// Twin of shaders/closure_k_epsilon.wgsl.
-pub fn closure_k_epsilon(
-    cp: &ClosureParams,
-    grad: &[[f32; 4]],
-    kind: &[u32],
-    nu_k: &mut [[f32; 4]],
-    production: &mut [f32],
-) {
-    closure_pass(cp, grad, kind, nu_k, production)
-}
-
-/// Twin of shaders/closure_nonlinear.wgsl.
-pub fn closure_nonlinear(
-    cp: &ClosureParams,
-    grad: &[[f32; 4]],
-    kind: &[u32],
-    nu_k: &mut [[f32; 4]],
-    production: &mut [f32],
-) {
-    closure_pass(cp, grad, kind, nu_k, production)
-}
+closure_passes!(closure_constant, closure_mixing_length, closure_one_equation, closure_k_epsilon, closure_nonlinear);
 
 /// The loop every closure pass shares: the model of `cp.kind` at each fluid particle.
 fn closure_pass(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut [[f32; 4]], production: &mut [f32]) {
