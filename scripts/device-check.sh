@@ -20,6 +20,8 @@ log="$out/device-check.log"
     ./target/release/remous bench cases/janosi_d38.toml --dr $dr --kernel wendland-c2 --integrator symplectic-euler \
       --backend gpu --steps 200 --json "$out/bench-gpu-wendland-$dr.json"
   done
+  echo "== closures on the GPU, dr = 0.001"
+  ./target/release/remous bench cases/janosi_d38.toml --dr 0.001 --backend gpu --closures all --steps 100 --json "$out/bench-gpu-closures.json"
   echo "== bench janosi_d38 dr = 0.001 (cpu, 16 cores)"
   ./target/release/remous bench cases/janosi_d38.toml --dr 0.001 --backend cpu --steps 20 --json "$out/bench-cpu-0.001.json"
 } 2>&1 | tee "$log"

@@ -239,7 +239,9 @@ impl ClosureKind {
 pub struct Closure {
     #[serde(rename = "type", default)]
     pub kind: ClosureKind,
-    /// `constant`: the eddy viscosity (m^2/s).
+    /// `constant`: the eddy viscosity (m^2/s). The paper took the k-epsilon value of the
+    /// breaking region (its exponent was lost); the default 3e-5 is of the order remous's own
+    /// k-epsilon run gives there (janosi_d38, dr = 4 mm, t = 0.281 s: median 1.4e-5, p90 6.4e-5).
     #[serde(default = "d_nu_t")]
     pub nu_t_m2_s: f64,
     /// Mixing length (m); default the particle spacing dr.
@@ -296,7 +298,7 @@ fn d_wall_function() -> WallFunction {
 }
 
 fn d_nu_t() -> f64 {
-    3.0e-4
+    3.0e-5
 }
 fn d_production() -> crate::closure::Production {
     crate::closure::Production::Limited
