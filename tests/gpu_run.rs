@@ -22,23 +22,28 @@ fn janosi_d38_gpu_follows_the_cpu_path() {
     if !gpu_available() {
         return;
     }
-    compare_paths(Overrides { dr_m: Some(0.005), ..Default::default() });
+    compare_paths(Overrides { dr_m: Some(0.005), ..Default::default() }, 1.0);
 }
 
-/// The same with the non-linear closure (k, eps and the tensor eddy viscosity), at 8 mm.
+/// The same with the non-linear closure (k, eps, the tensor eddy viscosity, the wall function),
+/// at 8 mm. The front is a maximum over particles: at 8 mm one particle at the jet's tip
+/// crossing the 1 cm threshold moves it by a spacing or more, and after 0.1 s the two paths'
+/// rounding differences (1e-7 per pass) decide such crossings (measured: 1.5 cm apart at 0.2 s
+/// while the energies agreed to 0.1 %). So the fronts are held to one dr at 0.1 s and to three
+/// dr after; the energies to 1 % throughout, as in the laminar test.
 #[test]
 fn janosi_d38_nonlinear_closure_gpu_follows_the_cpu_path() {
     if !gpu_available() {
         return;
     }
-    compare_paths(Overrides {
-        dr_m: Some(0.008),
-        closure: Some(remous::case::ClosureKind::Nonlinear),
-        ..Default::default()
-    });
+    compare_paths(
+        Overrides { dr_m: Some(0.008), closure: Some(remous::case::ClosureKind::Nonlinear), ..Default::default() },
+        3.0,
+    );
 }
 
-fn compare_paths(ov: Overrides) {
+/// Fronts within one dr at 0.1 s and `late_fronts` dr after; energies within 1 %.
+fn compare_paths(ov: Overrides, late_fronts: f64) {
     let case = common::load("janosi_d38", ov);
     let dr = case.numerics.dr_m;
     let mut runs = vec![];
@@ -65,7 +70,8 @@ fn compare_paths(ov: Overrides) {
             c.0, c.1, g.1, c.2, g.2, c.3, g.3
         );
         assert!((c.0 - g.0).abs() < 1e-6, "times {} {}", c.0, g.0);
-        assert!((c.1 - g.1).abs() <= dr, "front differs by more than dr at t = {}", c.0);
+        let tol = if c.0 < 0.15 { dr } else { late_fronts * dr };
+        assert!((c.1 - g.1).abs() <= tol, "front differs by more than {tol} m at t = {}", c.0);
         assert!((c.2 - g.2).abs() <= 0.01 * c.2, "kinetic energy differs by more than 1 % at t = {}", c.0);
         assert!((c.3 - g.3).abs() <= 0.01 * c.3, "potential energy differs by more than 1 % at t = {}", c.0);
         assert!((c.4 - g.4).abs() <= 1e-6 * c.4, "mass");
