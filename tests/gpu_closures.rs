@@ -7,10 +7,9 @@
 mod common;
 use common::{assert_close as check, col, Rng};
 use remous::case::{Case, ClosureKind, Integrator, Overrides};
-use remous::cpu::bin::bin;
+use remous::cpu;
 use remous::cpu::closure::ClosureParams;
 use remous::cpu::gate_motion::GpuMotion;
-use remous::cpu::{self, Grid};
 use remous::geometry::{self, FLUID, WALL};
 use remous::gpu::context::GpuContext;
 use remous::gpu::solver::{bind, GpuSolver};
@@ -86,25 +85,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
         g.run_pass("gate_motion");
         cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
         g.run_pass("prepare");
-        let mut grid = Grid::default();
-        bin(&prm, &ps.pos, &ps.kind, &mut grid);
-        let (mut uw, mut right, mut rho_h) = (vec![[0f32; 2]; n], vec![[0f32; 4]; n], vec![0f32; n]);
-        cpu::wall_extrapolation::wall_extrapolation(
-            &prm,
-            &grid,
-            &motions,
-            t,
-            &ps.pos,
-            &ps.vel,
-            &ps.kind,
-            &ps.body,
-            &ps.two_sided,
-            &mut ps.p,
-            &mut ps.rho,
-            &mut uw,
-            &mut right,
-            &mut rho_h,
-        );
+        let common::Prepared { grid, uw, right, .. } = common::cpu_prepare(&prm, &motions, t, &mut ps);
         // velocity gradient
         let mut grad = vec![[0f32; 4]; n];
         if kind != ClosureKind::Constant {

@@ -174,28 +174,8 @@ fn neighbour_passes(src: &str, seed: u64) {
     assert_close("gate_motion v", &col(&pv, 3, n), &ps.vel.iter().map(|p| p[1]).collect::<Vec<_>>(), 1e-6);
 
     g.run_pass("bin");
-    let mut grid = Grid::default();
-    bin(&prm, &ps.pos, &ps.kind, &mut grid);
     g.run_pass("wall_extrapolation");
-    let mut uw = vec![[0f32; 2]; n];
-    let mut right = vec![[0f32; 4]; n];
-    let mut rho_h = vec![0f32; n];
-    cpu::wall_extrapolation::wall_extrapolation(
-        &prm,
-        &grid,
-        &motions,
-        t,
-        &ps.pos,
-        &ps.vel,
-        &ps.kind,
-        &ps.body,
-        &ps.two_sided,
-        &mut ps.p,
-        &mut ps.rho,
-        &mut uw,
-        &mut right,
-        &mut rho_h,
-    );
+    let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
     let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
     let guw: Vec<[f32; 4]> = g.read_buffer(bind::UW);
     let gwr: Vec<[f32; 4]> = g.read_buffer(bind::WR);

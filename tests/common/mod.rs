@@ -54,3 +54,42 @@ pub fn assert_close(what: &str, g: &[f32], c: &[f32], tol: f32) {
 pub fn col(v: &[[f32; 4]], k: usize, n: usize) -> Vec<f32> {
     v[..n].iter().map(|x| x[k]).collect()
 }
+
+/// The CPU side of binning and wall extrapolation at time t, as the GPU's `prepare` does it:
+/// the grid, u_w, the right-side values and the hydrostatic densities (p and rho of the walls
+/// are written into `ps`).
+pub struct Prepared {
+    pub grid: remous::cpu::Grid,
+    pub uw: Vec<[f32; 2]>,
+    pub right: Vec<[f32; 4]>,
+    pub rho_h: Vec<f32>,
+}
+
+pub fn cpu_prepare(
+    prm: &remous::params::SimParams,
+    motions: &[remous::cpu::gate_motion::GpuMotion],
+    t: f32,
+    ps: &mut remous::geometry::Particles,
+) -> Prepared {
+    let n = ps.len();
+    let mut grid = remous::cpu::Grid::default();
+    remous::cpu::bin::bin(prm, &ps.pos, &ps.kind, &mut grid);
+    let (mut uw, mut right, mut rho_h) = (vec![[0f32; 2]; n], vec![[0f32; 4]; n], vec![0f32; n]);
+    remous::cpu::wall_extrapolation::wall_extrapolation(
+        prm,
+        &grid,
+        motions,
+        t,
+        &ps.pos,
+        &ps.vel,
+        &ps.kind,
+        &ps.body,
+        &ps.two_sided,
+        &mut ps.p,
+        &mut ps.rho,
+        &mut uw,
+        &mut right,
+        &mut rho_h,
+    );
+    Prepared { grid, uw, right, rho_h }
+}
