@@ -6,14 +6,13 @@
 
 mod common;
 use common::{assert_close as check, col, Rng};
-use remous::case::{Case, ClosureKind, Integrator, Overrides};
+use remous::case::{ClosureKind, Integrator};
 use remous::cpu;
 use remous::cpu::closure::ClosureParams;
-use remous::cpu::gate_motion::GpuMotion;
-use remous::geometry::{self, FLUID, WALL};
+use remous::geometry::{FLUID, WALL};
 use remous::gpu::context::GpuContext;
 use remous::gpu::solver::{bind, GpuSolver};
-use remous::params::{GpuState, SimParams};
+use remous::params::GpuState;
 
 const TANK: &str = r#"
 [case]
@@ -46,35 +45,26 @@ motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5] }
 
 #[test]
 fn every_closure_pass_matches_its_cpu_twin() {
-    if let Err(e) = GpuContext::new() {
-        if std::env::var("REMOUS_SKIP_GPU").as_deref() == Ok("1") {
-            eprintln!("skipping GPU test: {e}");
-            return;
-        }
-        panic!("{e} (set REMOUS_SKIP_GPU=1 to skip the GPU tests)");
+    if common::gpu_context().is_none() {
+        return;
     }
     for kind in ClosureKind::ALL.into_iter().filter(|k| *k != ClosureKind::Laminar) {
         println!("== {}", kind.name());
         let src = format!("{TANK}\n[closure]\ntype = \"{}\"\nl_m_m = 0.01\n", kind.name());
-        let case = Case::parse(&src, "random.toml", &Overrides::default()).unwrap();
-        let mut ps = geometry::build(&case);
+        let (case, prm, mut ps, motions) = common::random_state(&src, 42 + kind.code() as u64);
         let n = ps.len();
-        let prm = SimParams::new(&case, n, 0.3);
         let cp = ClosureParams::new(&case);
-        let motions: Vec<GpuMotion> = geometry::moving_walls(&case).iter().map(GpuMotion::from_case).collect();
-        let mut rng = Rng(42 + kind.code() as u64);
-        let dr = case.numerics.dr_m as f32;
-        let mut nu_k = vec![[0f32; 4]; n];
-        for i in 0..n {
-            if ps.kind[i] == FLUID {
-                ps.pos[i][0] += 0.3 * dr * rng.sym();
-                ps.pos[i][1] += 0.3 * dr * rng.sym();
-                ps.vel[i] = [0.5 * rng.sym(), 0.5 * rng.sym()];
-                ps.rho[i] = prm.rho0 * (1.0 + 0.01 * rng.sym());
-                ps.p[i] = prm.eos(ps.rho[i]);
-                nu_k[i] = [0.0, 0.0, 1e-3 * (0.1 + rng.f()), 1e-2 * (0.1 + rng.f())];
-            }
-        }
+        let mut rng = Rng(7 + kind.code() as u64);
+        let nu_k: Vec<[f32; 4]> = (0..n)
+            .map(|i| {
+                if ps.kind[i] == FLUID {
+                    [0.0, 0.0, 1e-3 * (0.1 + rng.f()), 1e-2 * (0.1 + rng.f())]
+                } else {
+                    [0.0; 4]
+                }
+            })
+            .collect();
+        let mut nu_k = nu_k;
         let ctx = GpuContext::new().unwrap();
         let mut g = GpuSolver::with_context(ctx, prm, &ps, &motions, Integrator::Symplectic, cp).unwrap();
         g.write_buffer(bind::NU_K, &nu_k);

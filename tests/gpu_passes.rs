@@ -12,20 +12,13 @@ use remous::case::{Case, Integrator, Overrides};
 use remous::cpu::bin::{bin, bin_scan};
 use remous::cpu::gate_motion::GpuMotion;
 use remous::cpu::{self, Grid};
-use remous::geometry::{self, Particles, FLUID, OUT, WALL};
+use remous::geometry::{Particles, FLUID, OUT, WALL};
 use remous::gpu::context::GpuContext;
 use remous::gpu::solver::{bind, GpuSolver};
 use remous::params::{GpuState, SimParams};
 
 fn context() -> Option<GpuContext> {
-    match GpuContext::new() {
-        Ok(c) => Some(c),
-        Err(e) if std::env::var("REMOUS_SKIP_GPU").as_deref() == Ok("1") => {
-            eprintln!("skipping GPU test: {e}");
-            None
-        }
-        Err(e) => panic!("{e} (set REMOUS_SKIP_GPU=1 to skip the GPU tests)"),
-    }
+    common::gpu_context()
 }
 
 const TANK: &str = r#"
@@ -90,25 +83,7 @@ faces = ["top"]
 motion = { velocity_m_s = [0.3, 0.0] }
 "#;
 
-/// A random valid state of a case: jittered fluid, random velocities and densities.
-fn random_state(src: &str, seed: u64) -> (Case, SimParams, Particles, Vec<GpuMotion>) {
-    let case = Case::parse(src, "random.toml", &Overrides::default()).unwrap();
-    let mut ps = geometry::build(&case);
-    let mut rng = Rng(seed);
-    let dr = case.numerics.dr_m as f32;
-    let prm = SimParams::new(&case, ps.len(), 0.3);
-    for i in 0..ps.len() {
-        if ps.kind[i] == FLUID {
-            ps.pos[i][0] += 0.3 * dr * rng.sym();
-            ps.pos[i][1] += 0.3 * dr * rng.sym();
-            ps.vel[i] = [0.5 * rng.sym(), 0.5 * rng.sym()];
-            ps.rho[i] = prm.rho0 * (1.0 + 0.01 * rng.sym());
-            ps.p[i] = prm.eos(ps.rho[i]);
-        }
-    }
-    let motions = geometry::moving_walls(&case).iter().map(GpuMotion::from_case).collect();
-    (case, prm, ps, motions)
-}
+use common::random_state;
 
 /// Laminar closure constants (the closure passes are tested in tests/gpu_closures.rs).
 fn laminar() -> remous::cpu::closure::ClosureParams {

@@ -6,14 +6,7 @@ use remous::case::Overrides;
 use remous::{analysis, Backend, Engine};
 
 fn gpu_available() -> bool {
-    match remous::gpu::context::GpuContext::new() {
-        Ok(_) => true,
-        Err(e) if std::env::var("REMOUS_SKIP_GPU").as_deref() == Ok("1") => {
-            eprintln!("skipping GPU test: {e}");
-            false
-        }
-        Err(e) => panic!("{e} (set REMOUS_SKIP_GPU=1 to skip the GPU tests)"),
-    }
+    common::gpu_context().is_some()
 }
 
 /// janosi_d38 at dr = 5 mm to t = 0.3 s: fronts within one dr, energies within 1 %.

@@ -5,7 +5,6 @@
 //! mu_E = rho (nu0 I + nu_iso I + nu_anti J), J = [[0, 1], [-1, 0]] (nu_anti: non-linear model).
 //! With a closure it also gives, per particle, the ratio |F_turbulent| / |F_pressure| of the
 //! Reynolds-stress force (eddy-viscous part plus the k term) to the pressure force.
-//! The GPU shader has the laminar terms only (closures on the GPU: a later issue).
 
 use super::Grid;
 use crate::geometry::{FLUID, OUT};

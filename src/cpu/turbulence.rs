@@ -1,5 +1,5 @@
 //! k and eps beyond the closure formula: dummy walls carry the Shepard average of the fluid's
-//! (nu_iso, nu_anti, k, eps) (PHYSICS.md 4.1; no wall function yet), and the diffusion terms
+//! (nu_iso, nu_anti, k, eps) (PHYSICS.md 4.1; the wall function itself is in wall_function.rs), and the diffusion terms
 //! D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
 //! likewise D_eps with sigma_eps. The free surface gets no condition (the paper's choice).
 

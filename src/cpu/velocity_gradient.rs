@@ -1,7 +1,7 @@
 //! Velocity gradient (PHYSICS.md section 4, the paper's eq. 5, SPARTACUS gradvit.f), over fluid
 //! and wall neighbours (walls with their no-slip velocity u_w):
 //! (G_a)_ij = du_i/dx_j = -(1/rho_a) sum_b m_b (u_a - u_b)_i (grad_a w_ab)_j.
-//! CPU pass of the closures; its shader comes with the closures on the GPU (a later issue).
+//! Twin of shaders/velocity_gradient.wgsl.
 
 use super::Grid;
 use crate::geometry::{FLUID, WALL};

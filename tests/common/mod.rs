@@ -93,3 +93,46 @@ pub fn cpu_prepare(
     );
     Prepared { grid, uw, right, rho_h }
 }
+
+/// The GPU context of a GPU test; without an adapter the test fails, unless REMOUS_SKIP_GPU=1
+/// says to skip it (then None).
+pub fn gpu_context() -> Option<remous::gpu::context::GpuContext> {
+    match remous::gpu::context::GpuContext::new() {
+        Ok(c) => Some(c),
+        Err(e) if std::env::var("REMOUS_SKIP_GPU").as_deref() == Ok("1") => {
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+        Err(e) => panic!("{e} (set REMOUS_SKIP_GPU=1 to skip the GPU tests)"),
+    }
+}
+
+/// A random valid state of a case given as TOML: fluid positions jittered by 0.3 dr, random
+/// velocities (|u_i| < 0.5 m/s) and densities (within 1 % of rho0), pressures from the EOS.
+pub fn random_state(
+    src: &str,
+    seed: u64,
+) -> (
+    remous::case::Case,
+    remous::params::SimParams,
+    remous::geometry::Particles,
+    Vec<remous::cpu::gate_motion::GpuMotion>,
+) {
+    use remous::geometry;
+    let case = remous::case::Case::parse(src, "random.toml", &remous::case::Overrides::default()).unwrap();
+    let mut ps = geometry::build(&case);
+    let mut rng = Rng(seed);
+    let dr = case.numerics.dr_m as f32;
+    let prm = remous::params::SimParams::new(&case, ps.len(), 0.3);
+    for i in 0..ps.len() {
+        if ps.kind[i] == geometry::FLUID {
+            ps.pos[i][0] += 0.3 * dr * rng.sym();
+            ps.pos[i][1] += 0.3 * dr * rng.sym();
+            ps.vel[i] = [0.5 * rng.sym(), 0.5 * rng.sym()];
+            ps.rho[i] = prm.rho0 * (1.0 + 0.01 * rng.sym());
+            ps.p[i] = prm.eos(ps.rho[i]);
+        }
+    }
+    let motions = geometry::moving_walls(&case).iter().map(remous::cpu::gate_motion::GpuMotion::from_case).collect();
+    (case, prm, ps, motions)
+}
