@@ -1,9 +1,13 @@
 // Momentum: gravity, pressure and Morris viscous terms; with a closure the eddy viscosity
 // (nu_iso I + nu_anti J, J = [[0, 1], [-1, 0]]), the (2/3) rho k term of the k-models, and the
 // ratio |F_turbulent| / |F_pressure| in ad.w. A fluid particle right of a two-sided wall
-// particle takes that particle's right-side (p, rho, u_w). Twin: src/cpu/forces.rs
+// particle takes that particle's right-side (p, rho, u_w). With a wall law (k-models), wall
+// pairs keep only the wall-normal part of their viscous terms; the log-law wall stress acts
+// along the wall, spread by the gradient of the wall's volume fraction (see
+// src/cpu/forces.rs for the exact form). Twin: src/cpu/forces.rs
 #include "common/params.wgsl"
 #include "common/kernel.wgsl"
+#include "common/closure.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
@@ -14,6 +18,7 @@
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 @group(0) @binding(20) var<storage, read> nu_k: array<vec4<f32>>;
+@group(0) @binding(22) var<uniform> cp: ClosureP;
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -44,6 +49,13 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let mua = ra * prm.nu0;
     var ax = prm.gx;
     var ay = prm.gy;
+    let law = k_term && cp.wall_function != 2u;
+    var r2min = 3.4e38;
+    var wall_u = vec2<f32>(0.0);
+    var n = vec2<f32>(0.0);
+    // viscous terms of wall pairs (laminar, eddy): only their wall-normal part is kept
+    var wl = vec2<f32>(0.0);
+    var we = vec2<f32>(0.0);
     let r2max = prm.radius * prm.radius;
     let c = cell_of(prm, pa.xy);
     if (c != NONE) {
@@ -83,8 +95,20 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     let vis = rb4.z * (mua + rb * prm.nu0) / (ra * rb) * fab;
                     let ux = ua.x - ub.x;
                     let uy = ua.y - ub.y;
-                    ax += -pt * gx + vis * ux;
-                    ay += -pt * gy + vis * uy;
+                    let wall_pair = law && kind_of(rb4.w) == WALL;
+                    if (wall_pair) {
+                        wl += vec2<f32>(vis * ux, vis * uy);
+                        n -= rb4.z / rb4.x * vec2<f32>(gx, gy);
+                        if (r2 < r2min) {
+                            r2min = r2;
+                            wall_u = pb4.zw;
+                        }
+                        ax -= pt * gx;
+                        ay -= pt * gy;
+                    } else {
+                        ax += -pt * gx + vis * ux;
+                        ay += -pt * gy + vis * uy;
+                    }
                     if (turb) {
                         let tb = nu_k[b];
                         let cc = rb4.z / (ra * rb) * fab;
@@ -92,6 +116,11 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                         let anti = cc * (ra * ta.y + rb * tb.y);
                         var fx = iso * ux + anti * uy;
                         var fy = iso * uy - anti * ux;
+                        if (wall_pair) {
+                            we += vec2<f32>(fx, fy);
+                            fx = 0.0;
+                            fy = 0.0;
+                        }
                         if (k_term) {
                             let kt = rb4.z * (2.0 / 3.0) * (ta.z / ra + tb.z / rb);
                             fx -= kt * gx;
@@ -103,6 +132,32 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                         py -= pt * gy;
                     }
                 }
+            }
+        }
+    }
+    if (law) {
+        let y = max(sqrt(r2min) - 0.5 * prm.dr, 0.1 * prm.dr);
+        let nn = sqrt(n.x * n.x + n.y * n.y);
+        if (r2min < 3.4e38 && nn > 0.0) {
+            let nx = n.x / nn;
+            let ny = n.y / nn;
+            let l = wl.x * nx + wl.y * ny;
+            let e = we.x * nx + we.y * ny;
+            ax += l * nx;
+            ay += l * ny;
+            tx += e * nx;
+            ty += e * ny;
+            let ux = ua.x - wall_u.x;
+            let uy = ua.y - wall_u.y;
+            let un = ux * nx + uy * ny;
+            let sx = ux - un * nx;
+            let sy = uy - un * ny;
+            let u_t = sqrt(sx * sx + sy * sy);
+            if (u_t > 0.0) {
+                let u_star = friction_velocity(cp, u_t, y, prm.nu0);
+                let cw = u_star * u_star * 2.0 * nn / u_t;
+                tx -= cw * sx;
+                ty -= cw * sy;
             }
         }
     }

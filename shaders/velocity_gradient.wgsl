@@ -1,7 +1,9 @@
 // (G_a)_ij = du_i/dx_j = -(1/rho_a) sum_b m_b (u_a - u_b)_i (grad_a w_ab)_j over fluid and wall
-// neighbours, walls with u_w. Twin: src/cpu/velocity_gradient.rs
+// neighbours, walls with u_w; with the momentum wall function, walls with the fluid's
+// extrapolated velocity 2 u_wall - u_w. Twin: src/cpu/velocity_gradient.rs
 #include "common/params.wgsl"
 #include "common/kernel.wgsl"
+#include "common/closure.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
@@ -10,6 +12,7 @@
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 @group(0) @binding(19) var<storage, read_write> grad: array<vec4<f32>>;
+@group(0) @binding(22) var<uniform> cp: ClosureP;
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -26,6 +29,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let pa = pv[a];
     let ua = uw[a].xy;
     var g = vec4<f32>(0.0);
+    let slip = prm.closure >= 3u && cp.wall_function != 2u;
     let r2max = prm.radius * prm.radius;
     let c = cell_of(prm, pa.xy);
     if (c != NONE) {
@@ -51,7 +55,10 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     let gf = kernel_grad_factor(prm, sqrt(r2));
                     let gx = gf * d.x;
                     let gy = gf * d.y;
-                    let ub = uw[b].xy;
+                    var ub = uw[b].xy;
+                    if (slip && kb == WALL) {
+                        ub = 2.0 * pv[b].zw - ub;
+                    }
                     let du = ua.x - ub.x;
                     let dv = ua.y - ub.y;
                     g.x += rb4.z * du * gx;

@@ -13,27 +13,6 @@
 @group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
 @group(0) @binding(22) var<uniform> cp: ClosureP;
 
-const KAPPA: f32 = 0.41;
-
-fn friction_velocity_smooth(u_t: f32, y: f32, nu: f32) -> f32 {
-    let lam = sqrt(nu * u_t / y);
-    if (y * lam / nu < 11.06) {
-        return lam;
-    }
-    var u = lam;
-    for (var i = 0; i < 30; i = i + 1) {
-        let l = log(y * u / nu) / KAPPA + 5.2;
-        let g = u * l - u_t;
-        let dg = l + 1.0 / KAPPA;
-        let step = g / dg;
-        u = u - step;
-        if (abs(step) <= 1e-7 * u) {
-            break;
-        }
-    }
-    return u;
-}
-
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
@@ -91,15 +70,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let tx = ux - un * nx;
     let ty = uy - un * ny;
     let u_t = sqrt(tx * tx + ty * ty);
-    var u_star = 0.0;
-    if (cp.wall_function == 1u) {
-        let den = log(y / cp.k_s) + 8.5 * KAPPA;
-        if (den > 0.0) {
-            u_star = KAPPA * u_t / den;
-        }
-    } else {
-        u_star = friction_velocity_smooth(u_t, y, prm.nu0);
-    }
+    let u_star = friction_velocity(cp, u_t, y, prm.nu0);
     var t = nu_k[a];
     t.z = max(u_star * u_star / sqrt(cp.c_mu), K_FLOOR);
     if (cp.kind == 4u || cp.kind == 5u) {

@@ -193,6 +193,7 @@ faces = ["bottom", "top"]
         &s.ps.rho,
         &s.ps.mass,
         &s.ps.kind,
+        None,
         &mut s.grad,
     );
     remous::cpu::closure::closure(&s.cp, &s.grad, &s.ps.kind, &mut s.nu_k, &mut s.production);

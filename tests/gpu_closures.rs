@@ -81,7 +81,15 @@ fn every_closure_pass_matches_its_cpu_twin() {
         if kind != ClosureKind::Constant {
             g.run_pass("velocity_gradient");
             cpu::velocity_gradient::velocity_gradient(
-                &prm, &grid, &ps.pos, &uw, &ps.rho, &ps.mass, &ps.kind, &mut grad,
+                &prm,
+                &grid,
+                &ps.pos,
+                &uw,
+                &ps.rho,
+                &ps.mass,
+                &ps.kind,
+                cp.wall_law().map(|_| ps.vel.as_slice()),
+                &mut grad,
             );
             let gg: Vec<[f32; 4]> = g.read_buffer(bind::GRAD);
             for c in 0..4 {
@@ -130,7 +138,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
         // forces with the eddy viscosity (and k term)
         g.run_pass("forces");
         let (mut acc, mut ratio) = (vec![[0f32; 2]; n], vec![0f32; n]);
-        let turb = cpu::forces::Turbulence { nu_k: &nu_k, k_term: kind.has_k() };
+        let turb = cpu::forces::Turbulence { nu_k: &nu_k, k_term: kind.has_k(), wall_law: cp.wall_law(), vel: &ps.vel };
         cpu::forces::forces(
             &prm,
             &grid,

@@ -40,3 +40,40 @@ fn production_of(cp: ClosureP, nu_t: f32, k: f32, eps: f32, s: f32) -> f32 {
     }
     return min(sqrt(cp.c_mu), cp.c_mu * k * s / max(eps, 1e-30)) * k * s;
 }
+
+// The log law of the wall function (PHYSICS.md 4.1). Twin: cpu::wall_function.
+const KAPPA: f32 = 0.41;
+
+fn friction_velocity_smooth(u_t: f32, y: f32, nu: f32) -> f32 {
+    let lam = sqrt(nu * u_t / y);
+    if (y * lam / nu < 11.06) {
+        return lam;
+    }
+    var u = lam;
+    for (var i = 0; i < 30; i = i + 1) {
+        let l = log(y * u / nu) / KAPPA + 5.2;
+        let g = u * l - u_t;
+        let dg = l + 1.0 / KAPPA;
+        let step = g / dg;
+        u = u - step;
+        if (abs(step) <= 1e-7 * u) {
+            break;
+        }
+    }
+    return u;
+}
+
+// Friction velocity by the case's law: smooth, rough (k_s) or none. Twin:
+// cpu::wall_function::friction_velocity.
+fn friction_velocity(cp: ClosureP, u_t: f32, y: f32, nu: f32) -> f32 {
+    if (cp.wall_function == 0u) {
+        return friction_velocity_smooth(u_t, y, nu);
+    }
+    if (cp.wall_function == 1u) {
+        let den = log(y / cp.k_s) + 8.5 * KAPPA;
+        if (den > 0.0) {
+            return KAPPA * u_t / den;
+        }
+    }
+    return 0.0;
+}

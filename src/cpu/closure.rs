@@ -49,6 +49,12 @@ pub struct ClosureParams {
 }
 
 impl ClosureParams {
+    /// The wall law of the momentum wall function, (code, k_s): the k-models with a law.
+    pub fn wall_law(&self) -> Option<(u32, f32)> {
+        let code = self.gpu().wall_function;
+        (self.kind.has_k() && code != 2).then_some((code, self.k_s))
+    }
+
     pub fn new(case: &Case) -> ClosureParams {
         let c = &case.closure;
         let dr = case.numerics.dr_m;

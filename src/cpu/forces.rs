@@ -5,9 +5,22 @@
 //! mu_E = rho (nu0 I + nu_iso I + nu_anti J), J = [[0, 1], [-1, 0]] (nu_anti: non-linear model).
 //! With a closure it also gives, per particle, the ratio |F_turbulent| / |F_pressure| of the
 //! Reynolds-stress force (eddy-viscous part plus the k term) to the pressure force.
+//!
+//! Wall function, momentum side (k-models with a wall law, PHYSICS.md 4.1): fluid particles keep
+//! only the wall-normal part (along n) of the viscous (laminar and eddy) terms of their wall
+//! neighbours; along the wall, the wall acts on them through the log-law wall stress, spread over the particles within the kernel support of the
+//! wall by the gradient of the wall's volume fraction, n = -sum_w V_w grad_a w_aw (on a flat
+//! wall, |n| integrates to 1/2 across the fluid side):
+//!   a_a += -u*_a^2 (2 |n|) t_a,
+//! with t_a the direction of u_a relative to the nearest wall particle, along the wall (normal
+//! n/|n|), and u*_a from that speed at y_a (nearest dummy distance less dr/2, at least 0.1 dr) by
+//! the case's law (src/cpu/wall_function.rs). Summed over the fluid this is rho u*^2 per unit
+//! wall length. Pressure and k terms of wall pairs are kept. Without it, no-slip terms with
+//! nu0 + nu_T hold the flow far below the log law (measured on cases/open_channel.toml).
 
+use super::wall_function::friction_velocity;
 use super::Grid;
-use crate::geometry::{FLUID, OUT};
+use crate::geometry::{FLUID, OUT, WALL};
 use crate::params::SimParams;
 use rayon::prelude::*;
 
@@ -17,6 +30,10 @@ use rayon::prelude::*;
 pub struct Turbulence<'a> {
     pub nu_k: &'a [[f32; 4]],
     pub k_term: bool,
+    /// Wall law for the wall stress: (code 0 smooth / 1 rough, k_s); None: no-slip walls.
+    pub wall_law: Option<(u32, f32)>,
+    /// Particle velocities (the wall particles' own, for the relative tangential speed).
+    pub vel: &'a [[f32; 2]],
 }
 
 /// Acceleration of every fluid particle (0 for the others). `uw` is the viscous-term velocity
@@ -53,6 +70,10 @@ pub fn forces(
         let pa = p[a] / (ra * ra);
         let mua = ra * prm.nu0;
         let (mut ax, mut ay) = (prm.gx, prm.gy);
+        let law = turb.and_then(|t| t.wall_law);
+        let (mut r2min, mut wall_u, mut n) = (f32::MAX, [0f32; 2], [0f32; 2]);
+        // viscous terms of wall pairs (laminar, eddy): only their wall-normal part is kept
+        let (mut wl, mut we) = ([0f32; 2], [0f32; 2]);
         grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
             if b == a || kind[b] == OUT {
                 return;
@@ -69,8 +90,23 @@ pub fn forces(
             let fab = (dx * gx + dy * gy) / (r2 + prm.eta2);
             let vis = mass[b] * (mua + rb * prm.nu0) / (ra * rb) * fab;
             let (ux, uy) = (ua[0] - ub[0], ua[1] - ub[1]);
-            ax += -pt * gx + vis * ux;
-            ay += -pt * gy + vis * uy;
+            let wall_pair = law.is_some() && kind[b] == WALL;
+            if wall_pair {
+                wl[0] += vis * ux;
+                wl[1] += vis * uy;
+                let vb = mass[b] / rho[b];
+                n[0] -= vb * gx;
+                n[1] -= vb * gy;
+                if r2 < r2min {
+                    r2min = r2;
+                    wall_u = turb.map_or([0.0; 2], |t| t.vel[b]);
+                }
+                ax -= pt * gx;
+                ay -= pt * gy;
+            } else {
+                ax += -pt * gx + vis * ux;
+                ay += -pt * gy + vis * uy;
+            }
             if let Some(t) = turb {
                 let tb = t.nu_k[b];
                 let c = mass[b] / (ra * rb) * fab;
@@ -78,6 +114,12 @@ pub fn forces(
                 let anti = c * (ra * ta[1] + rb * tb[1]);
                 // eddy-viscous force, J u = (u_y, -u_x)
                 let (mut fx, mut fy) = (iso * ux + anti * uy, iso * uy - anti * ux);
+                if wall_pair {
+                    we[0] += fx;
+                    we[1] += fy;
+                    fx = 0.0;
+                    fy = 0.0;
+                }
                 if k_term {
                     let kt = mass[b] * (2.0 / 3.0) * (ta[2] / ra + tb[2] / rb);
                     fx -= kt * gx;
@@ -89,6 +131,28 @@ pub fn forces(
                 py -= pt * gy;
             }
         });
+        if let Some((code, k_s)) = law {
+            let y = (r2min.sqrt() - 0.5 * prm.dr).max(0.1 * prm.dr);
+            let nn = (n[0] * n[0] + n[1] * n[1]).sqrt();
+            if r2min < f32::MAX && nn > 0.0 {
+                let (nx, ny) = (n[0] / nn, n[1] / nn);
+                let (l, e) = (wl[0] * nx + wl[1] * ny, we[0] * nx + we[1] * ny);
+                ax += l * nx;
+                ay += l * ny;
+                tx += e * nx;
+                ty += e * ny;
+                let (ux, uy) = (ua[0] - wall_u[0], ua[1] - wall_u[1]);
+                let un = ux * nx + uy * ny;
+                let (sx, sy) = (ux - un * nx, uy - un * ny);
+                let u_t = (sx * sx + sy * sy).sqrt();
+                if u_t > 0.0 {
+                    let u_star = friction_velocity(code, k_s, u_t, y, prm.nu0);
+                    let c = u_star * u_star * 2.0 * nn / u_t;
+                    tx -= c * sx;
+                    ty -= c * sy;
+                }
+            }
+        }
         if turb.is_some() {
             ax += tx;
             ay += ty;

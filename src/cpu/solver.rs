@@ -129,7 +129,18 @@ impl CpuSolver {
         }
         let ps = &self.ps;
         if self.cp.kind != ClosureKind::Constant {
-            velocity_gradient(&self.prm, &self.grid, &ps.pos, &self.uw, &ps.rho, &ps.mass, &ps.kind, &mut self.grad);
+            let slip = self.cp.wall_law().map(|_| ps.vel.as_slice());
+            velocity_gradient(
+                &self.prm,
+                &self.grid,
+                &ps.pos,
+                &self.uw,
+                &ps.rho,
+                &ps.mass,
+                &ps.kind,
+                slip,
+                &mut self.grad,
+            );
         }
         wall_function(&self.prm, &self.cp, &self.grid, &ps.pos, &ps.vel, &ps.kind, &mut self.nu_k);
         closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production);
@@ -158,8 +169,12 @@ impl CpuSolver {
 
     fn rates(&mut self, with_density: bool) {
         let ps = &self.ps;
-        let turb = (self.cp.kind != ClosureKind::Laminar)
-            .then_some(Turbulence { nu_k: &self.nu_k, k_term: self.cp.kind.has_k() });
+        let turb = (self.cp.kind != ClosureKind::Laminar).then_some(Turbulence {
+            nu_k: &self.nu_k,
+            k_term: self.cp.kind.has_k(),
+            wall_law: self.cp.wall_law(),
+            vel: &ps.vel,
+        });
         if with_density {
             density_rate(
                 &self.prm,

@@ -1,6 +1,10 @@
 //! Velocity gradient (PHYSICS.md section 4, the paper's eq. 5, SPARTACUS gradvit.f), over fluid
 //! and wall neighbours (walls with their no-slip velocity u_w):
 //! (G_a)_ij = du_i/dx_j = -(1/rho_a) sum_b m_b (u_a - u_b)_i (grad_a w_ab)_j.
+//! With the momentum wall function (k-models with a wall law, see src/cpu/forces.rs) the walls
+//! take the fluid's extrapolated velocity 2 u_wall - u_w (the Adami Shepard average) instead:
+//! the no-slip mirror would put a shear of u/(y) into the second and third layers, whose
+//! production then drives k there to several times the log-law equilibrium.
 //! Twin of shaders/velocity_gradient.wgsl.
 
 use super::Grid;
@@ -18,6 +22,7 @@ pub fn velocity_gradient(
     rho: &[f32],
     mass: &[f32],
     kind: &[u32],
+    wall_slip: Option<&[[f32; 2]]>,
     grad: &mut [[f32; 4]],
 ) {
     let k = prm.kernel();
@@ -34,7 +39,11 @@ pub fn velocity_gradient(
             }
             let gf = k.grad_factor(r2.sqrt());
             let (gx, gy) = (gf * dx, gf * dy);
-            let (du, dv) = (ua[0] - uw[b][0], ua[1] - uw[b][1]);
+            let ub = match wall_slip {
+                Some(vel) if kind[b] == WALL => [2.0 * vel[b][0] - uw[b][0], 2.0 * vel[b][1] - uw[b][1]],
+                _ => uw[b],
+            };
+            let (du, dv) = (ua[0] - ub[0], ua[1] - ub[1]);
             g[0] += mass[b] * du * gx;
             g[1] += mass[b] * du * gy;
             g[2] += mass[b] * dv * gx;

@@ -7,6 +7,8 @@
 //!   rough:  u* = kappa u_t / (ln(y/k_s) + 8.5 kappa);
 //! then k = u*^2/sqrt(C_mu) and, for the two-equation models, eps = u*^3/(kappa y), both
 //! floored. It runs before the closure, so the eddy viscosity sees the imposed values.
+//! The momentum side of the wall function is in the forces pass (src/cpu/forces.rs): the same
+//! particles feel the wall stress rho u*^2 instead of the no-slip viscous wall terms.
 
 use super::Grid;
 use crate::cpu::closure::ClosureParams;
@@ -36,6 +38,22 @@ pub fn friction_velocity_smooth(u_t: f32, y: f32, nu: f32) -> f32 {
         }
     }
     u
+}
+
+/// Friction velocity by the chosen law: code 0 smooth, 1 rough (k_s), 2 none (0).
+pub fn friction_velocity(code: u32, k_s: f32, u_t: f32, y: f32, nu: f32) -> f32 {
+    match code {
+        0 => friction_velocity_smooth(u_t, y, nu),
+        1 => {
+            let den = (y / k_s).ln() + 8.5 * KAPPA;
+            if den > 0.0 {
+                KAPPA * u_t / den
+            } else {
+                0.0
+            }
+        }
+        _ => 0.0,
+    }
 }
 
 pub fn wall_function(
@@ -82,16 +100,7 @@ pub fn wall_function(
         let un = ux * nx + uy * ny;
         let (tx, ty) = (ux - un * nx, uy - un * ny);
         let u_t = (tx * tx + ty * ty).sqrt();
-        let u_star = if code == 1 {
-            let den = (y / cp.k_s).ln() + 8.5 * KAPPA;
-            if den > 0.0 {
-                KAPPA * u_t / den
-            } else {
-                0.0
-            }
-        } else {
-            friction_velocity_smooth(u_t, y, prm.nu0)
-        };
+        let u_star = friction_velocity(code, cp.k_s, u_t, y, prm.nu0);
         t[2] = (u_star * u_star / cp.c_mu.sqrt()).max(crate::closure::K_FLOOR);
         if cp.kind.has_eps() {
             t[3] = (u_star * u_star * u_star / (KAPPA * y)).max(crate::closure::EPS_FLOOR);
