@@ -425,6 +425,11 @@ pub struct FluidBlock {
     /// Initial velocity (m/s).
     #[serde(default)]
     pub velocity_m_s: [f64; 2],
+    /// Start u_x from the smooth-wall log law over the block's bottom with this friction
+    /// velocity (m/s): u+ = ln(y+)/0.41 + 5.2, u+ = y+ in the viscous sublayer (y+ < 11.06),
+    /// y+ = y u*/nu0 from min_m[1]; velocity_m_s is added to it.
+    #[serde(default)]
+    pub log_law_u_star_m_s: Option<f64>,
     /// Start from hydrostatic pressure below this block's top (true) or at rest pressure 0.
     #[serde(default = "d_true")]
     pub hydrostatic: bool,
@@ -715,6 +720,14 @@ impl Case {
             }
             if (b.max_m[0] - b.min_m[0]) < n.dr_m || (b.max_m[1] - b.min_m[1]) < n.dr_m {
                 return err(&key, format!("the block is thinner than one particle spacing ({} m)", n.dr_m));
+            }
+            if let Some(u) = b.log_law_u_star_m_s {
+                if !(u > 0.0 && u.is_finite()) {
+                    return err(
+                        &format!("fluid_block[{i}].log_law_u_star_m_s"),
+                        format!("the friction velocity must be positive, got {u}"),
+                    );
+                }
             }
             if !inside(b.min_m) || !inside(b.max_m) {
                 return err(

@@ -75,6 +75,16 @@ fn count(len: f64, dr: f64) -> usize {
 }
 
 /// Build all particles of a (checked) case.
+/// Smooth-wall law of the wall u+(y+): the viscous sublayer u+ = y+ below y+ = 11.06 (where the
+/// two meet), ln(y+)/0.41 + 5.2 above.
+pub fn log_law_u_plus(y_plus: f64) -> f64 {
+    if y_plus < 11.06 {
+        y_plus
+    } else {
+        y_plus.ln() / 0.41 + 5.2
+    }
+}
+
 pub fn build(case: &Case) -> Particles {
     let dr = case.numerics.dr_m;
     let rho0 = case.fluid.rho0_kg_m3;
@@ -95,7 +105,11 @@ pub fn build(case: &Case) -> Particles {
                 }
                 let p = if blk.hydrostatic { rho0 * g * (blk.max_m[1] - y).max(0.0) } else { 0.0 };
                 let rho = rho0 * (p / b + 1.0).powf(1.0 / gamma);
-                ps.push([x, y], blk.velocity_m_s, rho, p, rho * dr * dr, FLUID, NO_BODY, false);
+                let mut u = blk.velocity_m_s;
+                if let Some(us) = blk.log_law_u_star_m_s {
+                    u[0] += us * log_law_u_plus((y - blk.min_m[1]) * us / case.fluid.nu0_m2_s);
+                }
+                ps.push([x, y], u, rho, p, rho * dr * dr, FLUID, NO_BODY, false);
             }
         }
     }
