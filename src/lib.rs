@@ -13,6 +13,7 @@ pub mod gpu;
 pub mod kernel;
 pub mod output;
 pub mod params;
+pub mod validate;
 
 use case::Case;
 use cpu::{CpuSolver, Grid};
@@ -26,7 +27,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Compute backend.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Backend {
     /// The Rust reference path on all CPU cores.
@@ -39,6 +40,8 @@ pub enum Backend {
 pub enum RunError {
     #[error("output folder {0} exists and is not empty (pass --force to overwrite)")]
     OutputExists(PathBuf),
+    #[error("output folder {0} holds files other than a remous validate report; choose another --out")]
+    NotAReport(PathBuf),
     #[error(transparent)]
     Gpu(#[from] gpu::context::GpuError),
     #[error("the time step collapsed to 0 at t = {t:.6} s (step {step}) before the output time {t_out} s")]

@@ -1,4 +1,4 @@
-//! The `remous` command line: run, info.
+//! The `remous` command line: run, validate, bench, info.
 
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
@@ -20,6 +20,10 @@ struct Cli {
 enum Cmd {
     /// Run a case file and write its outputs (VTU+PVD, PNG, CSV, run.json).
     Run(RunArgs),
+    /// Run the validation suite: every closure on the gate case against the experiment, Stoker,
+    /// analytic cases; a table on stdout, report.md and figures in the output folder. Exit
+    /// status 1 when a tolerance check fails.
+    Validate(ValidateArgs),
     /// Time steps of a case after a warm-up: ms per step, particle-steps/s, memory, ms per pass.
     Bench(BenchArgs),
     /// Print what this build can run on: backends, adapters and limits, kernels, closures.
@@ -87,6 +91,47 @@ struct BenchArgs {
     json: Option<PathBuf>,
 }
 
+#[derive(Args)]
+struct ValidateArgs {
+    /// Which suite: quick (coarse, minutes on a laptop), standard (gate case at 2 mm), full (1 mm).
+    #[arg(long, value_enum, default_value = "quick")]
+    suite: remous::validate::Suite,
+    /// Compute backend.
+    #[arg(long, value_enum, default_value = "gpu")]
+    backend: Backend,
+    /// Closures of the gate cases: names comma-separated, or `all`.
+    #[arg(long, value_name = "LIST", default_value = "all")]
+    closures: String,
+    /// Output folder (default validation/<suite>/). Records of an earlier run of the same suite
+    /// there are reused.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Rerun everything, ignoring the records of an earlier run in the output folder.
+    #[arg(long)]
+    fresh: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// `all` or a comma-separated list of closure names.
+fn parse_closures(list: &str) -> Result<Vec<ClosureKind>, String> {
+    if list == "all" {
+        return Ok(ClosureKind::ALL.to_vec());
+    }
+    let mut v = vec![];
+    for name in list.split(',') {
+        match <ClosureKind as clap::ValueEnum>::from_str(name.trim(), false) {
+            Ok(c) => v.push(c),
+            Err(_) => {
+                let valid: Vec<&str> = ClosureKind::ALL.iter().map(|c| c.name()).collect();
+                return Err(format!("unknown closure `{name}`; valid: all, {}", valid.join(", ")));
+            }
+        }
+    }
+    Ok(v)
+}
+
 impl CaseArgs {
     fn load(&self) -> Result<Case, CaseError> {
         let ov = Overrides {
@@ -117,21 +162,13 @@ fn main() -> ExitCode {
             };
             let closures: Vec<ClosureKind> = match a.closures.as_deref() {
                 None => vec![case.closure.kind],
-                Some("all") => ClosureKind::ALL.to_vec(),
-                Some(list) => {
-                    let mut v = vec![];
-                    for name in list.split(',') {
-                        match <ClosureKind as clap::ValueEnum>::from_str(name.trim(), false) {
-                            Ok(c) => v.push(c),
-                            Err(_) => {
-                                let valid: Vec<&str> = ClosureKind::ALL.iter().map(|c| c.name()).collect();
-                                eprintln!("error: unknown closure `{name}`; valid: all, {}", valid.join(", "));
-                                return ExitCode::from(2);
-                            }
-                        }
+                Some(list) => match parse_closures(list) {
+                    Ok(v) => v,
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
                     }
-                    v
-                }
+                },
             };
             let mut rows: Vec<remous::bench::BenchRow> = vec![];
             for &c in &closures {
@@ -166,6 +203,7 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
+        Cmd::Validate(a) => validate(a),
         Cmd::Run(a) => {
             // a bad case: message, exit status 2, nothing written
             let case = match a.case.load() {
@@ -209,6 +247,59 @@ fn main() -> ExitCode {
                     ExitCode::from(code)
                 }
             }
+        }
+    }
+}
+
+fn validate(a: ValidateArgs) -> ExitCode {
+    let closures = match parse_closures(&a.closures) {
+        Ok(v) if !v.is_empty() => v,
+        Ok(_) => {
+            eprintln!("error: --closures is empty");
+            return ExitCode::from(2);
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let out = a.out.unwrap_or_else(|| PathBuf::from("validation").join(a.suite.name()));
+    if let Err(e) = remous::validate::prepare(&out) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    let opts = remous::validate::Options {
+        suite: a.suite,
+        backend: a.backend,
+        closures,
+        out_dir: out.clone(),
+        fresh: a.fresh,
+        progress: !a.quiet,
+    };
+    eprintln!("remous validate --suite {} into {}", a.suite.name(), out.display());
+    match remous::validate::validate(opts) {
+        Ok(o) => {
+            println!("{:<36} {:<60} {:>14} {:>11} result", "item", "quantity", "value", "limit");
+            for c in &o.checks {
+                println!(
+                    "{:<36} {:<60} {:>14} {:>11} {}",
+                    c.item,
+                    c.quantity,
+                    c.value_text(),
+                    c.limit_text(),
+                    c.verdict()
+                );
+            }
+            println!("{} tolerance checks failed; report: {} ({:.0} s)", o.failed(), o.report.display(), o.wall_time_s);
+            if o.failed() > 0 {
+                ExitCode::from(1)
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
         }
     }
 }

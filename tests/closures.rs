@@ -3,7 +3,7 @@
 
 use remous::closure::nonlinear::{coefficients, production_ratio, Constants};
 use remous::closure::one_equation::{equilibrium_k, one_equation};
-use remous::closure::{invariants, k_epsilon::k_epsilon, update_eps, update_k, Production};
+use remous::closure::{invariants, update_k, Production};
 
 const C_MU: f32 = 0.09;
 
@@ -47,22 +47,8 @@ fn k_epsilon_decay_follows_the_power_law() {
     let (c1, c2) = (1.44f32, 1.92f32);
     let n = 1.0 / (c2 - 1.0) as f64;
     assert!((n - 1.087).abs() < 1e-3);
-    let (k0, eps0) = (1e-2f32, 1e-2f32);
-    let t_scale = n * (k0 / eps0) as f64;
-    let (mut k, mut eps) = (k0, eps0);
-    let dt = (t_scale / 2000.0) as f32;
-    let mut t = 0f64;
-    let mut worst = 0f64;
-    while (k as f64) > 0.01 * k0 as f64 {
-        let o = k_epsilon(invariants([0.0; 4]), k, eps, C_MU, Production::Limited);
-        assert_eq!(o.production, 0.0);
-        let k_new = update_k(k, eps, 0.0, 0.0, dt);
-        eps = update_eps(k, eps, 0.0, 0.0, dt, c1, c2);
-        k = k_new;
-        t += dt as f64;
-        let exact = k0 as f64 * (1.0 + t / t_scale).powf(-n);
-        worst = worst.max((k as f64 - exact).abs() / exact);
-    }
+    let (worst, hist) = remous::validate::analytic::k_epsilon_decay(1e-2, 1e-2, C_MU, c1, c2);
+    assert!(hist.last().unwrap().1 <= 1e-4 * 1.01, "two decades of k");
     println!("k-epsilon decay over two decades: worst relative error {worst:.2e}");
     assert!(worst < 0.01, "{worst}");
 }

@@ -23,6 +23,29 @@ pub fn wet_dam_break(h0: f64, h1: f64, g: f64) -> (f64, f64, f64) {
     (h2, s * (1.0 - h1 / h2), s)
 }
 
+/// Stoker's depth profile at time t > 0 for a dam at x0 (reservoir at x < x0, depth h0; still
+/// layer h1 downstream): undisturbed reservoir, centred rarefaction h = (2 c0 - xi/t)^2 / (9 g),
+/// plateau h2 and the bore at x0 + S t.
+pub fn depth(h0: f64, h1: f64, g: f64, x0: f64, t: f64, x: f64) -> f64 {
+    let (h2, u2, s) = wet_dam_break(h0, h1, g);
+    let c0 = (g * h0).sqrt();
+    let c2 = (g * h2).sqrt();
+    let xi = x - x0;
+    if t <= 0.0 {
+        return if xi < 0.0 { h0 } else { h1 };
+    }
+    if xi <= -c0 * t {
+        h0
+    } else if xi <= (u2 - c2) * t {
+        let c = (2.0 * c0 - xi / t) / 3.0;
+        c * c / g
+    } else if xi <= s * t {
+        h2
+    } else {
+        h1
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -32,5 +55,23 @@ mod tests {
         assert!((h2 - 0.0634).abs() < 2e-4 && (s - 1.186).abs() < 2e-3, "{h2} {s}");
         let (h2, _, s) = wet_dam_break(0.15, 0.038, 9.81);
         assert!((h2 - 0.0832).abs() < 2e-4 && (s - 1.141).abs() < 2e-3, "{h2} {s}");
+    }
+
+    #[test]
+    fn depth_profile_is_continuous_through_the_rarefaction() {
+        let (h0, h1, g, t) = (0.15, 0.038, 9.81, 0.3);
+        let (h2, _, s) = wet_dam_break(h0, h1, g);
+        let c0 = (g * h0).sqrt();
+        assert!((depth(h0, h1, g, 0.38, t, 0.38 - c0 * t + 1e-9) - h0).abs() < 1e-6);
+        assert!((depth(h0, h1, g, 0.38, t, 0.38 + s * t - 1e-6) - h2).abs() < 1e-12);
+        assert_eq!(depth(h0, h1, g, 0.38, t, 0.38 + s * t + 1e-6), h1);
+        // the rarefaction meets the plateau continuously
+        let mut prev = h0;
+        for i in 0..400 {
+            let x = 0.38 - c0 * t + i as f64 * (c0 + s) * t / 400.0;
+            let d = depth(h0, h1, g, 0.38, t, x);
+            assert!(d <= prev + 1e-9 && prev - d < 2e-3, "{x} {d} {prev}");
+            prev = d;
+        }
     }
 }

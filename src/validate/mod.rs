@@ -1,0 +1,556 @@
+//! `remous validate`: the paper's study run as a suite, each case compared with its reference
+//! (the Janosi et al. 2004 profiles, Stoker's shallow-water solution, analytic solutions), a
+//! table on stdout and `report.md` with PNG figures in the output folder.
+//!
+//! Every simulation of a suite is recorded in `OUT/runs/<label>.json` as it finishes; running
+//! the same suite into the same folder again reuses every record whose case, backend and
+//! version match (so a suite stopped halfway loses only the run in progress), unless `--fresh`.
+
+pub mod analytic;
+pub mod experiment;
+pub mod plot;
+mod report;
+
+use crate::analysis::stoker;
+use crate::case::{Case, ClosureKind, Overrides, WallType};
+use crate::{Backend, Engine, HostState, RunError};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Which cases, at which spacing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Suite {
+    /// Coarse spacings (gate case at 8 mm): minutes on a laptop; what CI runs.
+    Quick,
+    /// The gate case at 2 mm for every closure (tens of minutes on two CPU cores).
+    Standard,
+    /// The paper's 1 mm (for a GPU).
+    Full,
+}
+
+impl Suite {
+    pub fn name(self) -> &'static str {
+        match self {
+            Suite::Quick => "quick",
+            Suite::Standard => "standard",
+            Suite::Full => "full",
+        }
+    }
+}
+
+/// What each suite runs.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// Spacing of the d38 gate case, one run per closure.
+    pub gate_dr: f64,
+    /// Spacing of the d18 runs (one per closure) and of the instant-removal run.
+    pub d18_dr: f64,
+    pub instant_dr: f64,
+    /// Spacings of the grid-convergence table (the gate_dr run is reused).
+    pub grid_drs: Vec<f64>,
+    /// Spacing of the open-channel case.
+    pub channel_dr: f64,
+    /// Gate-case limits: Tolerance (quick, from measured runs) or Target (the goals).
+    pub gate_limits: GateLimits,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct GateLimits {
+    pub kind: Kind,
+    /// Max E(t) (m) over t <= `early_t_s`, every closure.
+    pub e_early_m: f64,
+    pub early_t_s: f64,
+    /// Max E(t) (m) over every time, best closure.
+    pub e_best_m: f64,
+    /// |front - toe| (m) at every experimental time, every closure.
+    pub front_m: f64,
+}
+
+impl Plan {
+    pub fn of(suite: Suite) -> Plan {
+        match suite {
+            // Tolerances measured on this suite's own runs (CPU path, 2-core machine,
+            // 2026-12-12) with a margin; see the README's validation section.
+            Suite::Quick => Plan {
+                gate_dr: 0.008,
+                d18_dr: 0.008,
+                instant_dr: 0.008,
+                grid_drs: vec![0.012, 0.008],
+                channel_dr: 0.005,
+                gate_limits: GateLimits {
+                    kind: Kind::Tolerance,
+                    e_early_m: QUICK_E_EARLY_M,
+                    early_t_s: 0.343,
+                    e_best_m: QUICK_E_BEST_M,
+                    front_m: QUICK_FRONT_M,
+                },
+            },
+            Suite::Standard | Suite::Full => Plan {
+                gate_dr: if suite == Suite::Standard { 0.002 } else { 0.001 },
+                d18_dr: if suite == Suite::Standard { 0.004 } else { 0.002 },
+                instant_dr: if suite == Suite::Standard { 0.002 } else { 0.001 },
+                grid_drs: if suite == Suite::Standard { vec![0.004, 0.002] } else { vec![0.004, 0.002, 0.001] },
+                channel_dr: 0.0025,
+                gate_limits: GateLimits {
+                    kind: Kind::Target,
+                    e_early_m: 0.01,
+                    early_t_s: 0.343,
+                    e_best_m: 0.01,
+                    front_m: 0.03,
+                },
+            },
+        }
+    }
+}
+
+/// Quick-suite gate tolerances (m), set from the measured 8 mm runs (see README).
+/// Measured at 8 mm (CPU path, 2026-12-12): max E up to 0.343 s 2.00 cm (mixing-length), best
+/// closure's max E 1.44 cm (one-equation), worst |front - toe| 16.0 cm (laminar).
+pub const QUICK_E_EARLY_M: f64 = 0.025;
+pub const QUICK_E_BEST_M: f64 = 0.02;
+pub const QUICK_FRONT_M: f64 = 0.20;
+
+/// The shipped case files, compiled in so that validate runs from any folder.
+pub const CASES: [(&str, &str); 7] = [
+    ("janosi_d38", include_str!("../../cases/janosi_d38.toml")),
+    ("janosi_d18", include_str!("../../cases/janosi_d18.toml")),
+    ("hydrostatic", include_str!("../../cases/hydrostatic.toml")),
+    ("poiseuille", include_str!("../../cases/poiseuille.toml")),
+    ("couette", include_str!("../../cases/couette.toml")),
+    ("dam_break_dry", include_str!("../../cases/dam_break_dry.toml")),
+    ("open_channel", include_str!("../../cases/open_channel.toml")),
+];
+
+/// A shipped case with overrides.
+pub fn shipped(name: &str, ov: &Overrides) -> Case {
+    let (_, src) = CASES.iter().find(|c| c.0 == name).expect("a shipped case");
+    Case::parse(src, &format!("cases/{name}.toml"), ov).expect("shipped cases are valid")
+}
+
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub suite: Suite,
+    pub backend: Backend,
+    pub closures: Vec<ClosureKind>,
+    pub out_dir: PathBuf,
+    /// Ignore the records of an earlier run in `out_dir`.
+    pub fresh: bool,
+    pub progress: bool,
+}
+
+/// How a check's limit is meant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kind {
+    /// Fails the suite (exit status 1) when exceeded.
+    Tolerance,
+    /// A goal: reported as met or not, does not fail the suite.
+    Target,
+    /// Reported only.
+    Info,
+}
+
+/// One compared quantity.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Check {
+    pub item: String,
+    pub quantity: String,
+    pub value: f64,
+    pub unit: String,
+    /// value <= limit passes.
+    pub limit: Option<f64>,
+    pub kind: Kind,
+    /// value >= limit passes instead.
+    #[serde(default)]
+    pub at_least: bool,
+}
+
+impl Check {
+    pub fn new(item: &str, quantity: &str, value: f64, unit: &str, limit: Option<f64>, kind: Kind) -> Check {
+        Check { item: item.into(), quantity: quantity.into(), value, unit: unit.into(), limit, kind, at_least: false }
+    }
+    pub fn passed(&self) -> Option<bool> {
+        self.limit.map(|l| self.value.is_finite() && if self.at_least { self.value >= l } else { self.value <= l })
+    }
+    /// The limit as printed, e.g. "<= 2.5" or ">= 1e-10".
+    pub fn limit_text(&self) -> String {
+        self.limit.map_or(String::new(), |l| format!("{} {}", if self.at_least { ">=" } else { "<=" }, number(l)))
+    }
+    /// The value with its unit.
+    pub fn value_text(&self) -> String {
+        format!("{} {}", number(self.value), self.unit).trim_end().to_string()
+    }
+    pub fn verdict(&self) -> &'static str {
+        match (self.passed(), self.kind) {
+            (None, _) | (_, Kind::Info) => "",
+            (Some(true), Kind::Tolerance) => "pass",
+            (Some(false), Kind::Tolerance) => "FAIL",
+            (Some(true), Kind::Target) => "met",
+            (Some(false), Kind::Target) => "not met",
+        }
+    }
+}
+
+/// A surface at one time (m).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SurfaceAt {
+    pub t: f64,
+    pub points: Vec<[f32; 2]>,
+}
+
+/// What one simulation left: run facts, fronts, surfaces at the profile times, extra figures.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Record {
+    pub key: String,
+    pub label: String,
+    pub case: String,
+    pub closure: String,
+    pub dr_m: f64,
+    pub backend: Backend,
+    pub adapter: String,
+    pub particles: usize,
+    pub steps: u64,
+    /// Fluid particles that left the domain box (None in records written before it was kept).
+    #[serde(default)]
+    pub escaped: Option<usize>,
+    pub wall_time_s: f64,
+    /// "completed" or the error that stopped the run.
+    pub status: String,
+    pub times: Vec<f64>,
+    pub fronts: Vec<Option<f64>>,
+    pub surfaces: Vec<SurfaceAt>,
+    /// Smallest k and eps of any fluid particle over the outputs (k-models).
+    pub k_min: Option<f64>,
+    pub eps_min: Option<f64>,
+    /// Case-specific measures: (name, value).
+    pub measures: Vec<(String, f64)>,
+    /// Profiles for figures: (name, points).
+    pub curves: Vec<(String, Vec<[f64; 2]>)>,
+}
+
+impl Record {
+    pub fn ok(&self) -> bool {
+        self.status == "completed"
+    }
+    pub fn measure(&self, name: &str) -> Option<f64> {
+        self.measures.iter().find(|m| m.0 == name).map(|m| m.1)
+    }
+    pub fn surface_at(&self, t: f64) -> Option<&SurfaceAt> {
+        self.surfaces.iter().find(|s| (s.t - t).abs() < 1e-9)
+    }
+    pub fn front_at(&self, t: f64) -> Option<f64> {
+        self.times.iter().position(|&x| (x - t).abs() < 1e-9).and_then(|i| self.fronts[i])
+    }
+}
+
+/// A simple, stable fingerprint (FNV-1a) of a record's inputs.
+fn fingerprint(s: &str) -> String {
+    let mut h: u64 = 0xcbf29ce484222325;
+    for b in s.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x100000001b3);
+    }
+    format!("{h:016x}")
+}
+
+/// Runs cases and keeps their records.
+pub struct Runner {
+    pub opts: Options,
+    pub records: Vec<Record>,
+    runs_dir: PathBuf,
+    pub figures_dir: PathBuf,
+    started: Instant,
+}
+
+/// What a visitor of each output state sees.
+pub struct Visit<'a> {
+    pub h: &'a HostState,
+    pub surface: &'a [bool],
+    pub front: Option<f64>,
+    pub rec: &'a mut Record,
+}
+
+impl Runner {
+    fn new(opts: Options) -> Result<Runner, RunError> {
+        let runs_dir = opts.out_dir.join("runs");
+        let figures_dir = opts.out_dir.join("figures");
+        for d in [&runs_dir, &figures_dir] {
+            std::fs::create_dir_all(d).map_err(|e| RunError::Io { path: d.clone(), source: e })?;
+        }
+        Ok(Runner { opts, records: vec![], runs_dir, figures_dir, started: Instant::now() })
+    }
+
+    /// Run `case` to its end with outputs at `times` (front at each), keeping the surface at
+    /// `keep`, or reuse an earlier matching record. `visit` sees each output state.
+    pub fn simulate(
+        &mut self,
+        label: &str,
+        mut case: Case,
+        times: &[f64],
+        keep: &[f64],
+        mut visit: impl FnMut(Visit),
+    ) -> Result<Record, RunError> {
+        case.output.times_s = times.to_vec();
+        case.output.interval_s = None;
+        let ident = serde_json::to_string(&(&case, self.opts.backend, keep, env!("CARGO_PKG_VERSION")))
+            .expect("case serialises");
+        let key = fingerprint(&ident);
+        let path = self.runs_dir.join(format!("{label}.json"));
+        if !self.opts.fresh {
+            if let Ok(text) = std::fs::read_to_string(&path) {
+                if let Ok(r) = serde_json::from_str::<Record>(&text) {
+                    if r.key == key && r.ok() {
+                        eprintln!("  {label}: reused from {}", path.display());
+                        self.records.push(r.clone());
+                        return Ok(r);
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "  {label}: {} dr = {} mm, {} to t = {} s ...",
+            case.case.name,
+            case.numerics.dr_m * 1e3,
+            case.closure.kind.name(),
+            case.case.t_end_s
+        );
+        let start = Instant::now();
+        let mut engine = Engine::new(&case, self.opts.backend)?;
+        let mut rec = Record {
+            key,
+            label: label.into(),
+            case: case.case.name.clone(),
+            closure: case.closure.kind.name().into(),
+            dr_m: case.numerics.dr_m,
+            backend: self.opts.backend,
+            adapter: engine.adapter(),
+            particles: engine.particles(),
+            steps: 0,
+            escaped: None,
+            wall_time_s: 0.0,
+            status: "completed".into(),
+            times: vec![],
+            fronts: vec![],
+            surfaces: vec![],
+            k_min: None,
+            eps_min: None,
+            measures: vec![],
+            curves: vec![],
+        };
+        let t_end = case.case.t_end_s;
+        let pb = if self.opts.progress {
+            indicatif::ProgressBar::with_draw_target(
+                Some((t_end * 1e6) as u64),
+                indicatif::ProgressDrawTarget::stderr(),
+            )
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        pb.set_style(
+            indicatif::ProgressStyle::with_template("  {bar:30} {percent:>3}% {msg} ETA {eta}").expect("template"),
+        );
+        let mut progress = |t: f64, step: u64| {
+            pb.set_position((t * 1e6) as u64);
+            pb.set_message(format!("t = {t:.4} s, step {step}"));
+        };
+        for &t_out in &case.output_times() {
+            if let Err((field, particle)) = engine.advance_to(t_out, &mut progress) {
+                let (t, step, ..) = engine.status();
+                rec.status = format!("non-finite {field} at step {step}, t = {t:.6} s (particle {particle})");
+                break;
+            }
+            let (t, step, ..) = engine.status();
+            if t < t_out - 1e-6 * t_out.max(1.0) {
+                rec.status = format!("the time step collapsed at t = {t:.6} s (step {step})");
+                break;
+            }
+            let h = engine.host_state();
+            let (surface, front) = crate::surface_and_front(&case, &h.prm, &h.grid, &h.ps);
+            rec.times.push(t_out);
+            rec.fronts.push(front);
+            if keep.iter().any(|&k| (k - t_out).abs() < 1e-9) {
+                let points = (0..h.ps.len()).filter(|&i| surface[i]).map(|i| h.ps.pos[i]).collect();
+                rec.surfaces.push(SurfaceAt { t: t_out, points });
+            }
+            for (name, v) in &h.fields {
+                let fluid_min = (0..h.ps.len())
+                    .filter(|&i| h.ps.kind[i] == crate::geometry::FLUID)
+                    .map(|i| v[i] as f64)
+                    .fold(f64::INFINITY, f64::min);
+                let slot = match *name {
+                    "k" => &mut rec.k_min,
+                    "eps" => &mut rec.eps_min,
+                    _ => continue,
+                };
+                *slot = Some(slot.map_or(fluid_min, |m: f64| m.min(fluid_min)));
+            }
+            visit(Visit { h: &h, surface: &surface, front, rec: &mut rec });
+        }
+        pb.finish_and_clear();
+        rec.steps = engine.status().1;
+        rec.escaped = Some(engine.status().2);
+        rec.wall_time_s = start.elapsed().as_secs_f64();
+        eprintln!(
+            "  {label}: {} in {:.1} s ({} particles, {} steps)",
+            rec.status, rec.wall_time_s, rec.particles, rec.steps
+        );
+        let json = serde_json::to_string(&rec).expect("record serialises");
+        std::fs::write(&path, json).map_err(|e| RunError::Io { path: path.clone(), source: e })?;
+        self.records.push(rec.clone());
+        Ok(rec)
+    }
+}
+
+/// Output times of the gate runs: every 0.02 s, the experimental times and t_end.
+pub fn gate_times(extra: &[f64], t_end: f64) -> Vec<f64> {
+    let mut v: Vec<f64> = (1..=((t_end / 0.02 + 1e-9) as usize)).map(|i| i as f64 * 0.02).collect();
+    v.extend_from_slice(extra);
+    v.push(t_end);
+    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    v.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    v
+}
+
+/// Times of the stress-ratio figures (the paper's Fig. 5 quantity) for k-epsilon.
+pub const RATIO_TIMES: [f64; 3] = [0.156, 0.343, 0.593];
+
+/// The outcome of a suite.
+pub struct Outcome {
+    pub checks: Vec<Check>,
+    pub report: PathBuf,
+    pub wall_time_s: f64,
+}
+
+impl Outcome {
+    pub fn failed(&self) -> usize {
+        self.checks.iter().filter(|c| c.kind == Kind::Tolerance && c.passed() == Some(false)).count()
+    }
+}
+
+/// Run a suite, write report.md and the figures, return the checks.
+pub fn validate(opts: Options) -> Result<Outcome, RunError> {
+    let plan = Plan::of(opts.suite);
+    let mut r = Runner::new(opts)?;
+    let mut sections = vec![];
+    let mut checks = vec![];
+    let profiles = experiment::janosi_d38();
+    let exp_times: Vec<f64> = profiles.iter().map(|p| p.t).collect();
+    let closures = r.opts.closures.clone();
+
+    // 1. the d38 gate case, every closure
+    eprintln!("gate case d = 38 mm at dr = {} mm", plan.gate_dr * 1e3);
+    let mut gate = vec![];
+    for &c in &closures {
+        let case =
+            shipped("janosi_d38", &Overrides { dr_m: Some(plan.gate_dr), closure: Some(c), ..Default::default() });
+        let times = gate_times(&exp_times, case.case.t_end_s);
+        let fig_dir = r.figures_dir.clone();
+        let label = format!("d38-{}-{}mm", c.name(), plan.gate_dr * 1e3);
+        let rec = r.simulate(&label, case, &times, &exp_times, |v| {
+            if c == ClosureKind::KEpsilon && RATIO_TIMES.iter().any(|&t| (t - v.h.t).abs() < 1e-6) {
+                if let Err(e) = report::ratio_figure(&fig_dir, v.h) {
+                    eprintln!("warning: ratio figure at t = {}: {e}", v.h.t);
+                }
+            }
+        })?;
+        gate.push(rec);
+    }
+    let (s, c) = report::gate_section(&r, &plan, &profiles, &gate);
+    sections.push(s);
+    checks.extend(c);
+
+    // 2. gate removed at once: the time lag
+    let lifted = gate.iter().find(|g| g.ok()).cloned();
+    if let Some(lifted) = lifted {
+        let kind = closures.iter().copied().find(|c| c.name() == lifted.closure).unwrap_or(ClosureKind::Laminar);
+        let mut case = shipped(
+            "janosi_d38",
+            &Overrides { dr_m: Some(plan.instant_dr), closure: Some(kind), ..Default::default() },
+        );
+        case.wall.retain(|w| w.kind != WallType::Gate);
+        case.case.name = "janosi_d38_instant".into();
+        let times = gate_times(&exp_times, case.case.t_end_s);
+        let label = format!("d38-instant-{}-{}mm", kind.name(), plan.instant_dr * 1e3);
+        let rec = r.simulate(&label, case, &times, &exp_times, |_| {})?;
+        let lifted_same_dr = if (lifted.dr_m - plan.instant_dr).abs() < 1e-12 { Some(&lifted) } else { None };
+        let (s, c) = report::lag_section(&r, &profiles, lifted_same_dr, &rec);
+        sections.push(s);
+        checks.extend(c);
+    }
+
+    // 3. d18 against Stoker
+    eprintln!("gate case d = 18 mm at dr = {} mm", plan.d18_dr * 1e3);
+    let mut d18 = vec![];
+    for &c in &closures {
+        let case =
+            shipped("janosi_d18", &Overrides { dr_m: Some(plan.d18_dr), closure: Some(c), ..Default::default() });
+        let t_end = case.case.t_end_s;
+        let label = format!("d18-{}-{}mm", c.name(), plan.d18_dr * 1e3);
+        d18.push(r.simulate(&label, case, &gate_times(&report::D18_TIMES, t_end), &report::D18_TIMES, |_| {})?);
+    }
+    let (s, c) = report::d18_section(&r, &d18);
+    sections.push(s);
+    checks.extend(c);
+
+    // 4. grid convergence
+    let grid_closure = if closures.contains(&ClosureKind::KEpsilon) { ClosureKind::KEpsilon } else { closures[0] };
+    let mut grid = vec![];
+    for &dr in &plan.grid_drs {
+        if let Some(g) = gate.iter().find(|g| g.closure == grid_closure.name() && (g.dr_m - dr).abs() < 1e-12) {
+            grid.push(g.clone());
+            continue;
+        }
+        let case =
+            shipped("janosi_d38", &Overrides { dr_m: Some(dr), closure: Some(grid_closure), ..Default::default() });
+        let times = gate_times(&exp_times, case.case.t_end_s);
+        let label = format!("d38-{}-{}mm", grid_closure.name(), dr * 1e3);
+        grid.push(r.simulate(&label, case, &times, &exp_times, |_| {})?);
+    }
+    sections.push(report::grid_section(&profiles, &grid));
+
+    // 5. analytic cases
+    eprintln!("analytic cases");
+    let (s, c) = report::analytic_section(&mut r, &plan)?;
+    sections.push(s);
+    checks.extend(c);
+
+    let wall = r.started.elapsed().as_secs_f64();
+    let report = report::write(&r, &plan, &sections, &checks, wall)?;
+    Ok(Outcome { checks, report, wall_time_s: wall })
+}
+
+/// Stoker's bore position for the gate case (dam at x0 = 0.38 m, reservoir 0.15 m).
+pub fn stoker_front(h1: f64, t: f64) -> f64 {
+    0.38 + stoker::wet_dam_break(0.15, h1, 9.81).2 * t
+}
+
+/// A number for tables: 4 significant decimals, or scientific below 1e-3.
+pub fn number(v: f64) -> String {
+    if v != 0.0 && v.abs() < 1e-3 {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
+/// Label of a spacing, e.g. "2 mm".
+pub fn mm(dr: f64) -> String {
+    format!("{} mm", (dr * 1e4).round() / 10.0)
+}
+
+/// Check an output folder for validate: create it; refuse a folder that holds something other
+/// than an earlier validate report.
+pub fn prepare(dir: &Path) -> Result<(), RunError> {
+    if dir.exists() {
+        let foreign = std::fs::read_dir(dir)
+            .map_err(|e| RunError::Io { path: dir.to_path_buf(), source: e })?
+            .filter_map(|e| e.ok())
+            .any(|e| !["runs", "figures", "report.md", "checks.json"].contains(&e.file_name().to_str().unwrap_or("")));
+        if foreign {
+            return Err(RunError::NotAReport(dir.to_path_buf()));
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|e| RunError::Io { path: dir.to_path_buf(), source: e })
+}

@@ -1,0 +1,783 @@
+//! The sections of the validation report: tables, checks and figures per group of cases.
+
+use super::experiment::{self, Profile};
+use super::plot::{Plot, BLACK, PALETTE};
+use super::{analytic, mm, shipped, stoker_front, Check, Kind, Plan, Record, Runner, Visit};
+use crate::analysis::stoker;
+use crate::case::Overrides;
+use crate::geometry::FLUID;
+use crate::{HostState, RunError};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Output times of the d18 comparison (the paper's interval, 0.062 s).
+pub const D18_TIMES: [f64; 9] = [0.062, 0.124, 0.186, 0.248, 0.31, 0.372, 0.434, 0.496, 0.558];
+/// Times of the d18 profile figures.
+const D18_FIGURE_TIMES: [f64; 4] = [0.186, 0.31, 0.434, 0.558];
+/// Window of the front-speed fit (s), as PHYSICS.md quotes the experiment's toe speed.
+const SPEED_WINDOW: [f64; 2] = [0.28, 0.6];
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
+    move |source| RunError::Io { path: path.to_path_buf(), source }
+}
+
+fn pts64(s: &[[f32; 2]]) -> Vec<[f64; 2]> {
+    s.iter().map(|p| [p[0] as f64, p[1] as f64]).collect()
+}
+
+fn fmt(v: Option<f64>, scale: f64, decimals: usize) -> String {
+    v.map_or("-".into(), |x| format!("{:.*}", decimals, x * scale))
+}
+
+/// E(t) (m) of a record at each profile time.
+pub fn errors(rec: &Record, profiles: &[Profile]) -> Vec<Option<f64>> {
+    profiles.iter().map(|p| rec.surface_at(p.t).and_then(|s| experiment::surface_error(p, &pts64(&s.points)))).collect()
+}
+
+/// Front speed (m/s): least-squares slope of the front over the fit window.
+pub fn front_speed(rec: &Record) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = rec
+        .times
+        .iter()
+        .zip(&rec.fronts)
+        .filter(|(t, _)| **t >= SPEED_WINDOW[0] - 1e-9 && **t <= SPEED_WINDOW[1] + 1e-9)
+        .filter_map(|(t, f)| f.map(|x| (*t, x)))
+        .collect();
+    experiment::slope(&pts)
+}
+
+fn max_of(v: impl Iterator<Item = Option<f64>>) -> Option<f64> {
+    let mut m: Option<f64> = Some(f64::NEG_INFINITY);
+    for x in v {
+        m = match (m, x) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            _ => None,
+        };
+    }
+    m.filter(|x| x.is_finite())
+}
+
+/// Checks every run shares: it completed; k and eps stayed finite and positive (k-models).
+fn integrity(rec: &Record, item: &str) -> Vec<Check> {
+    let mut v = vec![Check::new(
+        item,
+        "run completed (0 = yes)",
+        if rec.ok() { 0.0 } else { 1.0 },
+        "",
+        Some(0.0),
+        Kind::Tolerance,
+    )];
+    if let Some(n) = rec.escaped {
+        v.push(Check::new(item, "particles escaped", n as f64, "", Some(0.0), Kind::Tolerance));
+    }
+    for (name, m) in [("min k", rec.k_min), ("min eps", rec.eps_min)] {
+        if let Some(m) = m {
+            let mut c = Check::new(item, &format!("{name} over the run"), m, "", Some(1e-10), Kind::Tolerance);
+            c.at_least = true;
+            v.push(c);
+        }
+    }
+    v
+}
+
+fn colour(i: usize) -> [u8; 3] {
+    PALETTE[i % PALETTE.len()]
+}
+
+/// The d38 gate case: E(t), fronts, figures.
+pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Record]) -> (String, Vec<Check>) {
+    let lim = plan.gate_limits;
+    let mut md = String::new();
+    let mut checks = vec![];
+    let _ = writeln!(
+        md,
+        "## Gate opening onto a 38 mm wet bed (janosi_d38, dr = {}) against the experiment\n",
+        mm(plan.gate_dr)
+    );
+    let _ = writeln!(
+        md,
+        "Free-surface error E(t) = (d1 + d2)/2 (PHYSICS.md section 5) in cm, against the digitised \
+         profiles of Janosi et al. (2004), which carry about +-0.5 cm of digitising error. Surface \
+         particles: div r < 1.5 (wall particles counted, see README). Gate lifted at 1.5 m/s.\n"
+    );
+    let mut head = "| closure |".to_string();
+    let mut rule = "|---|".to_string();
+    for p in profiles {
+        let _ = write!(head, " {:.3} s |", p.t);
+        rule.push_str("---|");
+    }
+    let _ = writeln!(md, "{head} max t <= {} s | max |\n{rule}---|---|", lim.early_t_s);
+    let mut best: Option<(f64, usize)> = None;
+    let all_e: Vec<Vec<Option<f64>>> = gate.iter().map(|g| errors(g, profiles)).collect();
+    for (i, (g, e)) in gate.iter().zip(&all_e).enumerate() {
+        let early = max_of(profiles.iter().zip(e).filter(|(p, _)| p.t <= lim.early_t_s + 1e-9).map(|(_, x)| *x));
+        let all = max_of(e.iter().copied());
+        let cells: Vec<String> = e.iter().map(|x| fmt(*x, 100.0, 2)).collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            g.closure,
+            cells.join(" | "),
+            fmt(early, 100.0, 2),
+            fmt(all, 100.0, 2)
+        );
+        let item = format!("d38 {} {}", g.closure, mm(g.dr_m));
+        checks.extend(integrity(g, &item));
+        checks.push(Check::new(
+            &item,
+            &format!("max E(t), t <= {} s", lim.early_t_s),
+            early.map_or(f64::NAN, |x| x * 100.0),
+            "cm",
+            Some(lim.e_early_m * 100.0),
+            lim.kind,
+        ));
+        if let Some(a) = all {
+            if best.is_none_or(|b| a < b.0) {
+                best = Some((a, i));
+            }
+        }
+    }
+    if let Some((a, i)) = best {
+        checks.push(Check::new(
+            &format!("d38 best closure ({}) {}", gate[i].closure, mm(gate[i].dr_m)),
+            "max E(t), every time",
+            a * 100.0,
+            "cm",
+            Some(lim.e_best_m * 100.0),
+            lim.kind,
+        ));
+    }
+    // fronts against the toe
+    let toes: Vec<Option<f64>> = profiles.iter().map(|p| experiment::toe(p, 0.038)).collect();
+    let toe_pts: Vec<(f64, f64)> = profiles.iter().zip(&toes).filter_map(|(p, x)| x.map(|x| (p.t, x))).collect();
+    let fit: Vec<(f64, f64)> = toe_pts.iter().copied().filter(|p| p.0 >= SPEED_WINDOW[0]).collect();
+    let toe_speed = experiment::slope(&fit);
+    let s38 = stoker::wet_dam_break(0.15, 0.038, 9.81).2;
+    let _ = writeln!(
+        md,
+        "\nFront (bore toe: the largest x where the surface stands 1 cm above the layer) minus the \
+         experiment's toe, in cm; front speed fitted over {}-{} s (experiment's toe: {} m/s; \
+         Stoker's bore: {:.3} m/s).\n",
+        SPEED_WINDOW[0],
+        SPEED_WINDOW[1],
+        fmt(toe_speed, 1.0, 3),
+        s38
+    );
+    let _ = writeln!(md, "{head} max abs | speed (m/s) |\n{rule}---|---|");
+    let _ = writeln!(
+        md,
+        "| experiment's toe (m) | {} | | {} |",
+        toes.iter().map(|x| fmt(*x, 1.0, 3)).collect::<Vec<_>>().join(" | "),
+        fmt(toe_speed, 1.0, 3)
+    );
+    for g in gate {
+        let d: Vec<Option<f64>> = profiles
+            .iter()
+            .zip(&toes)
+            .map(|(p, toe)| match (g.front_at(p.t), toe) {
+                (Some(f), Some(x)) => Some(f - x),
+                _ => None,
+            })
+            .collect();
+        let worst = max_of(d.iter().map(|x| x.map(f64::abs)));
+        let speed = front_speed(g);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            g.closure,
+            d.iter().map(|x| fmt(*x, 100.0, 1)).collect::<Vec<_>>().join(" | "),
+            fmt(worst, 100.0, 1),
+            fmt(speed, 1.0, 3)
+        );
+        let item = format!("d38 {} {}", g.closure, mm(g.dr_m));
+        checks.push(Check::new(
+            &item,
+            "max |front - toe|",
+            worst.map_or(f64::NAN, |x| x * 100.0),
+            "cm",
+            Some(lim.front_m * 100.0),
+            lim.kind,
+        ));
+        checks.push(Check::new(
+            &item,
+            "|front speed - 1.2| (issue #4: 1.0-1.4 m/s)",
+            speed.map_or(f64::NAN, |s| (s - 1.2).abs()),
+            "m/s",
+            Some(0.2),
+            Kind::Target,
+        ));
+    }
+    // figures
+    let dir = &r.figures_dir;
+    let mut figs = vec![];
+    for (k, p) in profiles.iter().enumerate() {
+        let mut plot = Plot::new(
+            &format!("d38 free surface at t = {:.3} s, dr = {}", p.t, mm(plan.gate_dr)),
+            "x (m)",
+            "y (m)",
+            [0.3, 1.1],
+            [0.0, 0.16],
+        );
+        let st: Vec<[f64; 2]> = (0..=400)
+            .map(|i| 0.3 + 0.8 * i as f64 / 400.0)
+            .map(|x| [x, stoker::depth(0.15, 0.038, 9.81, 0.38, p.t, x)])
+            .collect();
+        plot.line(Some("Stoker (instant dam)"), st, [170, 170, 170], 1);
+        for (i, g) in gate.iter().enumerate() {
+            if let Some(s) = g.surface_at(p.t) {
+                plot.dots(Some(&g.closure), pts64(&s.points), colour(i), 3);
+            }
+        }
+        plot.line(Some("experiment"), p.points.clone(), BLACK, 2);
+        let name = format!("d38_profile_{}.png", k + 1);
+        if plot.save(&dir.join(&name)).is_ok() {
+            figs.push(name);
+        }
+    }
+    let mut ep = Plot::new("d38 free-surface error E(t)", "t (s)", "E (cm)", [0.1, 0.62], [0.0, 4.0]);
+    let mut fp = Plot::new("d38 front position", "t (s)", "x (m)", [0.0, 0.62], [0.35, 1.15]);
+    for (i, (g, e)) in gate.iter().zip(&all_e).enumerate() {
+        let pts: Vec<[f64; 2]> =
+            profiles.iter().zip(e).filter_map(|(p, x)| x.map(|x| [p.t, (x * 100.0).min(4.0)])).collect();
+        ep.line(Some(&g.closure), pts, colour(i), 2);
+        let f: Vec<[f64; 2]> = g.times.iter().zip(&g.fronts).filter_map(|(t, x)| x.map(|x| [*t, x])).collect();
+        fp.line(Some(&g.closure), f, colour(i), 2);
+    }
+    fp.line(
+        Some("Stoker bore"),
+        (0..=62).map(|i| i as f64 * 0.01).map(|t| [t, stoker_front(0.038, t)]).collect(),
+        [170, 170, 170],
+        1,
+    );
+    fp.dots(Some("experiment's toe"), toe_pts.iter().map(|(t, x)| [*t, *x]).collect(), BLACK, 7);
+    for (plot, name) in [(ep, "d38_error.png"), (fp, "d38_front.png")] {
+        if plot.save(&dir.join(name)).is_ok() {
+            figs.push(name.into());
+        }
+    }
+    let _ = writeln!(md);
+    for f in &figs {
+        let _ = writeln!(md, "![{f}](figures/{f})\n");
+    }
+    let ratio: Vec<String> = super::RATIO_TIMES
+        .iter()
+        .map(|t| format!("ratio_k-epsilon_t{t:.3}.png"))
+        .filter(|f| dir.join(f).exists())
+        .collect();
+    if !ratio.is_empty() {
+        let _ = writeln!(
+            md,
+            "Ratio of the Reynolds-stress force to the pressure force per particle, k-epsilon \
+             (the paper's Fig. 5 quantity; `stress_ratio` in the README), colour scale 0 to 1:\n"
+        );
+        for f in ratio {
+            let _ = writeln!(md, "![{f}](figures/{f})\n");
+        }
+    }
+    (md, checks)
+}
+
+/// Fluid particles coloured by the stress ratio at one time.
+pub fn ratio_figure(dir: &Path, h: &HostState) -> std::io::Result<()> {
+    let Some((_, ratio)) = h.fields.iter().find(|f| f.0 == "stress_ratio") else { return Ok(()) };
+    let mut plot = Plot::new(
+        &format!("k-epsilon: |F_Reynolds| / |F_pressure| at t = {:.3} s", h.t),
+        "x (m)",
+        "y (m)",
+        [0.0, 1.2],
+        [0.0, 0.2],
+    );
+    plot.equal_aspect = true;
+    plot.colorbar = Some(("stress ratio".into(), 0.0, 1.0, crate::output::png::ramp));
+    let size = ((h.prm.dr / 1.2 * 810.0).ceil() as i64).max(1);
+    let pts = (0..h.ps.len())
+        .filter(|&i| h.ps.kind[i] == FLUID)
+        .map(|i| ([h.ps.pos[i][0] as f64, h.ps.pos[i][1] as f64], crate::output::png::ramp(ratio[i])))
+        .collect();
+    plot.colored_dots(pts, size);
+    plot.save(&dir.join(format!("ratio_k-epsilon_t{:.3}.png", h.t)))
+}
+
+/// Time lag between the lifted gate and the instant removal, from the fronts.
+pub fn lag_section(
+    r: &Runner,
+    profiles: &[Profile],
+    lifted: Option<&Record>,
+    instant: &Record,
+) -> (String, Vec<Check>) {
+    let mut md = String::new();
+    let mut checks = integrity(instant, &format!("d38 instant {} {}", instant.closure, mm(instant.dr_m)));
+    let _ = writeln!(
+        md,
+        "## Gate removed at once (janosi_d38 without the gate, {}, dr = {})\n",
+        instant.closure,
+        mm(instant.dr_m)
+    );
+    let e_inst = errors(instant, profiles);
+    let lag = lifted.and_then(|l| front_lag(l, instant, LAG_WINDOW));
+    let lag_early = lifted.and_then(|l| front_lag(l, instant, LAG_EARLY));
+    if let Some(l) = lifted {
+        let e_l = errors(l, profiles);
+        let _ = writeln!(
+            md,
+            "| E(t) (cm) | {} |",
+            profiles.iter().map(|p| format!("{:.3} s", p.t)).collect::<Vec<_>>().join(" | ")
+        );
+        let _ = writeln!(md, "|---|{}", "---|".repeat(profiles.len()));
+        let _ = writeln!(
+            md,
+            "| gate lifted at 1.5 m/s | {} |",
+            e_l.iter().map(|x| fmt(*x, 100.0, 2)).collect::<Vec<_>>().join(" | ")
+        );
+        let _ = writeln!(
+            md,
+            "| gate removed at once | {} |\n",
+            e_inst.iter().map(|x| fmt(*x, 100.0, 2)).collect::<Vec<_>>().join(" | ")
+        );
+        let _ = writeln!(
+            md,
+            "Lag of the lifted-gate run behind the instant removal (its time at a front position \
+             less the time the instant run's front reached the same x), mean over the outputs of \
+             {}-{} s: **{} ms**; over {}-{} s: {} ms. The paper reports its instant-removal \
+             snapshots about 43 ms ahead of the experiment.\n",
+            LAG_WINDOW[0],
+            LAG_WINDOW[1],
+            fmt(lag, 1e3, 0),
+            LAG_EARLY[0],
+            LAG_EARLY[1],
+            fmt(lag_early, 1e3, 0)
+        );
+        checks.push(Check::new(
+            &format!("d38 gate lag {}", mm(instant.dr_m)),
+            &format!("lifted-gate lag behind instant removal, {}-{} s", LAG_WINDOW[0], LAG_WINDOW[1]),
+            lag.map_or(f64::NAN, |x| x * 1e3),
+            "ms",
+            None,
+            Kind::Info,
+        ));
+        let mut plot = Plot::new(
+            "d38 front: lifted gate, instant removal, experiment",
+            "t (s)",
+            "x (m)",
+            [0.0, 0.62],
+            [0.35, 1.15],
+        );
+        for (i, (rec, name)) in [(l, "gate lifted"), (instant, "gate removed at once")].iter().enumerate() {
+            let f: Vec<[f64; 2]> = rec.times.iter().zip(&rec.fronts).filter_map(|(t, x)| x.map(|x| [*t, x])).collect();
+            plot.line(Some(name), f, colour(i), 2);
+        }
+        let toes: Vec<[f64; 2]> = profiles.iter().filter_map(|p| experiment::toe(p, 0.038).map(|x| [p.t, x])).collect();
+        plot.dots(Some("experiment's toe"), toes, BLACK, 7);
+        if plot.save(&r.figures_dir.join("d38_lag.png")).is_ok() {
+            let _ = writeln!(md, "![d38_lag.png](figures/d38_lag.png)\n");
+        }
+    } else {
+        let _ = writeln!(md, "(no lifted-gate run at the same spacing to compare with)\n");
+    }
+    (md, checks)
+}
+
+const LAG_WINDOW: [f64; 2] = [0.1, 0.6];
+const LAG_EARLY: [f64; 2] = [0.1, 0.3];
+
+/// Mean over the outputs t in `window` of t - tau(x(t)), tau the time the other run's front
+/// reached x.
+pub fn front_lag(lifted: &Record, instant: &Record, window: [f64; 2]) -> Option<f64> {
+    let inst: Vec<(f64, f64)> =
+        instant.times.iter().zip(&instant.fronts).filter_map(|(t, x)| x.map(|x| (*t, x))).collect();
+    let mut lags = vec![];
+    for (t, x) in lifted.times.iter().zip(&lifted.fronts) {
+        let (Some(x), true) = (x, *t >= window[0] - 1e-9 && *t <= window[1] + 1e-9) else { continue };
+        // first crossing of x by the instant run's front
+        if let Some(w) = inst.windows(2).find(|w| w[0].1 <= *x && w[1].1 >= *x && w[1].1 > w[0].1) {
+            let tau = w[0].0 + (w[1].0 - w[0].0) * (x - w[0].1) / (w[1].1 - w[0].1);
+            lags.push(t - tau);
+        }
+    }
+    (!lags.is_empty()).then(|| lags.iter().sum::<f64>() / lags.len() as f64)
+}
+
+/// Stoker's depth profile at t, sampled as a polyline over the comparison window.
+fn stoker_profile(h1: f64, t: f64) -> Profile {
+    let [a, b] = experiment::WINDOW_M;
+    let mut points = vec![];
+    let xb = stoker_front(h1, t);
+    for i in 0..=260 {
+        let x = a + (b - a) * i as f64 / 260.0;
+        points.push([x, stoker::depth(0.15, h1, 9.81, 0.38, t, x)]);
+        if x < xb && x + (b - a) / 260.0 >= xb {
+            // the bore as a vertical step
+            let (h2, ..) = stoker::wet_dam_break(0.15, h1, 9.81);
+            points.push([xb, h2]);
+            points.push([xb, h1]);
+        }
+    }
+    Profile { t, points }
+}
+
+/// janosi_d18 against Stoker: fronts, front speed, surface distance to Stoker's profile.
+pub fn d18_section(r: &Runner, d18: &[Record]) -> (String, Vec<Check>) {
+    let mut md = String::new();
+    let mut checks = vec![];
+    let s18 = stoker::wet_dam_break(0.15, 0.018, 9.81).2;
+    let dr = d18.first().map_or(0.0, |g| g.dr_m);
+    let _ = writeln!(md, "## Gate opening onto an 18 mm wet bed (janosi_d18, dr = {}) against Stoker\n", mm(dr));
+    let _ = writeln!(
+        md,
+        "No experimental profile exists for 18 mm. Stoker's shallow-water solution (instant dam, \
+         bore speed {s18:.3} m/s) is the reference: the front minus Stoker's bore position in cm, \
+         the fitted front speed, and the surface distance E_S(t) to Stoker's depth profile (the \
+         E(t) measure with Stoker's profile as the polyline; shallow-water theory has no \
+         overturning jet, so E_S measures the departure from it, not an error).\n"
+    );
+    let times: Vec<f64> = D18_TIMES.to_vec();
+    let _ = writeln!(
+        md,
+        "| closure | quantity | {} | speed (m/s) |\n|---|---|{}---|",
+        times.iter().map(|t| format!("{t:.3} s")).collect::<Vec<_>>().join(" | "),
+        "---|".repeat(times.len())
+    );
+    for g in d18 {
+        let df: Vec<String> =
+            times.iter().map(|&t| fmt(g.front_at(t).map(|f| f - stoker_front(0.018, t)), 100.0, 1)).collect();
+        let es: Vec<Option<f64>> = times
+            .iter()
+            .map(|&t| {
+                g.surface_at(t).and_then(|s| experiment::surface_error(&stoker_profile(0.018, t), &pts64(&s.points)))
+            })
+            .collect();
+        let speed = front_speed(g);
+        let _ = writeln!(md, "| {} | front - Stoker (cm) | {} | {} |", g.closure, df.join(" | "), fmt(speed, 1.0, 3));
+        let _ =
+            writeln!(md, "| | E_S (cm) | {} | |", es.iter().map(|x| fmt(*x, 100.0, 2)).collect::<Vec<_>>().join(" | "));
+        let item = format!("d18 {} {}", g.closure, mm(g.dr_m));
+        checks.extend(integrity(g, &item));
+        checks.push(Check::new(
+            &item,
+            "front speed - Stoker bore speed",
+            speed.map_or(f64::NAN, |s| s - s18),
+            "m/s",
+            None,
+            Kind::Info,
+        ));
+    }
+    let mut figs = vec![];
+    for &t in &D18_FIGURE_TIMES {
+        let mut plot = Plot::new(
+            &format!("d18 free surface at t = {t:.3} s, dr = {}", mm(dr)),
+            "x (m)",
+            "y (m)",
+            [0.3, 1.1],
+            [0.0, 0.16],
+        );
+        let st = stoker_profile(0.018, t);
+        for (i, g) in d18.iter().enumerate() {
+            if let Some(s) = g.surface_at(t) {
+                plot.dots(Some(&g.closure), pts64(&s.points), colour(i), 3);
+            }
+        }
+        plot.line(Some("Stoker (instant dam)"), st.points, BLACK, 2);
+        let name = format!("d18_profile_t{t:.3}.png");
+        if plot.save(&r.figures_dir.join(&name)).is_ok() {
+            figs.push(name);
+        }
+    }
+    let mut fp = Plot::new("d18 front position", "t (s)", "x (m)", [0.0, 0.62], [0.35, 1.15]);
+    for (i, g) in d18.iter().enumerate() {
+        let f: Vec<[f64; 2]> = g.times.iter().zip(&g.fronts).filter_map(|(t, x)| x.map(|x| [*t, x])).collect();
+        fp.line(Some(&g.closure), f, colour(i), 2);
+    }
+    fp.line(
+        Some("Stoker bore"),
+        (0..=62).map(|i| i as f64 * 0.01).map(|t| [t, stoker_front(0.018, t)]).collect(),
+        BLACK,
+        1,
+    );
+    if fp.save(&r.figures_dir.join("d18_front.png")).is_ok() {
+        figs.push("d18_front.png".into());
+    }
+    let _ = writeln!(md);
+    for f in figs {
+        let _ = writeln!(md, "![{f}](figures/{f})\n");
+    }
+    (md, checks)
+}
+
+/// E(t) of one closure at several spacings.
+pub fn grid_section(profiles: &[Profile], grid: &[Record]) -> String {
+    let mut md = String::new();
+    let Some(first) = grid.first() else { return md };
+    let _ = writeln!(md, "## Grid convergence ({}, janosi_d38)\n", first.closure);
+    let _ = writeln!(
+        md,
+        "| dr | particles | {} | mean E | wall time (s) |\n|---|---|{}---|---|",
+        profiles.iter().map(|p| format!("{:.3} s", p.t)).collect::<Vec<_>>().join(" | "),
+        "---|".repeat(profiles.len())
+    );
+    for g in grid {
+        let e = errors(g, profiles);
+        let got: Vec<f64> = e.iter().flatten().copied().collect();
+        let mean = (got.len() == e.len()).then(|| got.iter().sum::<f64>() / got.len() as f64);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {:.0} |",
+            mm(g.dr_m),
+            g.particles,
+            e.iter().map(|x| fmt(*x, 100.0, 2)).collect::<Vec<_>>().join(" | "),
+            fmt(mean, 100.0, 2),
+            g.wall_time_s
+        );
+    }
+    let _ = writeln!(md, "\nE(t) in cm.\n");
+    md
+}
+
+/// Bins of width dr from the bed: (y of the bin centre, mean u) of the fluid particles.
+fn u_profile(h: &HostState, dr: f64, depth: f64) -> Vec<(f64, f64, usize)> {
+    let nb = (depth / dr).round() as usize;
+    let mut s = vec![(0f64, 0usize); nb];
+    for i in 0..h.ps.len() {
+        if h.ps.kind[i] != FLUID {
+            continue;
+        }
+        let b = (h.ps.pos[i][1] as f64 / dr).floor();
+        if b >= 0.0 && (b as usize) < nb {
+            s[b as usize].0 += h.ps.vel[i][0] as f64;
+            s[b as usize].1 += 1;
+        }
+    }
+    s.iter().enumerate().map(|(b, (u, n))| ((b as f64 + 0.5) * dr, u / (*n).max(1) as f64, *n)).collect()
+}
+
+/// Hydrostatic, Poiseuille, Couette, k-epsilon decay, open channel.
+pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Check>), RunError> {
+    let mut md =
+        String::from("## Analytic cases\n\n| case | quantity | value | limit | result |\n|---|---|---|---|---|\n");
+    let mut checks = vec![];
+    // hydrostatic tank
+    let case = shipped("hydrostatic", &Overrides::default());
+    let (rho0, depth, hh, t_end) = (case.fluid.rho0_kg_m3, case.fluid_block[0].max_m[1], case.h(), case.case.t_end_s);
+    let rec = r.simulate("hydrostatic", case, &[t_end], &[], |v: Visit| {
+        if (v.h.t - t_end).abs() < 1e-9 {
+            let (p, u) = analytic::hydrostatic_errors(&v.h.ps, rho0, 9.81, depth, hh);
+            v.rec.measures = vec![("pressure".into(), p), ("speed".into(), u)];
+        }
+    })?;
+    checks.extend(integrity(&rec, "hydrostatic"));
+    checks.push(Check::new(
+        "hydrostatic",
+        "mean |p - rho0 g (H - y)| / (rho0 g H)",
+        rec.measure("pressure").unwrap_or(f64::NAN) * 100.0,
+        "%",
+        Some(2.0),
+        Kind::Tolerance,
+    ));
+    checks.push(Check::new(
+        "hydrostatic",
+        "max |u| / sqrt(g H)",
+        rec.measure("speed").unwrap_or(f64::NAN) * 100.0,
+        "%",
+        Some(1.0),
+        Kind::Tolerance,
+    ));
+    // Poiseuille and Couette start-up
+    for name in ["poiseuille", "couette"] {
+        let case = shipped(name, &Overrides::default());
+        let times = case.output.times_s.clone();
+        let (nu, l) = (case.fluid.nu0_m2_s, case.fluid_block[0].max_m[1]);
+        let f = case.fluid.gravity_m_s2[0];
+        let v0 = case.wall.iter().filter_map(|w| w.motion.as_ref()).map(|m| m.velocity_m_s[0]).next().unwrap_or(0.0);
+        let rec = r.simulate(name, case, &times, &[], |v: Visit| {
+            let t = v.h.t;
+            let exact = |y: f64| {
+                if name == "poiseuille" {
+                    analytic::poiseuille(y, t, f, l, nu)
+                } else {
+                    analytic::couette(y, t, v0, l, nu)
+                }
+            };
+            if t > 0.0 {
+                v.rec.measures.push((format!("L2 at t = {t:.3} s"), analytic::profile_error(&v.h.ps, &exact)));
+            }
+        })?;
+        checks.extend(integrity(&rec, name));
+        for (q, e) in &rec.measures {
+            checks.push(Check::new(name, &format!("relative {q}"), e * 100.0, "%", Some(3.0), Kind::Tolerance));
+        }
+    }
+    // k-epsilon decay
+    let (worst, hist) = analytic::k_epsilon_decay(1e-2, 1e-2, 0.09, 1.44, 1.92);
+    checks.push(Check::new(
+        "k-epsilon decay",
+        "worst relative error of k over two decades",
+        worst * 100.0,
+        "%",
+        Some(1.0),
+        Kind::Tolerance,
+    ));
+    let n = 1.0 / (1.92f64 - 1.0);
+    let t_scale = n * 1.0;
+    let mut plot = Plot::new("k-epsilon homogeneous decay", "log10(1 + t/T)", "log10(k/k0)", [0.0, 1.0], [-2.2, 0.0]);
+    plot.line(
+        Some("k0 (1 + t/T)^-1.087"),
+        (0..=100).map(|i| i as f64 / 100.0).map(|x| [x, -n * x]).collect(),
+        BLACK,
+        1,
+    );
+    plot.dots(
+        Some("remous"),
+        hist.iter().step_by(5).map(|(t, k)| [(1.0 + t / t_scale).log10(), (k / 1e-2).log10()]).collect(),
+        PALETTE[1],
+        4,
+    );
+    let _ = plot.save(&r.figures_dir.join("k_epsilon_decay.png"));
+    // open channel
+    let case = shipped("open_channel", &Overrides { dr_m: Some(plan.channel_dr), ..Default::default() });
+    let depth = case.fluid_block[0].max_m[1];
+    let nu = case.fluid.nu0_m2_s;
+    let u_star = (case.fluid.gravity_m_s2[0] * depth).sqrt();
+    let t_end = case.case.t_end_s;
+    let t_avg = t_end - 2.0;
+    let times: Vec<f64> = (1..=((t_end / 0.25).round() as usize)).map(|i| i as f64 * 0.25).collect();
+    let dr = plan.channel_dr;
+    let mut acc: Vec<(f64, f64, usize)> = vec![];
+    let mut samples = 0usize;
+    let rec = r.simulate(&format!("open-channel-{}mm", dr * 1e3), case, &times, &[], |v: Visit| {
+        if v.h.t < t_avg - 1e-9 {
+            return;
+        }
+        let prof = u_profile(v.h, dr, depth);
+        if acc.is_empty() {
+            acc = prof.iter().map(|p| (p.0, 0.0, 0)).collect();
+        }
+        for (a, p) in acc.iter_mut().zip(&prof) {
+            a.1 += p.1;
+            a.2 += p.2;
+        }
+        samples += 1;
+        v.rec.curves = vec![("u".into(), acc.iter().map(|a| [a.0, a.1 / samples as f64]).collect())];
+    })?;
+    checks.extend(integrity(&rec, "open channel"));
+    let h_plus = u_star * depth / nu;
+    let prof: Vec<(f64, f64)> =
+        rec.curves.first().map_or(vec![], |c| c.1.iter().map(|p| (p[0] * u_star / nu, p[1] / u_star)).collect());
+    let in_range: Vec<&(f64, f64)> = prof.iter().filter(|p| p.0 > 30.0 && p.0 < 0.2 * h_plus).collect();
+    let worst = in_range
+        .iter()
+        .map(|(yp, up)| {
+            let l = crate::geometry::log_law_u_plus(*yp);
+            (up - l).abs() / l
+        })
+        .fold(f64::NAN, f64::max);
+    let item = format!("open channel {}", mm(dr));
+    checks.push(Check::new(
+        &item,
+        &format!("max |u+ - log law| / log law, 30 < y+ < {:.0} ({} bins)", 0.2 * h_plus, in_range.len()),
+        worst * 100.0,
+        "%",
+        Some(10.0),
+        Kind::Target,
+    ));
+    let mut plot = Plot::new(
+        &format!("open channel, k-epsilon + wall function, dr = {}", mm(dr)),
+        "log10(y+)",
+        "u+",
+        [1.0, 3.4],
+        [0.0, 28.0],
+    );
+    plot.line(
+        Some("log law ln(y+)/0.41 + 5.2"),
+        (0..=100)
+            .map(|i| 1.0 + 2.4 * i as f64 / 100.0)
+            .map(|x| [x, crate::geometry::log_law_u_plus(10f64.powf(x))])
+            .collect(),
+        BLACK,
+        1,
+    );
+    plot.dots(
+        Some(&format!("remous, mean over t = {t_avg}-{t_end} s")),
+        prof.iter().map(|(yp, up)| [yp.log10(), *up]).collect(),
+        PALETTE[0],
+        7,
+    );
+    let _ = plot.save(&r.figures_dir.join("open_channel_profile.png"));
+    for c in &checks {
+        let _ =
+            writeln!(md, "| {} | {} | {} | {} | {} |", c.item, c.quantity, c.value_text(), c.limit_text(), c.verdict());
+    }
+    let _ = writeln!(
+        md,
+        "\nOpen channel: periodic, H = {depth} m, u* = sqrt(g S0 H) = {u_star} m/s (h+ = {h_plus:.0}), \
+         started on the log law and averaged over its last 2 s; bins of one dr from the bed.\n"
+    );
+    for f in ["open_channel_profile.png", "k_epsilon_decay.png"] {
+        if r.figures_dir.join(f).exists() {
+            let _ = writeln!(md, "![{f}](figures/{f})\n");
+        }
+    }
+    Ok((md, checks))
+}
+
+/// Write report.md and checks.json.
+pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wall: f64) -> Result<PathBuf, RunError> {
+    let mut md = String::new();
+    let o = &r.opts;
+    let adapters: Vec<String> = {
+        let mut v: Vec<String> = r.records.iter().map(|x| x.adapter.clone()).collect();
+        v.sort();
+        v.dedup();
+        v
+    };
+    let _ = writeln!(md, "# remous validation report: suite `{}`\n", o.suite.name());
+    let _ = writeln!(
+        md,
+        "remous {}; backend {:?} ({}); closures {}; gate case at dr = {}. This run of the suite took \
+         {:.0} s of wall time (records reused from an earlier run count their own time below, not \
+         here).\n",
+        env!("CARGO_PKG_VERSION"),
+        o.backend,
+        adapters.join(", "),
+        o.closures.iter().map(|c| c.name()).collect::<Vec<_>>().join(", "),
+        mm(plan.gate_dr),
+        wall
+    );
+    let failed = checks.iter().filter(|c| c.kind == Kind::Tolerance && c.passed() == Some(false)).count();
+    let unmet = checks.iter().filter(|c| c.kind == Kind::Target && c.passed() == Some(false)).count();
+    let _ = writeln!(
+        md,
+        "**{} tolerance checks, {failed} failed; {} targets, {unmet} not met.** Tolerances fail the \
+         suite; targets are goals reported as met or not. Quick-suite tolerances were set from \
+         measured runs with a margin; they are listed with every check below.\n",
+        checks.iter().filter(|c| c.kind == Kind::Tolerance).count(),
+        checks.iter().filter(|c| c.kind == Kind::Target).count()
+    );
+    for s in sections {
+        md.push_str(s);
+        md.push('\n');
+    }
+    let _ = writeln!(
+        md,
+        "## Every check\n\n| item | quantity | value | limit | kind | result |\n|---|---|---|---|---|---|"
+    );
+    for c in checks {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {:?} | {} |",
+            c.item,
+            c.quantity,
+            c.value_text(),
+            c.limit_text(),
+            c.kind,
+            c.verdict()
+        );
+    }
+    let _ = writeln!(md, "\n## Runs\n\n| run | particles | steps | wall time (s) | status |\n|---|---|---|---|---|");
+    for x in &r.records {
+        let _ = writeln!(md, "| {} | {} | {} | {:.1} | {} |", x.label, x.particles, x.steps, x.wall_time_s, x.status);
+    }
+    let path = o.out_dir.join("report.md");
+    std::fs::write(&path, md).map_err(io(&path))?;
+    let cj = o.out_dir.join("checks.json");
+    std::fs::write(&cj, serde_json::to_string_pretty(checks).expect("checks serialise") + "\n").map_err(io(&cj))?;
+    Ok(path)
+}
