@@ -1,5 +1,8 @@
 // Particle indices grouped by cell through atomic cursors (copied from the scan); the order
-// inside a cell is fixed afterwards by bin_sort_cells. Twin: src/cpu/bin.rs bin_scatter
+// inside a cell is fixed afterwards by bin_sort_cells. Particles outside every cell (OUT) follow
+// the binned ones, through cursor[n_cells] (the total of the scan), in no fixed order: the
+// neighbour passes run over sorted in cell order (common/cell_order.wgsl) and never read them as
+// neighbours. Twin: src/cpu/bin.rs bin_scatter
 #include "common/params.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
@@ -15,8 +18,10 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
         return;
     }
     let c = cell[i];
-    if (c != NONE) {
-        let k = atomicAdd(&cursor[c], 1u);
-        sorted[k] = i;
+    var slot = c;
+    if (c == NONE) {
+        slot = prm.n_cells;
     }
+    let k = atomicAdd(&cursor[slot], 1u);
+    sorted[k] = i;
 }

@@ -2,6 +2,7 @@
 // d rho_a/dt = sum_b m_b u_ab . grad_a w_ab + delta h c0 2 sum_b V_b (rho_a - rho_b [- hydro]) F_ab.
 // Twin: src/cpu/density_rate.rs
 #include "common/params.wgsl"
+#include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
@@ -16,7 +17,7 @@
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
-    let a = flat_index(wg, nwg, lid, 128u);
+    let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (a >= prm.n_particles) {
         return;
     }

@@ -6,6 +6,7 @@
 // along the wall, spread by the gradient of the wall's volume fraction (see
 // src/cpu/forces.rs for the exact form). Twin: src/cpu/forces.rs
 #include "common/params.wgsl"
+#include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
 #include "common/closure.wgsl"
 
@@ -23,7 +24,7 @@
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
-    let a = flat_index(wg, nwg, lid, 128u);
+    let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (a >= prm.n_particles) {
         return;
     }

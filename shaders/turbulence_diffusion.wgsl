@@ -2,6 +2,7 @@
 // and D_eps with sigma_eps, over fluid and wall neighbours, into prod.yz.
 // Twin: src/cpu/turbulence.rs turbulence_diffusion
 #include "common/params.wgsl"
+#include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
 #include "common/closure.wgsl"
 
@@ -17,7 +18,7 @@
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
-    let a = flat_index(wg, nwg, lid, 128u);
+    let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (a >= prm.n_particles) {
         return;
     }

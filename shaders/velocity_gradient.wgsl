@@ -2,6 +2,7 @@
 // neighbours, walls with u_w; with the momentum wall function, walls with the fluid's
 // extrapolated velocity 2 u_wall - u_w. Twin: src/cpu/velocity_gradient.rs
 #include "common/params.wgsl"
+#include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
 #include "common/closure.wgsl"
 
@@ -17,7 +18,7 @@
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
-    let a = flat_index(wg, nwg, lid, 128u);
+    let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (a >= prm.n_particles) {
         return;
     }

@@ -3,6 +3,7 @@
 // particles get u_w = u and, for fourtakas diffusion, their hydrostatic density in uw.z.
 // Twin: src/cpu/wall_extrapolation.rs
 #include "common/params.wgsl"
+#include "common/cell_order.wgsl"
 #include "common/state.wgsl"
 #include "common/kernel.wgsl"
 
@@ -37,7 +38,7 @@ fn finish(s: Sums, g: vec2<f32>, u_wall: vec2<f32>) -> vec4<f32> {
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
-    let w = flat_index(wg, nwg, lid, 128u);
+    let w = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (w >= prm.n_particles) {
         return;
     }

@@ -2,6 +2,7 @@
 // k = u*^2/sqrt(C_mu) and eps = u*^3/(kappa y). See src/cpu/wall_function.rs for the exact
 // form. Twin: src/cpu/wall_function.rs
 #include "common/params.wgsl"
+#include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
 #include "common/closure.wgsl"
 
@@ -16,7 +17,7 @@
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
-    let a = flat_index(wg, nwg, lid, 128u);
+    let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (a >= prm.n_particles || kind_of(rpm[a].w) != FLUID || cp.wall_function == 2u || cp.kind < 3u) {
         return;
     }

@@ -1,6 +1,7 @@
 // Dummy walls carry the Shepard average of the fluid's (nu_iso, nu_anti, k, eps); a wall
 // particle with no fluid near gets zeros and the floors. Twin: src/cpu/turbulence.rs
 #include "common/params.wgsl"
+#include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
 #include "common/closure.wgsl"
 
@@ -14,7 +15,7 @@
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
-    let w = flat_index(wg, nwg, lid, 128u);
+    let w = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (w >= prm.n_particles || kind_of(rpm[w].w) != WALL) {
         return;
     }

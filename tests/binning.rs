@@ -64,8 +64,14 @@ fn counting_sort_equals_a_stable_sort_by_cell() {
         })
         .collect();
     want.sort(); // by cell, then index: the deterministic in-cell order
-    let got: Vec<(u32, u32)> = grid.sorted.iter().map(|&i| (grid.cell[i as usize], i)).collect();
+    let binned = *grid.start.last().unwrap() as usize;
+    let got: Vec<(u32, u32)> = grid.sorted[..binned].iter().map(|&i| (grid.cell[i as usize], i)).collect();
     assert_eq!(got, want);
+    // then every particle outside the cells, once
+    let tail: Vec<u32> = grid.sorted[binned..].to_vec();
+    let outside: Vec<u32> = (0..n as u32).filter(|&i| grid.cell[i as usize] == u32::MAX).collect();
+    assert_eq!(tail, outside);
+    assert_eq!(grid.sorted.len(), n);
     assert!(want.len() < n && want.len() > n / 2, "some particles lie outside the grid");
     for c in 0..(prm.ncell[0] * prm.ncell[1]) as usize {
         for &i in &grid.sorted[grid.start[c] as usize..grid.start[c + 1] as usize] {

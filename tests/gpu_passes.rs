@@ -113,7 +113,12 @@ fn binning_and_scan_are_exact() {
         let sorted: Vec<u32> = g.read_buffer(bind::SORTED);
         assert_eq!(&cell[..ps.len()], &grid.cell[..], "cells");
         assert_eq!(&start[..grid.start.len()], &grid.start[..], "cell starts");
-        assert_eq!(&sorted[..grid.sorted.len()], &grid.sorted[..], "sorted indices");
+        let binned = *grid.start.last().unwrap() as usize;
+        assert_eq!(&sorted[..binned], &grid.sorted[..binned], "sorted indices");
+        // the particles outside the cells follow, in the order of the GPU's atomics
+        let mut tail = sorted[binned..ps.len()].to_vec();
+        tail.sort_unstable();
+        assert_eq!(&tail[..], &grid.sorted[binned..], "particles outside the cells");
         // the multi-level scan on random counts; ncell + 1 is no multiple of 256
         let n = prm.n_cells as usize + 1;
         assert!(n % 256 != 0);

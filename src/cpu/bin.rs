@@ -78,17 +78,19 @@ pub fn bin_scan(counts: &[u32], start: &mut Vec<u32>) {
     bin_scan_levels(start);
 }
 
-/// bin_scatter: particle indices grouped by cell, ascending index inside each cell.
+/// bin_scatter: particle indices grouped by cell, ascending index inside each cell, then the
+/// particles outside every cell (ascending here; in no fixed order on the GPU), so that sorted
+/// holds every particle once and the GPU's neighbour passes can run over it in cell order.
 pub fn bin_scatter(cell: &[u32], start: &[u32], sorted: &mut Vec<u32>) {
-    let mut cursor: Vec<u32> = start[..start.len() - 1].to_vec();
+    let mut cursor: Vec<u32> = start.to_vec();
+    let tail = cursor.len() - 1;
     sorted.clear();
-    sorted.resize(*start.last().unwrap() as usize, 0);
+    sorted.resize(cell.len(), 0);
     for (i, &c) in cell.iter().enumerate() {
-        if c != u32::MAX {
-            let k = &mut cursor[c as usize];
-            sorted[*k as usize] = i as u32;
-            *k += 1;
-        }
+        let slot = if c == u32::MAX { tail } else { c as usize };
+        let k = &mut cursor[slot];
+        sorted[*k as usize] = i as u32;
+        *k += 1;
     }
 }
 

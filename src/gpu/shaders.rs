@@ -40,6 +40,7 @@ const COMMON: &[(&str, &str)] = &[
     ("common/state.wgsl", include_str!("../../shaders/common/state.wgsl")),
     ("common/kernel.wgsl", include_str!("../../shaders/common/kernel.wgsl")),
     ("common/closure.wgsl", include_str!("../../shaders/common/closure.wgsl")),
+    ("common/cell_order.wgsl", include_str!("../../shaders/common/cell_order.wgsl")),
 ];
 
 /// The source of shader `name` with its includes resolved; None for an unknown name.
