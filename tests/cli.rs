@@ -159,3 +159,36 @@ fn info_lists_backends_and_models() {
 }
 
 use predicates::prelude::PredicateBooleanExt;
+
+/// A run that turns non-finite stops with the step, the time and the field, exit status 1,
+/// and leaves the last good snapshot; on both paths. c0 = 1e20 m/s overflows the f32
+/// equation of state (B = rho0 c0^2 / 7 > f32::MAX) within the first steps.
+#[test]
+fn a_run_that_blows_up_names_step_time_and_field_and_keeps_the_last_good_state() {
+    let src = std::fs::read_to_string(common::case_path("hydrostatic"))
+        .unwrap()
+        .replace("c0_m_s = 20.0", "c0_m_s = 1.0e20")
+        .replace("dr_m = 0.01", "dr_m = 0.05");
+    assert!(src.contains("1.0e20"));
+    let tmp = tempfile::tempdir().unwrap();
+    let case = tmp.path().join("blow_up.toml");
+    std::fs::write(&case, src).unwrap();
+    let mut backends = vec!["cpu"];
+    if common::gpu_context().is_some() {
+        backends.push("gpu");
+    }
+    for b in backends {
+        let out = tmp.path().join(b);
+        let o = remous().arg("run").arg(&case).args(["--backend", b, "-q", "--out"]).arg(&out).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{b}: {err}");
+        assert!(err.contains("non-finite") && err.contains("at step") && err.contains("t = "), "{b}: {err}");
+        assert!(err.contains("particles_last_good.vtu"), "{b}: {err}");
+        let vtu = std::fs::read_to_string(out.join("particles_last_good.vtu")).unwrap();
+        assert!(vtu.contains("TimeValue") && !vtu.contains("NaN") && !vtu.contains("inf"), "{b}");
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+        assert!(summary["status"].as_str().unwrap().starts_with("failed: non-finite"), "{b}");
+        println!("{b}: {}", err.trim());
+    }
+}
