@@ -160,6 +160,12 @@ pub enum Engine {
     Gpu(Box<GpuSolver>),
 }
 
+/// A state on its way to the host.
+pub enum Pending {
+    Cpu(HostState),
+    Gpu(gpu::solver::Staged),
+}
+
 /// Progress seen by a running engine: (simulated time, steps).
 pub type Progress<'a> = &'a mut dyn FnMut(f64, u64);
 
@@ -221,16 +227,45 @@ impl Engine {
     }
 
     /// The current state on the host.
-    pub fn host_state(&self) -> HostState {
+    pub fn host_state(&mut self) -> HostState {
+        let p = self.begin_output();
+        self.finish_output(p)
+    }
+
+    /// Start taking the current state to the host: on the GPU a copy into staging buffers that
+    /// is mapped while the solver goes on ([`Engine::start_towards`]); on the CPU a copy.
+    pub fn begin_output(&mut self) -> Pending {
         match self {
-            Engine::Cpu(c) => {
-                HostState { t: c.t, prm: c.prm, ps: c.ps.clone(), grid: c.grid.clone(), fields: c.closure_fields() }
-            }
-            Engine::Gpu(g) => {
-                let mut h = HostState::new(g.state().t(), g.prm, g.download());
-                h.fields = g.closure_fields();
+            Engine::Cpu(c) => Pending::Cpu(HostState {
+                t: c.t,
+                prm: c.prm,
+                ps: c.ps.clone(),
+                grid: c.grid.clone(),
+                fields: c.closure_fields(),
+            }),
+            Engine::Gpu(g) => Pending::Gpu(g.stage()),
+        }
+    }
+
+    /// Set off towards the next output time without waiting (GPU: the first batch of steps is
+    /// submitted, so the device computes while the host writes the outputs of the last one).
+    pub fn start_towards(&mut self, t_next: f64) {
+        if let Engine::Gpu(g) = self {
+            g.start_towards(t_next, 8);
+        }
+    }
+
+    /// The state of a [`Engine::begin_output`] on the host.
+    pub fn finish_output(&self, p: Pending) -> HostState {
+        match (self, p) {
+            (_, Pending::Cpu(h)) => h,
+            (Engine::Gpu(g), Pending::Gpu(s)) => {
+                let (t, ps, fields) = g.finish(s);
+                let mut h = HostState::new(t, g.prm, ps);
+                h.fields = fields;
                 h
             }
+            (Engine::Cpu(_), Pending::Gpu(_)) => unreachable!("a GPU snapshot on the CPU engine"),
         }
     }
 }
@@ -329,7 +364,8 @@ fn run_loop(
     };
     let mut last_good: Option<HostState> = None;
     let mut result = Ok(());
-    for (index, &t_out) in case.output_times().iter().enumerate() {
+    let times = case.output_times();
+    for (index, &t_out) in times.iter().enumerate() {
         if let Err((field, particle)) = engine.advance_to(t_out, &mut progress) {
             let (t, step, ..) = engine.status();
             let snapshot = match &last_good {
@@ -353,7 +389,12 @@ fn run_loop(
             result = Err(RunError::Stalled { t, step, t_out });
             break;
         }
-        let h = engine.host_state();
+        // the next steps run on the GPU while this snapshot is analysed and written
+        let pending = engine.begin_output();
+        if let Some(&next) = times.get(index + 1) {
+            engine.start_towards(next);
+        }
+        let h = engine.finish_output(pending);
         let (surface, front) = surface_and_front(case, &h.prm, &h.grid, &h.ps);
         let snap =
             Snapshot { index, t: h.t, prm: &h.prm, ps: &h.ps, surface: &surface, front, fields: h.fields.clone() };

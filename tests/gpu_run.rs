@@ -97,3 +97,33 @@ fn gpu_runs_are_bit_identical() {
     assert_eq!(json["backend"], "gpu");
     assert_ne!(json["adapter"], "cpu");
 }
+
+/// Double-buffered snapshots: a state staged at an output time and read while the next steps
+/// already run is the state of that time, and the steps started early leave the run unchanged.
+#[test]
+fn staged_snapshots_hold_their_time_while_the_solver_goes_on() {
+    if !gpu_available() {
+        return;
+    }
+    let ov = Overrides { dr_m: Some(0.01), closure: Some(remous::case::ClosureKind::KEpsilon), ..Default::default() };
+    let case = common::load("janosi_d38", ov);
+    let mut overlapped = Engine::new(&case, Backend::Gpu).unwrap();
+    let mut plain = Engine::new(&case, Backend::Gpu).unwrap();
+    for t in [0.02, 0.04] {
+        overlapped.advance_to(t, &mut |_, _| {}).unwrap();
+        plain.advance_to(t, &mut |_, _| {}).unwrap();
+        let pending = overlapped.begin_output();
+        overlapped.start_towards(t + 0.02);
+        let a = overlapped.finish_output(pending);
+        let Engine::Gpu(g) = &plain else { unreachable!() };
+        let b = g.download();
+        assert_eq!(a.t, plain.status().0, "staged time");
+        assert_eq!(a.ps.pos, b.pos, "positions at t = {t}");
+        assert_eq!(a.ps.vel, b.vel, "velocities at t = {t}");
+        assert_eq!(a.fields.len(), g.closure_fields().len());
+        for (fa, fb) in a.fields.iter().zip(g.closure_fields()) {
+            assert_eq!(fa.0, fb.0);
+            assert_eq!(fa.1, fb.1, "{} at t = {t}", fa.0);
+        }
+    }
+}

@@ -97,6 +97,16 @@ struct Pass {
     size: Size,
 }
 
+/// A snapshot copied on the GPU into staging buffers and being mapped, so that the solver can
+/// go on stepping while the host waits for it (see [`GpuSolver::stage`]).
+pub struct Staged {
+    t: f64,
+    set: usize,
+    bindings: Vec<u32>,
+    mapped: std::sync::Arc<std::sync::atomic::AtomicUsize>,
+    submission: wgpu::SubmissionIndex,
+}
+
 /// The GPU solver. Public fields are read by the tests and the bench.
 pub struct GpuSolver {
     pub ctx: GpuContext,
@@ -115,6 +125,9 @@ pub struct GpuSolver {
     template: Particles,
     pub bytes: u64,
     prof: std::cell::RefCell<Option<Prof>>,
+    /// Two sets of staging buffers for snapshots (binding -> buffer), used in turn.
+    staging: [HashMap<u32, wgpu::Buffer>; 2],
+    next_set: usize,
 }
 
 fn storage(device: &wgpu::Device, label: &str, data: &[u8], min: u64) -> wgpu::Buffer {
@@ -280,6 +293,8 @@ impl GpuSolver {
             scan_passes: vec![],
             n_partial,
             template: ps.clone(),
+            staging: [HashMap::new(), HashMap::new()],
+            next_set: 0,
             bytes,
             prof: std::cell::RefCell::new(None),
         };
@@ -580,6 +595,10 @@ impl GpuSolver {
     ) -> Result<GpuState, (&'static str, usize)> {
         self.set_t_out(t_out);
         let mut st = self.state();
+        if st.nan != u32::MAX {
+            // from a batch submitted by start_towards
+            return Err((crate::cpu::nan_check::field_name(st.nan), (st.nan & 0x0fff_ffff) as usize));
+        }
         let eps = 1e-9 * t_out.max(1.0);
         let mut batch = 8u32;
         while st.t() < t_out - eps {
@@ -599,6 +618,18 @@ impl GpuSolver {
             }
         }
         Ok(st)
+    }
+
+    /// Aim at the next output time and submit a first batch of steps towards it without
+    /// waiting (the host then reads a staged snapshot while they run); run_to goes on from there.
+    pub fn start_towards(&mut self, t_out: f64, steps: u32) {
+        self.set_t_out(t_out);
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        for _ in 0..steps {
+            self.encode_step(&mut enc);
+        }
+        self.dispatch_names(&mut enc, &["nan_check"]);
+        self.ctx.queue.submit([enc.finish()]);
     }
 
     /// Set the next output time (dt is capped to land on it).
@@ -661,10 +692,83 @@ impl GpuSolver {
         self.template = ps.clone();
     }
 
+    /// The buffers a snapshot needs: particles, and the closure fields with a closure.
+    fn snapshot_bindings(&self) -> Vec<u32> {
+        let mut v = vec![bind::PV, bind::RPM];
+        if self.cp.kind != ClosureKind::Laminar {
+            v.extend([bind::NU_K, bind::PROD, bind::AD]);
+        }
+        v
+    }
+
+    /// Copy the current state into the next set of staging buffers and start mapping them;
+    /// returns at once. Work submitted afterwards runs while the host waits in [`Self::finish`]
+    /// (snapshots are double-buffered: two sets serve in turn).
+    pub fn stage(&mut self) -> Staged {
+        let t = self.state().t();
+        let set = self.next_set;
+        self.next_set = 1 - set;
+        let bindings = self.snapshot_bindings();
+        let dev = &self.ctx.device;
+        let mut enc = dev.create_command_encoder(&Default::default());
+        for &b in &bindings {
+            let src = &self.buffers[&b];
+            let dst = self.staging[set].entry(b).or_insert_with(|| {
+                dev.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("snapshot staging"),
+                    size: src.size(),
+                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                })
+            });
+            enc.copy_buffer_to_buffer(src, 0, dst, 0, src.size());
+        }
+        let submission = self.ctx.queue.submit([enc.finish()]);
+        let mapped = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+        for b in &bindings {
+            let m = mapped.clone();
+            self.staging[set][b].slice(..).map_async(wgpu::MapMode::Read, move |r| {
+                r.expect("map a snapshot buffer");
+                m.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            });
+        }
+        Staged { t, set, bindings, mapped, submission }
+    }
+
+    /// Wait for a staged snapshot (only for its own copies, not for work submitted after it)
+    /// and unpack it: particles and closure fields.
+    pub fn finish(&self, s: Staged) -> (f64, Particles, Vec<(&'static str, Vec<f32>)>) {
+        let dev = &self.ctx.device;
+        while s.mapped.load(std::sync::atomic::Ordering::SeqCst) < s.bindings.len() {
+            dev.poll(wgpu::PollType::Wait { submission_index: Some(s.submission.clone()), timeout: None })
+                .expect("device poll");
+        }
+        let read = |b: u32| -> Vec<[f32; 4]> {
+            let buf = &self.staging[s.set][&b];
+            let v = {
+                let data = buf.slice(..).get_mapped_range().expect("mapped range");
+                bytemuck::cast_slice(&data).to_vec()
+            };
+            buf.unmap();
+            v
+        };
+        let ps = self.unpack(&read(bind::PV), &read(bind::RPM));
+        let fields = if self.cp.kind == ClosureKind::Laminar {
+            vec![]
+        } else {
+            self.fields_of(&read(bind::NU_K), &read(bind::PROD), &read(bind::AD))
+        };
+        (s.t, ps, fields)
+    }
+
     /// Read the particle state back.
     pub fn download(&self) -> Particles {
         let pv: Vec<[f32; 4]> = self.read_buffer(bind::PV);
         let rpm: Vec<[f32; 4]> = self.read_buffer(bind::RPM);
+        self.unpack(&pv, &rpm)
+    }
+
+    fn unpack(&self, pv: &[[f32; 4]], rpm: &[[f32; 4]]) -> Particles {
         let mut ps = self.template.clone();
         for i in 0..self.n {
             ps.pos[i] = [pv[i][0], pv[i][1]];
@@ -685,17 +789,21 @@ impl GpuSolver {
         let nu_k: Vec<[f32; 4]> = self.read_buffer(bind::NU_K);
         let prod: Vec<[f32; 4]> = self.read_buffer(bind::PROD);
         let ad: Vec<[f32; 4]> = self.read_buffer(bind::AD);
+        self.fields_of(&nu_k, &prod, &ad)
+    }
+
+    fn fields_of(&self, nu_k: &[[f32; 4]], prod: &[[f32; 4]], ad: &[[f32; 4]]) -> Vec<(&'static str, Vec<f32>)> {
         let col = |v: &[[f32; 4]], c: usize| v[..self.n].iter().map(|t| t[c]).collect::<Vec<f32>>();
-        let mut v = vec![("nu_t", col(&nu_k, 0))];
+        let mut v = vec![("nu_t", col(nu_k, 0))];
         if self.cp.kind == ClosureKind::Nonlinear {
-            v.push(("nu_t_anti", col(&nu_k, 1)));
+            v.push(("nu_t_anti", col(nu_k, 1)));
         }
         if self.cp.kind.has_k() {
-            v.push(("k", col(&nu_k, 2)));
-            v.push(("eps", col(&nu_k, 3)));
+            v.push(("k", col(nu_k, 2)));
+            v.push(("eps", col(nu_k, 3)));
         }
-        v.push(("production", col(&prod, 0)));
-        v.push(("stress_ratio", col(&ad, 3)));
+        v.push(("production", col(prod, 0)));
+        v.push(("stress_ratio", col(ad, 3)));
         v
     }
 

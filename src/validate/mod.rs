@@ -355,7 +355,8 @@ impl Runner {
             pb.set_position((t * 1e6) as u64);
             pb.set_message(format!("t = {t:.4} s, step {step}"));
         };
-        for &t_out in &case.output_times() {
+        let out_times = case.output_times();
+        for (index, &t_out) in out_times.iter().enumerate() {
             if let Err((field, particle)) = engine.advance_to(t_out, &mut progress) {
                 let (t, step, ..) = engine.status();
                 rec.status = format!("non-finite {field} at step {step}, t = {t:.6} s (particle {particle})");
@@ -366,7 +367,11 @@ impl Runner {
                 rec.status = format!("the time step collapsed at t = {t:.6} s (step {step})");
                 break;
             }
-            let h = engine.host_state();
+            let pending = engine.begin_output();
+            if let Some(&next) = out_times.get(index + 1) {
+                engine.start_towards(next);
+            }
+            let h = engine.finish_output(pending);
             let (surface, front) = crate::surface_and_front(&case, &h.prm, &h.grid, &h.ps);
             rec.times.push(t_out);
             rec.fronts.push(front);
