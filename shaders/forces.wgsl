@@ -148,17 +148,13 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             ay += l * ny;
             tx += e * nx;
             ty += e * ny;
-            let ux = ua.x - wall_u.x;
-            let uy = ua.y - wall_u.y;
-            let un = ux * nx + uy * ny;
-            let sx = ux - un * nx;
-            let sy = uy - un * ny;
-            let u_t = sqrt(sx * sx + sy * sy);
+            let sv = along_wall(ua - wall_u, vec2<f32>(nx, ny));
+            let u_t = sqrt(sv.x * sv.x + sv.y * sv.y);
             if (u_t > 0.0) {
                 let u_star = friction_velocity(cp, u_t, y, prm.nu0);
                 let cw = u_star * u_star * 2.0 * nn / u_t;
-                tx -= cw * sx;
-                ty -= cw * sy;
+                tx -= cw * sv.x;
+                ty -= cw * sv.y;
             }
         }
     }

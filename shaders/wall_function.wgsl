@@ -63,14 +63,8 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     if (y >= prm.dr || nn <= 0.0) {
         return;
     }
-    let nx = n.x / nn;
-    let ny = n.y / nn;
-    let ux = pa.z - wall_u.x;
-    let uy = pa.w - wall_u.y;
-    let un = ux * nx + uy * ny;
-    let tx = ux - un * nx;
-    let ty = uy - un * ny;
-    let u_t = sqrt(tx * tx + ty * ty);
+    let tv = along_wall(pa.zw - wall_u, n / nn);
+    let u_t = sqrt(tv.x * tv.x + tv.y * tv.y);
     let u_star = friction_velocity(cp, u_t, y, prm.nu0);
     var t = nu_k[a];
     t.z = max(u_star * u_star / sqrt(cp.c_mu), K_FLOOR);

@@ -77,3 +77,10 @@ fn friction_velocity(cp: ClosureP, u_t: f32, y: f32, nu: f32) -> f32 {
     }
     return 0.0;
 }
+
+// The part of a velocity along the wall, n the unit wall normal. Twin:
+// cpu::wall_function::along_wall.
+fn along_wall(u: vec2<f32>, n: vec2<f32>) -> vec2<f32> {
+    let un = u.x * n.x + u.y * n.y;
+    return vec2<f32>(u.x - un * n.x, u.y - un * n.y);
+}

@@ -18,7 +18,7 @@
 //! wall length. Pressure and k terms of wall pairs are kept. Without it, no-slip terms with
 //! nu0 + nu_T hold the flow far below the log law (measured on cases/open_channel.toml).
 
-use super::wall_function::friction_velocity;
+use super::wall_function::{along_wall, friction_velocity};
 use super::Grid;
 use crate::geometry::{FLUID, OUT, WALL};
 use crate::params::SimParams;
@@ -141,9 +141,7 @@ pub fn forces(
                 ay += l * ny;
                 tx += e * nx;
                 ty += e * ny;
-                let (ux, uy) = (ua[0] - wall_u[0], ua[1] - wall_u[1]);
-                let un = ux * nx + uy * ny;
-                let (sx, sy) = (ux - un * nx, uy - un * ny);
+                let [sx, sy] = along_wall([ua[0] - wall_u[0], ua[1] - wall_u[1]], [nx, ny]);
                 let u_t = (sx * sx + sy * sy).sqrt();
                 if u_t > 0.0 {
                     let u_star = friction_velocity(code, k_s, u_t, y, prm.nu0);

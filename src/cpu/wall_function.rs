@@ -40,6 +40,12 @@ pub fn friction_velocity_smooth(u_t: f32, y: f32, nu: f32) -> f32 {
     u
 }
 
+/// The part of a velocity along the wall, n the unit wall normal.
+pub fn along_wall(u: [f32; 2], n: [f32; 2]) -> [f32; 2] {
+    let un = u[0] * n[0] + u[1] * n[1];
+    [u[0] - un * n[0], u[1] - un * n[1]]
+}
+
 /// Friction velocity by the chosen law: code 0 smooth, 1 rough (k_s), 2 none (0).
 pub fn friction_velocity(code: u32, k_s: f32, u_t: f32, y: f32, nu: f32) -> f32 {
     match code {
@@ -95,10 +101,7 @@ pub fn wall_function(
         if y >= prm.dr || nn <= 0.0 {
             return;
         }
-        let (nx, ny) = (n[0] / nn, n[1] / nn);
-        let (ux, uy) = (vel[a][0] - wall_u[0], vel[a][1] - wall_u[1]);
-        let un = ux * nx + uy * ny;
-        let (tx, ty) = (ux - un * nx, uy - un * ny);
+        let [tx, ty] = along_wall([vel[a][0] - wall_u[0], vel[a][1] - wall_u[1]], [n[0] / nn, n[1] / nn]);
         let u_t = (tx * tx + ty * ty).sqrt();
         let u_star = friction_velocity(code, cp.k_s, u_t, y, prm.nu0);
         t[2] = (u_star * u_star / cp.c_mu.sqrt()).max(crate::closure::K_FLOOR);
