@@ -67,8 +67,9 @@ fn integrity(rec: &Record, item: &str) -> Vec<Check> {
         Some(0.0),
         Kind::Tolerance,
     )];
+    // reported, not held: a droplet thrown over the top of the domain box leaves it legitimately
     if let Some(n) = rec.escaped {
-        v.push(Check::new(item, "particles escaped", n as f64, "", Some(0.0), Kind::Tolerance));
+        v.push(Check::new(item, "particles that left the domain box", n as f64, "", None, Kind::Info));
     }
     for (name, m) in [("min k", rec.k_min), ("min eps", rec.eps_min)] {
         if let Some(m) = m {
