@@ -262,6 +262,8 @@ pub struct Runner {
     runs_dir: PathBuf,
     pub figures_dir: PathBuf,
     started: Instant,
+    /// How many records came from an earlier run.
+    pub reused: usize,
 }
 
 /// What a visitor of each output state sees.
@@ -279,7 +281,7 @@ impl Runner {
         for d in [&runs_dir, &figures_dir] {
             std::fs::create_dir_all(d).map_err(|e| RunError::Io { path: d.clone(), source: e })?;
         }
-        Ok(Runner { opts, records: vec![], runs_dir, figures_dir, started: Instant::now() })
+        Ok(Runner { opts, records: vec![], runs_dir, figures_dir, started: Instant::now(), reused: 0 })
     }
 
     /// Run `case` to its end with outputs at `times` (front at each), keeping the surface at
@@ -303,6 +305,7 @@ impl Runner {
                 if let Ok(r) = serde_json::from_str::<Record>(&text) {
                     if r.key == key && r.ok() {
                         eprintln!("  {label}: reused from {}", path.display());
+                        self.reused += 1;
                         self.records.push(r.clone());
                         return Ok(r);
                     }

@@ -21,6 +21,11 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     move |source| RunError::Io { path: path.to_path_buf(), source }
 }
 
+/// Text for a markdown table cell (| escaped).
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|")
+}
+
 fn pts64(s: &[[f32; 2]]) -> Vec<[f64; 2]> {
     s.iter().map(|p| [p[0] as f64, p[1] as f64]).collect()
 }
@@ -732,15 +737,18 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
     let _ = writeln!(md, "# remous validation report: suite `{}`\n", o.suite.name());
     let _ = writeln!(
         md,
-        "remous {}; backend {:?} ({}); closures {}; gate case at dr = {}. This run of the suite took \
-         {:.0} s of wall time (records reused from an earlier run count their own time below, not \
-         here).\n",
+        "remous {}; backend {:?} ({}); closures {}; gate case at dr = {}. The runs of the suite \
+         took {:.0} s of wall time in all (each run's own time is in the last table); this \
+         invocation took {:.0} s, reusing {} of {} runs recorded earlier.\n",
         env!("CARGO_PKG_VERSION"),
         o.backend,
         adapters.join(", "),
         o.closures.iter().map(|c| c.name()).collect::<Vec<_>>().join(", "),
         mm(plan.gate_dr),
-        wall
+        r.records.iter().map(|x| x.wall_time_s).sum::<f64>(),
+        wall,
+        r.reused,
+        r.records.len()
     );
     let failed = checks.iter().filter(|c| c.kind == Kind::Tolerance && c.passed() == Some(false)).count();
     let unmet = checks.iter().filter(|c| c.kind == Kind::Target && c.passed() == Some(false)).count();
@@ -765,7 +773,7 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
             md,
             "| {} | {} | {} | {} | {:?} | {} |",
             c.item,
-            c.quantity,
+            cell(&c.quantity),
             c.value_text(),
             c.limit_text(),
             c.kind,
