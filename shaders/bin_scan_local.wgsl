@@ -1,5 +1,8 @@
-// One level of the reduce-then-scan prefix sum: exclusive scan of each block of 256 values in
-// place, block totals to `sums`. Twin: src/cpu/bin.rs bin_scan_local
+// One level of the reduce-then-scan prefix sum: exclusive scan of each block of 4096 values
+// (256 invocations x 16 consecutive values) in place, block totals to `sums`. Each invocation
+// sums its 16 values serially, the workgroup scans the 256 sums, and each invocation writes its
+// values back: the barriers of the workgroup scan are paid once per 4096 values, not per 256.
+// Twin: src/cpu/bin.rs bin_scan_local
 struct ScanParams {
     n: u32,
     _p0: u32,
@@ -11,20 +14,23 @@ struct ScanParams {
 @group(0) @binding(16) var<storage, read_write> sums: array<u32>;
 @group(0) @binding(17) var<uniform> sp: ScanParams;
 
+const PER_LANE: u32 = 16u;
 var<workgroup> buf: array<u32, 256>;
 
 @compute @workgroup_size(256)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     let block = wg.y * nwg.x + wg.x;
-    let i = block * 256u + lid;
-    var v = 0u;
-    if (i < sp.n) {
-        v = data[i];
+    let first = (block * 256u + lid) * PER_LANE;
+    var total = 0u;
+    for (var j = 0u; j < PER_LANE; j = j + 1u) {
+        if (first + j < sp.n) {
+            total += data[first + j];
+        }
     }
-    buf[lid] = v;
+    buf[lid] = total;
     workgroupBarrier();
-    // Hillis-Steele inclusive scan
+    // Hillis-Steele inclusive scan of the lane totals
     for (var off = 1u; off < 256u; off = off * 2u) {
         var add = 0u;
         if (lid >= off) {
@@ -34,8 +40,13 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
         buf[lid] = buf[lid] + add;
         workgroupBarrier();
     }
-    if (i < sp.n) {
-        data[i] = buf[lid] - v;
+    var acc = buf[lid] - total;
+    for (var j = 0u; j < PER_LANE; j = j + 1u) {
+        if (first + j < sp.n) {
+            let v = data[first + j];
+            data[first + j] = acc;
+            acc += v;
+        }
     }
     if (lid == 255u) {
         sums[block] = buf[255];

@@ -102,7 +102,11 @@ fn state_with_time(t: f32, dt: f32) -> GpuState {
 #[test]
 fn binning_and_scan_are_exact() {
     let Some(ctx) = context() else { return };
-    for src in [TANK, CHANNEL] {
+    // the tank in a domain box of about 68 000 cells: a scan of two levels (4096 per block)
+    let big_box = TANK.replace("max_m = [1.05, 0.6]", "max_m = [12.0, 6.0]");
+    assert_ne!(big_box, TANK);
+    let mut blocks = 0;
+    for src in [TANK, CHANNEL, big_box.as_str()] {
         let (_, prm, ps, motions) = random_state(src, 7);
         let mut g = solver(ctx_clone_or_new(&ctx), prm, &ps, &motions);
         g.run_pass("bin");
@@ -119,9 +123,9 @@ fn binning_and_scan_are_exact() {
         let mut tail = sorted[binned..ps.len()].to_vec();
         tail.sort_unstable();
         assert_eq!(&tail[..], &grid.sorted[binned..], "particles outside the cells");
-        // the multi-level scan on random counts; ncell + 1 is no multiple of 256
+        // the scan on random counts; ncell + 1 is no multiple of a block
         let n = prm.n_cells as usize + 1;
-        assert!(n % 256 != 0);
+        assert!(n % remous::cpu::bin::SCAN_BLOCK != 0);
         let mut rng = Rng(99);
         let counts: Vec<u32> = (0..n).map(|_| (rng.f() * 20.0) as u32).collect();
         g.write_buffer(bind::START, &counts);
@@ -130,7 +134,9 @@ fn binning_and_scan_are_exact() {
         let mut want = vec![];
         bin_scan(&counts[..n - 1], &mut want);
         assert_eq!(&got[..n - 1], &want[..n - 1], "scan");
+        blocks = blocks.max(n.div_ceil(remous::cpu::bin::SCAN_BLOCK));
     }
+    assert!(blocks > 1, "no case scanned more than one block");
 }
 
 /// Contexts cannot be cloned; every solver opens its own.

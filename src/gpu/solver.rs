@@ -5,7 +5,7 @@
 use super::context::{GpuContext, GpuError};
 use super::shaders;
 use crate::case::{Case, ClosureKind, Integrator};
-use crate::cpu::bin::SCAN_BLOCK;
+use crate::cpu::bin::{SCAN_ADD_WG, SCAN_BLOCK};
 use crate::cpu::closure::ClosureParams;
 use crate::cpu::gate_motion::GpuMotion;
 use crate::geometry::{self, Particles, NO_BODY};
@@ -54,6 +54,7 @@ pub mod bind {
 
 const WG: u32 = 128;
 const REDUCE_WG: u32 = 256;
+const REDUCE_PER_LANE: u32 = 16;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -235,7 +236,9 @@ impl GpuSolver {
         buffers.insert(bind::SORTED, storage(dev, "sorted", &[], 4 * n as u64));
         buffers.insert(bind::START, storage(dev, "start", &[], 4 * (ncell as u64 + 1)));
         buffers.insert(bind::CURSOR, storage(dev, "cursor", &[], 4 * (ncell as u64 + 1)));
-        let n_partial = (n as u32).div_ceil(REDUCE_WG).clamp(1, 256);
+        // each invocation of dt_reduce takes about REDUCE_PER_LANE particles (grid-stride): few
+        // workgroups, so few barrier rounds on a CPU adapter; at most 256 partials for dt_final
+        let n_partial = (n as u32).div_ceil(REDUCE_WG * REDUCE_PER_LANE).clamp(1, 256);
         buffers.insert(bind::PARTIAL, storage(dev, "partial", &[], 16 * n_partial as u64));
         buffers.insert(
             bind::REDUCE_PARAMS,
@@ -376,10 +379,10 @@ impl GpuSolver {
             });
         }
         for l in self.scan_levels.iter().rev() {
-            let groups = l.3.div_ceil(SCAN_BLOCK as u32);
-            if groups <= 1 {
+            if l.3.div_ceil(SCAN_BLOCK as u32) <= 1 {
                 continue;
             }
+            let groups = l.3.div_ceil(SCAN_ADD_WG as u32);
             let bg = self.bind_group(
                 "bin_scan_add",
                 &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)],
