@@ -34,7 +34,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let r2max = prm.radius * prm.radius;
     let c = cell_of(prm, pa.xy);
     if (c != NONE) {
-        for (var oy = -1; oy <= 1; oy = oy + 1) {
+        for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
             let runs = row_runs(prm, c, oy);
             for (var q = 0; q < 2; q = q + 1) {
                 let kend = start[runs[q].y];

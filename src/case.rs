@@ -153,6 +153,15 @@ pub struct Numerics {
     /// Largest allowed time step (s); the adaptive limit applies below it.
     #[serde(default = "d_dt_max")]
     pub dt_max_s: f64,
+    /// Cells of the neighbour grid per kernel support radius, 1 to 3: the neighbour passes visit
+    /// (2 reach + 1)^2 cells of size R / reach. 2 (the default) tests about 30 % fewer
+    /// candidates than 1 for four times as many cells.
+    #[serde(default = "d_cell_reach")]
+    pub cell_reach: u32,
+}
+
+fn d_cell_reach() -> u32 {
+    2
 }
 
 fn d_h_over_dr() -> f64 {
@@ -663,6 +672,9 @@ impl Case {
         if n.dr_m <= 0.0 {
             return err("numerics.dr_m", format!("particle spacing must be > 0 m, got {}", n.dr_m));
         }
+        if !(1..=3).contains(&n.cell_reach) {
+            return err("numerics.cell_reach", format!("must be 1, 2 or 3, got {}", n.cell_reach));
+        }
         if !(1.0..=1.8).contains(&n.h_over_dr) {
             return err("numerics.h_over_dr", format!("must lie in 1.0..=1.8, got {}", n.h_over_dr));
         }
@@ -699,7 +711,8 @@ impl Case {
                 format!("a periodic domain must be at least 3 kernel supports ({:.4} m) wide", 3.0 * r),
             );
         }
-        let cells = ((d.max_m[0] - d.min_m[0]) / r).ceil() * ((d.max_m[1] - d.min_m[1]) / r).ceil();
+        let rc = r / self.numerics.cell_reach.clamp(1, 3) as f64;
+        let cells = ((d.max_m[0] - d.min_m[0]) / rc).ceil() * ((d.max_m[1] - d.min_m[1]) / rc).ceil();
         if cells > 5e7 {
             return err("numerics.dr_m", format!("the domain would need {cells:.0} cells; use a larger dr"));
         }

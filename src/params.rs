@@ -53,6 +53,11 @@ pub struct SimParams {
     pub n_cells: u32,
     /// ClosureKind::code().
     pub closure: u32,
+
+    /// Cells per support radius each way (numerics.cell_reach): neighbour passes visit rows
+    /// -reach..=reach, each a run of 2 reach + 1 cells.
+    pub reach: u32,
+    pub _pad: [u32; 3],
 }
 
 impl SimParams {
@@ -60,11 +65,15 @@ impl SimParams {
         let h = case.h();
         let kernel = Kernel::new(case.numerics.kernel, h as f32);
         let d = &case.domain;
-        let r = kernel.radius as f64;
+        let reach = case.numerics.cell_reach.clamp(1, 3);
+        // cells of at least R / reach: `reach` cells each way cover the support
+        let r = kernel.radius as f64 / reach as f64;
         let lx = d.max_m[0] - d.min_m[0];
         let ly = d.max_m[1] - d.min_m[1];
-        // periodic: an integer number of cells spans the period exactly
-        let ncx = if d.periodic_x { (lx / r).floor().max(3.0) } else { (lx / r).ceil().max(1.0) };
+        // periodic: an integer number of cells spans the period exactly, and the 2 reach + 1
+        // cells of a row never overlap across the seam
+        let min_cells = (2 * reach + 1) as f64;
+        let ncx = if d.periodic_x { (lx / r).floor().max(min_cells) } else { (lx / r).ceil().max(1.0) };
         let ncy = (ly / r).ceil().max(1.0);
         let csx = if d.periodic_x { lx / ncx } else { r };
         let n = &case.numerics;
@@ -105,6 +114,8 @@ impl SimParams {
             nu_max: f.nu0_m2_s as f32,
             n_cells: (ncx * ncy) as u32,
             closure: case.closure.kind.code(),
+            reach,
+            _pad: [0; 3],
         }
     }
 

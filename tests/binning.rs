@@ -11,6 +11,10 @@ use remous::geometry::{FLUID, OUT};
 use remous::params::SimParams;
 
 fn params(periodic: bool) -> SimParams {
+    params_reach(periodic, 2)
+}
+
+fn params_reach(periodic: bool, reach: u32) -> SimParams {
     let src = format!(
         r#"
 [case]
@@ -25,6 +29,7 @@ periodic_x = {periodic}
 c0_m_s = 10.0
 [numerics]
 dr_m = 0.01
+cell_reach = {reach}
 [[fluid_block]]
 min_m = [0.1, 0.1]
 max_m = [0.2, 0.2]
@@ -86,8 +91,9 @@ fn counting_sort_equals_a_stable_sort_by_cell() {
 
 #[test]
 fn neighbour_gather_finds_exactly_the_pairs_within_the_support() {
-    for periodic in [false, true] {
-        let prm = params(periodic);
+    for (periodic, reach) in [(false, 1), (false, 2), (false, 3), (true, 1), (true, 2), (true, 3)] {
+        let prm = params_reach(periodic, reach);
+        assert_eq!(prm.reach, reach);
         let mut rng = Rng(12345);
         let n = 3000;
         let pos: Vec<[f32; 2]> = (0..n).map(|_| [rng.f() * 0.999, rng.f() * 0.499]).collect();
@@ -109,7 +115,7 @@ fn neighbour_gather_finds_exactly_the_pairs_within_the_support() {
                     dx * dx + dy * dy < r2max
                 })
                 .collect();
-            assert_eq!(got, want, "particle {a}, periodic {periodic}");
+            assert_eq!(got, want, "particle {a}, periodic {periodic}, reach {reach}");
         }
     }
 }

@@ -32,6 +32,11 @@ struct Params {
     // ClosureKind code: 0 laminar, 1 constant, 2 mixing-length, 3 one-equation, 4 k-epsilon,
     // 5 nonlinear
     closure: u32,
+    // cells per support radius each way: neighbour loops visit rows -reach..=reach
+    reach: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 // Prescribed motion of a moving wall (closed form; t_stop precomputed on the host).
@@ -130,34 +135,31 @@ fn cell_of(prm: Params, p: vec2<f32>) -> u32 {
     return cy * prm.ncell.x + cx;
 }
 
-// The cells of row oy around cell c as up to two runs of consecutive cells,
-// (first, last + 1) each, (0, 0) when empty; a run's particles are
-// sorted[start[first]..start[last + 1]]. Wraps in x when periodic.
-// Twin: src/cpu/mod.rs Grid::row_runs.
+// The cells of row oy around cell c (columns cx - reach ..= cx + reach) as up to two runs of
+// consecutive cells, (first, last + 1) each, (0, 0) when empty; a run's particles are
+// sorted[start[first]..start[last + 1]]. Wraps in x when periodic (the grid then has at least
+// 2 reach + 1 columns). Twin: src/cpu/mod.rs Grid::row_runs.
 fn row_runs(prm: Params, c: u32, oy: i32) -> array<vec2<u32>, 2> {
     var runs = array<vec2<u32>, 2>(vec2<u32>(0u), vec2<u32>(0u));
     let ncx = i32(prm.ncell.x);
     let ncy = i32(prm.ncell.y);
+    let reach = i32(prm.reach);
     let cx = i32(c % prm.ncell.x);
     let y = i32(c / prm.ncell.x) + oy;
     if (y < 0 || y >= ncy) {
         return runs;
     }
     let row = u32(y * ncx);
-    if (prm.periodic != 0u) {
-        if (cx == 0) {
-            runs[0] = vec2<u32>(row + u32(ncx - 1), row + u32(ncx));
-            runs[1] = vec2<u32>(row, row + 2u);
-        } else if (cx == ncx - 1) {
-            runs[0] = vec2<u32>(row + u32(cx - 1), row + u32(ncx));
-            runs[1] = vec2<u32>(row, row + 1u);
-        } else {
-            runs[0] = vec2<u32>(row + u32(cx - 1), row + u32(cx + 2));
-        }
+    let x0 = cx - reach;
+    let x1 = cx + reach;
+    if (prm.periodic != 0u && x0 < 0) {
+        runs[0] = vec2<u32>(row + u32(ncx + x0), row + u32(ncx));
+        runs[1] = vec2<u32>(row, row + u32(x1 + 1));
+    } else if (prm.periodic != 0u && x1 >= ncx) {
+        runs[0] = vec2<u32>(row + u32(x0), row + u32(ncx));
+        runs[1] = vec2<u32>(row, row + u32(x1 + 1 - ncx));
     } else {
-        let x0 = max(cx - 1, 0);
-        let x1 = min(cx + 1, ncx - 1);
-        runs[0] = vec2<u32>(row + u32(x0), row + u32(x1 + 1));
+        runs[0] = vec2<u32>(row + u32(max(x0, 0)), row + u32(min(x1, ncx - 1) + 1));
     }
     return runs;
 }

@@ -35,33 +35,31 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// The cells of row `oy` around cell `c` as up to two runs of consecutive cells
-    /// (first, last + 1), (0, 0) when empty; wraps in x when periodic. Twin of row_runs in
+    /// The cells of row `oy` around cell `c` (columns cx - reach ..= cx + reach) as up to two
+    /// runs of consecutive cells (first, last + 1), (0, 0) when empty; wraps in x when periodic
+    /// (the grid then has at least 2 reach + 1 columns). Twin of row_runs in
     /// shaders/common/params.wgsl.
     #[inline]
     pub fn row_runs(prm: &SimParams, c: u32, oy: i32) -> [(u32, u32); 2] {
         let mut runs = [(0, 0); 2];
         let ncx = prm.ncell[0] as i32;
         let ncy = prm.ncell[1] as i32;
+        let reach = prm.reach as i32;
         let cx = (c % prm.ncell[0]) as i32;
         let y = (c / prm.ncell[0]) as i32 + oy;
         if y < 0 || y >= ncy {
             return runs;
         }
         let row = (y * ncx) as u32;
-        if prm.periodic != 0 {
-            if cx == 0 {
-                runs[0] = (row + (ncx - 1) as u32, row + ncx as u32);
-                runs[1] = (row, row + 2);
-            } else if cx == ncx - 1 {
-                runs[0] = (row + (cx - 1) as u32, row + ncx as u32);
-                runs[1] = (row, row + 1);
-            } else {
-                runs[0] = (row + (cx - 1) as u32, row + (cx + 2) as u32);
-            }
+        let (x0, x1) = (cx - reach, cx + reach);
+        if prm.periodic != 0 && x0 < 0 {
+            runs[0] = (row + (ncx + x0) as u32, row + ncx as u32);
+            runs[1] = (row, row + (x1 + 1) as u32);
+        } else if prm.periodic != 0 && x1 >= ncx {
+            runs[0] = (row + x0 as u32, row + ncx as u32);
+            runs[1] = (row, row + (x1 + 1 - ncx) as u32);
         } else {
-            let x0 = (cx - 1).max(0);
-            let x1 = (cx + 1).min(ncx - 1);
+            let (x0, x1) = (x0.max(0), x1.min(ncx - 1));
             runs[0] = (row + x0 as u32, row + (x1 + 1) as u32);
         }
         runs
@@ -69,7 +67,7 @@ impl Grid {
 
     /// Call `f(b, dx, dy, r2)` for every binned particle b with r2 = |r_a - r_b|^2 < R^2
     /// (b = a included, with r2 = 0). (dx, dy) = r_a - r_b, minimum image across a periodic seam.
-    /// Visits the three rows of cells around a's cell as runs of consecutive cells.
+    /// Visits the 2 reach + 1 rows of cells around a's cell as runs of consecutive cells.
     #[inline]
     pub fn for_neighbours(&self, prm: &SimParams, pos: &[[f32; 2]], a: usize, mut f: impl FnMut(usize, f32, f32, f32)) {
         let c = self.cell[a];
@@ -80,7 +78,8 @@ impl Grid {
         let pa = pos[a];
         let period = prm.period();
         let periodic = prm.periodic != 0;
-        for oy in -1..=1 {
+        let reach = prm.reach as i32;
+        for oy in -reach..=reach {
             for (first, end) in Grid::row_runs(prm, c, oy) {
                 let (s, e) = (self.start[first as usize] as usize, self.start[end as usize] as usize);
                 for &b in &self.sorted[s..e] {
