@@ -28,6 +28,9 @@ pub enum Suite {
     Standard,
     /// The paper's 1 mm (for a GPU).
     Full,
+    /// Issue #4's run check: every closure on the gate case at 4 mm, to 0.6 s; fails unless
+    /// each run completes with k, eps > 0 and its front advances at 1.0 to 1.4 m/s.
+    Closures,
 }
 
 impl Suite {
@@ -36,6 +39,7 @@ impl Suite {
             Suite::Quick => "quick",
             Suite::Standard => "standard",
             Suite::Full => "full",
+            Suite::Closures => "closures",
         }
     }
 }
@@ -54,6 +58,10 @@ pub struct Plan {
     pub channel_dr: f64,
     /// Gate-case limits: Tolerance (quick, from measured runs) or Target (the issue's goals).
     pub gate_limits: GateLimits,
+    /// How the front-speed range 1.0-1.4 m/s (issue #4) is held.
+    pub speed_kind: Kind,
+    /// Only the d38 gate case (no lag, d18, grid or analytic sections).
+    pub gate_only: bool,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -86,6 +94,24 @@ impl Plan {
                     e_best_m: QUICK_E_BEST_M,
                     front_m: QUICK_FRONT_M,
                 },
+                speed_kind: Kind::Target,
+                gate_only: false,
+            },
+            Suite::Closures => Plan {
+                gate_dr: 0.004,
+                d18_dr: 0.004,
+                instant_dr: 0.004,
+                grid_drs: vec![],
+                channel_dr: 0.0025,
+                gate_limits: GateLimits {
+                    kind: Kind::Target,
+                    e_early_m: 0.01,
+                    early_t_s: 0.343,
+                    e_best_m: 0.01,
+                    front_m: 0.03,
+                },
+                speed_kind: Kind::Tolerance,
+                gate_only: true,
             },
             Suite::Standard | Suite::Full => Plan {
                 gate_dr: if suite == Suite::Standard { 0.002 } else { 0.001 },
@@ -100,6 +126,8 @@ impl Plan {
                     e_best_m: 0.01,
                     front_m: 0.03,
                 },
+                speed_kind: Kind::Target,
+                gate_only: false,
             },
         }
     }
@@ -468,6 +496,11 @@ pub fn validate(opts: Options) -> Result<Outcome, RunError> {
     let (s, c) = report::gate_section(&r, &plan, &profiles, &gate);
     sections.push(s);
     checks.extend(c);
+    if plan.gate_only {
+        let wall = r.started.elapsed().as_secs_f64();
+        let report = report::write(&r, &plan, &sections, &checks, wall)?;
+        return Ok(Outcome { checks, report, wall_time_s: wall });
+    }
 
     // 2. gate removed at once: the time lag
     let lifted = gate.iter().find(|g| g.ok()).cloned();

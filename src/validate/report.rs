@@ -210,7 +210,7 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
             speed.map_or(f64::NAN, |s| (s - 1.2).abs()),
             "m/s",
             Some(0.2),
-            Kind::Target,
+            plan.speed_kind,
         ));
     }
     // figures
