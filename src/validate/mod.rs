@@ -103,13 +103,7 @@ impl Plan {
                 instant_dr: 0.004,
                 grid_drs: vec![],
                 channel_dr: 0.0025,
-                gate_limits: GateLimits {
-                    kind: Kind::Target,
-                    e_early_m: 0.01,
-                    early_t_s: 0.343,
-                    e_best_m: 0.01,
-                    front_m: 0.03,
-                },
+                gate_limits: GOALS,
                 speed_kind: Kind::Tolerance,
                 gate_only: true,
             },
@@ -119,19 +113,18 @@ impl Plan {
                 instant_dr: if suite == Suite::Standard { 0.002 } else { 0.001 },
                 grid_drs: if suite == Suite::Standard { vec![0.004, 0.002] } else { vec![0.004, 0.002, 0.001] },
                 channel_dr: 0.0025,
-                gate_limits: GateLimits {
-                    kind: Kind::Target,
-                    e_early_m: 0.01,
-                    early_t_s: 0.343,
-                    e_best_m: 0.01,
-                    front_m: 0.03,
-                },
+                gate_limits: GOALS,
                 speed_kind: Kind::Target,
                 gate_only: false,
             },
         }
     }
 }
+
+/// The gate-case goals of the validation issue, reported as targets: E(t) <= 1 cm (up to
+/// 0.343 s for every closure, at every time for the best), the front within 3 cm of the toe.
+pub const GOALS: GateLimits =
+    GateLimits { kind: Kind::Target, e_early_m: 0.01, early_t_s: 0.343, e_best_m: 0.01, front_m: 0.03 };
 
 /// Quick-suite gate tolerances (m), set from the measured 8 mm runs (see README).
 /// Measured at 8 mm (CPU path, 2026-12-12): max E up to 0.343 s 2.00 cm (mixing-length), best
