@@ -81,7 +81,11 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     }
                     var pb = rb4.y;
                     var rb = rb4.x;
-                    var ub = uw[b].xy;
+                    // u_w of a fluid particle is its velocity (wall_extrapolation): load uw only for walls
+                    var ub = pb4.zw;
+                    if (kind_of(rb4.w) == WALL) {
+                        ub = uw[b].xy;
+                    }
                     if (two_sided_of(rb4.w) && d.x > 0.0) {
                         let r = wr[b];
                         pb = r.x;
