@@ -11,6 +11,7 @@ struct ScanParams {
 @group(0) @binding(16) var<storage, read_write> sums: array<u32>;
 @group(0) @binding(17) var<uniform> sp: ScanParams;
 
+// = src/cpu/bin.rs SCAN_BLOCK (tests/gpu_passes.rs scans two levels against it)
 const BLOCK: u32 = 4096u;
 
 @compute @workgroup_size(256)

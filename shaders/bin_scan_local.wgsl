@@ -14,6 +14,7 @@ struct ScanParams {
 @group(0) @binding(16) var<storage, read_write> sums: array<u32>;
 @group(0) @binding(17) var<uniform> sp: ScanParams;
 
+// PER_LANE x 256 = src/cpu/bin.rs SCAN_BLOCK (tests/gpu_passes.rs scans two levels against it)
 const PER_LANE: u32 = 16u;
 var<workgroup> buf: array<u32, 256>;
 

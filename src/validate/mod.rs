@@ -490,9 +490,7 @@ pub fn validate(opts: Options) -> Result<Outcome, RunError> {
     sections.push(s);
     checks.extend(c);
     if plan.gate_only {
-        let wall = r.started.elapsed().as_secs_f64();
-        let report = report::write(&r, &plan, &sections, &checks, wall)?;
-        return Ok(Outcome { checks, report, wall_time_s: wall });
+        return finish(&r, &plan, &sections, checks);
     }
 
     // 2. gate removed at once: the time lag
@@ -549,9 +547,13 @@ pub fn validate(opts: Options) -> Result<Outcome, RunError> {
     let (s, c) = report::analytic_section(&mut r, &plan)?;
     sections.push(s);
     checks.extend(c);
+    finish(&r, &plan, &sections, checks)
+}
 
+/// Write report.md and checks.json of a suite's sections and checks.
+fn finish(r: &Runner, plan: &Plan, sections: &[String], checks: Vec<Check>) -> Result<Outcome, RunError> {
     let wall = r.started.elapsed().as_secs_f64();
-    let report = report::write(&r, &plan, &sections, &checks, wall)?;
+    let report = report::write(r, plan, sections, &checks, wall)?;
     Ok(Outcome { checks, report, wall_time_s: wall })
 }
 
