@@ -4,7 +4,10 @@
 // particle takes that particle's right-side (p, rho, u_w). With a wall law (k-models), wall
 // pairs keep only the wall-normal part of their viscous terms; the log-law wall stress acts
 // along the wall, spread by the gradient of the wall's volume fraction (see
-// src/cpu/forces.rs for the exact form). Twin: src/cpu/forces.rs
+// src/cpu/forces.rs for the exact form). With WITH_DENSITY (the pipeline "forces_density",
+// for an integrator that takes both at the same state) the same neighbour loop also gives
+// d rho/dt in ad.z, term for term as density_rate does. Twin: src/cpu/forces.rs (and
+// src/cpu/density_rate.rs for ad.z)
 #include "common/params.wgsl"
 #include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
@@ -21,6 +24,9 @@
 @group(0) @binding(20) var<storage, read> nu_k: array<vec4<f32>>;
 @group(0) @binding(22) var<uniform> cp: ClosureP;
 
+// also the continuity equation in the same loop (see density_rate.wgsl for its terms)
+override WITH_DENSITY: bool = false;
+
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
@@ -30,7 +36,11 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     let ra4 = rpm[a];
     if (kind_of(ra4.w) != FLUID) {
-        ad[a] = vec4<f32>(0.0, 0.0, ad[a].z, 0.0);
+        if (WITH_DENSITY) {
+            ad[a] = vec4<f32>(0.0);
+        } else {
+            ad[a] = vec4<f32>(0.0, 0.0, ad[a].z, 0.0);
+        }
         return;
     }
     let turb = prm.closure != 0u;
@@ -44,7 +54,11 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     var px = 0.0;
     var py = 0.0;
     let pa = pv[a];
-    let ua = uw[a].xy;
+    let uwa = uw[a];
+    let ua = uwa.xy;
+    // continuity sums: velocity term, diffusion term
+    var s = 0.0;
+    var dsum = 0.0;
     let ra = ra4.x;
     let pra = ra4.y / (ra * ra);
     let mua = ra * prm.nu0;
@@ -79,6 +93,21 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     if (kind_of(rb4.w) == OUT) {
                         continue;
                     }
+                    let gf = kernel_grad_factor(prm, sqrt(r2));
+                    let gx = gf * d.x;
+                    let gy = gf * d.y;
+                    let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
+                    if (WITH_DENSITY) {
+                        // b's own velocity and density, as in density_rate
+                        s += rb4.z * ((pa.z - pb4.z) * gx + (pa.w - pb4.w) * gy);
+                        if (prm.diffusion != 0u && kind_of(rb4.w) == FLUID) {
+                            var drab = ra - rb4.x;
+                            if (prm.diffusion == 2u) {
+                                drab -= uwa.z - uw[b].z;
+                            }
+                            dsum += rb4.z / rb4.x * drab * fab;
+                        }
+                    }
                     var pb = rb4.y;
                     var rb = rb4.x;
                     // u_w of a fluid particle is its velocity (wall_extrapolation): load uw only for walls
@@ -92,11 +121,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                         rb = r.y;
                         ub = r.zw;
                     }
-                    let gf = kernel_grad_factor(prm, sqrt(r2));
-                    let gx = gf * d.x;
-                    let gy = gf * d.y;
                     let pt = rb4.z * (pra + pb / (rb * rb));
-                    let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
                     let vis = rb4.z * (mua + rb * prm.nu0) / (ra * rb) * fab;
                     let ux = ua.x - ub.x;
                     let uy = ua.y - ub.y;
@@ -168,5 +193,9 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
         ay += ty;
         ratio = sqrt(tx * tx + ty * ty) / max(sqrt(px * px + py * py), 1e-30);
     }
-    ad[a] = vec4<f32>(ax, ay, ad[a].z, ratio);
+    if (WITH_DENSITY) {
+        ad[a] = vec4<f32>(ax, ay, s + prm.diff_coef * 2.0 * dsum, ratio);
+    } else {
+        ad[a] = vec4<f32>(ax, ay, ad[a].z, ratio);
+    }
 }

@@ -75,7 +75,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
         g.run_pass("gate_motion");
         cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
         g.run_pass("prepare");
-        let common::Prepared { grid, uw, right, .. } = common::cpu_prepare(&prm, &motions, t, &mut ps);
+        let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
         // velocity gradient
         let mut grad = vec![[0f32; 4]; n];
         if kind != ClosureKind::Constant {
@@ -161,6 +161,15 @@ fn every_closure_pass_matches_its_cpu_twin() {
         // amplifies rounding: 1e-4 here, not 1e-5 (measured up to 1.4e-5); the forces it is made
         // of are held to 1e-5 just above
         check("stress ratio", &col(&ad, 3, n), &ratio, 1e-4);
+        // the fused pipeline of the predictor-corrector step: the same forces, and d rho/dt
+        g.run_pass("forces_density");
+        let fused: Vec<[f32; 4]> = g.read_buffer(bind::AD);
+        for c in [0, 1, 3] {
+            assert_eq!(col(&fused, c, n), col(&ad, c, n), "{kind:?}: forces_density column {c}");
+        }
+        let mut drho = vec![0f32; n];
+        cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
+        check("forces_density: density rate", &col(&fused, 2, n), &drho, 1e-5);
         // time step with the eddy viscosity
         g.run_pass("dt_reduce");
         g.run_pass("dt_final");

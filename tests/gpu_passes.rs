@@ -206,6 +206,24 @@ fn neighbour_passes(src: &str, seed: u64) {
     assert_close("density rate", &col(&ad, 2, n), &drho, 1e-5);
     assert_close("acceleration x", &col(&ad, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>(), 1e-5);
     assert_close("acceleration y", &col(&ad, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>(), 1e-5);
+    // the fused pipeline of the predictor-corrector step gives both from one neighbour loop
+    g.write_buffer(bind::AD, &vec![[f32::NAN; 4]; n]);
+    g.run_pass("forces_density");
+    let fused: Vec<[f32; 4]> = g.read_buffer(bind::AD);
+    assert_close("forces_density: density rate", &col(&fused, 2, n), &drho, 1e-5);
+    assert_close(
+        "forces_density: acceleration x",
+        &col(&fused, 0, n),
+        &acc.iter().map(|a| a[0]).collect::<Vec<_>>(),
+        1e-5,
+    );
+    assert_close(
+        "forces_density: acceleration y",
+        &col(&fused, 1, n),
+        &acc.iter().map(|a| a[1]).collect::<Vec<_>>(),
+        1e-5,
+    );
+    assert_eq!(col(&fused, 3, n), col(&ad, 3, n), "forces_density: stress ratio");
 
     // dt reduction
     g.run_pass("dt_reduce");

@@ -59,3 +59,26 @@ fn includes_resolve_once() {
     assert_eq!(src.matches("struct Params").count(), 1);
     assert!(!src.contains("#include"));
 }
+
+/// A pipeline variant names a listed shader and only constants that shader declares as
+/// `override`, with a value its type takes (bool: 0 or 1).
+#[test]
+fn every_pipeline_variant_sets_declared_overrides() {
+    use remous::gpu::shaders::VARIANTS;
+    for (pipeline, shader, constants) in VARIANTS {
+        assert!(SHADERS.iter().all(|s| s.0 != *pipeline), "{pipeline}: variant named like a shader");
+        let src = source(shader).unwrap_or_else(|| panic!("{pipeline}: no shader {shader}"));
+        let module = naga::front::wgsl::parse_str(&src).unwrap();
+        for (name, value) in constants.iter() {
+            let o = module
+                .overrides
+                .iter()
+                .find(|(_, o)| o.name.as_deref() == Some(*name))
+                .unwrap_or_else(|| panic!("{pipeline}: {shader} declares no override {name}"))
+                .1;
+            if module.types[o.ty].inner == naga::TypeInner::Scalar(naga::Scalar::BOOL) {
+                assert!(*value == 0.0 || *value == 1.0, "{pipeline}: {name} = {value} is no bool");
+            }
+        }
+    }
+}

@@ -35,6 +35,18 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("turbulence_update", include_str!("../../shaders/turbulence_update.wgsl")),
 ];
 
+/// Pipelines made from a shader of SHADERS with pipeline-overridable constants set:
+/// (pipeline name, shader name, constants).
+pub const VARIANTS: &[(&str, &str, &[(&str, f64)])] = &[
+    // forces and the continuity equation in one neighbour loop (the predictor-corrector step)
+    ("forces_density", "forces", &[("WITH_DENSITY", 1.0)]),
+];
+
+/// The shader a pipeline is made from (itself, or the base of a variant).
+pub fn shader_of(pipeline: &str) -> &str {
+    VARIANTS.iter().find(|v| v.0 == pipeline).map_or(pipeline, |v| v.1)
+}
+
 const COMMON: &[(&str, &str)] = &[
     ("common/params.wgsl", include_str!("../../shaders/common/params.wgsl")),
     ("common/state.wgsl", include_str!("../../shaders/common/state.wgsl")),

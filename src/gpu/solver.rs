@@ -265,8 +265,9 @@ impl GpuSolver {
         }
         // pipelines
         let mut pipelines = vec![];
-        for (name, _) in shaders::SHADERS {
-            let src = shaders::source(name).expect("listed shader");
+        let plain = shaders::SHADERS.iter().map(|s| (s.0, s.0, &[][..]));
+        for (name, shader, constants) in plain.chain(shaders::VARIANTS.iter().copied()) {
+            let src = shaders::source(shader).expect("listed shader");
             let module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(name),
                 source: wgpu::ShaderSource::Wgsl(src.into()),
@@ -276,7 +277,7 @@ impl GpuSolver {
                 layout: None,
                 module: &module,
                 entry_point: Some("main"),
-                compilation_options: Default::default(),
+                compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
                 cache: None,
             });
             pipelines.push((name.to_string(), pipeline));
@@ -312,7 +313,7 @@ impl GpuSolver {
 
     fn bind_group(&self, name: &str, over: &[(u32, &wgpu::Buffer)]) -> wgpu::BindGroup {
         let k = self.pipeline_index(name);
-        let src = shaders::source(name).unwrap();
+        let src = shaders::source(shaders::shader_of(name)).unwrap();
         let entries: Vec<wgpu::BindGroupEntry> = shaders::bindings(&src)
             .into_iter()
             .map(|b| {
@@ -328,7 +329,7 @@ impl GpuSolver {
     }
 
     fn build_passes(&mut self) {
-        let sizes: [(&'static str, Size); 28] = [
+        let sizes: [(&'static str, Size); 29] = [
             ("periodic_wrap", Size::Particles),
             ("flag_out", Size::Particles),
             ("gate_motion", Size::Particles),
@@ -338,6 +339,7 @@ impl GpuSolver {
             ("wall_extrapolation", Size::Particles),
             ("density_rate", Size::Particles),
             ("forces", Size::Particles),
+            ("forces_density", Size::Particles),
             ("dt_reduce", Size::Groups(self.n_partial)),
             ("dt_final", Size::One),
             ("integrate_euler_velocity", Size::Particles),
@@ -548,14 +550,11 @@ impl GpuSolver {
             }
             Integrator::Symplectic => {
                 // the eddy viscosity of the step's start serves both evaluations
-                self.dispatch_names(enc, &["density_rate", "forces", "dt_reduce", "dt_final"]);
+                self.dispatch_names(enc, &["forces_density", "dt_reduce", "dt_final"]);
                 self.dispatch_names(enc, update);
                 self.dispatch_names(enc, &["integrate_predictor", "time_half", "gate_motion"]);
                 self.encode_prepare(enc);
-                self.dispatch_names(
-                    enc,
-                    &["density_rate", "forces", "integrate_corrector", "time_advance", "gate_motion"],
-                );
+                self.dispatch_names(enc, &["forces_density", "integrate_corrector", "time_advance", "gate_motion"]);
             }
         }
     }
