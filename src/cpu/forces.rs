@@ -36,6 +36,17 @@ pub struct Turbulence<'a> {
     pub vel: &'a [[f32; 2]],
 }
 
+/// What [`forces_density`] needs besides the inputs of [`forces`] to give the continuity
+/// equation of [`density_rate`](super::density_rate::density_rate) in the same neighbour loop.
+pub struct Continuity<'a> {
+    /// particle velocities (walls: their own), not the viscous-term u_w
+    pub vel: &'a [[f32; 2]],
+    /// hydrostatic density of each fluid particle (fourtakas diffusion)
+    pub rho_h: &'a [f32],
+    /// out: d rho/dt, 0 for non-fluid particles
+    pub drho: &'a mut [f32],
+}
+
 /// Acceleration of every fluid particle (0 for the others). `uw` is the viscous-term velocity
 /// (the Adami no-slip extrapolation for walls, u for fluid); a fluid particle right of a
 /// two-sided wall particle takes that particle's `right` (p, rho, uw) instead.
@@ -55,14 +66,64 @@ pub fn forces(
     acc: &mut [[f32; 2]],
     ratio: &mut [f32],
 ) {
+    // no continuity: a scratch column keeps one loop shape
+    let mut scratch = vec![0f32; acc.len()];
+    forces_with(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, None, &mut scratch, acc, ratio);
+}
+
+/// Twin of the forces_density pipeline (forces.wgsl with WITH_DENSITY): [`forces`] and, in the
+/// same loop over neighbours, d rho/dt into `cont.drho`, term for term as density_rate gives it.
+#[allow(clippy::too_many_arguments)]
+pub fn forces_density(
+    prm: &SimParams,
+    grid: &Grid,
+    pos: &[[f32; 2]],
+    uw: &[[f32; 2]],
+    rho: &[f32],
+    p: &[f32],
+    mass: &[f32],
+    kind: &[u32],
+    two_sided: &[u32],
+    right: &[[f32; 4]],
+    turb: Option<Turbulence>,
+    cont: Continuity,
+    acc: &mut [[f32; 2]],
+    ratio: &mut [f32],
+) {
+    let inputs = Some((cont.vel, cont.rho_h));
+    forces_with(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, inputs, cont.drho, acc, ratio);
+}
+
+#[allow(clippy::too_many_arguments)]
+fn forces_with(
+    prm: &SimParams,
+    grid: &Grid,
+    pos: &[[f32; 2]],
+    uw: &[[f32; 2]],
+    rho: &[f32],
+    p: &[f32],
+    mass: &[f32],
+    kind: &[u32],
+    two_sided: &[u32],
+    right: &[[f32; 4]],
+    turb: Option<Turbulence>,
+    cont: Option<(&[[f32; 2]], &[f32])>,
+    drho: &mut [f32],
+    acc: &mut [[f32; 2]],
+    ratio: &mut [f32],
+) {
     let k = prm.kernel();
     let zero = [0f32; 4];
-    acc.par_iter_mut().zip(ratio.par_iter_mut()).enumerate().for_each(|(a, (out, ratio))| {
+    let outs = acc.par_iter_mut().zip(ratio.par_iter_mut()).zip(drho.par_iter_mut());
+    outs.enumerate().for_each(|(a, ((out, ratio), drho))| {
         if kind[a] != FLUID {
             *out = [0.0, 0.0];
             *ratio = 0.0;
+            *drho = 0.0;
             return;
         }
+        // continuity sums (velocity term, diffusion term), as in density_rate
+        let (mut s, mut d) = (0f32, 0f32);
         let ta = turb.map_or(zero, |t| t.nu_k[a]);
         let k_term = turb.is_some_and(|t| t.k_term);
         let (mut tx, mut ty, mut px, mut py) = (0f32, 0f32, 0f32, 0f32);
@@ -80,6 +141,18 @@ pub fn forces(
             }
             let gf = k.grad_factor(r2.sqrt());
             let (gx, gy) = (gf * dx, gf * dy);
+            let fab = (dx * gx + dy * gy) / (r2 + prm.eta2);
+            if let Some((vel, rho_h)) = cont {
+                let va = vel[a];
+                s += mass[b] * ((va[0] - vel[b][0]) * gx + (va[1] - vel[b][1]) * gy);
+                if prm.diffusion != 0 && kind[b] == FLUID {
+                    let mut drab = ra - rho[b];
+                    if prm.diffusion == 2 {
+                        drab -= rho_h[a] - rho_h[b];
+                    }
+                    d += mass[b] / rho[b] * drab * fab;
+                }
+            }
             let (pb, rb, ub) = if two_sided[b] != 0 && dx > 0.0 {
                 let r = right[b];
                 (r[0], r[1], [r[2], r[3]])
@@ -87,7 +160,6 @@ pub fn forces(
                 (p[b], rho[b], uw[b])
             };
             let pt = mass[b] * (pa + pb / (rb * rb));
-            let fab = (dx * gx + dy * gy) / (r2 + prm.eta2);
             let vis = mass[b] * (mua + rb * prm.nu0) / (ra * rb) * fab;
             let (ux, uy) = (ua[0] - ub[0], ua[1] - ub[1]);
             let wall_pair = law.is_some() && kind[b] == WALL;
@@ -157,5 +229,6 @@ pub fn forces(
             *ratio = (tx * tx + ty * ty).sqrt() / (px * px + py * py).sqrt().max(1e-30);
         }
         *out = [ax, ay];
+        *drho = s + prm.diff_coef * 2.0 * d;
     });
 }

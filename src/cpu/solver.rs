@@ -5,7 +5,7 @@ use super::closure::{closure, ClosureParams};
 use super::density_rate::density_rate;
 use super::dt_reduce::dt_step;
 use super::flag_out::flag_out;
-use super::forces::{forces, Turbulence};
+use super::forces::{forces, forces_density, Continuity, Turbulence};
 use super::gate_motion::{gate_motion, GpuMotion};
 use super::integrate::{integrate_corrector, integrate_euler_position, integrate_euler_velocity, integrate_predictor};
 use super::periodic_wrap::periodic_wrap;
@@ -176,17 +176,25 @@ impl CpuSolver {
             vel: &ps.vel,
         });
         if with_density {
-            density_rate(
+            // one neighbour loop for both (the GPU's forces_density)
+            let cont = Continuity { vel: &ps.vel, rho_h: &self.rho_h, drho: &mut self.drho };
+            forces_density(
                 &self.prm,
                 &self.grid,
                 &ps.pos,
-                &ps.vel,
+                &self.uw,
                 &ps.rho,
+                &ps.p,
                 &ps.mass,
                 &ps.kind,
-                &self.rho_h,
-                &mut self.drho,
+                &ps.two_sided,
+                &self.right,
+                turb,
+                cont,
+                &mut self.acc,
+                &mut self.ratio,
             );
+            return;
         }
         forces(
             &self.prm,

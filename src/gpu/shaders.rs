@@ -35,9 +35,11 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("turbulence_update", include_str!("../../shaders/turbulence_update.wgsl")),
 ];
 
-/// Pipelines made from a shader of SHADERS with pipeline-overridable constants set:
+/// A pipeline made from a shader of SHADERS with pipeline-overridable constants set:
 /// (pipeline name, shader name, constants).
-pub const VARIANTS: &[(&str, &str, &[(&str, f64)])] = &[
+pub type Variant = (&'static str, &'static str, &'static [(&'static str, f64)]);
+
+pub const VARIANTS: &[Variant] = &[
     // forces and the continuity equation in one neighbour loop (the predictor-corrector step)
     ("forces_density", "forces", &[("WITH_DENSITY", 1.0)]),
 ];
