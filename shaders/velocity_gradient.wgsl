@@ -1,6 +1,8 @@
 // (G_a)_ij = du_i/dx_j = -(1/rho_a) sum_b m_b (u_a - u_b)_i (grad_a w_ab)_j over fluid and wall
 // neighbours, walls with u_w; with the momentum wall function, walls with the fluid's
-// extrapolated velocity 2 u_wall - u_w. Twin: src/cpu/velocity_gradient.rs
+// extrapolated velocity 2 u_wall - u_w, and the same loop gives the log-law wall function
+// (PHYSICS.md 4.1; first-layer fluid particles get k = u*^2/sqrt(C_mu), eps = u*^3/(kappa y);
+// exact form in src/cpu/wall_function.rs). Twin: src/cpu/velocity_gradient.rs
 #include "common/params.wgsl"
 #include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
@@ -13,6 +15,7 @@
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 @group(0) @binding(19) var<storage, read_write> grad: array<vec4<f32>>;
+@group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
 @group(0) @binding(22) var<uniform> cp: ClosureP;
 
 @compute @workgroup_size(128)
@@ -30,7 +33,11 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let pa = pv[a];
     let ua = uw[a].xy;
     var g = vec4<f32>(0.0);
+    // the wall law of the k-models: slip walls in the gradient, and the wall function
     let slip = prm.closure >= 3u && cp.wall_function != 2u;
+    var r2min = 3.4e38;
+    var wall_u = vec2<f32>(0.0);
+    var n = vec2<f32>(0.0);
     let r2max = prm.radius * prm.radius;
     let c = cell_of(prm, pa.xy);
     if (c != NONE) {
@@ -58,7 +65,14 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     let gy = gf * d.y;
                     var ub = uw[b].xy;
                     if (slip && kb == WALL) {
-                        ub = 2.0 * pv[b].zw - ub;
+                        let vb = pv[b].zw;
+                        ub = 2.0 * vb - ub;
+                        n.x -= gf * d.x;
+                        n.y -= gf * d.y;
+                        if (r2 < r2min) {
+                            r2min = r2;
+                            wall_u = vb;
+                        }
                     }
                     let du = ua.x - ub.x;
                     let dv = ua.y - ub.y;
@@ -72,4 +86,21 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     let inv = -1.0 / ra4.x;
     grad[a] = vec4<f32>(g.x * inv, g.y * inv, g.z * inv, g.w * inv);
+    if (!slip || r2min == 3.4e38) {
+        return;
+    }
+    let y = max(sqrt(r2min) - 0.5 * prm.dr, 0.1 * prm.dr);
+    let nn = sqrt(n.x * n.x + n.y * n.y);
+    if (y >= prm.dr || nn <= 0.0) {
+        return;
+    }
+    let tv = along_wall(pa.zw - wall_u, n / nn);
+    let u_t = sqrt(tv.x * tv.x + tv.y * tv.y);
+    let u_star = friction_velocity(cp, u_t, y, prm.nu0);
+    var t = nu_k[a];
+    t.z = max(u_star * u_star / sqrt(cp.c_mu), K_FLOOR);
+    if (cp.kind == 4u || cp.kind == 5u) {
+        t.w = max(u_star * u_star * u_star / (KAPPA * y), EPS_FLOOR);
+    }
+    nu_k[a] = t;
 }

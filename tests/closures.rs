@@ -246,7 +246,19 @@ faces = ["bottom"]
     }
     s.prepare(0.0);
     let before = s.nu_k.clone();
-    remous::cpu::wall_function::wall_function(&s.prm, &s.cp, &s.grid, &s.ps.pos, &s.ps.vel, &s.ps.kind, &mut s.nu_k);
+    // the wall function is taken in the velocity-gradient pass
+    let wall = remous::cpu::velocity_gradient::WallLaw { cp: &s.cp, vel: &s.ps.vel, nu_k: &mut s.nu_k };
+    remous::cpu::velocity_gradient::velocity_gradient(
+        &s.prm,
+        &s.grid,
+        &s.ps.pos,
+        &s.uw,
+        &s.ps.rho,
+        &s.ps.mass,
+        &s.ps.kind,
+        Some(wall),
+        &mut s.grad,
+    );
     let (mut first, mut others) = (0, 0);
     for i in 0..s.ps.len() {
         if s.ps.kind[i] != FLUID {

@@ -76,30 +76,25 @@ fn every_closure_pass_matches_its_cpu_twin() {
         cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
         g.run_pass("prepare");
         let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
-        // velocity gradient
+        // velocity gradient, and with a wall law (k-models) the wall function in the same pass
         let mut grad = vec![[0f32; 4]; n];
+        let k_before = col(&nu_k, 2, n);
         if kind != ClosureKind::Constant {
             g.run_pass("velocity_gradient");
+            let wall =
+                cp.wall_law().map(|_| cpu::velocity_gradient::WallLaw { cp: &cp, vel: &ps.vel, nu_k: &mut nu_k });
             cpu::velocity_gradient::velocity_gradient(
-                &prm,
-                &grid,
-                &ps.pos,
-                &uw,
-                &ps.rho,
-                &ps.mass,
-                &ps.kind,
-                cp.wall_law().map(|_| ps.vel.as_slice()),
-                &mut grad,
+                &prm, &grid, &ps.pos, &uw, &ps.rho, &ps.mass, &ps.kind, wall, &mut grad,
             );
             let gg: Vec<[f32; 4]> = g.read_buffer(bind::GRAD);
             for c in 0..4 {
                 check(&format!("velocity gradient {c}"), &col(&gg, c, n), &col(&grad, c, n), 1e-5);
             }
         }
-        // the wall function (k-models), before the closure
         if kind.has_k() {
-            g.run_pass("wall_function");
-            cpu::wall_function::wall_function(&prm, &cp, &grid, &ps.pos, &ps.vel, &ps.kind, &mut nu_k);
+            assert!(cp.wall_law().is_some(), "{kind:?}: the wall function is not under test");
+            let first_layer = (0..n).filter(|&i| nu_k[i][2] != k_before[i]).count();
+            assert!(first_layer > 0, "{kind:?}: the wall function set no particle's k");
             let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
             check("wall function k", &col(&gk, 2, n), &col(&nu_k, 2, n), 1e-5);
             check("wall function eps", &col(&gk, 3, n), &col(&nu_k, 3, n), 1e-5);

@@ -10,9 +10,8 @@ use super::gate_motion::{gate_motion, GpuMotion};
 use super::integrate::{integrate_corrector, integrate_euler_position, integrate_euler_velocity, integrate_predictor};
 use super::periodic_wrap::periodic_wrap;
 use super::turbulence::{turbulence_diffusion, turbulence_update, wall_turbulence};
-use super::velocity_gradient::velocity_gradient;
+use super::velocity_gradient::{velocity_gradient, WallLaw};
 use super::wall_extrapolation::wall_extrapolation;
-use super::wall_function::wall_function;
 use super::Grid;
 use crate::case::{Case, ClosureKind, Integrator};
 use crate::geometry::{self, Particles, FLUID};
@@ -129,7 +128,8 @@ impl CpuSolver {
         }
         let ps = &self.ps;
         if self.cp.kind != ClosureKind::Constant {
-            let slip = self.cp.wall_law().map(|_| ps.vel.as_slice());
+            // with a wall law, the wall function is taken in the same loop
+            let wall = self.cp.wall_law().map(|_| WallLaw { cp: &self.cp, vel: &ps.vel, nu_k: &mut self.nu_k });
             velocity_gradient(
                 &self.prm,
                 &self.grid,
@@ -138,11 +138,10 @@ impl CpuSolver {
                 &ps.rho,
                 &ps.mass,
                 &ps.kind,
-                slip,
+                wall,
                 &mut self.grad,
             );
         }
-        wall_function(&self.prm, &self.cp, &self.grid, &ps.pos, &ps.vel, &ps.kind, &mut self.nu_k);
         closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production);
         wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k);
         if self.cp.kind.has_k() {

@@ -1,5 +1,6 @@
-//! Twin of shaders/wall_function.wgsl: the log-law wall function of PHYSICS.md 4.1 for the
-//! k-models. For a fluid particle in the first layer, y < dr, with y its distance to the wall
+//! The log-law wall function of PHYSICS.md 4.1 for the k-models, taken inside the
+//! velocity_gradient pass (its loop over neighbours meets the wall particles it needs; twin of
+//! the part of shaders/velocity_gradient.wgsl under `slip`). For a fluid particle in the first layer, y < dr, with y its distance to the wall
 //! surface (the nearest dummy particle's distance less dr/2, at least 0.1 dr), n the wall normal
 //! (-sum_w grad_a w_aw, normalised) and u_t the speed of u_a - u_wall along the wall:
 //!   smooth: u_t/u* = ln(y u*/nu0)/kappa + 5.2, solved by Newton; below y+ = 11.06, the viscous
@@ -10,11 +11,8 @@
 //! The momentum side of the wall function is in the forces pass (src/cpu/forces.rs): the same
 //! particles feel the wall stress rho u*^2 instead of the no-slip viscous wall terms.
 
-use super::Grid;
 use crate::cpu::closure::ClosureParams;
-use crate::geometry::{FLUID, WALL};
 use crate::params::SimParams;
-use rayon::prelude::*;
 
 pub const KAPPA: f32 = 0.41;
 
@@ -62,51 +60,33 @@ pub fn friction_velocity(code: u32, k_s: f32, u_t: f32, y: f32, nu: f32) -> f32 
     }
 }
 
+/// The wall function for one fluid particle from the wall neighbours its velocity-gradient
+/// loop met (src/cpu/velocity_gradient.rs): `r2min` the squared distance to the nearest dummy
+/// particle, `wall_u` that particle's velocity, `n` = -sum_w grad_a w_aw (unnormalised). Sets
+/// k (and eps for the two-equation models) of `t` for a particle in the first layer.
 pub fn wall_function(
     prm: &SimParams,
     cp: &ClosureParams,
-    grid: &Grid,
-    pos: &[[f32; 2]],
-    vel: &[[f32; 2]],
-    kind: &[u32],
-    nu_k: &mut [[f32; 4]],
+    u_a: [f32; 2],
+    r2min: f32,
+    wall_u: [f32; 2],
+    n: [f32; 2],
+    t: &mut [f32; 4],
 ) {
     let code = cp.gpu().wall_function;
-    if !cp.kind.has_k() || code == 2 {
+    if !cp.kind.has_k() || code == 2 || r2min == f32::MAX {
         return;
     }
-    let kern = prm.kernel();
-    nu_k.par_iter_mut().enumerate().for_each(|(a, t)| {
-        if kind[a] != FLUID {
-            return;
-        }
-        let (mut r2min, mut wall_u, mut n) = (f32::MAX, [0f32; 2], [0f32; 2]);
-        grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
-            if kind[b] != WALL || b == a {
-                return;
-            }
-            let gf = kern.grad_factor(r2.sqrt());
-            n[0] -= gf * dx;
-            n[1] -= gf * dy;
-            if r2 < r2min {
-                r2min = r2;
-                wall_u = vel[b];
-            }
-        });
-        if r2min == f32::MAX {
-            return;
-        }
-        let y = (r2min.sqrt() - 0.5 * prm.dr).max(0.1 * prm.dr);
-        let nn = (n[0] * n[0] + n[1] * n[1]).sqrt();
-        if y >= prm.dr || nn <= 0.0 {
-            return;
-        }
-        let [tx, ty] = along_wall([vel[a][0] - wall_u[0], vel[a][1] - wall_u[1]], [n[0] / nn, n[1] / nn]);
-        let u_t = (tx * tx + ty * ty).sqrt();
-        let u_star = friction_velocity(code, cp.k_s, u_t, y, prm.nu0);
-        t[2] = (u_star * u_star / cp.c_mu.sqrt()).max(crate::closure::K_FLOOR);
-        if cp.kind.has_eps() {
-            t[3] = (u_star * u_star * u_star / (KAPPA * y)).max(crate::closure::EPS_FLOOR);
-        }
-    });
+    let y = (r2min.sqrt() - 0.5 * prm.dr).max(0.1 * prm.dr);
+    let nn = (n[0] * n[0] + n[1] * n[1]).sqrt();
+    if y >= prm.dr || nn <= 0.0 {
+        return;
+    }
+    let [tx, ty] = along_wall([u_a[0] - wall_u[0], u_a[1] - wall_u[1]], [n[0] / nn, n[1] / nn]);
+    let u_t = (tx * tx + ty * ty).sqrt();
+    let u_star = friction_velocity(code, cp.k_s, u_t, y, prm.nu0);
+    t[2] = (u_star * u_star / cp.c_mu.sqrt()).max(crate::closure::K_FLOOR);
+    if cp.kind.has_eps() {
+        t[3] = (u_star * u_star * u_star / (KAPPA * y)).max(crate::closure::EPS_FLOOR);
+    }
 }

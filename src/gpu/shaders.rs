@@ -29,7 +29,6 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("closure_one_equation", include_str!("../../shaders/closure_one_equation.wgsl")),
     ("closure_k_epsilon", include_str!("../../shaders/closure_k_epsilon.wgsl")),
     ("closure_nonlinear", include_str!("../../shaders/closure_nonlinear.wgsl")),
-    ("wall_function", include_str!("../../shaders/wall_function.wgsl")),
     ("wall_turbulence", include_str!("../../shaders/wall_turbulence.wgsl")),
     ("turbulence_diffusion", include_str!("../../shaders/turbulence_diffusion.wgsl")),
     ("turbulence_update", include_str!("../../shaders/turbulence_update.wgsl")),

@@ -329,7 +329,7 @@ impl GpuSolver {
     }
 
     fn build_passes(&mut self) {
-        let sizes: [(&'static str, Size); 29] = [
+        let sizes: [(&'static str, Size); 28] = [
             ("periodic_wrap", Size::Particles),
             ("flag_out", Size::Particles),
             ("gate_motion", Size::Particles),
@@ -355,7 +355,6 @@ impl GpuSolver {
             ("closure_one_equation", Size::Particles),
             ("closure_k_epsilon", Size::Particles),
             ("closure_nonlinear", Size::Particles),
-            ("wall_function", Size::Particles),
             ("wall_turbulence", Size::Particles),
             ("turbulence_diffusion", Size::Particles),
             ("turbulence_update", Size::Particles),
@@ -516,9 +515,6 @@ impl GpuSolver {
         let mut v = vec![];
         if self.cp.kind != ClosureKind::Constant {
             v.push("velocity_gradient");
-        }
-        if self.cp.kind.has_k() && self.cp.wall_function != crate::case::WallFunction::None {
-            v.push("wall_function");
         }
         v.extend([model, "wall_turbulence"]);
         if self.cp.kind.has_k() {
