@@ -16,8 +16,8 @@
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+// uw[a]: (u_w, v_w, rho_h, 0); uw[n + a]: the right side (p, rho, u_w, v_w) of a two-sided wall
 @group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
-@group(0) @binding(6) var<storage, read> wr: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
@@ -116,7 +116,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                         ub = uw[b].xy;
                     }
                     if (two_sided_of(rb4.w) && d.x > 0.0) {
-                        let r = wr[b];
+                        let r = uw[prm.n_particles + b];
                         pb = r.x;
                         rb = r.y;
                         ub = r.zw;

@@ -12,8 +12,8 @@
 @group(0) @binding(2) var<storage, read> motions: array<Motion>;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
+// uw[a]: (u_w, v_w, rho_h, 0); uw[n + a]: the right side (p, rho, u_w, v_w) of a two-sided wall
 @group(0) @binding(5) var<storage, read_write> uw: array<vec4<f32>>;
-@group(0) @binding(6) var<storage, read_write> wr: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 
@@ -51,7 +51,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             rh = rho_hydro(prm, pw4.y);
         }
         uw[w] = vec4<f32>(pw4.zw, rh, 0.0);
-        wr[w] = vec4<f32>(rw.y, rw.x, pw4.z, pw4.w);
+        uw[prm.n_particles + w] = vec4<f32>(rw.y, rw.x, pw4.z, pw4.w);
         return;
     }
     var acc = vec2<f32>(0.0);
@@ -109,5 +109,5 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     rpm[w] = vec4<f32>(l.y, l.x, rw.z, rw.w);
     uw[w] = vec4<f32>(l.z, l.w, 0.0, 0.0);
-    wr[w] = r;
+    uw[prm.n_particles + w] = r;
 }

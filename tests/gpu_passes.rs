@@ -164,7 +164,8 @@ fn neighbour_passes(src: &str, seed: u64) {
     let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
     let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
     let guw: Vec<[f32; 4]> = g.read_buffer(bind::UW);
-    let gwr: Vec<[f32; 4]> = g.read_buffer(bind::WR);
+    // the right sides of two-sided walls follow the n u_w entries
+    let gwr = guw[n..].to_vec();
     let walls: Vec<usize> = (0..n).filter(|&i| ps.kind[i] == WALL).collect();
     let pick = |v: &[f32]| walls.iter().map(|&i| v[i]).collect::<Vec<f32>>();
     assert_close("wall pressure", &pick(&col(&rpm, 1, n)), &pick(&ps.p), 1e-5);
@@ -345,11 +346,12 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
 fn a_run_too_large_for_the_adapter_is_refused_with_the_count_that_fits() {
     let Some(mut ctx) = context() else { return };
     let (_, prm, ps, motions) = random_state(TANK, 1);
-    // pretend the adapter allows 16 KiB per storage binding: 1024 vec4 particles
+    // pretend the adapter allows 16 KiB per storage binding: 512 particles (uw holds two vec4
+    // per particle)
     ctx.limits.max_storage_buffer_binding_size = 16 * 1024;
     let err = match GpuSolver::with_context(ctx, prm, &ps, &motions, Integrator::Symplectic, laminar()) {
         Ok(_) => panic!("a too-large run started"),
         Err(e) => e.to_string(),
     };
-    assert!(err.contains("at most about 1024 particles would fit"), "{err}");
+    assert!(err.contains("at most about 512 particles would fit"), "{err}");
 }

@@ -23,10 +23,9 @@ pub mod bind {
     pub const PV: u32 = 3;
     /// (rho, p, mass, flags)
     pub const RPM: u32 = 4;
-    /// (u_w, v_w, 0, 0): viscous-term velocity
+    /// 2n entries: at [a] (u_w, v_w, rho_h, 0), the viscous-term velocity and hydrostatic
+    /// density; at [n + a] the right side (p, rho, u_w, v_w) of a two-sided wall particle a
     pub const UW: u32 = 5;
-    /// right side of two-sided walls: (p, rho, u_w, v_w)
-    pub const WR: u32 = 6;
     /// (ax, ay, drho/dt, 0)
     pub const AD: u32 = 7;
     /// state n of the predictor: (u, v, rho, 0)
@@ -168,14 +167,14 @@ impl GpuSolver {
     ) -> Result<GpuSolver, GpuError> {
         let n = ps.len();
         let ncell = prm.n_cells as usize;
-        // fit check before any allocation: the largest binding is a vec4 array of n entries
+        // fit check before any allocation: the largest binding is uw, 2n vec4 entries
         let max_bind = ctx.limits.max_storage_buffer_binding_size.min(ctx.limits.max_buffer_size);
-        let need = 16 * n as u64;
+        let need = 32 * n as u64;
         if need > max_bind {
             return Err(GpuError::TooLarge {
                 adapter: ctx.adapter_name(),
                 what: format!("{n} particles need a {need}-byte storage binding, the adapter allows {max_bind}"),
-                fits: max_bind / 16,
+                fits: max_bind / 32,
             });
         }
         if 4 * (ncell as u64 + 1) > max_bind {
@@ -218,8 +217,6 @@ impl GpuSolver {
         for (b, label) in [
             (bind::PV, "pv"),
             (bind::RPM, "rpm"),
-            (bind::UW, "uw"),
-            (bind::WR, "wr"),
             (bind::AD, "ad"),
             (bind::SN, "sn"),
             (bind::P0, "p0"),
@@ -228,6 +225,7 @@ impl GpuSolver {
         ] {
             buffers.insert(b, storage(dev, label, &[], v4));
         }
+        buffers.insert(bind::UW, storage(dev, "uw", &[], 2 * v4));
         let (k0, eps0) = if cp.kind.has_k() { (cp.k0, cp.eps0) } else { (0.0, 0.0) };
         let nu_k: Vec<[f32; 4]> = vec![[0.0, 0.0, k0, eps0]; n.max(1)];
         buffers.insert(bind::NU_K, storage(dev, "nu_k", bytemuck::cast_slice(&nu_k), v4));
