@@ -4,10 +4,11 @@
 // particle takes that particle's right-side (p, rho, u_w). With a wall law (k-models), wall
 // pairs keep only the wall-normal part of their viscous terms; the log-law wall stress acts
 // along the wall, spread by the gradient of the wall's volume fraction (see
-// src/cpu/forces.rs for the exact form). With WITH_DENSITY (the pipeline "forces_density",
+// src/cpu/forces.rs for the exact form). With WITH_DENSITY (pipelines "forces_density*",
 // for an integrator that takes both at the same state) the same neighbour loop also gives
-// d rho/dt in ad.z, term for term as density_rate does. Twin: src/cpu/forces.rs (and
-// src/cpu/density_rate.rs for ad.z)
+// d rho/dt in ad.z, term for term as density_rate does; with WITH_TURB_DIFFUSION
+// ("*_diffusion", k-models, once per step) the diffusion of k and eps in prod.yz.
+// Twin: src/cpu/forces.rs (forces_with; density_rate.rs for the continuity terms)
 #include "common/params.wgsl"
 #include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
@@ -26,6 +27,11 @@
 
 // also the continuity equation in the same loop (see density_rate.wgsl for its terms)
 override WITH_DENSITY: bool = false;
+// also the diffusion of k and eps (k-models) into prod.yz:
+// D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
+// D_eps likewise with sigma_eps, over fluid and wall neighbours (a wall's own rho)
+override WITH_TURB_DIFFUSION: bool = false;
+@group(0) @binding(21) var<storage, read_write> prod: array<vec4<f32>>;
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -41,6 +47,9 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
         } else {
             ad[a] = vec4<f32>(0.0, 0.0, ad[a].z, 0.0);
         }
+        if (WITH_TURB_DIFFUSION) {
+            prod[a] = vec4<f32>(prod[a].x, 0.0, 0.0, 0.0);
+        }
         return;
     }
     let turb = prm.closure != 0u;
@@ -49,6 +58,10 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     if (turb) {
         ta = nu_k[a];
     }
+    let mk_a = ra4.x * (prm.nu0 + ta.x / cp.sigma_k);
+    let me_a = ra4.x * (prm.nu0 + ta.x / cp.sigma_eps);
+    var dk = 0.0;
+    var de = 0.0;
     var tx = 0.0;
     var ty = 0.0;
     var px = 0.0;
@@ -141,6 +154,12 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     }
                     if (turb) {
                         let tb = nu_k[b];
+                        if (WITH_TURB_DIFFUSION) {
+                            let fd = gf * (d.x * d.x + d.y * d.y) / (r2 + prm.eta2);
+                            let cd = rb4.z / (ra * rb4.x) * fd;
+                            dk += cd * (mk_a + rb4.x * (prm.nu0 + tb.x / cp.sigma_k)) * (ta.z - tb.z);
+                            de += cd * (me_a + rb4.x * (prm.nu0 + tb.x / cp.sigma_eps)) * (ta.w - tb.w);
+                        }
                         let cc = rb4.z / (ra * rb) * fab;
                         let iso = cc * (ra * ta.x + rb * tb.x);
                         let anti = cc * (ra * ta.y + rb * tb.y);
@@ -192,6 +211,9 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
         ax += tx;
         ay += ty;
         ratio = sqrt(tx * tx + ty * ty) / max(sqrt(px * px + py * py), 1e-30);
+    }
+    if (WITH_TURB_DIFFUSION) {
+        prod[a] = vec4<f32>(prod[a].x, dk, de, 0.0);
     }
     if (WITH_DENSITY) {
         ad[a] = vec4<f32>(ax, ay, s + prm.diff_coef * 2.0 * dsum, ratio);

@@ -1,11 +1,12 @@
-//! The CPU path's fused neighbour loop (forces_density, used by the predictor-corrector step)
-//! gives exactly what the separate passes give: density_rate's d rho/dt and forces'
-//! accelerations and stress ratios, bit for bit, laminar and with a k-model and wall law.
+//! The CPU path's fused neighbour loop (forces_with, the twin of the forces pipelines) gives
+//! what the separate sums give: density_rate's d rho/dt and forces' accelerations and stress
+//! ratios bit for bit, laminar and with a k-model and wall law; and the diffusion of k and eps
+//! the all-pairs sum of its formula gives.
 
 mod common;
 use common::random_state;
 use remous::cpu;
-use remous::cpu::forces::{Continuity, Turbulence};
+use remous::cpu::forces::{Also, Continuity, Diffusion, Turbulence};
 
 const TANK: &str = r#"
 [case]
@@ -38,8 +39,10 @@ motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5], acceleration_m_s2 = [0.0, 2
 "#;
 
 #[test]
-fn forces_density_equals_density_rate_and_forces() {
-    let (_, prm, mut ps, motions) = random_state(TANK, 5);
+fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
+    let (case, prm, mut ps, motions) = random_state(TANK, 5);
+    let mut cp = remous::cpu::closure::ClosureParams::new(&case);
+    cp.kind = remous::case::ClosureKind::KEpsilon;
     let t = 0.05f32;
     cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
     let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
@@ -71,8 +74,12 @@ fn forces_density_equals_density_rate_and_forces() {
         let mut fused_drho = vec![f32::NAN; n];
         // forces leaves the ratio of laminar runs as it was: start both from 0
         let (mut fused_acc, mut fused_ratio) = (vec![[f32::NAN; 2]; n], vec![0f32; n]);
-        let cont = Continuity { vel: &ps.vel, rho_h: &rho_h, drho: &mut fused_drho };
-        cpu::forces::forces_density(
+        let mut dturb = vec![[f32::NAN; 2]; n];
+        let also = Also {
+            continuity: Some(Continuity { vel: &ps.vel, rho_h: &rho_h, drho: &mut fused_drho }),
+            diffusion: turb.map(|_| Diffusion { cp: &cp, d: &mut dturb }),
+        };
+        cpu::forces::forces_with(
             &prm,
             &grid,
             &ps.pos,
@@ -84,10 +91,20 @@ fn forces_density_equals_density_rate_and_forces() {
             &ps.two_sided,
             &right,
             turb,
-            cont,
+            also,
             &mut fused_acc,
             &mut fused_ratio,
         );
+        if turb.is_some() {
+            let want = diffusion_all_pairs(&prm, &cp, &ps, &nu_k);
+            let scale = want.iter().flat_map(|d| d.iter()).fold(0f32, |m, x| m.max(x.abs()));
+            assert!(scale > 0.0);
+            let err = (0..n).flat_map(|i| (0..2).map(move |c| (i, c))).fold(0f32, |m, (i, c)| {
+                m.max((dturb[i][c] - want[i][c]).abs())
+            });
+            println!("k and eps diffusion: largest difference {:.2e} of {scale:.2e}", err);
+            assert!(err <= 1e-5 * scale, "diffusion differs from the all-pairs sum by {err:e} (scale {scale:e})");
+        }
         assert!(drho.iter().any(|&d| d != 0.0) && acc.iter().any(|a| a[0] != 0.0), "a trivial state");
         same("d rho/dt", &fused_drho, &drho);
         same("accelerations", &fused_acc, &acc);
@@ -103,4 +120,45 @@ fn same<T: PartialEq + std::fmt::Debug>(what: &str, got: &[T], want: &[T]) {
     if let Some(i) = (0..got.len()).find(|&i| got[i] != want[i]) {
         panic!("{what}: particle {i} gives {:?}, the separate passes {:?}", got[i], want[i]);
     }
+}
+
+/// D_k, D_eps of every fluid particle by their formula, over all pairs closer than the support
+/// radius (fluid and wall neighbours; a wall's own density): the reference for the loop.
+fn diffusion_all_pairs(
+    prm: &remous::params::SimParams,
+    cp: &remous::cpu::closure::ClosureParams,
+    ps: &remous::geometry::Particles,
+    nu_k: &[[f32; 4]],
+) -> Vec<[f32; 2]> {
+    use remous::geometry::{FLUID, WALL};
+    let k = prm.kernel();
+    let n = ps.len();
+    let r2max = prm.radius * prm.radius;
+    (0..n)
+        .map(|a| {
+            if ps.kind[a] != FLUID {
+                return [0.0; 2];
+            }
+            let (mut dk, mut de) = (0f64, 0f64);
+            for b in 0..n {
+                if b == a || !(ps.kind[b] == FLUID || ps.kind[b] == WALL) {
+                    continue;
+                }
+                let (dx, dy) = (ps.pos[a][0] - ps.pos[b][0], ps.pos[a][1] - ps.pos[b][1]);
+                let r2 = dx * dx + dy * dy;
+                if r2 >= r2max {
+                    continue;
+                }
+                let f = k.grad_factor(r2.sqrt()) * r2 / (r2 + prm.eta2);
+                let c = ps.mass[b] / (ps.rho[a] * ps.rho[b]) * f;
+                let (ta, tb) = (nu_k[a], nu_k[b]);
+                let mu = |s: f32| (ps.rho[a] * (prm.nu0 + ta[0] / s), ps.rho[b] * (prm.nu0 + tb[0] / s));
+                let (ka, kb) = mu(cp.sigma_k);
+                let (ea, eb) = mu(cp.sigma_eps);
+                dk += (c * (ka + kb) * (ta[2] - tb[2])) as f64;
+                de += (c * (ea + eb) * (ta[3] - tb[3])) as f64;
+            }
+            [dk as f32, de as f32]
+        })
+        .collect()
 }

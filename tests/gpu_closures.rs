@@ -119,17 +119,6 @@ fn every_closure_pass_matches_its_cpu_twin() {
             let pick = |v: &[[f32; 4]]| walls.iter().map(|&i| v[i][c]).collect::<Vec<f32>>();
             check(&format!("wall turbulence {c}"), &pick(&gk), &pick(&nu_k), 1e-5);
         }
-        // diffusion of k and eps
-        let mut d = vec![[0f32; 2]; n];
-        if kind.has_k() {
-            g.run_pass("turbulence_diffusion");
-            cpu::turbulence::turbulence_diffusion(
-                &prm, &cp, &grid, &ps.pos, &ps.rho, &ps.mass, &ps.kind, &nu_k, &mut d,
-            );
-            let gp: Vec<[f32; 4]> = g.read_buffer(bind::PROD);
-            check("D_k", &col(&gp, 1, n), &d.iter().map(|x| x[0]).collect::<Vec<_>>(), 1e-5);
-            check("D_eps", &col(&gp, 2, n), &d.iter().map(|x| x[1]).collect::<Vec<_>>(), 1e-5);
-        }
         // forces with the eddy viscosity (and k term)
         g.run_pass("forces");
         let (mut acc, mut ratio) = (vec![[0f32; 2]; n], vec![0f32; n]);
@@ -165,6 +154,54 @@ fn every_closure_pass_matches_its_cpu_twin() {
         let mut drho = vec![0f32; n];
         cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
         check("forces_density: density rate", &col(&fused, 2, n), &drho, 1e-5);
+        // with a k-model, the pipelines of a step's first evaluation add the diffusion of k and
+        // eps (prod.yz), the rest unchanged
+        let mut d = vec![[0f32; 2]; n];
+        if kind.has_k() {
+            let also = cpu::forces::Also {
+                diffusion: Some(cpu::forces::Diffusion { cp: &cp, d: &mut d }),
+                ..Default::default()
+            };
+            let (mut acc2, mut ratio2) = (vec![[0f32; 2]; n], vec![0f32; n]);
+            cpu::forces::forces_with(
+                &prm,
+                &grid,
+                &ps.pos,
+                &uw,
+                &ps.rho,
+                &ps.p,
+                &ps.mass,
+                &ps.kind,
+                &ps.two_sided,
+                &right,
+                Some(turb),
+                also,
+                &mut acc2,
+                &mut ratio2,
+            );
+            assert!(acc2 == acc && ratio2 == ratio, "{kind:?}: the CPU diffusion loop changed the forces");
+            assert!(d.iter().any(|x| x[0] != 0.0 && x[1] != 0.0), "{kind:?}: no diffusion to compare");
+            for pipeline in ["forces_diffusion", "forces_density_diffusion"] {
+                g.write_buffer(bind::PROD, &prod.iter().map(|&p| [p, f32::NAN, f32::NAN, 0.0]).collect::<Vec<_>>());
+                g.run_pass(pipeline);
+                let gad: Vec<[f32; 4]> = g.read_buffer(bind::AD);
+                for c in [0, 1, 3] {
+                    assert_eq!(col(&gad, c, n), col(&ad, c, n), "{kind:?}: {pipeline} column {c}");
+                }
+                if pipeline == "forces_density_diffusion" {
+                    assert_eq!(col(&gad, 2, n), col(&fused, 2, n), "{kind:?}: {pipeline} density rate");
+                }
+                let gp: Vec<[f32; 4]> = g.read_buffer(bind::PROD);
+                assert_eq!(col(&gp, 0, n), prod, "{kind:?}: {pipeline} kept the production");
+                check(&format!("{pipeline}: D_k"), &col(&gp, 1, n), &d.iter().map(|x| x[0]).collect::<Vec<_>>(), 1e-5);
+                check(
+                    &format!("{pipeline}: D_eps"),
+                    &col(&gp, 2, n),
+                    &d.iter().map(|x| x[1]).collect::<Vec<_>>(),
+                    1e-5,
+                );
+            }
+        }
         // time step with the eddy viscosity
         g.run_pass("dt_reduce");
         g.run_pass("dt_final");

@@ -20,6 +20,7 @@
 
 use super::wall_function::{along_wall, friction_velocity};
 use super::Grid;
+use crate::cpu::closure::ClosureParams;
 use crate::geometry::{FLUID, OUT, WALL};
 use crate::params::SimParams;
 use rayon::prelude::*;
@@ -36,8 +37,8 @@ pub struct Turbulence<'a> {
     pub vel: &'a [[f32; 2]],
 }
 
-/// What [`forces_density`] needs besides the inputs of [`forces`] to give the continuity
-/// equation of [`density_rate`](super::density_rate::density_rate) in the same neighbour loop.
+/// The continuity equation of [`density_rate`](super::density_rate::density_rate), summed in
+/// the forces loop (the predictor-corrector step takes both at the same state).
 pub struct Continuity<'a> {
     /// particle velocities (walls: their own), not the viscous-term u_w
     pub vel: &'a [[f32; 2]],
@@ -45,6 +46,24 @@ pub struct Continuity<'a> {
     pub rho_h: &'a [f32],
     /// out: d rho/dt, 0 for non-fluid particles
     pub drho: &'a mut [f32],
+}
+
+/// The diffusion of k and eps (k-models), summed in the forces loop over the fluid and wall
+/// neighbours with the closure state of `Turbulence`:
+/// D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
+/// D_eps likewise with sigma_eps (rho_b a wall's own, also right of a gate).
+pub struct Diffusion<'a> {
+    pub cp: &'a ClosureParams,
+    /// out: (D_k, D_eps), 0 for non-fluid particles
+    pub d: &'a mut [[f32; 2]],
+}
+
+/// What the forces loop also gives: the twins of the forces pipelines' variants
+/// (forces.wgsl with WITH_DENSITY and WITH_TURB_DIFFUSION).
+#[derive(Default)]
+pub struct Also<'a> {
+    pub continuity: Option<Continuity<'a>>,
+    pub diffusion: Option<Diffusion<'a>>,
 }
 
 /// Acceleration of every fluid particle (0 for the others). `uw` is the viscous-term velocity
@@ -66,15 +85,13 @@ pub fn forces(
     acc: &mut [[f32; 2]],
     ratio: &mut [f32],
 ) {
-    // no continuity: a scratch column keeps one loop shape
-    let mut scratch = vec![0f32; acc.len()];
-    forces_with(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, None, &mut scratch, acc, ratio);
+    forces_with(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, Also::default(), acc, ratio);
 }
 
-/// Twin of the forces_density pipeline (forces.wgsl with WITH_DENSITY): [`forces`] and, in the
-/// same loop over neighbours, d rho/dt into `cont.drho`, term for term as density_rate gives it.
+/// [`forces`], and in the same loop over neighbours what `also` asks for, term for term as
+/// the separate sums give it. Diffusion needs `turb`.
 #[allow(clippy::too_many_arguments)]
-pub fn forces_density(
+pub fn forces_with(
     prm: &SimParams,
     grid: &Grid,
     pos: &[[f32; 2]],
@@ -86,45 +103,48 @@ pub fn forces_density(
     two_sided: &[u32],
     right: &[[f32; 4]],
     turb: Option<Turbulence>,
-    cont: Continuity,
+    also: Also,
     acc: &mut [[f32; 2]],
     ratio: &mut [f32],
 ) {
-    let inputs = Some((cont.vel, cont.rho_h));
-    forces_with(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, inputs, cont.drho, acc, ratio);
-}
-
-#[allow(clippy::too_many_arguments)]
-fn forces_with(
-    prm: &SimParams,
-    grid: &Grid,
-    pos: &[[f32; 2]],
-    uw: &[[f32; 2]],
-    rho: &[f32],
-    p: &[f32],
-    mass: &[f32],
-    kind: &[u32],
-    two_sided: &[u32],
-    right: &[[f32; 4]],
-    turb: Option<Turbulence>,
-    cont: Option<(&[[f32; 2]], &[f32])>,
-    drho: &mut [f32],
-    acc: &mut [[f32; 2]],
-    ratio: &mut [f32],
-) {
+    assert!(also.diffusion.is_none() || turb.is_some(), "k and eps diffusion needs the closure state");
+    let cont = also.continuity.as_ref().map(|c| (c.vel, c.rho_h));
+    let dcp = also.diffusion.as_ref().map(|d| d.cp);
+    // outputs not asked for go to scratch columns, so that the loop keeps one shape
+    let (mut s1, mut s2) = (vec![], vec![]);
+    let drho: &mut [f32] = match also.continuity {
+        Some(c) => c.drho,
+        None => {
+            s1.resize(acc.len(), 0.0);
+            &mut s1
+        }
+    };
+    let dturb: &mut [[f32; 2]] = match also.diffusion {
+        Some(d) => d.d,
+        None => {
+            s2.resize(acc.len(), [0.0; 2]);
+            &mut s2
+        }
+    };
     let k = prm.kernel();
     let zero = [0f32; 4];
-    let outs = acc.par_iter_mut().zip(ratio.par_iter_mut()).zip(drho.par_iter_mut());
-    outs.enumerate().for_each(|(a, ((out, ratio), drho))| {
+    let outs = acc.par_iter_mut().zip(ratio.par_iter_mut()).zip(drho.par_iter_mut()).zip(dturb.par_iter_mut());
+    outs.enumerate().for_each(|(a, (((out, ratio), drho), dturb))| {
         if kind[a] != FLUID {
             *out = [0.0, 0.0];
             *ratio = 0.0;
             *drho = 0.0;
+            *dturb = [0.0; 2];
             return;
         }
         // continuity sums (velocity term, diffusion term), as in density_rate
         let (mut s, mut d) = (0f32, 0f32);
         let ta = turb.map_or(zero, |t| t.nu_k[a]);
+        // k and eps diffusion: mu_k and mu_eps of a, the sums
+        let (mut dk, mut de) = (0f32, 0f32);
+        let (mk_a, me_a) = dcp.map_or((0.0, 0.0), |cp| {
+            (rho[a] * (prm.nu0 + ta[0] / cp.sigma_k), rho[a] * (prm.nu0 + ta[0] / cp.sigma_eps))
+        });
         let k_term = turb.is_some_and(|t| t.k_term);
         let (mut tx, mut ty, mut px, mut py) = (0f32, 0f32, 0f32, 0f32);
         let (ua, ra) = (uw[a], rho[a]);
@@ -181,6 +201,13 @@ fn forces_with(
             }
             if let Some(t) = turb {
                 let tb = t.nu_k[b];
+                if let Some(cp) = dcp {
+                    // a wall's own density, also right of a gate
+                    let fd = gf * (dx * dx + dy * dy) / (r2 + prm.eta2);
+                    let c = mass[b] / (rho[a] * rho[b]) * fd;
+                    dk += c * (mk_a + rho[b] * (prm.nu0 + tb[0] / cp.sigma_k)) * (ta[2] - tb[2]);
+                    de += c * (me_a + rho[b] * (prm.nu0 + tb[0] / cp.sigma_eps)) * (ta[3] - tb[3]);
+                }
                 let c = mass[b] / (ra * rb) * fab;
                 let iso = c * (ra * ta[0] + rb * tb[0]);
                 let anti = c * (ra * ta[1] + rb * tb[1]);
@@ -230,5 +257,6 @@ fn forces_with(
         }
         *out = [ax, ay];
         *drho = s + prm.diff_coef * 2.0 * d;
+        *dturb = [dk, de];
     });
 }

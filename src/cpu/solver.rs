@@ -5,11 +5,11 @@ use super::closure::{closure, ClosureParams};
 use super::density_rate::density_rate;
 use super::dt_reduce::dt_step;
 use super::flag_out::flag_out;
-use super::forces::{forces, forces_density, Continuity, Turbulence};
+use super::forces::{forces_with, Also, Continuity, Diffusion, Turbulence};
 use super::gate_motion::{gate_motion, GpuMotion};
 use super::integrate::{integrate_corrector, integrate_euler_position, integrate_euler_velocity, integrate_predictor};
 use super::periodic_wrap::periodic_wrap;
-use super::turbulence::{turbulence_diffusion, turbulence_update, wall_turbulence};
+use super::turbulence::{turbulence_update, wall_turbulence};
 use super::velocity_gradient::{velocity_gradient, WallLaw};
 use super::wall_extrapolation::wall_extrapolation;
 use super::Grid;
@@ -120,8 +120,8 @@ impl CpuSolver {
         );
     }
 
-    /// The closure passes at the current state: velocity gradient, eddy viscosity and production,
-    /// wall values, k and eps diffusion.
+    /// The closure passes at the current state: velocity gradient (and wall function), eddy
+    /// viscosity and production, wall values.
     fn closure_passes(&mut self) {
         if self.cp.kind == ClosureKind::Laminar {
             return;
@@ -144,19 +144,7 @@ impl CpuSolver {
         }
         closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production);
         wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k);
-        if self.cp.kind.has_k() {
-            turbulence_diffusion(
-                &self.prm,
-                &self.cp,
-                &self.grid,
-                &ps.pos,
-                &ps.rho,
-                &ps.mass,
-                &ps.kind,
-                &self.nu_k,
-                &mut self.dturb,
-            );
-        }
+        // k and eps diffusion: in the forces loop that follows (rates)
     }
 
     /// k and eps over the step just taken (rates of its start; the positivity-preserving update).
@@ -166,7 +154,9 @@ impl CpuSolver {
         }
     }
 
-    fn rates(&mut self, with_density: bool) {
+    /// Accelerations, and in the same loop over neighbours d rho/dt (`with_density`) and the
+    /// diffusion of k and eps (`with_diffusion`, k-models); the GPU's forces pipelines.
+    fn rates(&mut self, with_density: bool, with_diffusion: bool) {
         let ps = &self.ps;
         let turb = (self.cp.kind != ClosureKind::Laminar).then_some(Turbulence {
             nu_k: &self.nu_k,
@@ -174,28 +164,12 @@ impl CpuSolver {
             wall_law: self.cp.wall_law(),
             vel: &ps.vel,
         });
-        if with_density {
-            // one neighbour loop for both (the GPU's forces_density)
-            let cont = Continuity { vel: &ps.vel, rho_h: &self.rho_h, drho: &mut self.drho };
-            forces_density(
-                &self.prm,
-                &self.grid,
-                &ps.pos,
-                &self.uw,
-                &ps.rho,
-                &ps.p,
-                &ps.mass,
-                &ps.kind,
-                &ps.two_sided,
-                &self.right,
-                turb,
-                cont,
-                &mut self.acc,
-                &mut self.ratio,
-            );
-            return;
-        }
-        forces(
+        let also = Also {
+            continuity: with_density.then_some(Continuity { vel: &ps.vel, rho_h: &self.rho_h, drho: &mut self.drho }),
+            diffusion: (with_diffusion && self.cp.kind.has_k())
+                .then_some(Diffusion { cp: &self.cp, d: &mut self.dturb }),
+        };
+        forces_with(
             &self.prm,
             &self.grid,
             &ps.pos,
@@ -207,6 +181,7 @@ impl CpuSolver {
             &ps.two_sided,
             &self.right,
             turb,
+            also,
             &mut self.acc,
             &mut self.ratio,
         );
@@ -219,7 +194,7 @@ impl CpuSolver {
         match self.integrator {
             Integrator::SymplecticEuler => {
                 self.closure_passes();
-                self.rates(false);
+                self.rates(false, true);
                 let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, &self.nu_k, self.cp.sigma_min());
                 let dt = (dt as f64).min(dt_cap) as f32;
                 self.closure_update(dt);
@@ -251,7 +226,7 @@ impl CpuSolver {
             Integrator::Symplectic => {
                 // the eddy viscosity of the step's start serves both evaluations
                 self.closure_passes();
-                self.rates(true);
+                self.rates(true, true);
                 let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, &self.nu_k, self.cp.sigma_min());
                 let dt = (dt as f64).min(dt_cap) as f32;
                 self.closure_update(dt);
@@ -274,7 +249,7 @@ impl CpuSolver {
                 let th = t + 0.5 * dt as f64;
                 self.move_walls(th);
                 self.prepare(th);
-                self.rates(true);
+                self.rates(true, false);
                 let ps = &mut self.ps;
                 integrate_corrector(
                     &self.prm,

@@ -1,7 +1,8 @@
 //! k and eps beyond the closure formula: dummy walls carry the Shepard average of the fluid's
-//! (nu_iso, nu_anti, k, eps) (PHYSICS.md 4.1; the wall function itself is in wall_function.rs), and the diffusion terms
-//! D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
-//! likewise D_eps with sigma_eps. The free surface gets no condition (the paper's choice).
+//! (nu_iso, nu_anti, k, eps) (PHYSICS.md 4.1; the wall function itself is in wall_function.rs),
+//! and k and eps are updated from production, dissipation and diffusion. The diffusion terms
+//! D_k, D_eps are summed in the forces loop (src/cpu/forces.rs, `Diffusion`). The free surface
+//! gets no condition (the paper's choice).
 
 use super::Grid;
 use crate::cpu::closure::ClosureParams;
@@ -42,43 +43,6 @@ pub fn wall_turbulence(prm: &SimParams, grid: &Grid, pos: &[[f32; 2]], kind: &[u
             nu_k[i] = v;
         }
     }
-}
-
-/// (D_k, D_eps) of every fluid particle, over fluid and wall neighbours.
-#[allow(clippy::too_many_arguments)]
-pub fn turbulence_diffusion(
-    prm: &SimParams,
-    cp: &ClosureParams,
-    grid: &Grid,
-    pos: &[[f32; 2]],
-    rho: &[f32],
-    mass: &[f32],
-    kind: &[u32],
-    nu_k: &[[f32; 4]],
-    d: &mut [[f32; 2]],
-) {
-    d.par_iter_mut().enumerate().for_each(|(a, out)| {
-        *out = [0.0; 2];
-        if kind[a] != FLUID {
-            return;
-        }
-        let ta = nu_k[a];
-        let (mk_a, me_a) = (rho[a] * (prm.nu0 + ta[0] / cp.sigma_k), rho[a] * (prm.nu0 + ta[0] / cp.sigma_eps));
-        let (mut dk, mut de) = (0f32, 0f32);
-        let kern = prm.kernel();
-        grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
-            if b == a || !(kind[b] == FLUID || kind[b] == WALL) {
-                return;
-            }
-            let tb = nu_k[b];
-            let gf = kern.grad_factor(r2.sqrt());
-            let fab = gf * (dx * dx + dy * dy) / (r2 + prm.eta2);
-            let c = mass[b] / (rho[a] * rho[b]) * fab;
-            dk += c * (mk_a + rho[b] * (prm.nu0 + tb[0] / cp.sigma_k)) * (ta[2] - tb[2]);
-            de += c * (me_a + rho[b] * (prm.nu0 + tb[0] / cp.sigma_eps)) * (ta[3] - tb[3]);
-        });
-        *out = [dk, de];
-    });
 }
 
 /// Positivity-preserving update of k (and eps for the two-equation models) over dt.

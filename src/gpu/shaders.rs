@@ -30,7 +30,6 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("closure_k_epsilon", include_str!("../../shaders/closure_k_epsilon.wgsl")),
     ("closure_nonlinear", include_str!("../../shaders/closure_nonlinear.wgsl")),
     ("wall_turbulence", include_str!("../../shaders/wall_turbulence.wgsl")),
-    ("turbulence_diffusion", include_str!("../../shaders/turbulence_diffusion.wgsl")),
     ("turbulence_update", include_str!("../../shaders/turbulence_update.wgsl")),
 ];
 
@@ -41,6 +40,9 @@ pub type Variant = (&'static str, &'static str, &'static [(&'static str, f64)]);
 pub const VARIANTS: &[Variant] = &[
     // forces and the continuity equation in one neighbour loop (the predictor-corrector step)
     ("forces_density", "forces", &[("WITH_DENSITY", 1.0)]),
+    // ... and the diffusion of k and eps (k-models, once per step)
+    ("forces_diffusion", "forces", &[("WITH_TURB_DIFFUSION", 1.0)]),
+    ("forces_density_diffusion", "forces", &[("WITH_DENSITY", 1.0), ("WITH_TURB_DIFFUSION", 1.0)]),
 ];
 
 /// The shader a pipeline is made from (itself, or the base of a variant).

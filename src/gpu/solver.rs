@@ -327,7 +327,7 @@ impl GpuSolver {
     }
 
     fn build_passes(&mut self) {
-        let sizes: [(&'static str, Size); 28] = [
+        let sizes: [(&'static str, Size); 29] = [
             ("periodic_wrap", Size::Particles),
             ("flag_out", Size::Particles),
             ("gate_motion", Size::Particles),
@@ -338,6 +338,8 @@ impl GpuSolver {
             ("density_rate", Size::Particles),
             ("forces", Size::Particles),
             ("forces_density", Size::Particles),
+            ("forces_diffusion", Size::Particles),
+            ("forces_density_diffusion", Size::Particles),
             ("dt_reduce", Size::Groups(self.n_partial)),
             ("dt_final", Size::One),
             ("integrate_euler_velocity", Size::Particles),
@@ -354,7 +356,6 @@ impl GpuSolver {
             ("closure_k_epsilon", Size::Particles),
             ("closure_nonlinear", Size::Particles),
             ("wall_turbulence", Size::Particles),
-            ("turbulence_diffusion", Size::Particles),
             ("turbulence_update", Size::Particles),
         ];
         for (name, size) in sizes {
@@ -514,11 +515,21 @@ impl GpuSolver {
         if self.cp.kind != ClosureKind::Constant {
             v.push("velocity_gradient");
         }
+        // the diffusion of k and eps follows in the forces loop (forces_pipeline)
         v.extend([model, "wall_turbulence"]);
-        if self.cp.kind.has_k() {
-            v.push("turbulence_diffusion");
-        }
         v
+    }
+
+    /// The forces pipeline of an evaluation: with the continuity equation (the
+    /// predictor-corrector step) and, at the step's first evaluation with a k-model, the
+    /// diffusion of k and eps.
+    fn forces_pipeline(&self, density: bool, first: bool) -> &'static str {
+        match (density, first && self.cp.kind.has_k()) {
+            (false, false) => "forces",
+            (false, true) => "forces_diffusion",
+            (true, false) => "forces_density",
+            (true, true) => "forces_density_diffusion",
+        }
     }
 
     /// One time step: the fixed list of passes of the integrator.
@@ -529,7 +540,7 @@ impl GpuSolver {
         let update: &[&str] = if self.cp.kind.has_k() { &["turbulence_update"] } else { &[] };
         match self.integrator {
             Integrator::SymplecticEuler => {
-                self.dispatch_names(enc, &["forces", "dt_reduce", "dt_final"]);
+                self.dispatch_names(enc, &[self.forces_pipeline(false, true), "dt_reduce", "dt_final"]);
                 self.dispatch_names(enc, update);
                 self.dispatch_names(
                     enc,
@@ -544,11 +555,14 @@ impl GpuSolver {
             }
             Integrator::Symplectic => {
                 // the eddy viscosity of the step's start serves both evaluations
-                self.dispatch_names(enc, &["forces_density", "dt_reduce", "dt_final"]);
+                self.dispatch_names(enc, &[self.forces_pipeline(true, true), "dt_reduce", "dt_final"]);
                 self.dispatch_names(enc, update);
                 self.dispatch_names(enc, &["integrate_predictor", "time_half", "gate_motion"]);
                 self.encode_prepare(enc);
-                self.dispatch_names(enc, &["forces_density", "integrate_corrector", "time_advance", "gate_motion"]);
+                self.dispatch_names(
+                    enc,
+                    &[self.forces_pipeline(true, false), "integrate_corrector", "time_advance", "gate_motion"],
+                );
             }
         }
     }
