@@ -17,8 +17,13 @@ pub struct BenchRow {
     pub ms_per_step: f64,
     pub particle_steps_per_second: f64,
     pub bytes_per_particle: f64,
-    /// ms per step relative to the laminar row of the same backend in the same table.
+    /// ms per step relative to the laminar row of the same backend in the same table (with
+    /// repeats: the median of the rounds' ratios, each round timing every row once).
     pub cost_vs_laminar: Option<f64>,
+    /// Rounds timed (`--repeat`); ms_per_step is their median.
+    pub repeats: usize,
+    /// ms per step of every round, in the order run.
+    pub ms_per_step_rounds: Vec<f64>,
     /// (pass, ms per step) from timestamp queries on the GPU; empty where not measured.
     pub passes: Vec<(String, f64)>,
 }
@@ -67,8 +72,46 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
         particle_steps_per_second: n as f64 / (ms * 1e-3),
         bytes_per_particle: bytes,
         cost_vs_laminar: None,
+        repeats: 1,
+        ms_per_step_rounds: vec![ms],
         passes,
     })
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(|a, b| a.total_cmp(b));
+    let m = s.len() / 2;
+    if s.len() % 2 == 1 {
+        s[m]
+    } else {
+        0.5 * (s[m - 1] + s[m])
+    }
+}
+
+/// Rounds of the same rows (every round times each row once, so that the rows of one round
+/// share the machine's state of that moment) into one table: per row the median ms per step
+/// (the pass timings of the round nearest it) and the median of the rounds' ratios to laminar.
+pub fn combine_rounds(mut rounds: Vec<Vec<BenchRow>>) -> Vec<BenchRow> {
+    for r in rounds.iter_mut() {
+        relate_to_laminar(r);
+    }
+    let Some(first) = rounds.first() else { return vec![] };
+    (0..first.len())
+        .map(|i| {
+            let ms: Vec<f64> = rounds.iter().map(|r| r[i].ms_per_step).collect();
+            let med = median(&ms);
+            let near = (0..ms.len()).min_by(|&a, &b| (ms[a] - med).abs().total_cmp(&(ms[b] - med).abs())).unwrap();
+            let mut row = rounds[near][i].clone();
+            let ratios: Vec<f64> = rounds.iter().filter_map(|r| r[i].cost_vs_laminar).collect();
+            row.cost_vs_laminar = (!ratios.is_empty()).then(|| median(&ratios));
+            row.ms_per_step = med;
+            row.particle_steps_per_second = row.particles as f64 / (med * 1e-3);
+            row.repeats = ms.len();
+            row.ms_per_step_rounds = ms;
+            row
+        })
+        .collect()
 }
 
 /// Fill in each row's cost relative to the laminar row of its backend.
@@ -97,10 +140,24 @@ pub fn table(rows: &[BenchRow]) -> String {
         "particle-steps/s",
         "B/particle"
     );
-    for r in rows {
+    let repeats = rows.iter().map(|r| r.repeats).max().unwrap_or(1);
+    if repeats > 1 {
         let _ = writeln!(
             o,
-            "{:<8} {:<14} {:<12} {:<17} {:>10} {:>10.3} {:>9} {:>16.3e} {:>10.0}",
+            "(median of {repeats} rounds, each timing every row once; x laminar: median of the rounds' ratios)"
+        );
+    }
+    for r in rows {
+        let spread = if r.repeats > 1 {
+            let lo = r.ms_per_step_rounds.iter().cloned().fold(f64::MAX, f64::min);
+            let hi = r.ms_per_step_rounds.iter().cloned().fold(0.0, f64::max);
+            format!("  ({lo:.3}-{hi:.3})")
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            o,
+            "{:<8} {:<14} {:<12} {:<17} {:>10} {:>10.3} {:>9} {:>16.3e} {:>10.0}{spread}",
             format!("{:?}", r.backend).to_lowercase(),
             r.closure,
             r.kernel,

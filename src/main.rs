@@ -89,6 +89,9 @@ struct BenchArgs {
     /// Also write the figures as JSON (a list of objects).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    /// Rounds: each times every row once; the table gives medians (and each row's range).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    repeat: u64,
 }
 
 #[derive(Args)]
@@ -170,21 +173,28 @@ fn main() -> ExitCode {
                     }
                 },
             };
-            let mut rows: Vec<remous::bench::BenchRow> = vec![];
-            for &c in &closures {
-                let mut cc = case.clone();
-                cc.closure.kind = c;
-                for b in &a.backend {
-                    match remous::bench::bench(&cc, *b, a.steps, a.warmup) {
-                        Ok(r) => rows.push(r),
-                        Err(e) => {
-                            eprintln!("error: {e}");
-                            return ExitCode::from(1);
+            let mut rounds = vec![];
+            for round in 0..a.repeat {
+                if a.repeat > 1 {
+                    eprintln!("round {} of {}", round + 1, a.repeat);
+                }
+                let mut rows: Vec<remous::bench::BenchRow> = vec![];
+                for &c in &closures {
+                    let mut cc = case.clone();
+                    cc.closure.kind = c;
+                    for b in &a.backend {
+                        match remous::bench::bench(&cc, *b, a.steps, a.warmup) {
+                            Ok(r) => rows.push(r),
+                            Err(e) => {
+                                eprintln!("error: {e}");
+                                return ExitCode::from(1);
+                            }
                         }
                     }
                 }
+                rounds.push(rows);
             }
-            remous::bench::relate_to_laminar(&mut rows);
+            let rows = remous::bench::combine_rounds(rounds);
             println!("{} (dr = {} m):", case.case.name, case.numerics.dr_m);
             let mut seen = vec![];
             for r in &rows {

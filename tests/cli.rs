@@ -192,3 +192,49 @@ fn a_run_that_blows_up_names_step_time_and_field_and_keeps_the_last_good_state()
         println!("{b}: {}", err.trim());
     }
 }
+
+/// `remous bench --json` writes one object per row with the keys; with `--repeat` the
+/// median of the rounds and every round's figure; laminar's cost relative to itself is 1.
+#[test]
+fn bench_writes_its_table_as_json_with_repeats() {
+    let tmp = tempfile::tempdir().unwrap();
+    let json = tmp.path().join("bench.json");
+    let out = remous()
+        .args(["bench", common::case_path("janosi_d38").to_str().unwrap(), "--backend", "cpu", "--dr", "0.01"])
+        .args(["--steps", "3", "--warmup", "1", "--closures", "laminar,k-epsilon", "--repeat", "3", "--json"])
+        .arg(&json)
+        .assert()
+        .success();
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert!(stdout.contains("median of 3 rounds"), "{stdout}");
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(rows.len(), 2);
+    for key in [
+        "backend",
+        "adapter",
+        "closure",
+        "particles",
+        "steps",
+        "ms_per_step",
+        "particle_steps_per_second",
+        "bytes_per_particle",
+    ] {
+        assert!(rows.iter().all(|r| r.get(key).is_some()), "no key {key}");
+    }
+    for r in &rows {
+        let rounds: Vec<f64> =
+            r["ms_per_step_rounds"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        assert_eq!(rounds.len(), 3);
+        assert_eq!(r["repeats"], 3);
+        let mut s = rounds.clone();
+        s.sort_by(|a, b| a.total_cmp(b));
+        assert_eq!(r["ms_per_step"].as_f64().unwrap(), s[1], "the median round");
+        let n = r["particles"].as_f64().unwrap();
+        let pss = r["particle_steps_per_second"].as_f64().unwrap();
+        assert!((pss - n / (s[1] * 1e-3)).abs() <= 1e-9 * pss);
+    }
+    assert_eq!(rows[0]["closure"], "laminar");
+    assert_eq!(rows[0]["cost_vs_laminar"].as_f64(), Some(1.0));
+    assert_eq!(rows[1]["closure"], "k-epsilon");
+    assert!(rows[1]["cost_vs_laminar"].as_f64().unwrap() > 0.0);
+}

@@ -99,9 +99,9 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
             let want = diffusion_all_pairs(&prm, &cp, &ps, &nu_k);
             let scale = want.iter().flat_map(|d| d.iter()).fold(0f32, |m, x| m.max(x.abs()));
             assert!(scale > 0.0);
-            let err = (0..n).flat_map(|i| (0..2).map(move |c| (i, c))).fold(0f32, |m, (i, c)| {
-                m.max((dturb[i][c] - want[i][c]).abs())
-            });
+            let err = (0..n)
+                .flat_map(|i| (0..2).map(move |c| (i, c)))
+                .fold(0f32, |m, (i, c)| m.max((dturb[i][c] - want[i][c]).abs()));
             println!("k and eps diffusion: largest difference {:.2e} of {scale:.2e}", err);
             assert!(err <= 1e-5 * scale, "diffusion differs from the all-pairs sum by {err:e} (scale {scale:e})");
         }
