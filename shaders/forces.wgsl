@@ -8,7 +8,7 @@
 // for an integrator that takes both at the same state) the same neighbour loop also gives
 // d rho/dt in ad.z, term for term as density_rate does; with WITH_TURB_DIFFUSION
 // ("*_diffusion", k-models, once per step) the diffusion of k and eps in prod.yz.
-// Twin: src/cpu/forces.rs (forces_with; density_rate.rs for the continuity terms)
+// Twin: src/cpu/forces.rs (its `Also` for the variants; density_rate.rs for the continuity terms)
 #include "common/params.wgsl"
 #include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"

@@ -171,17 +171,7 @@ faces = ["bottom", "top"]
             m_yy += dr * dr * dy * k.grad_factor(r) * dy;
         }
     }
-    remous::cpu::velocity_gradient::velocity_gradient(
-        &s.prm,
-        &s.grid,
-        &s.ps.pos,
-        &s.uw,
-        &s.ps.rho,
-        &s.ps.mass,
-        &s.ps.kind,
-        None,
-        &mut s.grad,
-    );
+    gradient(&mut s, false);
     remous::cpu::closure::closure(&s.cp, &s.grad, &s.ps.kind, &mut s.nu_k, &mut s.production);
     let l = 0.02f32;
     let r = s.prm.radius;
@@ -247,18 +237,7 @@ faces = ["bottom"]
     s.prepare(0.0);
     let before = s.nu_k.clone();
     // the wall function is taken in the velocity-gradient pass
-    let wall = remous::cpu::velocity_gradient::WallLaw { cp: &s.cp, vel: &s.ps.vel, nu_k: &mut s.nu_k };
-    remous::cpu::velocity_gradient::velocity_gradient(
-        &s.prm,
-        &s.grid,
-        &s.ps.pos,
-        &s.uw,
-        &s.ps.rho,
-        &s.ps.mass,
-        &s.ps.kind,
-        Some(wall),
-        &mut s.grad,
-    );
+    gradient(&mut s, true);
     let (mut first, mut others) = (0, 0);
     for i in 0..s.ps.len() {
         if s.ps.kind[i] != FLUID {
@@ -282,4 +261,12 @@ faces = ["bottom"]
     let (u_t, y) = (0.01f32, 0.0005f32);
     let u = remous::cpu::wall_function::friction_velocity_smooth(u_t, y, nu);
     assert!((u - (nu * u_t / y).sqrt()).abs() < 1e-9 && y * u / nu < 11.06);
+}
+
+/// The velocity-gradient pass on a solver's state; with `wall_law`, also the wall function.
+fn gradient(s: &mut remous::cpu::CpuSolver, wall_law: bool) {
+    use remous::cpu::velocity_gradient::{velocity_gradient, WallLaw};
+    let wall = wall_law.then_some(WallLaw { cp: &s.cp, vel: &s.ps.vel, nu_k: &mut s.nu_k });
+    let ps = &s.ps;
+    velocity_gradient(&s.prm, &s.grid, &ps.pos, &s.uw, &ps.rho, &ps.mass, &ps.kind, wall, &mut s.grad);
 }

@@ -1,42 +1,12 @@
-//! The CPU path's fused neighbour loop (forces_with, the twin of the forces pipelines) gives
+//! The CPU path's fused neighbour loop (forces with `Also`, the twin of the forces pipelines) gives
 //! what the separate sums give: density_rate's d rho/dt and forces' accelerations and stress
 //! ratios bit for bit, laminar and with a k-model and wall law; and the diffusion of k and eps
 //! the all-pairs sum of its formula gives.
 
 mod common;
-use common::random_state;
+use common::{random_state, TANK};
 use remous::cpu;
 use remous::cpu::forces::{Also, Continuity, Diffusion, Turbulence};
-
-const TANK: &str = r#"
-[case]
-version = 1
-name = "fused"
-t_end_s = 1.0
-[domain]
-min_m = [-0.05, -0.05]
-max_m = [1.05, 0.6]
-[fluid]
-c0_m_s = 20.0
-nu0_m2_s = 1.0e-3
-[numerics]
-dr_m = 0.01
-density_diffusion = "fourtakas"
-[[fluid_block]]
-min_m = [0.0, 0.0]
-max_m = [0.8, 0.3]
-[[wall]]
-type = "box"
-min_m = [0.0, 0.0]
-max_m = [1.0, 0.5]
-faces = ["left", "right", "bottom"]
-[[wall]]
-type = "gate"
-x_m = 0.4
-y_min_m = 0.02
-y_max_m = 0.4
-motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5], acceleration_m_s2 = [0.0, 2.0], stop_after_m = 1.0 }
-"#;
 
 #[test]
 fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
@@ -55,22 +25,28 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
     for turb in [None, Some(k_eps)] {
         let mut drho = vec![0f32; n];
         cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
+        // the separate sums, then the one loop
+        let forces = |also: Also<'_>, acc: &mut [[f32; 2]], ratio: &mut [f32]| {
+            let (pos, rho, p, m) = (&ps.pos, &ps.rho, &ps.p, &ps.mass);
+            cpu::forces::forces(
+                &prm,
+                &grid,
+                pos,
+                &uw,
+                rho,
+                p,
+                m,
+                &ps.kind,
+                &ps.two_sided,
+                &right,
+                turb,
+                also,
+                acc,
+                ratio,
+            )
+        };
         let (mut acc, mut ratio) = (vec![[0f32; 2]; n], vec![0f32; n]);
-        cpu::forces::forces(
-            &prm,
-            &grid,
-            &ps.pos,
-            &uw,
-            &ps.rho,
-            &ps.p,
-            &ps.mass,
-            &ps.kind,
-            &ps.two_sided,
-            &right,
-            turb,
-            &mut acc,
-            &mut ratio,
-        );
+        forces(Also::default(), &mut acc, &mut ratio);
         let mut fused_drho = vec![f32::NAN; n];
         // forces leaves the ratio of laminar runs as it was: start both from 0
         let (mut fused_acc, mut fused_ratio) = (vec![[f32::NAN; 2]; n], vec![0f32; n]);
@@ -79,22 +55,7 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
             continuity: Some(Continuity { vel: &ps.vel, rho_h: &rho_h, drho: &mut fused_drho }),
             diffusion: turb.map(|_| Diffusion { cp: &cp, d: &mut dturb }),
         };
-        cpu::forces::forces_with(
-            &prm,
-            &grid,
-            &ps.pos,
-            &uw,
-            &ps.rho,
-            &ps.p,
-            &ps.mass,
-            &ps.kind,
-            &ps.two_sided,
-            &right,
-            turb,
-            also,
-            &mut fused_acc,
-            &mut fused_ratio,
-        );
+        forces(also, &mut fused_acc, &mut fused_ratio);
         if turb.is_some() {
             let want = diffusion_all_pairs(&prm, &cp, &ps, &nu_k);
             let scale = want.iter().flat_map(|d| d.iter()).fold(0f32, |m, x| m.max(x.abs()));

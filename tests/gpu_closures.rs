@@ -123,6 +123,12 @@ fn every_closure_pass_matches_its_cpu_twin() {
         g.run_pass("forces");
         let (mut acc, mut ratio) = (vec![[0f32; 2]; n], vec![0f32; n]);
         let turb = cpu::forces::Turbulence { nu_k: &nu_k, k_term: kind.has_k(), wall_law: cp.wall_law(), vel: &ps.vel };
+        // with a k-model, also the diffusion of k and eps (the forces*_diffusion pipelines below)
+        let mut d = vec![[0f32; 2]; n];
+        let also = cpu::forces::Also {
+            diffusion: kind.has_k().then_some(cpu::forces::Diffusion { cp: &cp, d: &mut d }),
+            ..Default::default()
+        };
         cpu::forces::forces(
             &prm,
             &grid,
@@ -135,6 +141,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
             &ps.two_sided,
             &right,
             Some(turb),
+            also,
             &mut acc,
             &mut ratio,
         );
@@ -156,30 +163,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
         check("forces_density: density rate", &col(&fused, 2, n), &drho, 1e-5);
         // with a k-model, the pipelines of a step's first evaluation add the diffusion of k and
         // eps (prod.yz), the rest unchanged
-        let mut d = vec![[0f32; 2]; n];
         if kind.has_k() {
-            let also = cpu::forces::Also {
-                diffusion: Some(cpu::forces::Diffusion { cp: &cp, d: &mut d }),
-                ..Default::default()
-            };
-            let (mut acc2, mut ratio2) = (vec![[0f32; 2]; n], vec![0f32; n]);
-            cpu::forces::forces_with(
-                &prm,
-                &grid,
-                &ps.pos,
-                &uw,
-                &ps.rho,
-                &ps.p,
-                &ps.mass,
-                &ps.kind,
-                &ps.two_sided,
-                &right,
-                Some(turb),
-                also,
-                &mut acc2,
-                &mut ratio2,
-            );
-            assert!(acc2 == acc && ratio2 == ratio, "{kind:?}: the CPU diffusion loop changed the forces");
             assert!(d.iter().any(|x| x[0] != 0.0 && x[1] != 0.0), "{kind:?}: no diffusion to compare");
             for pipeline in ["forces_diffusion", "forces_density_diffusion"] {
                 g.write_buffer(bind::PROD, &prod.iter().map(|&p| [p, f32::NAN, f32::NAN, 0.0]).collect::<Vec<_>>());

@@ -7,7 +7,7 @@
 //! REMOUS_SKIP_GPU=1 says to skip them.
 
 mod common;
-use common::{assert_close, col, Rng};
+use common::{assert_close, col, Rng, TANK};
 use remous::case::{Case, Integrator, Overrides};
 use remous::cpu::bin::{bin, bin_scan};
 use remous::cpu::gate_motion::GpuMotion;
@@ -20,36 +20,6 @@ use remous::params::{GpuState, SimParams};
 fn context() -> Option<GpuContext> {
     common::gpu_context()
 }
-
-const TANK: &str = r#"
-[case]
-version = 1
-name = "random"
-t_end_s = 1.0
-[domain]
-min_m = [-0.05, -0.05]
-max_m = [1.05, 0.6]
-[fluid]
-c0_m_s = 20.0
-nu0_m2_s = 1.0e-3
-[numerics]
-dr_m = 0.01
-density_diffusion = "fourtakas"
-[[fluid_block]]
-min_m = [0.0, 0.0]
-max_m = [0.8, 0.3]
-[[wall]]
-type = "box"
-min_m = [0.0, 0.0]
-max_m = [1.0, 0.5]
-faces = ["left", "right", "bottom"]
-[[wall]]
-type = "gate"
-x_m = 0.4
-y_min_m = 0.02
-y_max_m = 0.4
-motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5], acceleration_m_s2 = [0.0, 2.0], stop_after_m = 1.0 }
-"#;
 
 const CHANNEL: &str = r#"
 [case]
@@ -200,6 +170,7 @@ fn neighbour_passes(src: &str, seed: u64) {
         &ps.two_sided,
         &right,
         None,
+        Default::default(),
         &mut acc,
         &mut ratio,
     );

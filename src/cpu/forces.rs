@@ -68,30 +68,11 @@ pub struct Also<'a> {
 
 /// Acceleration of every fluid particle (0 for the others). `uw` is the viscous-term velocity
 /// (the Adami no-slip extrapolation for walls, u for fluid); a fluid particle right of a
-/// two-sided wall particle takes that particle's `right` (p, rho, uw) instead.
+/// two-sided wall particle takes that particle's `right` (p, rho, uw) instead. In the same
+/// loop over neighbours, what `also` asks for, term for term as the separate sums give it
+/// (`Also::default()`: nothing). Diffusion needs `turb`.
 #[allow(clippy::too_many_arguments)]
 pub fn forces(
-    prm: &SimParams,
-    grid: &Grid,
-    pos: &[[f32; 2]],
-    uw: &[[f32; 2]],
-    rho: &[f32],
-    p: &[f32],
-    mass: &[f32],
-    kind: &[u32],
-    two_sided: &[u32],
-    right: &[[f32; 4]],
-    turb: Option<Turbulence>,
-    acc: &mut [[f32; 2]],
-    ratio: &mut [f32],
-) {
-    forces_with(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, Also::default(), acc, ratio);
-}
-
-/// [`forces`], and in the same loop over neighbours what `also` asks for, term for term as
-/// the separate sums give it. Diffusion needs `turb`.
-#[allow(clippy::too_many_arguments)]
-pub fn forces_with(
     prm: &SimParams,
     grid: &Grid,
     pos: &[[f32; 2]],

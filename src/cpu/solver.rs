@@ -5,7 +5,7 @@ use super::closure::{closure, ClosureParams};
 use super::density_rate::density_rate;
 use super::dt_reduce::dt_step;
 use super::flag_out::flag_out;
-use super::forces::{forces_with, Also, Continuity, Diffusion, Turbulence};
+use super::forces::{forces, Also, Continuity, Diffusion, Turbulence};
 use super::gate_motion::{gate_motion, GpuMotion};
 use super::integrate::{integrate_corrector, integrate_euler_position, integrate_euler_velocity, integrate_predictor};
 use super::periodic_wrap::periodic_wrap;
@@ -169,7 +169,7 @@ impl CpuSolver {
             diffusion: (with_diffusion && self.cp.kind.has_k())
                 .then_some(Diffusion { cp: &self.cp, d: &mut self.dturb }),
         };
-        forces_with(
+        forces(
             &self.prm,
             &self.grid,
             &ps.pos,

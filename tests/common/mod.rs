@@ -136,3 +136,35 @@ pub fn random_state(
     let motions = geometry::moving_walls(&case).iter().map(remous::cpu::gate_motion::GpuMotion::from_case).collect();
     (case, prm, ps, motions)
 }
+
+/// A tank with a gate that opens with acceleration, fourtakas diffusion: the random states of
+/// the pass tests (tests/gpu_passes.rs, tests/cpu_fused.rs).
+pub const TANK: &str = r#"
+[case]
+version = 1
+name = "random"
+t_end_s = 1.0
+[domain]
+min_m = [-0.05, -0.05]
+max_m = [1.05, 0.6]
+[fluid]
+c0_m_s = 20.0
+nu0_m2_s = 1.0e-3
+[numerics]
+dr_m = 0.01
+density_diffusion = "fourtakas"
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.8, 0.3]
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [1.0, 0.5]
+faces = ["left", "right", "bottom"]
+[[wall]]
+type = "gate"
+x_m = 0.4
+y_min_m = 0.02
+y_max_m = 0.4
+motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5], acceleration_m_s2 = [0.0, 2.0], stop_after_m = 1.0 }
+"#;
