@@ -1,0 +1,155 @@
+// Session 4 (notes/2026-12-12-session-4.md). Not built with the crate: copy it to examples/
+// and run `cargo run --release --example gather_probe`; ONLY=buffer|texture|noload picks one
+// variant, REACH=1|2 the cell size (R/reach), REPS the timed passes. Instruction counts:
+// LP_NUM_THREADS=0 valgrind --tool=callgrind --smc-check=all on REPS=12 minus REPS=2. The
+// "position first" variant of the notes edited SRC_MAIN's loop (load pv[k].xy, test, then the
+// rest); it is not in this copy.
+// Probe: neighbour-sum cost on this adapter with storage-buffer loads vs textureLoad.
+use wgpu::util::DeviceExt;
+
+const SRC_COMMON: &str = r#"
+struct P { n: u32, ncx: u32, ncy: u32, w: u32, cs: f32, r2: f32, pad0: f32, pad1: f32 }
+@group(0) @binding(0) var<uniform> prm: P;
+@group(0) @binding(1) var<storage, read> start: array<u32>;
+@group(0) @binding(2) var<storage, read_write> outb: array<vec4<f32>>;
+"#;
+
+const SRC_BUF: &str = r#"
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+fn ld_pv(k: u32) -> vec4<f32> { return pv[k]; }
+fn ld_rpm(k: u32) -> vec4<f32> { return rpm[k]; }
+"#;
+const SRC_TEX: &str = r#"
+@group(0) @binding(3) var tpv: texture_2d<f32>;
+@group(0) @binding(4) var trpm: texture_2d<f32>;
+fn ld_pv(k: u32) -> vec4<f32> { return textureLoad(tpv, vec2<u32>(k & 4095u, k >> 12u), 0); }
+fn ld_rpm(k: u32) -> vec4<f32> { return textureLoad(trpm, vec2<u32>(k & 4095u, k >> 12u), 0); }
+"#;
+const SRC_NOLOAD: &str = r#"
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+fn ld_pv(k: u32) -> vec4<f32> { let f = f32(k); return pv[0] + vec4<f32>(f * 0.01 - 10.0 * floor(f * 0.001), f * 0.003, f, 1.0); }
+fn ld_rpm(k: u32) -> vec4<f32> { let f = f32(k); return rpm[0] * f; }
+"#;
+const SRC_MAIN: &str = r#"
+@compute @workgroup_size(128)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let a = gid.x;
+    if (a >= prm.n) { return; }
+    let pa = ld_pv(a);
+    let cx = i32(pa.x / prm.cs);
+    let cy = i32(pa.y / prm.cs);
+    var s = 0.0;
+    var t = 0.0;
+    for (var oy = -RR; oy <= RR; oy++) {
+        let y = cy + oy;
+        if (y < 0 || y >= i32(prm.ncy)) { continue; }
+        let x0 = max(cx - RR, 0);
+        let x1 = min(cx + RR, i32(prm.ncx) - 1);
+        let c0 = u32(y) * prm.ncx + u32(x0);
+        let c1 = u32(y) * prm.ncx + u32(x1) + 1u;
+        let kend = start[c1];
+        for (var k = start[c0]; k < kend; k++) {
+            if (k == a) { continue; }
+            let pb = ld_pv(k);
+            let d = pa.xy - pb.xy;
+            let r2 = dot(d, d);
+            if (r2 >= prm.r2) { continue; }
+            let rb = ld_rpm(k);
+            let q = sqrt(r2);
+            let g = (1.0 - q) * (1.0 - q) * (1.0 - q);
+            s += rb.z * g * dot(pa.zw - pb.zw, d);
+            t += rb.z / rb.x * g * (pa.w - rb.y);
+        }
+    }
+    outb[a] = vec4<f32>(s, t, 0.0, 0.0);
+}
+"#;
+
+fn main() {
+    let inst = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    let adapter = pollster::block_on(inst.request_adapter(&wgpu::RequestAdapterOptions::default())).unwrap();
+    println!("{:?}", adapter.get_info().name);
+    let (dev, q) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        label: None,
+        required_features: wgpu::Features::empty(),
+        required_limits: adapter.limits(),
+        experimental_features: wgpu::ExperimentalFeatures::disabled(),
+        memory_hints: wgpu::MemoryHints::Performance,
+        trace: wgpu::Trace::Off,
+    }))
+    .unwrap();
+    // lattice 260 x 95, dr = 1, h = 1.3, R = 2.6, cells R/2
+    let dr = 1.0f32;
+    let rr = 2.6 * dr;
+    let reach: i32 = std::env::var("REACH").ok().and_then(|s| s.parse().ok()).unwrap_or(2);
+    let cs = rr / reach as f32;
+    let (nx, ny) = (260usize, 95usize);
+    let mut pts = vec![];
+    let mut seed = 1u64;
+    let mut rnd = || { seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407); ((seed >> 33) as f32) / (1u64 << 31) as f32 };
+    for j in 0..ny { for i in 0..nx {
+        pts.push([(i as f32 + 0.5 + 0.2 * (rnd() - 0.5)) * dr, (j as f32 + 0.5 + 0.2 * (rnd() - 0.5)) * dr, rnd(), rnd()]);
+    }}
+    let ncx = ((nx as f32 * dr) / cs).ceil() as usize + 1;
+    let ncy = ((ny as f32 * dr) / cs).ceil() as usize + 1;
+    let cell = |p: &[f32; 4]| ((p[1] / cs) as usize) * ncx + (p[0] / cs) as usize;
+    pts.sort_by_key(|p| cell(p));
+    let n = pts.len();
+    let mut start = vec![0u32; ncx * ncy + 1];
+    for p in &pts { start[cell(p) + 1] += 1; }
+    for c in 0..ncx * ncy { start[c + 1] += start[c]; }
+    let w = 4096u32;
+    let hgt = (n as u32 + w - 1) / w;
+    let mut pvd = vec![[0f32; 4]; (w * hgt) as usize];
+    let mut rpd = vec![[0f32; 4]; (w * hgt) as usize];
+    for (k, p) in pts.iter().enumerate() { pvd[k] = *p; rpd[k] = [1000.0 + rnd(), rnd(), 1.0, 0.0]; }
+    let prm: [u32; 8] = [n as u32, ncx as u32, ncy as u32, w, cs.to_bits(), (rr * rr).to_bits(), 0, 0];
+    let ub = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: None, contents: bytemuck::cast_slice(&prm), usage: wgpu::BufferUsages::UNIFORM });
+    let st = |d: &[u8]| dev.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: None, contents: d, usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC });
+    let sb = st(bytemuck::cast_slice(&start));
+    let ob = st(&vec![0u8; n * 16]);
+    let pvb = st(bytemuck::cast_slice(&pvd));
+    let rpb = st(bytemuck::cast_slice(&rpd));
+    let tex = |d: &[[f32; 4]]| {
+        let t = dev.create_texture(&wgpu::TextureDescriptor { label: None, size: wgpu::Extent3d { width: w, height: hgt, depth_or_array_layers: 1 }, mip_level_count: 1, sample_count: 1, dimension: wgpu::TextureDimension::D2, format: wgpu::TextureFormat::Rgba32Float, usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST, view_formats: &[] });
+        q.write_texture(wgpu::TexelCopyTextureInfo { texture: &t, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All }, bytemuck::cast_slice(d), wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(w * 16), rows_per_image: Some(hgt) }, wgpu::Extent3d { width: w, height: hgt, depth_or_array_layers: 1 });
+        t.create_view(&Default::default())
+    };
+    let tpv = tex(&pvd);
+    let trp = tex(&rpd);
+    let reps = std::env::var("REPS").ok().and_then(|s| s.parse().ok()).unwrap_or(50u32);
+    let only = std::env::var("ONLY").unwrap_or_default();
+    let mut results = vec![];
+    for (name, body) in [("buffer", SRC_BUF), ("texture", SRC_TEX), ("noload", SRC_NOLOAD)] {
+        if !only.is_empty() && only != name { continue; }
+        let src = format!("{SRC_COMMON}{body}{}", SRC_MAIN.replace("RR", &reach.to_string()));
+        let m = dev.create_shader_module(wgpu::ShaderModuleDescriptor { label: None, source: wgpu::ShaderSource::Wgsl(src.into()) });
+        let pl = dev.create_compute_pipeline(&wgpu::ComputePipelineDescriptor { label: None, layout: None, module: &m, entry_point: Some("main"), compilation_options: Default::default(), cache: None });
+        let bgl = pl.get_bind_group_layout(0);
+        let e3 = if name != "texture" { pvb.as_entire_binding() } else { wgpu::BindingResource::TextureView(&tpv) };
+        let e4 = if name != "texture" { rpb.as_entire_binding() } else { wgpu::BindingResource::TextureView(&trp) };
+        let bg = dev.create_bind_group(&wgpu::BindGroupDescriptor { label: None, layout: &bgl, entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: ub.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: sb.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: ob.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 3, resource: e3 },
+            wgpu::BindGroupEntry { binding: 4, resource: e4 },
+        ]});
+        let run = |k: u32| {
+            let mut enc = dev.create_command_encoder(&Default::default());
+            { let mut cp = enc.begin_compute_pass(&Default::default());
+              cp.set_pipeline(&pl); cp.set_bind_group(0, &bg, &[]);
+              for _ in 0..k { cp.dispatch_workgroups((n as u32 + 127) / 128, 1, 1); } }
+            q.submit([enc.finish()]);
+            dev.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+        };
+        run(2);
+        let t0 = std::time::Instant::now();
+        run(reps);
+        let ms = t0.elapsed().as_secs_f64() * 1e3 / reps as f64;
+        results.push((name, ms));
+        println!("{name}: {n} particles, {ms:.3} ms per pass, {:.3e} particle-passes/s", n as f64 / (ms * 1e-3));
+    }
+}
