@@ -58,8 +58,13 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     if (turb) {
         ta = nu_k[a];
     }
-    let mk_a = ra4.x * (prm.nu0 + ta.x / cp.sigma_k);
-    let me_a = ra4.x * (prm.nu0 + ta.x / cp.sigma_eps);
+    // mu_k and mu_eps of a (sigma_k, sigma_eps are set for the k-models only)
+    var mk_a = 0.0;
+    var me_a = 0.0;
+    if (WITH_TURB_DIFFUSION) {
+        mk_a = ra4.x * (prm.nu0 + ta.x / cp.sigma_k);
+        me_a = ra4.x * (prm.nu0 + ta.x / cp.sigma_eps);
+    }
     var dk = 0.0;
     var de = 0.0;
     var tx = 0.0;

@@ -39,8 +39,9 @@ pub fn velocity_gradient(
     grad: &mut [[f32; 4]],
 ) {
     let k = prm.kernel();
+    // the wall function applies where the closure has a wall law (the k-models)
     let (law, nu_k) = match wall {
-        Some(w) => (Some((w.cp, w.vel)), Some(w.nu_k)),
+        Some(w) => (Some((w.cp, w.vel, w.cp.wall_law())), Some(w.nu_k)),
         None => (None, None),
     };
     // without a wall law, a scratch column keeps one loop shape
@@ -68,7 +69,7 @@ pub fn velocity_gradient(
             let gf = k.grad_factor(r2.sqrt());
             let (gx, gy) = (gf * dx, gf * dy);
             let ub = match law {
-                Some((_, vel)) if kind[b] == WALL => {
+                Some((_, vel, _)) if kind[b] == WALL => {
                     n[0] -= gf * dx;
                     n[1] -= gf * dy;
                     if r2 < r2min {
@@ -87,8 +88,8 @@ pub fn velocity_gradient(
         });
         let inv = -1.0 / rho[a];
         *out = [g[0] * inv, g[1] * inv, g[2] * inv, g[3] * inv];
-        if let Some((cp, vel)) = law {
-            wall_function(prm, cp, vel[a], r2min, wall_u, n, t);
+        if let Some((cp, vel, Some(code_ks))) = law {
+            wall_function(prm, cp, code_ks, vel[a], r2min, wall_u, n, t);
         }
     });
 }

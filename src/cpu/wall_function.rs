@@ -62,19 +62,21 @@ pub fn friction_velocity(code: u32, k_s: f32, u_t: f32, y: f32, nu: f32) -> f32 
 
 /// The wall function for one fluid particle from the wall neighbours its velocity-gradient
 /// loop met (src/cpu/velocity_gradient.rs): `r2min` the squared distance to the nearest dummy
-/// particle, `wall_u` that particle's velocity, `n` = -sum_w grad_a w_aw (unnormalised). Sets
-/// k (and eps for the two-equation models) of `t` for a particle in the first layer.
+/// particle, `wall_u` that particle's velocity, `n` = -sum_w grad_a w_aw (unnormalised), `law`
+/// the run's `cp.wall_law()` (code, k_s), taken once per pass. Sets k (and eps for the
+/// two-equation models) of `t` for a particle in the first layer.
+#[allow(clippy::too_many_arguments)]
 pub fn wall_function(
     prm: &SimParams,
     cp: &ClosureParams,
+    (code, k_s): (u32, f32),
     u_a: [f32; 2],
     r2min: f32,
     wall_u: [f32; 2],
     n: [f32; 2],
     t: &mut [f32; 4],
 ) {
-    let code = cp.gpu().wall_function;
-    if !cp.kind.has_k() || code == 2 || r2min == f32::MAX {
+    if r2min == f32::MAX {
         return;
     }
     let y = (r2min.sqrt() - 0.5 * prm.dr).max(0.1 * prm.dr);
@@ -84,7 +86,7 @@ pub fn wall_function(
     }
     let [tx, ty] = along_wall([u_a[0] - wall_u[0], u_a[1] - wall_u[1]], [n[0] / nn, n[1] / nn]);
     let u_t = (tx * tx + ty * ty).sqrt();
-    let u_star = friction_velocity(code, cp.k_s, u_t, y, prm.nu0);
+    let u_star = friction_velocity(code, k_s, u_t, y, prm.nu0);
     t[2] = (u_star * u_star / cp.c_mu.sqrt()).max(crate::closure::K_FLOOR);
     if cp.kind.has_eps() {
         t[3] = (u_star * u_star * u_star / (KAPPA * y)).max(crate::closure::EPS_FLOOR);
