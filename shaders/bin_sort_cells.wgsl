@@ -1,10 +1,18 @@
-// Ascending particle index inside every cell (insertion sort, one thread per cell): makes the
-// cell lists, and so every sum over neighbours, deterministic. Twin: src/cpu/bin.rs bin_sort_cells
+// Ascending input index (p0.z) inside every cell (insertion sort, one thread per cell): makes
+// the cell lists, and so every sum over neighbours, deterministic, and the same whatever the
+// order of the particle arrays in memory (bin_reorder moves them; sums then still take the
+// neighbours in the order of the input). Twin: src/cpu/bin.rs bin_sort_cells
 #include "common/params.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(9) var<storage, read> p0: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read_write> sorted: array<u32>;
+
+// the input index of the particle in slot k (an integer-valued float, exact below 2^24)
+fn id_of(k: u32) -> u32 {
+    return u32(p0[k].z);
+}
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -17,9 +25,10 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let e = start[c + 1u];
     for (var a = s + 1u; a < e; a = a + 1u) {
         let v = sorted[a];
+        let key = id_of(v);
         var b = a;
         loop {
-            if (b <= s || sorted[b - 1u] <= v) {
+            if (b <= s || id_of(sorted[b - 1u]) <= key) {
                 break;
             }
             sorted[b] = sorted[b - 1u];

@@ -44,7 +44,12 @@ fn production_ratio(x: f32, y: f32) -> f32 {
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     let a = flat_index(wg, nwg, lid, 128u);
-    if (a >= prm.n_particles || kind_of(rpm[a].w) != FLUID) {
+    if (a >= prm.n_particles) {
+        return;
+    }
+    if (kind_of(rpm[a].w) != FLUID) {
+        // no production off the fluid (walls, particles out of the domain)
+        prod[a].x = 0.0;
         return;
     }
     let t = nu_k[a];

@@ -236,13 +236,11 @@ impl Engine {
     /// is mapped while the solver goes on ([`Engine::start_towards`]); on the CPU a copy.
     pub fn begin_output(&mut self) -> Pending {
         match self {
-            Engine::Cpu(c) => Pending::Cpu(HostState {
-                t: c.t,
-                prm: c.prm,
-                ps: c.ps.clone(),
-                grid: c.grid.clone(),
-                fields: c.closure_fields(),
-            }),
+            Engine::Cpu(c) => {
+                // in the input order, binned again for it
+                let (ps, fields) = c.snapshot();
+                Pending::Cpu(HostState { fields, ..HostState::new(c.t, c.prm, ps) })
+            }
             Engine::Gpu(g) => Pending::Gpu(g.stage()),
         }
     }

@@ -326,3 +326,94 @@ fn a_run_too_large_for_the_adapter_is_refused_with_the_count_that_fits() {
     };
     assert!(err.contains("at most about 512 particles would fit"), "{err}");
 }
+
+/// The reorder of the particle arrays (bin_reorder for every field, then bin_cells) equals its
+/// CPU twin exactly on the binned particles, and the particles outside the cells (which follow
+/// in the GPU's atomic order) as a set; afterwards the cell list is the identity, a fresh
+/// binning of the reordered state (inside a cell by input index) gives the same on both paths,
+/// and p0.z holds a permutation of the input indices.
+#[test]
+fn reorder_into_cell_order_is_exact() {
+    let Some(_ctx) = context() else { return };
+    for (src, seed) in [(TANK, 11u64), (CHANNEL, 12)] {
+        let (_, prm, mut ps, motions) = random_state(src, seed);
+        let n = ps.len();
+        // some particles outside every cell
+        let mut out = 0;
+        for i in (5..n).step_by(97) {
+            if ps.kind[i] == FLUID {
+                ps.kind[i] = OUT;
+                out += 1;
+            }
+        }
+        assert!(out > 3);
+        let mut cp = laminar();
+        cp.kind = remous::case::ClosureKind::KEpsilon;
+        let mut g = GpuSolver::with_context(GpuContext::new().unwrap(), prm, &ps, &motions, Integrator::Symplectic, cp)
+            .unwrap();
+        let mut rng = Rng(seed + 100);
+        let mut nu_k: Vec<[f32; 4]> = (0..n).map(|_| [rng.f(), rng.f(), rng.f(), rng.f()]).collect();
+        g.write_buffer(bind::NU_K, &nu_k);
+        g.run_pass("bin");
+        g.run_pass("reorder");
+        let pv: Vec<[f32; 4]> = g.read_buffer(bind::PV);
+        let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
+        let p0: Vec<[f32; 4]> = g.read_buffer(bind::P0);
+        let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
+        let gcell: Vec<u32> = g.read_buffer(bind::CELL);
+        let gsorted: Vec<u32> = g.read_buffer(bind::SORTED);
+
+        // the CPU twin on the same input
+        let mut grid = Grid::default();
+        bin(&prm, &ps.pos, &ps.kind, &mut grid);
+        let mut id: Vec<u32> = (0..n as u32).collect();
+        let (mut s2, mut s1, mut s4) = (vec![], vec![], vec![]);
+        cpu::bin::bin_reorder(&grid.sorted, &mut ps.pos, &mut s2);
+        cpu::bin::bin_reorder(&grid.sorted, &mut ps.vel, &mut s2);
+        cpu::bin::bin_reorder(&grid.sorted, &mut ps.rho, &mut s1);
+        cpu::bin::bin_reorder(&grid.sorted, &mut ps.kind, &mut id.clone());
+        cpu::bin::bin_reorder(&grid.sorted, &mut id, &mut vec![]);
+        cpu::bin::bin_reorder(&grid.sorted, &mut nu_k, &mut s4);
+        cpu::bin::bin_cells(&prm, &ps.pos, &ps.kind, &mut grid);
+
+        let binned = grid.start[prm.n_cells as usize] as usize;
+        let moved = (0..n).filter(|&i| id[i] as usize != i).count();
+        assert!(moved > n / 4, "the input order is far from cell order ({moved} of {n} particles move)");
+        assert_eq!(n - binned, out, "the particles outside every cell follow the binned ones");
+        for i in 0..binned {
+            assert_eq!(p0[i][2], id[i] as f32, "input index of slot {i}");
+            assert_eq!([pv[i][0], pv[i][1]], ps.pos[i], "position of slot {i}");
+            assert_eq!([pv[i][2], pv[i][3]], ps.vel[i], "velocity of slot {i}");
+            assert_eq!(rpm[i][0], ps.rho[i], "density of slot {i}");
+            assert_eq!(gk[i], nu_k[i], "k, eps of slot {i}");
+        }
+        let mut gtail: Vec<u32> = p0[binned..n].iter().map(|q| q[2] as u32).collect();
+        gtail.sort_unstable();
+        assert_eq!(gtail, id[binned..].to_vec(), "the particles outside every cell");
+        for i in binned..n {
+            let j = p0[i][2] as usize;
+            let c = id.iter().position(|&k| k as usize == j).unwrap();
+            assert_eq!(gk[i], nu_k[c], "k, eps of particle {j} outside the cells");
+            assert_eq!(remous::gpu::solver::kind_of_flags(rpm[i][3]), OUT);
+        }
+        let mut ids: Vec<u32> = p0[..n].iter().map(|q| q[2] as u32).collect();
+        ids.sort_unstable();
+        assert_eq!(ids, (0..n as u32).collect::<Vec<_>>(), "the input indices are a permutation");
+        assert_eq!(&gcell[..n], &grid.cell[..], "cells after the reorder");
+        assert_eq!(&gsorted[..n], &(0..n as u32).collect::<Vec<_>>()[..], "the cell list is the identity");
+        assert_eq!(&grid.sorted[..], &gsorted[..n], "CPU cell list");
+        // the reordered state is in cell order: binning it again changes nothing
+        // (inside a cell by input index, on both paths)
+        let mut again = Grid::default();
+        cpu::bin::bin_reordered(&prm, &ps.pos, &ps.kind, &id, &mut again);
+        assert_eq!(&again.sorted[..binned], &grid.sorted[..binned]);
+        assert_eq!(again.cell, grid.cell);
+        g.run_pass("bin");
+        let gagain: Vec<u32> = g.read_buffer(bind::SORTED);
+        assert_eq!(&gagain[..binned], &grid.sorted[..binned], "GPU binning of the reordered state");
+        // and the snapshot goes back to the input order
+        let back = g.download();
+        let (_, _, orig, _) = random_state(src, seed);
+        assert_eq!(back.pos, orig.pos, "download in the input order");
+    }
+}

@@ -47,7 +47,9 @@ fn every_shader_file_is_listed_and_has_a_cpu_twin() {
         .collect();
     for name in files {
         assert!(
-            cpu.contains(&format!("pub fn {name}(")) || generated.contains(&name.as_str()),
+            cpu.contains(&format!("pub fn {name}("))
+                || cpu.contains(&format!("pub fn {name}<"))
+                || generated.contains(&name.as_str()),
             "shader {name} has no CPU twin `pub fn {name}` in src/cpu/"
         );
     }

@@ -1,5 +1,6 @@
-//! Twin of shaders/bin_count.wgsl, bin_scan_local.wgsl + bin_scan_add.wgsl, bin_scatter.wgsl and
-//! bin_sort_cells.wgsl: the counting sort by cell.
+//! Twin of shaders/bin_count.wgsl, bin_scan_local.wgsl + bin_scan_add.wgsl, bin_scatter.wgsl,
+//! bin_sort_cells.wgsl and bin_reorder.wgsl: the counting sort by cell, and the reorder of the
+//! particle arrays into cell order.
 
 use super::Grid;
 use crate::geometry::OUT;
@@ -96,15 +97,36 @@ pub fn bin_scatter(cell: &[u32], start: &[u32], sorted: &mut Vec<u32>) {
     }
 }
 
-/// Ascending particle index inside each cell (already so after the sequential scatter here;
-/// the GPU's atomic scatter needs it).
-pub fn bin_sort_cells(start: &[u32], sorted: &mut [u32]) {
+/// Ascending input index inside each cell (`id`: the input index of the particle in each slot),
+/// so that every sum over neighbours takes them in one order whatever the arrays' order in
+/// memory. Without a reorder (id the identity) the sequential scatter here has already done it;
+/// the GPU's atomic scatter needs it always.
+pub fn bin_sort_cells(start: &[u32], id: &[u32], sorted: &mut [u32]) {
     for c in 0..start.len() - 1 {
-        sorted[start[c] as usize..start[c + 1] as usize].sort_unstable();
+        sorted[start[c] as usize..start[c + 1] as usize].sort_unstable_by_key(|&k| id[k as usize]);
     }
 }
 
-/// The binning passes in order.
+/// bin_reorder: one per-particle field into the cell order of the binning just done,
+/// v[i] <- v[sorted[i]] (through `scratch`, as the shader writes into scratch the host copies
+/// back).
+pub fn bin_reorder<T: Copy + Send + Sync>(sorted: &[u32], v: &mut [T], scratch: &mut Vec<T>) {
+    use rayon::prelude::*;
+    scratch.clear();
+    scratch.par_extend(sorted.par_iter().map(|&j| v[j as usize]));
+    v.copy_from_slice(scratch);
+}
+
+/// bin_cells (bin_count with CELLS_ONLY): after bin_reorder the cell of every particle and the
+/// identity cell list; `start` is unchanged by the reorder.
+pub fn bin_cells(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], grid: &mut Grid) {
+    for i in 0..pos.len() {
+        grid.cell[i] = if kind[i] == OUT { u32::MAX } else { cell_of(prm, pos[i]) };
+        grid.sorted[i] = i as u32;
+    }
+}
+
+/// The binning passes in order, for particles in their input order.
 pub fn bin(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], grid: &mut Grid) {
     let ncell = (prm.ncell[0] * prm.ncell[1]) as usize;
     grid.cell.resize(pos.len(), 0);
@@ -112,4 +134,11 @@ pub fn bin(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], grid: &mut Grid) {
     bin_count(prm, pos, kind, &mut grid.cell, &mut counts);
     bin_scan(&counts, &mut grid.start);
     bin_scatter(&grid.cell, &grid.start, &mut grid.sorted);
+}
+
+/// The binning passes in order, for particles reordered in memory: `id` holds each slot's
+/// input index, the order inside a cell.
+pub fn bin_reordered(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], id: &[u32], grid: &mut Grid) {
+    bin(prm, pos, kind, grid);
+    bin_sort_cells(&grid.start, id, &mut grid.sorted);
 }

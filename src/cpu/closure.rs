@@ -152,10 +152,13 @@ macro_rules! closure_passes {
 
 closure_passes!(closure_constant, closure_mixing_length, closure_one_equation, closure_k_epsilon, closure_nonlinear);
 
-/// The loop every closure pass shares: the model of `cp.kind` at each fluid particle.
+/// The loop every closure pass shares: the model of `cp.kind` at each fluid particle; production
+/// 0 elsewhere.
 fn closure_pass(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut [[f32; 4]], production: &mut [f32]) {
     nu_k.par_iter_mut().zip(production.par_iter_mut()).enumerate().for_each(|(a, (t, p))| {
         if kind[a] != FLUID {
+            // no production off the fluid (walls, particles out of the domain)
+            *p = 0.0;
             return;
         }
         let o = cp.eval(grad[a], t[2], t[3]);

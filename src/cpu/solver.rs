@@ -1,6 +1,6 @@
 //! The CPU reference solver: runs the passes of one step in the order the GPU schedule will.
 
-use super::bin::bin;
+use super::bin::{bin_cells, bin_reorder, bin_reordered};
 use super::closure::{closure, ClosureParams};
 use super::density_rate::density_rate;
 use super::dt_reduce::dt_step;
@@ -46,6 +46,9 @@ pub struct CpuSolver {
     pub production: Vec<f32>,
     pub dturb: Vec<[f32; 2]>,
     pub ratio: Vec<f32>,
+    /// The input index of the particle in each slot: the arrays are reordered into cell order
+    /// at every step's start (bin_reorder), outputs go back to the input order.
+    pub id: Vec<u32>,
 }
 
 impl CpuSolver {
@@ -82,11 +85,12 @@ impl CpuSolver {
             production: vec![0.0; n],
             dturb: vec![[0.0; 2]; n],
             ratio: vec![0.0; n],
+            id: (0..n as u32).collect(),
         };
         let (k0, eps0) = if s.cp.kind.has_k() { (s.cp.k0, s.cp.eps0) } else { (0.0, 0.0) };
         s.nu_k.iter_mut().for_each(|t| *t = [0.0, 0.0, k0, eps0]);
         s.move_walls(0.0);
-        s.prepare(0.0);
+        s.prepare_step(0.0);
         s
     }
 
@@ -97,11 +101,49 @@ impl CpuSolver {
 
     /// periodic_wrap, flag_out, bin, wall_extrapolation at time t.
     pub fn prepare(&mut self, t: f64) {
+        self.prepare_with(t, false)
+    }
+
+    /// The preparation of a step's start (the GPU's first of a step): as [`Self::prepare`], with
+    /// the reorder of the particle arrays into cell order after the binning.
+    pub fn prepare_step(&mut self, t: f64) {
+        self.prepare_with(t, true)
+    }
+
+    /// The reorder of every per-particle array that lives from step to step (and of the output
+    /// fields of the step just taken) into the cell order of the last binning, and the identity
+    /// cell list after it: bin_reorder and bin_cells.
+    pub fn reorder(&mut self) {
+        let sorted = std::mem::take(&mut self.grid.sorted);
+        let ps = &mut self.ps;
+        let (mut f2, mut f1, mut u1, mut f4) = (vec![], vec![], vec![], vec![]);
+        for v in [&mut ps.pos, &mut ps.vel, &mut ps.pos0] {
+            bin_reorder(&sorted, v, &mut f2);
+        }
+        for v in [&mut ps.rho, &mut ps.p, &mut ps.mass, &mut self.production, &mut self.ratio] {
+            bin_reorder(&sorted, v, &mut f1);
+        }
+        for v in [&mut ps.kind, &mut ps.body, &mut ps.two_sided, &mut self.id] {
+            bin_reorder(&sorted, v, &mut u1);
+        }
+        bin_reorder(&sorted, &mut self.nu_k, &mut f4);
+        self.grid.sorted = sorted;
+        bin_cells(&self.prm, &ps.pos, &ps.kind, &mut self.grid);
+    }
+
+    fn prepare_with(&mut self, t: f64, reorder: bool) {
+        {
+            let prm = &self.prm;
+            let ps = &mut self.ps;
+            periodic_wrap(prm, &mut ps.pos);
+            self.escaped += flag_out(prm, &ps.pos, &mut ps.kind);
+            bin_reordered(prm, &ps.pos, &ps.kind, &self.id, &mut self.grid);
+        }
+        if reorder {
+            self.reorder();
+        }
         let prm = &self.prm;
         let ps = &mut self.ps;
-        periodic_wrap(prm, &mut ps.pos);
-        self.escaped += flag_out(prm, &ps.pos, &mut ps.kind);
-        bin(prm, &ps.pos, &ps.kind, &mut self.grid);
         wall_extrapolation(
             prm,
             &self.grid,
@@ -276,8 +318,36 @@ impl CpuSolver {
         self.t = t;
         self.step += 1;
         self.move_walls(t);
-        self.prepare(t);
+        self.prepare_step(t);
         dt
+    }
+
+    /// The particles and closure fields in the input order (outputs).
+    pub fn snapshot(&self) -> (Particles, Vec<(&'static str, Vec<f32>)>) {
+        let mut ps = self.ps.clone();
+        let back = |dst: &mut [u32]| self.id.iter().enumerate().for_each(|(i, &j)| dst[j as usize] = i as u32);
+        let mut slot = vec![0u32; self.id.len()];
+        back(&mut slot);
+        let pick = |k: usize| slot[k] as usize;
+        let src = &self.ps;
+        for k in 0..ps.len() {
+            let i = pick(k);
+            ps.pos[k] = src.pos[i];
+            ps.vel[k] = src.vel[i];
+            ps.rho[k] = src.rho[i];
+            ps.p[k] = src.p[i];
+            ps.mass[k] = src.mass[i];
+            ps.kind[k] = src.kind[i];
+            ps.body[k] = src.body[i];
+            ps.pos0[k] = src.pos0[i];
+            ps.two_sided[k] = src.two_sided[i];
+        }
+        let fields = self
+            .closure_fields()
+            .into_iter()
+            .map(|(name, v)| (name, (0..v.len()).map(|k| v[pick(k)]).collect()))
+            .collect();
+        (ps, fields)
     }
 
     /// Per-particle closure fields for the outputs (empty for laminar).
@@ -309,7 +379,9 @@ impl CpuSolver {
             + self.production.len() * 4
             + self.dturb.len() * 8
             + self.ratio.len() * 4;
-        per + more + closure + 4 * (self.grid.cell.len() + self.grid.start.len() + self.grid.sorted.len())
+        per + more
+            + closure
+            + 4 * (self.id.len() + self.grid.cell.len() + self.grid.start.len() + self.grid.sorted.len())
     }
 
     /// Advance to time t exactly (the last step is shortened to land on it).
@@ -320,8 +392,12 @@ impl CpuSolver {
         }
     }
 
-    /// First non-finite fluid field: (field name, particle index).
+    /// First non-finite fluid field: (field name, particle index in the input order).
     pub fn find_nan(&self) -> Option<(&'static str, usize)> {
+        self.find_nan_slot().map(|(f, i)| (f, self.id[i] as usize))
+    }
+
+    fn find_nan_slot(&self) -> Option<(&'static str, usize)> {
         let ps = &self.ps;
         for i in 0..ps.len() {
             if ps.kind[i] != FLUID {

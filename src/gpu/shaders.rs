@@ -11,6 +11,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("bin_scan_add", include_str!("../../shaders/bin_scan_add.wgsl")),
     ("bin_scatter", include_str!("../../shaders/bin_scatter.wgsl")),
     ("bin_sort_cells", include_str!("../../shaders/bin_sort_cells.wgsl")),
+    ("bin_reorder", include_str!("../../shaders/bin_reorder.wgsl")),
     ("wall_extrapolation", include_str!("../../shaders/wall_extrapolation.wgsl")),
     ("density_rate", include_str!("../../shaders/density_rate.wgsl")),
     ("forces", include_str!("../../shaders/forces.wgsl")),
@@ -38,6 +39,8 @@ pub const SHADERS: &[(&str, &str)] = &[
 pub type Variant = (&'static str, &'static str, &'static [(&'static str, f64)]);
 
 pub const VARIANTS: &[Variant] = &[
+    // after bin_reorder: the cells and the identity cell list, no counts
+    ("bin_cells", "bin_count", &[("CELLS_ONLY", 1.0)]),
     // forces and the continuity equation in one neighbour loop (the predictor-corrector step)
     ("forces_density", "forces", &[("WITH_DENSITY", 1.0)]),
     // ... and the diffusion of k and eps (k-models, once per step)

@@ -49,7 +49,14 @@ pub mod bind {
     pub const PROD: u32 = 21;
     /// closure constants (uniform)
     pub const CLOSURE: u32 = 22;
+    /// bin_reorder's field (rebound per field), its scratch destination and the offset there
+    pub const REORDER_SRC: u32 = 23;
+    pub const REORDER_DST: u32 = 24;
+    pub const REORDER_PARAMS: u32 = 25;
 }
+
+/// Particles whose original index p0.z (a float, exact up to 2^24) can carry.
+pub const MAX_PARTICLES: u64 = 1 << 24;
 
 const WG: u32 = 128;
 const REDUCE_WG: u32 = 256;
@@ -119,6 +126,9 @@ pub struct GpuSolver {
     pipelines: Vec<(String, wgpu::ComputePipeline)>,
     passes: HashMap<String, Pass>,
     scan_passes: Vec<Pass>,
+    /// bin_reorder once per field, and the copies of its scratch back: (pass, scratch
+    /// binding, byte offset there, field binding)
+    reorder_passes: Vec<(Pass, u32, u64, u32)>,
     n_partial: u32,
     /// Host copy of what does not change on the GPU: masses are read back, bodies and initial
     /// positions kept here.
@@ -170,6 +180,13 @@ impl GpuSolver {
         // fit check before any allocation: the largest binding is uw, 2n vec4 entries
         let max_bind = ctx.limits.max_storage_buffer_binding_size.min(ctx.limits.max_buffer_size);
         let need = 32 * n as u64;
+        if n as u64 > MAX_PARTICLES {
+            return Err(GpuError::TooLarge {
+                adapter: ctx.adapter_name(),
+                what: format!("{n} particles: the index carried through the reorder is exact below 2^24"),
+                fits: MAX_PARTICLES,
+            });
+        }
         if need > max_bind {
             return Err(GpuError::TooLarge {
                 adapter: ctx.adapter_name(),
@@ -293,6 +310,7 @@ impl GpuSolver {
             pipelines,
             passes: HashMap::new(),
             scan_passes: vec![],
+            reorder_passes: vec![],
             n_partial,
             template: ps.clone(),
             staging: [HashMap::new(), HashMap::new()],
@@ -327,11 +345,12 @@ impl GpuSolver {
     }
 
     fn build_passes(&mut self) {
-        let sizes: [(&'static str, Size); 29] = [
+        let sizes: [(&'static str, Size); 30] = [
             ("periodic_wrap", Size::Particles),
             ("flag_out", Size::Particles),
             ("gate_motion", Size::Particles),
             ("bin_count", Size::Particles),
+            ("bin_cells", Size::Particles),
             ("bin_scatter", Size::Particles),
             ("bin_sort_cells", Size::Cells),
             ("wall_extrapolation", Size::Particles),
@@ -395,6 +414,36 @@ impl GpuSolver {
             });
         }
         self.scan_passes = scan;
+        // the reorder: each persistent field into scratch that the step rewrites before it reads
+        // it (uw's two halves, ad, sn: wall_extrapolation, forces and the predictor write them);
+        // nu_k with a closure (k and eps live from step to step; nu_T is recomputed, but a
+        // particle out of the domain keeps its last)
+        let n16 = 16 * self.n as u64;
+        let mut fields = vec![(bind::PV, bind::UW, 0), (bind::RPM, bind::UW, n16), (bind::P0, bind::AD, 0)];
+        if self.cp.kind != ClosureKind::Laminar {
+            fields.push((bind::NU_K, bind::SN, 0));
+        }
+        let mut reorder = vec![];
+        for (field, scratch, offset) in fields {
+            let rp = self.ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("reorder params"),
+                contents: bytemuck::bytes_of(&Count4 { n: (offset / 16) as u32, _p: [0; 3] }),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+            let (src, dst) = (&self.buffers[&field], &self.buffers[&scratch]);
+            let bg = self.bind_group(
+                "bin_reorder",
+                &[(bind::REORDER_SRC, src), (bind::REORDER_DST, dst), (bind::REORDER_PARAMS, &rp)],
+            );
+            let p = Pass {
+                name: "bin_reorder",
+                pipeline: self.pipeline_index("bin_reorder"),
+                bind_group: bg,
+                size: Size::Particles,
+            };
+            reorder.push((p, scratch, offset, field));
+        }
+        self.reorder_passes = reorder;
     }
 
     fn groups(&self, size: Size) -> (u32, u32) {
@@ -494,10 +543,32 @@ impl GpuSolver {
         self.dispatch_names(enc, &["bin_scatter", "bin_sort_cells"]);
     }
 
-    /// periodic_wrap, flag_out, binning, wall_extrapolation (at st.t_eval).
-    fn encode_prepare(&self, enc: &mut wgpu::CommandEncoder) {
+    /// The reorder of the particle arrays into the cell order of the last binning: bin_reorder
+    /// per field into scratch, the copies back, and bin_cells (the identity cell list).
+    fn encode_reorder(&self, enc: &mut wgpu::CommandEncoder) {
+        {
+            let mut cp =
+                enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("reorder"), timestamp_writes: None });
+            for (p, ..) in &self.reorder_passes {
+                self.dispatch(&mut cp, p);
+            }
+        }
+        let n16 = 16 * self.n as u64;
+        for (_, scratch, offset, field) in &self.reorder_passes {
+            enc.copy_buffer_to_buffer(&self.buffers[scratch], *offset, &self.buffers[field], 0, n16);
+        }
+        self.dispatch_names(enc, &["bin_cells"]);
+    }
+
+    /// periodic_wrap, flag_out, binning, (with `reorder`, the reorder of the particle arrays
+    /// into cell order), wall_extrapolation (at st.t_eval). The reorder comes at a step's start
+    /// only: the predictor-corrector's mid-step state keeps the order of the step.
+    fn encode_prepare(&self, enc: &mut wgpu::CommandEncoder, reorder: bool) {
         self.dispatch_names(enc, &["periodic_wrap", "flag_out"]);
         self.encode_bin(enc);
+        if reorder {
+            self.encode_reorder(enc);
+        }
         self.dispatch_names(enc, &["wall_extrapolation"]);
     }
 
@@ -534,7 +605,7 @@ impl GpuSolver {
 
     /// One time step: the fixed list of passes of the integrator.
     pub fn encode_step(&self, enc: &mut wgpu::CommandEncoder) {
-        self.encode_prepare(enc);
+        self.encode_prepare(enc, true);
         let closure = self.closure_passes();
         self.dispatch_names(enc, &closure);
         let update: &[&str] = if self.cp.kind.has_k() { &["turbulence_update"] } else { &[] };
@@ -558,7 +629,7 @@ impl GpuSolver {
                 self.dispatch_names(enc, &[self.forces_pipeline(true, true), "dt_reduce", "dt_final"]);
                 self.dispatch_names(enc, update);
                 self.dispatch_names(enc, &["integrate_predictor", "time_half", "gate_motion"]);
-                self.encode_prepare(enc);
+                self.encode_prepare(enc, false);
                 self.dispatch_names(
                     enc,
                     &[self.forces_pipeline(true, false), "integrate_corrector", "time_advance", "gate_motion"],
@@ -578,7 +649,8 @@ impl GpuSolver {
                     self.dispatch(&mut cp, p);
                 }
             }
-            "prepare" => self.encode_prepare(&mut enc),
+            "prepare" => self.encode_prepare(&mut enc, false),
+            "reorder" => self.encode_reorder(&mut enc),
             "step" => self.encode_step(&mut enc),
             _ => self.dispatch_names(&mut enc, &[name]),
         }
@@ -607,7 +679,7 @@ impl GpuSolver {
         let mut st = self.state();
         if st.nan != u32::MAX {
             // from a batch submitted by start_towards
-            return Err((crate::cpu::nan_check::field_name(st.nan), (st.nan & 0x0fff_ffff) as usize));
+            return Err(self.non_finite(st.nan));
         }
         let eps = 1e-9 * t_out.max(1.0);
         let mut batch = 8u32;
@@ -615,7 +687,7 @@ impl GpuSolver {
             let before = st.step;
             st = self.advance_batch(batch);
             if st.nan != u32::MAX {
-                return Err((crate::cpu::nan_check::field_name(st.nan), (st.nan & 0x0fff_ffff) as usize));
+                return Err(self.non_finite(st.nan));
             }
             progress(&st);
             let done = st.step - before;
@@ -628,6 +700,12 @@ impl GpuSolver {
             }
         }
         Ok(st)
+    }
+
+    /// The field and the particle (by its input index) of a NaN flag of nan_check.
+    fn non_finite(&self, flag: u32) -> (&'static str, usize) {
+        let slot = (flag & 0x0fff_ffff) as usize;
+        (crate::cpu::nan_check::field_name(flag), self.ids().get(slot).copied().unwrap_or(slot))
     }
 
     /// Aim at the next output time and submit a first batch of steps towards it without
@@ -693,7 +771,8 @@ impl GpuSolver {
         let rpm: Vec<[f32; 4]> = (0..self.n)
             .map(|i| [ps.rho[i], ps.p[i], ps.mass[i], flags(ps.kind[i], ps.two_sided[i], ps.body[i])])
             .collect();
-        let p0: Vec<[f32; 4]> = (0..self.n).map(|i| [ps.pos0[i][0], ps.pos0[i][1], 0.0, 0.0]).collect();
+        // p0.z: the original index, carried through every reorder (exact: n <= 2^24)
+        let p0: Vec<[f32; 4]> = (0..self.n).map(|i| [ps.pos0[i][0], ps.pos0[i][1], i as f32, 0.0]).collect();
         let uw: Vec<[f32; 4]> = (0..self.n).map(|i| [ps.vel[i][0], ps.vel[i][1], 0.0, 0.0]).collect();
         self.write_buffer(bind::PV, &pv);
         self.write_buffer(bind::RPM, &rpm);
@@ -702,9 +781,10 @@ impl GpuSolver {
         self.template = ps.clone();
     }
 
-    /// The buffers a snapshot needs: particles, and the closure fields with a closure.
+    /// The buffers a snapshot needs: particles (p0 for their original indices), and the
+    /// closure fields with a closure.
     fn snapshot_bindings(&self) -> Vec<u32> {
-        let mut v = vec![bind::PV, bind::RPM];
+        let mut v = vec![bind::PV, bind::RPM, bind::P0];
         if self.cp.kind != ClosureKind::Laminar {
             v.extend([bind::NU_K, bind::PROD, bind::AD]);
         }
@@ -762,31 +842,43 @@ impl GpuSolver {
             buf.unmap();
             v
         };
-        let ps = self.unpack(&read(bind::PV), &read(bind::RPM));
+        let ids = Self::ids_of(&read(bind::P0), self.n);
+        let ps = self.unpack(&read(bind::PV), &read(bind::RPM), &ids);
         let fields = if self.cp.kind == ClosureKind::Laminar {
             vec![]
         } else {
-            self.fields_of(&read(bind::NU_K), &read(bind::PROD), &read(bind::AD))
+            self.fields_of(&read(bind::NU_K), &read(bind::PROD), &read(bind::AD), &ids)
         };
         (s.t, ps, fields)
     }
 
-    /// Read the particle state back.
+    /// Read the particle state back, in the input order.
     pub fn download(&self) -> Particles {
         let pv: Vec<[f32; 4]> = self.read_buffer(bind::PV);
         let rpm: Vec<[f32; 4]> = self.read_buffer(bind::RPM);
-        self.unpack(&pv, &rpm)
+        self.unpack(&pv, &rpm, &self.ids())
     }
 
-    fn unpack(&self, pv: &[[f32; 4]], rpm: &[[f32; 4]]) -> Particles {
+    /// The original index of the particle in each slot (the reorder's permutation).
+    pub fn ids(&self) -> Vec<usize> {
+        Self::ids_of(&self.read_buffer(bind::P0), self.n)
+    }
+
+    fn ids_of(p0: &[[f32; 4]], n: usize) -> Vec<usize> {
+        p0[..n].iter().map(|q| q[2] as usize).collect()
+    }
+
+    /// Particles in the input order from the slots' pv and rpm (the template holds what the GPU
+    /// does not change, in the input order).
+    fn unpack(&self, pv: &[[f32; 4]], rpm: &[[f32; 4]], ids: &[usize]) -> Particles {
         let mut ps = self.template.clone();
-        for i in 0..self.n {
-            ps.pos[i] = [pv[i][0], pv[i][1]];
-            ps.vel[i] = [pv[i][2], pv[i][3]];
-            ps.rho[i] = rpm[i][0];
-            ps.p[i] = rpm[i][1];
-            ps.mass[i] = rpm[i][2];
-            ps.kind[i] = kind_of_flags(rpm[i][3]);
+        for (i, &j) in ids.iter().enumerate() {
+            ps.pos[j] = [pv[i][0], pv[i][1]];
+            ps.vel[j] = [pv[i][2], pv[i][3]];
+            ps.rho[j] = rpm[i][0];
+            ps.p[j] = rpm[i][1];
+            ps.mass[j] = rpm[i][2];
+            ps.kind[j] = kind_of_flags(rpm[i][3]);
         }
         ps
     }
@@ -799,11 +891,22 @@ impl GpuSolver {
         let nu_k: Vec<[f32; 4]> = self.read_buffer(bind::NU_K);
         let prod: Vec<[f32; 4]> = self.read_buffer(bind::PROD);
         let ad: Vec<[f32; 4]> = self.read_buffer(bind::AD);
-        self.fields_of(&nu_k, &prod, &ad)
+        self.fields_of(&nu_k, &prod, &ad, &self.ids())
     }
 
-    fn fields_of(&self, nu_k: &[[f32; 4]], prod: &[[f32; 4]], ad: &[[f32; 4]]) -> Vec<(&'static str, Vec<f32>)> {
-        let col = |v: &[[f32; 4]], c: usize| v[..self.n].iter().map(|t| t[c]).collect::<Vec<f32>>();
+    /// The closure fields in the input order.
+    fn fields_of(
+        &self,
+        nu_k: &[[f32; 4]],
+        prod: &[[f32; 4]],
+        ad: &[[f32; 4]],
+        ids: &[usize],
+    ) -> Vec<(&'static str, Vec<f32>)> {
+        let col = |v: &[[f32; 4]], c: usize| {
+            let mut out = vec![0.0f32; self.n];
+            ids.iter().enumerate().for_each(|(i, &j)| out[j] = v[i][c]);
+            out
+        };
         let mut v = vec![("nu_t", col(nu_k, 0))];
         if self.cp.kind == ClosureKind::Nonlinear {
             v.push(("nu_t_anti", col(nu_k, 1)));
