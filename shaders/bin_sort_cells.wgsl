@@ -23,9 +23,19 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     let s = start[c];
     let e = start[c + 1u];
+    if (e <= s + 1u) {
+        return;
+    }
+    // the largest key so far: a cell left in order by the last reorder costs one key load per
+    // particle
+    var top = id_of(sorted[s]);
     for (var a = s + 1u; a < e; a = a + 1u) {
         let v = sorted[a];
         let key = id_of(v);
+        if (key >= top) {
+            top = key;
+            continue;
+        }
         var b = a;
         loop {
             if (b <= s || id_of(sorted[b - 1u]) <= key) {

@@ -103,7 +103,11 @@ pub fn bin_scatter(cell: &[u32], start: &[u32], sorted: &mut Vec<u32>) {
 /// the GPU's atomic scatter needs it always.
 pub fn bin_sort_cells(start: &[u32], id: &[u32], sorted: &mut [u32]) {
     for c in 0..start.len() - 1 {
-        sorted[start[c] as usize..start[c + 1] as usize].sort_unstable_by_key(|&k| id[k as usize]);
+        let cell = &mut sorted[start[c] as usize..start[c + 1] as usize];
+        // mostly in order already: the last reorder left every cell so
+        if !cell.is_sorted_by_key(|&k| id[k as usize]) {
+            cell.sort_unstable_by_key(|&k| id[k as usize]);
+        }
     }
 }
 

@@ -17,6 +17,10 @@ use crate::case::{Case, ClosureKind, Integrator};
 use crate::geometry::{self, Particles, FLUID};
 use crate::params::SimParams;
 
+/// Steps between reorders of the CPU path's particle arrays (the GPU path reorders at the first
+/// step of every submission, every 8 to 200 steps).
+pub const REORDER_EVERY: u64 = 32;
+
 pub struct CpuSolver {
     pub prm: SimParams,
     pub ps: Particles,
@@ -104,10 +108,11 @@ impl CpuSolver {
         self.prepare_with(t, false)
     }
 
-    /// The preparation of a step's start (the GPU's first of a step): as [`Self::prepare`], with
-    /// the reorder of the particle arrays into cell order after the binning.
+    /// The preparation of a step's start (the GPU's first of a step): as [`Self::prepare`], and
+    /// every [`REORDER_EVERY`] steps the reorder of the particle arrays into cell order after the
+    /// binning (sums take neighbours by input index: results do not depend on when it happens).
     pub fn prepare_step(&mut self, t: f64) {
-        self.prepare_with(t, true)
+        self.prepare_with(t, self.step % REORDER_EVERY == 0)
     }
 
     /// The reorder of every per-particle array that lives from step to step (and of the output

@@ -479,8 +479,9 @@ impl GpuSolver {
         }
     }
 
-    /// Milliseconds per pass over one step, from timestamp queries; None where the adapter has
-    /// no timestamps inside passes. Repeated passes (the two evaluations of the symplectic
+    /// Milliseconds per pass over one step (one that begins with the reorder, as the first step
+    /// of a submission does), from timestamp queries; None where the adapter has no timestamps
+    /// inside passes. Repeated passes (the two evaluations of the symplectic
     /// scheme, the scan levels) are summed under their name, in first-seen order.
     pub fn profile_step(&mut self) -> Option<Vec<(&'static str, f64)>> {
         if !self.ctx.device.features().contains(wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES) {
@@ -494,7 +495,7 @@ impl GpuSolver {
         });
         *self.prof.borrow_mut() = Some(Prof { qs, labels: vec![], cap });
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
-        self.encode_step(&mut enc);
+        self.encode_step(&mut enc, true);
         let pr = self.prof.borrow_mut().take().expect("profiler set");
         let n = 2 * pr.labels.len() as u32;
         let resolve = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
@@ -603,9 +604,11 @@ impl GpuSolver {
         }
     }
 
-    /// One time step: the fixed list of passes of the integrator.
-    pub fn encode_step(&self, enc: &mut wgpu::CommandEncoder) {
-        self.encode_prepare(enc, true);
+    /// One time step: the fixed list of passes of the integrator; with `reorder`, the particle
+    /// arrays are first reordered into cell order (the first step of every submission: sums
+    /// take neighbours by input index, so results do not depend on when it happens).
+    pub fn encode_step(&self, enc: &mut wgpu::CommandEncoder, reorder: bool) {
+        self.encode_prepare(enc, reorder);
         let closure = self.closure_passes();
         self.dispatch_names(enc, &closure);
         let update: &[&str] = if self.cp.kind.has_k() { &["turbulence_update"] } else { &[] };
@@ -651,7 +654,7 @@ impl GpuSolver {
             }
             "prepare" => self.encode_prepare(&mut enc, false),
             "reorder" => self.encode_reorder(&mut enc),
-            "step" => self.encode_step(&mut enc),
+            "step" => self.encode_step(&mut enc, true),
             _ => self.dispatch_names(&mut enc, &[name]),
         }
         self.ctx.queue.submit([enc.finish()]);
@@ -660,8 +663,8 @@ impl GpuSolver {
     /// Submit `steps` steps in one submission, then a NaN check; returns the status block.
     pub fn advance_batch(&mut self, steps: u32) -> GpuState {
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
-        for _ in 0..steps {
-            self.encode_step(&mut enc);
+        for k in 0..steps {
+            self.encode_step(&mut enc, k == 0);
         }
         self.dispatch_names(&mut enc, &["nan_check"]);
         self.ctx.queue.submit([enc.finish()]);
@@ -713,8 +716,8 @@ impl GpuSolver {
     pub fn start_towards(&mut self, t_out: f64, steps: u32) {
         self.set_t_out(t_out);
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
-        for _ in 0..steps {
-            self.encode_step(&mut enc);
+        for k in 0..steps {
+            self.encode_step(&mut enc, k == 0);
         }
         self.dispatch_names(&mut enc, &["nan_check"]);
         self.ctx.queue.submit([enc.finish()]);
