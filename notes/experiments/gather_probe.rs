@@ -1,5 +1,6 @@
-// Session 4 (notes/2026-12-12-session-4.md). Not built with the crate: copy it to examples/
-// and run `cargo run --release --example gather_probe`; ONLY=buffer|texture|noload picks one
+// Session 4 (notes/2026-12-12-session-4.md), subgroup variant session 5. Not built with the
+// crate: copy it to examples/ and run `cargo run --release --example gather_probe`;
+// ONLY=buffer|texture|noload|subgroup picks one
 // variant, REACH=1|2 the cell size (R/reach), REPS the timed passes. Instruction counts:
 // LP_NUM_THREADS=0 valgrind --tool=callgrind --smc-check=all on REPS=12 minus REPS=2. The
 // "position first" variant of the notes edited SRC_MAIN's loop (load pv[k].xy, test, then the
@@ -67,13 +68,77 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
 }
 "#;
 
+
+const SRC_SG: &str = r#"
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+
+fn pair(pa: vec4<f32>, pb: vec4<f32>, rb: vec4<f32>, k: u32, a: u32, lo: u32, hi: u32, acc: ptr<function, vec2<f32>>) {
+    if (k < lo || k >= hi || k == a) { return; }
+    let d = pa.xy - pb.xy;
+    let r2 = dot(d, d);
+    if (r2 >= prm.r2) { return; }
+    let q = sqrt(r2);
+    let g = (1.0 - q) * (1.0 - q) * (1.0 - q);
+    (*acc).x += rb.z * g * dot(pa.zw - pb.zw, d);
+    (*acc).y += rb.z / rb.x * g * (pa.w - rb.y);
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(subgroup_size) sgs: u32,
+        @builtin(subgroup_invocation_id) lane: u32) {
+    let a = gid.x;
+    let ac = min(a, prm.n - 1u);
+    let pa = pv[ac];
+    let cx = i32(pa.x / prm.cs);
+    let cy = i32(pa.y / prm.cs);
+    var acc = vec2<f32>(0.0);
+    let cy0 = subgroupBroadcastFirst(cy);
+    let same = subgroupAll(cy == cy0);
+    for (var oy = -RR; oy <= RR; oy++) {
+        let y = cy + oy;
+        if (y < 0 || y >= i32(prm.ncy)) { continue; }
+        let x0 = max(cx - RR, 0);
+        let x1 = min(cx + RR, i32(prm.ncx) - 1);
+        let c0 = u32(y) * prm.ncx + u32(x0);
+        let c1 = u32(y) * prm.ncx + u32(x1) + 1u;
+        let lo = start[c0];
+        let hi = start[c1];
+        if (same && sgs == 8u) {
+            let kmin = subgroupMin(lo);
+            let kmax = subgroupMax(hi);
+            for (var base = kmin; base < kmax; base += 8u) {
+                let kk = min(base + lane, kmax - 1u);
+                let pb = pv[kk];
+                let rb = rpm[kk];
+                pair(pa, subgroupBroadcast(pb, 0u), subgroupBroadcast(rb, 0u), base + 0u, a, lo, hi, &acc);
+                pair(pa, subgroupBroadcast(pb, 1u), subgroupBroadcast(rb, 1u), base + 1u, a, lo, hi, &acc);
+                pair(pa, subgroupBroadcast(pb, 2u), subgroupBroadcast(rb, 2u), base + 2u, a, lo, hi, &acc);
+                pair(pa, subgroupBroadcast(pb, 3u), subgroupBroadcast(rb, 3u), base + 3u, a, lo, hi, &acc);
+                pair(pa, subgroupBroadcast(pb, 4u), subgroupBroadcast(rb, 4u), base + 4u, a, lo, hi, &acc);
+                pair(pa, subgroupBroadcast(pb, 5u), subgroupBroadcast(rb, 5u), base + 5u, a, lo, hi, &acc);
+                pair(pa, subgroupBroadcast(pb, 6u), subgroupBroadcast(rb, 6u), base + 6u, a, lo, hi, &acc);
+                pair(pa, subgroupBroadcast(pb, 7u), subgroupBroadcast(rb, 7u), base + 7u, a, lo, hi, &acc);
+            }
+        } else {
+            for (var k = lo; k < hi; k++) {
+                pair(pa, pv[k], rpm[k], k, a, lo, hi, &acc);
+            }
+        }
+    }
+    if (a < prm.n) {
+        outb[a] = vec4<f32>(acc.x, acc.y, 0.0, 0.0);
+    }
+}
+"#;
+
 fn main() {
     let inst = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
     let adapter = pollster::block_on(inst.request_adapter(&wgpu::RequestAdapterOptions::default())).unwrap();
     println!("{:?}", adapter.get_info().name);
     let (dev, q) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         label: None,
-        required_features: wgpu::Features::empty(),
+        required_features: adapter.features() & wgpu::Features::SUBGROUP,
         required_limits: adapter.limits(),
         experimental_features: wgpu::ExperimentalFeatures::disabled(),
         memory_hints: wgpu::MemoryHints::Performance,
@@ -122,9 +187,9 @@ fn main() {
     let reps = std::env::var("REPS").ok().and_then(|s| s.parse().ok()).unwrap_or(50u32);
     let only = std::env::var("ONLY").unwrap_or_default();
     let mut results = vec![];
-    for (name, body) in [("buffer", SRC_BUF), ("texture", SRC_TEX), ("noload", SRC_NOLOAD)] {
+    for (name, body) in [("buffer", SRC_BUF), ("texture", SRC_TEX), ("noload", SRC_NOLOAD), ("subgroup", "")] {
         if !only.is_empty() && only != name { continue; }
-        let src = format!("{SRC_COMMON}{body}{}", SRC_MAIN.replace("RR", &reach.to_string()));
+        let src = if name == "subgroup" { format!("{SRC_COMMON}{}", SRC_SG.replace("RR", &reach.to_string())) } else { format!("{SRC_COMMON}{body}{}", SRC_MAIN.replace("RR", &reach.to_string())) };
         let m = dev.create_shader_module(wgpu::ShaderModuleDescriptor { label: None, source: wgpu::ShaderSource::Wgsl(src.into()) });
         let pl = dev.create_compute_pipeline(&wgpu::ComputePipelineDescriptor { label: None, layout: None, module: &m, entry_point: Some("main"), compilation_options: Default::default(), cache: None });
         let bgl = pl.get_bind_group_layout(0);
@@ -150,6 +215,17 @@ fn main() {
         run(reps);
         let ms = t0.elapsed().as_secs_f64() * 1e3 / reps as f64;
         results.push((name, ms));
+        {
+            let rb = dev.create_buffer(&wgpu::BufferDescriptor { label: None, size: (n * 16) as u64, usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false });
+            let mut enc = dev.create_command_encoder(&Default::default());
+            enc.copy_buffer_to_buffer(&ob, 0, &rb, 0, (n * 16) as u64);
+            q.submit([enc.finish()]);
+            rb.slice(..).map_async(wgpu::MapMode::Read, |_| {});
+            dev.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+            let v: Vec<f32> = bytemuck::cast_slice(&rb.slice(..).get_mapped_range().unwrap()).to_vec();
+            let sum: f64 = v.iter().map(|x| *x as f64).sum();
+            println!("  checksum {sum:.9e}, first {:?}", &v[..4]);
+        }
         println!("{name}: {n} particles, {ms:.3} ms per pass, {:.3e} particle-passes/s", n as f64 / (ms * 1e-3));
     }
 }
