@@ -404,10 +404,17 @@ fn reorder_into_cell_order_is_exact() {
         assert_eq!(&grid.sorted[..], &gsorted[..n], "CPU cell list");
         // the reordered state is in cell order: binning it again changes nothing
         // (inside a cell by input index, on both paths)
+        let mut slot = vec![0u32; n];
+        id.iter().enumerate().for_each(|(i, &j)| slot[j as usize] = i as u32);
         let mut again = Grid::default();
-        cpu::bin::bin_reordered(&prm, &ps.pos, &ps.kind, &id, &mut again);
+        cpu::bin::bin_reordered(&prm, &ps.pos, &ps.kind, &slot, &mut again);
         assert_eq!(&again.sorted[..binned], &grid.sorted[..binned]);
         assert_eq!(again.cell, grid.cell);
+        // the scatter by input index gives what the sort inside cells by input index gives
+        let mut by_slot = Grid::default();
+        bin(&prm, &ps.pos, &ps.kind, &mut by_slot);
+        cpu::bin::bin_sort_cells(&by_slot.start, &id, &mut by_slot.sorted);
+        assert_eq!(&by_slot.sorted[..binned], &again.sorted[..binned]);
         g.run_pass("bin");
         let gagain: Vec<u32> = g.read_buffer(bind::SORTED);
         assert_eq!(&gagain[..binned], &grid.sorted[..binned], "GPU binning of the reordered state");

@@ -85,14 +85,21 @@ pub fn bin_scan(counts: &[u32], start: &mut Vec<u32>) {
 /// particles outside every cell (ascending here; in no fixed order on the GPU), so that sorted
 /// holds every particle once and the GPU's neighbour passes can run over it in cell order.
 pub fn bin_scatter(cell: &[u32], start: &[u32], sorted: &mut Vec<u32>) {
+    bin_scatter_in_order(cell, start, 0..cell.len() as u32, sorted)
+}
+
+/// The scatter taking the particles in a given order (every slot once): in input-index order,
+/// each cell comes out in the order bin_sort_cells gives, with no sort.
+pub fn bin_scatter_in_order(cell: &[u32], start: &[u32], order: impl Iterator<Item = u32>, sorted: &mut Vec<u32>) {
     let mut cursor: Vec<u32> = start.to_vec();
     let tail = cursor.len() - 1;
     sorted.clear();
     sorted.resize(cell.len(), 0);
-    for (i, &c) in cell.iter().enumerate() {
+    for i in order {
+        let c = cell[i as usize];
         let slot = if c == u32::MAX { tail } else { c as usize };
         let k = &mut cursor[slot];
-        sorted[*k as usize] = i as u32;
+        sorted[*k as usize] = i;
         *k += 1;
     }
 }
@@ -140,9 +147,14 @@ pub fn bin(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], grid: &mut Grid) {
     bin_scatter(&grid.cell, &grid.start, &mut grid.sorted);
 }
 
-/// The binning passes in order, for particles reordered in memory: `id` holds each slot's
-/// input index, the order inside a cell.
-pub fn bin_reordered(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], id: &[u32], grid: &mut Grid) {
-    bin(prm, pos, kind, grid);
-    bin_sort_cells(&grid.start, id, &mut grid.sorted);
+/// The binning passes in order, for particles reordered in memory: `slot` holds the slot of
+/// each input index (the inverse of the reorder's permutation). The scatter takes the particles
+/// by input index, so each cell lists them as bin_sort_cells orders them.
+pub fn bin_reordered(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], slot: &[u32], grid: &mut Grid) {
+    let ncell = (prm.ncell[0] * prm.ncell[1]) as usize;
+    grid.cell.resize(pos.len(), 0);
+    let mut counts = vec![0u32; ncell];
+    bin_count(prm, pos, kind, &mut grid.cell, &mut counts);
+    bin_scan(&counts, &mut grid.start);
+    bin_scatter_in_order(&grid.cell, &grid.start, slot.iter().copied(), &mut grid.sorted);
 }

@@ -53,6 +53,8 @@ pub struct CpuSolver {
     /// The input index of the particle in each slot: the arrays are reordered into cell order
     /// at every step's start (bin_reorder), outputs go back to the input order.
     pub id: Vec<u32>,
+    /// The inverse: the slot of each input index.
+    pub slot: Vec<u32>,
 }
 
 impl CpuSolver {
@@ -90,6 +92,7 @@ impl CpuSolver {
             dturb: vec![[0.0; 2]; n],
             ratio: vec![0.0; n],
             id: (0..n as u32).collect(),
+            slot: (0..n as u32).collect(),
         };
         let (k0, eps0) = if s.cp.kind.has_k() { (s.cp.k0, s.cp.eps0) } else { (0.0, 0.0) };
         s.nu_k.iter_mut().for_each(|t| *t = [0.0, 0.0, k0, eps0]);
@@ -112,7 +115,7 @@ impl CpuSolver {
     /// every [`REORDER_EVERY`] steps the reorder of the particle arrays into cell order after the
     /// binning (sums take neighbours by input index: results do not depend on when it happens).
     pub fn prepare_step(&mut self, t: f64) {
-        self.prepare_with(t, self.step % REORDER_EVERY == 0)
+        self.prepare_with(t, self.step.is_multiple_of(REORDER_EVERY))
     }
 
     /// The reorder of every per-particle array that lives from step to step (and of the output
@@ -132,6 +135,7 @@ impl CpuSolver {
             bin_reorder(&sorted, v, &mut u1);
         }
         bin_reorder(&sorted, &mut self.nu_k, &mut f4);
+        self.id.iter().enumerate().for_each(|(i, &j)| self.slot[j as usize] = i as u32);
         self.grid.sorted = sorted;
         bin_cells(&self.prm, &ps.pos, &ps.kind, &mut self.grid);
     }
@@ -142,7 +146,7 @@ impl CpuSolver {
             let ps = &mut self.ps;
             periodic_wrap(prm, &mut ps.pos);
             self.escaped += flag_out(prm, &ps.pos, &mut ps.kind);
-            bin_reordered(prm, &ps.pos, &ps.kind, &self.id, &mut self.grid);
+            bin_reordered(prm, &ps.pos, &ps.kind, &self.slot, &mut self.grid);
         }
         if reorder {
             self.reorder();
@@ -330,10 +334,7 @@ impl CpuSolver {
     /// The particles and closure fields in the input order (outputs).
     pub fn snapshot(&self) -> (Particles, Vec<(&'static str, Vec<f32>)>) {
         let mut ps = self.ps.clone();
-        let back = |dst: &mut [u32]| self.id.iter().enumerate().for_each(|(i, &j)| dst[j as usize] = i as u32);
-        let mut slot = vec![0u32; self.id.len()];
-        back(&mut slot);
-        let pick = |k: usize| slot[k] as usize;
+        let pick = |k: usize| self.slot[k] as usize;
         let src = &self.ps;
         for k in 0..ps.len() {
             let i = pick(k);
