@@ -51,7 +51,7 @@ pub struct CpuSolver {
     pub dturb: Vec<[f32; 2]>,
     pub ratio: Vec<f32>,
     /// The input index of the particle in each slot: the arrays are reordered into cell order
-    /// at every step's start (bin_reorder), outputs go back to the input order.
+    /// every REORDER_EVERY steps (bin_reorder); outputs go back to the input order.
     pub id: Vec<u32>,
     /// The inverse: the slot of each input index.
     pub slot: Vec<u32>,
@@ -387,7 +387,8 @@ impl CpuSolver {
             + self.ratio.len() * 4;
         per + more
             + closure
-            + 4 * (self.id.len() + self.grid.cell.len() + self.grid.start.len() + self.grid.sorted.len())
+            + 4 * (self.id.len() + self.slot.len())
+            + 4 * (self.grid.cell.len() + self.grid.start.len() + self.grid.sorted.len())
     }
 
     /// Advance to time t exactly (the last step is shortened to land on it).
