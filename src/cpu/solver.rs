@@ -331,28 +331,24 @@ impl CpuSolver {
         dt
     }
 
-    /// The particles and closure fields in the input order (outputs).
+    /// The particles and closure fields in the input order (outputs): the gather of bin_reorder
+    /// through `slot`, the inverse of the reorder's permutation.
     pub fn snapshot(&self) -> (Particles, Vec<(&'static str, Vec<f32>)>) {
         let mut ps = self.ps.clone();
-        let pick = |k: usize| self.slot[k] as usize;
-        let src = &self.ps;
-        for k in 0..ps.len() {
-            let i = pick(k);
-            ps.pos[k] = src.pos[i];
-            ps.vel[k] = src.vel[i];
-            ps.rho[k] = src.rho[i];
-            ps.p[k] = src.p[i];
-            ps.mass[k] = src.mass[i];
-            ps.kind[k] = src.kind[i];
-            ps.body[k] = src.body[i];
-            ps.pos0[k] = src.pos0[i];
-            ps.two_sided[k] = src.two_sided[i];
+        let (mut f2, mut f1, mut u1) = (vec![], vec![], vec![]);
+        for v in [&mut ps.pos, &mut ps.vel, &mut ps.pos0] {
+            bin_reorder(&self.slot, v, &mut f2);
         }
-        let fields = self
-            .closure_fields()
-            .into_iter()
-            .map(|(name, v)| (name, (0..v.len()).map(|k| v[pick(k)]).collect()))
-            .collect();
+        for v in [&mut ps.rho, &mut ps.p, &mut ps.mass] {
+            bin_reorder(&self.slot, v, &mut f1);
+        }
+        for v in [&mut ps.kind, &mut ps.body, &mut ps.two_sided] {
+            bin_reorder(&self.slot, v, &mut u1);
+        }
+        let mut fields = self.closure_fields();
+        for (_, v) in &mut fields {
+            bin_reorder(&self.slot, v, &mut f1);
+        }
         (ps, fields)
     }
 
