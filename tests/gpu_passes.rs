@@ -367,13 +367,9 @@ fn reorder_into_cell_order_is_exact() {
         let mut grid = Grid::default();
         bin(&prm, &ps.pos, &ps.kind, &mut grid);
         let mut id: Vec<u32> = (0..n as u32).collect();
-        let (mut s2, mut s1, mut s4) = (vec![], vec![], vec![]);
-        cpu::bin::bin_reorder(&grid.sorted, &mut ps.pos, &mut s2);
-        cpu::bin::bin_reorder(&grid.sorted, &mut ps.vel, &mut s2);
-        cpu::bin::bin_reorder(&grid.sorted, &mut ps.rho, &mut s1);
-        cpu::bin::bin_reorder(&grid.sorted, &mut ps.kind, &mut id.clone());
+        cpu::bin::bin_reorder_particles(&grid.sorted, &mut ps);
         cpu::bin::bin_reorder(&grid.sorted, &mut id, &mut vec![]);
-        cpu::bin::bin_reorder(&grid.sorted, &mut nu_k, &mut s4);
+        cpu::bin::bin_reorder(&grid.sorted, &mut nu_k, &mut vec![]);
         cpu::bin::bin_cells(&prm, &ps.pos, &ps.kind, &mut grid);
 
         let binned = grid.start[prm.n_cells as usize] as usize;

@@ -128,6 +128,20 @@ pub fn bin_reorder<T: Copy + Send + Sync>(sorted: &[u32], v: &mut [T], scratch: 
     v.copy_from_slice(scratch);
 }
 
+/// bin_reorder of every field of a particle set through `perm` (ps[i] <- ps[perm[i]]).
+pub fn bin_reorder_particles(perm: &[u32], ps: &mut crate::geometry::Particles) {
+    let (mut f2, mut f1, mut u1) = (vec![], vec![], vec![]);
+    for v in [&mut ps.pos, &mut ps.vel, &mut ps.pos0] {
+        bin_reorder(perm, v, &mut f2);
+    }
+    for v in [&mut ps.rho, &mut ps.p, &mut ps.mass] {
+        bin_reorder(perm, v, &mut f1);
+    }
+    for v in [&mut ps.kind, &mut ps.body, &mut ps.two_sided] {
+        bin_reorder(perm, v, &mut u1);
+    }
+}
+
 /// bin_cells (bin_count with CELLS_ONLY): after bin_reorder the cell of every particle and the
 /// identity cell list; `start` is unchanged by the reorder.
 pub fn bin_cells(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], grid: &mut Grid) {

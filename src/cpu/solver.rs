@@ -1,6 +1,6 @@
 //! The CPU reference solver: runs the passes of one step in the order the GPU schedule will.
 
-use super::bin::{bin_cells, bin_reorder, bin_reordered};
+use super::bin::{bin_cells, bin_reorder, bin_reorder_particles, bin_reordered};
 use super::closure::{closure, ClosureParams};
 use super::density_rate::density_rate;
 use super::dt_reduce::dt_step;
@@ -123,21 +123,16 @@ impl CpuSolver {
     /// cell list after it: bin_reorder and bin_cells.
     pub fn reorder(&mut self) {
         let sorted = std::mem::take(&mut self.grid.sorted);
-        let ps = &mut self.ps;
-        let (mut f2, mut f1, mut u1, mut f4) = (vec![], vec![], vec![], vec![]);
-        for v in [&mut ps.pos, &mut ps.vel, &mut ps.pos0] {
-            bin_reorder(&sorted, v, &mut f2);
-        }
-        for v in [&mut ps.rho, &mut ps.p, &mut ps.mass, &mut self.production, &mut self.ratio] {
+        bin_reorder_particles(&sorted, &mut self.ps);
+        let (mut f1, mut u1, mut f4) = (vec![], vec![], vec![]);
+        for v in [&mut self.production, &mut self.ratio] {
             bin_reorder(&sorted, v, &mut f1);
         }
-        for v in [&mut ps.kind, &mut ps.body, &mut ps.two_sided, &mut self.id] {
-            bin_reorder(&sorted, v, &mut u1);
-        }
+        bin_reorder(&sorted, &mut self.id, &mut u1);
         bin_reorder(&sorted, &mut self.nu_k, &mut f4);
         self.id.iter().enumerate().for_each(|(i, &j)| self.slot[j as usize] = i as u32);
         self.grid.sorted = sorted;
-        bin_cells(&self.prm, &ps.pos, &ps.kind, &mut self.grid);
+        bin_cells(&self.prm, &self.ps.pos, &self.ps.kind, &mut self.grid);
     }
 
     fn prepare_with(&mut self, t: f64, reorder: bool) {
@@ -335,16 +330,8 @@ impl CpuSolver {
     /// through `slot`, the inverse of the reorder's permutation.
     pub fn snapshot(&self) -> (Particles, Vec<(&'static str, Vec<f32>)>) {
         let mut ps = self.ps.clone();
-        let (mut f2, mut f1, mut u1) = (vec![], vec![], vec![]);
-        for v in [&mut ps.pos, &mut ps.vel, &mut ps.pos0] {
-            bin_reorder(&self.slot, v, &mut f2);
-        }
-        for v in [&mut ps.rho, &mut ps.p, &mut ps.mass] {
-            bin_reorder(&self.slot, v, &mut f1);
-        }
-        for v in [&mut ps.kind, &mut ps.body, &mut ps.two_sided] {
-            bin_reorder(&self.slot, v, &mut u1);
-        }
+        bin_reorder_particles(&self.slot, &mut ps);
+        let mut f1 = vec![];
         let mut fields = self.closure_fields();
         for (_, v) in &mut fields {
             bin_reorder(&self.slot, v, &mut f1);
