@@ -28,6 +28,10 @@ pub struct BenchRow {
     pub passes: Vec<(String, f64)>,
 }
 
+/// Profiled steps (timestamps around every pass) after the timed ones; each pass reports its
+/// median over them.
+pub const PROFILE_STEPS: usize = 9;
+
 /// Warm up, then time `steps` steps. Output times do not apply: the run is not capped.
 pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<BenchRow, RunError> {
     let mut engine = Engine::new(case, backend)?;
@@ -54,7 +58,19 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
                 left -= k;
             }
             let ms = t0.elapsed().as_secs_f64() * 1e3 / steps as f64;
-            let passes = g.profile_step().unwrap_or_default().into_iter().map(|(n, t)| (n.to_string(), t)).collect();
+            // one profiled step is as noisy as the machine: the median of PROFILE_STEPS per pass
+            let profiles: Vec<_> = (0..PROFILE_STEPS).map_while(|_| g.profile_step()).collect();
+            let passes = match profiles.first() {
+                Some(first) => first
+                    .iter()
+                    .map(|(name, _)| {
+                        let ms: Vec<f64> =
+                            profiles.iter().map(|p| p.iter().filter(|q| q.0 == *name).map(|q| q.1).sum()).collect();
+                        (name.to_string(), median(&ms))
+                    })
+                    .collect(),
+                None => vec![],
+            };
             (ms, g.bytes_per_particle(), passes)
         }
     };
@@ -170,7 +186,8 @@ pub fn table(rows: &[BenchRow]) -> String {
         );
         if !r.passes.is_empty() {
             let total: f64 = r.passes.iter().map(|p| p.1).sum();
-            let _ = writeln!(o, "  ms per pass (timestamps, one step; sum {total:.3} ms):");
+            let _ =
+                writeln!(o, "  ms per pass (timestamps, median of {PROFILE_STEPS} profiled steps; sum {total:.3} ms):");
             for (name, ms) in &r.passes {
                 let _ = writeln!(o, "    {name:<26} {ms:>9.3}");
             }
