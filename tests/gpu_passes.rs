@@ -176,6 +176,14 @@ fn neighbour_passes(src: &str, seed: u64) {
     );
     let ad: Vec<[f32; 4]> = g.read_buffer(bind::AD);
     assert_close("density rate", &col(&ad, 2, n), &drho, 1e-5);
+    // the form with loads shared across a subgroup: the same sums in the same order
+    if g.ctx.shared_neighbour_loads() {
+        g.write_buffer(bind::AD, &vec![[f32::NAN; 4]; n]);
+        g.run_pass("density_rate_subgroup");
+        let sub: Vec<[f32; 4]> = g.read_buffer(bind::AD);
+        assert_eq!(col(&sub, 2, n), col(&ad, 2, n), "density_rate_subgroup against density_rate");
+        g.write_buffer(bind::AD, &ad);
+    }
     assert_close("acceleration x", &col(&ad, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>(), 1e-5);
     assert_close("acceleration y", &col(&ad, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>(), 1e-5);
     // the fused pipeline of the predictor-corrector step gives both from one neighbour loop

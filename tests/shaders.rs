@@ -2,7 +2,7 @@
 //! buffers, and has a CPU twin of the same name in src/cpu/.
 
 mod common;
-use remous::gpu::shaders::{bindings, source, SHADERS};
+use remous::gpu::shaders::{bindings, source, SHADERS, SUBGROUP_SHADERS};
 
 #[test]
 fn every_shader_parses_and_validates() {
@@ -10,8 +10,14 @@ fn every_shader_parses_and_validates() {
         let src = source(name).unwrap();
         let module =
             naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&src)));
-        let mut v =
-            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty());
+        // the subgroup shaders need the SUBGROUP feature (built only where the adapter has it)
+        let sub = SUBGROUP_SHADERS.contains(name);
+        let caps = if sub { naga::valid::Capabilities::SUBGROUP } else { naga::valid::Capabilities::empty() };
+        let mut v = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), caps);
+        if sub {
+            v.subgroup_stages(naga::valid::ShaderStages::COMPUTE)
+                .subgroup_operations(naga::valid::SubgroupOperationSet::all());
+        }
         v.validate(&module).unwrap_or_else(|e| panic!("{name}: {e:?}"));
         let entries: Vec<_> = module.entry_points.iter().map(|e| e.name.clone()).collect();
         assert_eq!(entries, vec!["main".to_string()], "{name}: one compute entry point named main");

@@ -120,7 +120,8 @@ impl GpuContext {
                 have: limits.max_storage_buffers_per_shader_stage,
             });
         }
-        let want = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES;
+        let want =
+            wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES | wgpu::Features::SUBGROUP;
         let features = adapter.features() & want;
         let desc = wgpu::DeviceDescriptor {
             label: Some("remous"),
@@ -133,6 +134,21 @@ impl GpuContext {
         let (device, queue) = pollster::block_on(adapter.request_device(&desc))
             .map_err(|e| GpuError::Device { adapter: describe(&info), message: e.to_string() })?;
         Ok(GpuContext { device, queue, timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY), info, limits })
+    }
+
+    /// Subgroup operations (the SUBGROUP feature: lavapipe has it, GL llvmpipe not).
+    pub fn subgroups(&self) -> bool {
+        self.device.features().contains(wgpu::Features::SUBGROUP)
+    }
+
+    /// Whether the neighbour passes that have a form with loads shared across a subgroup
+    /// (gpu::shaders::SUBGROUP_SHADERS) use it: on a CPU adapter with subgroups, where it was
+    /// measured faster (lavapipe), unless REMOUS_NO_SUBGROUP is set (for comparisons). On a GPU
+    /// the plain passes serve.
+    pub fn shared_neighbour_loads(&self) -> bool {
+        self.subgroups()
+            && self.info.device_type == wgpu::DeviceType::Cpu
+            && std::env::var_os("REMOUS_NO_SUBGROUP").is_none()
     }
 
     pub fn adapter_name(&self) -> String {

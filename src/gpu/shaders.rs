@@ -14,6 +14,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("bin_reorder", include_str!("../../shaders/bin_reorder.wgsl")),
     ("wall_extrapolation", include_str!("../../shaders/wall_extrapolation.wgsl")),
     ("density_rate", include_str!("../../shaders/density_rate.wgsl")),
+    ("density_rate_subgroup", include_str!("../../shaders/density_rate_subgroup.wgsl")),
     ("forces", include_str!("../../shaders/forces.wgsl")),
     ("dt_reduce", include_str!("../../shaders/dt_reduce.wgsl")),
     ("dt_final", include_str!("../../shaders/dt_final.wgsl")),
@@ -33,6 +34,10 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("wall_turbulence", include_str!("../../shaders/wall_turbulence.wgsl")),
     ("turbulence_update", include_str!("../../shaders/turbulence_update.wgsl")),
 ];
+
+/// Shaders that use subgroup operations: built only on adapters with the SUBGROUP feature,
+/// where they replace the pass of the same name without the suffix.
+pub const SUBGROUP_SHADERS: &[&str] = &["density_rate_subgroup"];
 
 /// A pipeline made from a shader of SHADERS with pipeline-overridable constants set:
 /// (pipeline name, shader name, constants).

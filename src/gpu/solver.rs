@@ -281,7 +281,11 @@ impl GpuSolver {
         // pipelines
         let mut pipelines = vec![];
         let plain = shaders::SHADERS.iter().map(|s| (s.0, s.0, &[][..]));
+        let subgroups = ctx.shared_neighbour_loads();
         for (name, shader, constants) in plain.chain(shaders::VARIANTS.iter().copied()) {
+            if shaders::SUBGROUP_SHADERS.contains(&shader) && !subgroups {
+                continue;
+            }
             let src = shaders::source(shader).expect("listed shader");
             let module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(name),
@@ -377,7 +381,9 @@ impl GpuSolver {
             ("wall_turbulence", Size::Particles),
             ("turbulence_update", Size::Particles),
         ];
-        for (name, size) in sizes {
+        let subgroup_passes = shaders::SUBGROUP_SHADERS.iter().map(|&s| (s, Size::Particles));
+        let subgroup_passes = subgroup_passes.filter(|_| self.ctx.shared_neighbour_loads());
+        for (name, size) in sizes.into_iter().chain(subgroup_passes) {
             let bg = self.bind_group(name, &[]);
             let p = Pass { name, pipeline: self.pipeline_index(name), bind_group: bg, size };
             self.passes.insert(name.to_string(), p);
@@ -592,6 +598,16 @@ impl GpuSolver {
         v
     }
 
+    /// density_rate, or on a CPU adapter with subgroups its form with shared neighbour loads
+    /// (the same sums in the same order).
+    pub fn density_rate_pass(&self) -> &'static str {
+        if self.ctx.shared_neighbour_loads() {
+            "density_rate_subgroup"
+        } else {
+            "density_rate"
+        }
+    }
+
     /// The forces pipeline of an evaluation: with the continuity equation (the
     /// predictor-corrector step) and, at the step's first evaluation with a k-model, the
     /// diffusion of k and eps.
@@ -620,7 +636,7 @@ impl GpuSolver {
                     enc,
                     &[
                         "integrate_euler_velocity",
-                        "density_rate",
+                        self.density_rate_pass(),
                         "integrate_euler_position",
                         "time_advance",
                         "gate_motion",

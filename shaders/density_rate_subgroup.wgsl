@@ -1,0 +1,139 @@
+// density_rate for CPU adapters (lavapipe): the same sums in the same order, with the
+// neighbour loads shared by a subgroup. Invocations run in cell order, so the 8 lanes of a
+// SIMD batch mostly take particles of one row of cells, whose neighbour cells in each row form
+// one run of the cell list. The lanes then walk the union of their runs in batches of 8: lane j
+// loads the candidate base + j (one gather for 8 candidates instead of one per candidate and
+// lane), and every lane takes the 8 candidates in turn by subgroupBroadcast, keeping those of its
+// own run. Where the lanes span two rows of cells, a periodic seam, or a subgroup is not 8 wide
+// (GPUs), each lane loops over its own runs as density_rate does. Needs the SUBGROUP feature.
+// Twin: src/cpu/density_rate.rs density_rate_subgroup (= density_rate)
+#include "common/params.wgsl"
+#include "common/kernel.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+// uw.z: hydrostatic density of fluid particles (wall_extrapolation)
+@group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
+@group(0) @binding(11) var<storage, read> start: array<u32>;
+@group(0) @binding(13) var<storage, read> sorted: array<u32>;
+
+struct Own {
+    a: u32,
+    pa: vec4<f32>,
+    ra: f32,
+    rha: f32,
+}
+
+// the pair (a, b) of density_rate's loop body; acc = (velocity term, diffusion term)
+fn pair(o: Own, b: u32, pb: vec4<f32>, rb4: vec4<f32>, rhb: f32, acc: ptr<function, vec2<f32>>) {
+    if (b == o.a) {
+        return;
+    }
+    let d = separation(prm, o.pa.xy, pb.xy);
+    let r2 = dot(d, d);
+    if (r2 >= prm.radius * prm.radius) {
+        return;
+    }
+    let gf = kernel_grad_factor(prm, sqrt(r2));
+    let gx = gf * d.x;
+    let gy = gf * d.y;
+    (*acc).x += rb4.z * ((o.pa.z - pb.z) * gx + (o.pa.w - pb.w) * gy);
+    if (prm.diffusion != 0u && kind_of(rb4.w) == FLUID) {
+        let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
+        var drab = o.ra - rb4.x;
+        if (prm.diffusion == 2u) {
+            drab -= o.rha - rhb;
+        }
+        (*acc).y += rb4.z / rb4.x * drab * fab;
+    }
+}
+
+fn rh_of(b: u32) -> f32 {
+    if (prm.diffusion == 2u) {
+        return uw[b].z;
+    }
+    return 0.0;
+}
+
+// candidate j of a batch, from the lane that loaded it; kept when k is in the lane's run
+fn take(o: Own, on: bool, k: u32, lo: u32, hi: u32, b: u32, pb: vec4<f32>, rb: vec4<f32>, rh: f32,
+          acc: ptr<function, vec2<f32>>) {
+    if (on && k >= lo && k < hi) {
+        pair(o, b, pb, rb, rh, acc);
+    }
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32, @builtin(subgroup_size) sgs: u32,
+        @builtin(subgroup_invocation_id) lane: u32) {
+    // no early return: every lane takes part in the subgroup operations
+    let i = flat_index(wg, nwg, lid, 128u);
+    let a = select(prm.n_particles - 1u, sorted[min(i, prm.n_particles - 1u)], i < prm.n_particles);
+    let ra4 = rpm[a];
+    let o = Own(a, pv[a], ra4.x, uw[a].z);
+    var c = cell_of(prm, o.pa.xy);
+    let on = i < prm.n_particles && kind_of(ra4.w) == FLUID && c != NONE;
+    if (!on) {
+        c = 0u;
+    }
+    let cy = select(0xffffffffu, c / prm.ncell.x, on);
+    let cy_lo = subgroupMin(cy);
+    let cy_hi = subgroupMax(select(0u, cy, on));
+    // one row of cells for every active lane, and no lane's runs wrap a seam
+    var wraps = false;
+    if (on && prm.periodic != 0u) {
+        let cx = i32(c % prm.ncell.x);
+        wraps = cx < i32(prm.reach) || cx + i32(prm.reach) >= i32(prm.ncell.x);
+    }
+    let batched = sgs == 8u && cy_lo == cy_hi && !subgroupAny(wraps);
+    var acc = vec2<f32>(0.0);
+    for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
+        let runs = row_runs(prm, c, oy);
+        if (batched) {
+            let lo = start[runs[0].x];
+            let hi = start[runs[0].y];
+            let kmin = subgroupMin(select(0xffffffffu, lo, on && hi > lo));
+            let kmax = subgroupMax(select(0u, hi, on && hi > lo));
+            for (var base = kmin; base < kmax; base = base + 8u) {
+                let b = sorted[min(base + lane, kmax - 1u)];
+                let pb = pv[b];
+                let rb = rpm[b];
+                let rh = rh_of(b);
+                take(o, on, base, lo, hi, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
+                       subgroupBroadcast(rb, 0u), subgroupBroadcast(rh, 0u), &acc);
+                take(o, on, base + 1u, lo, hi, subgroupBroadcast(b, 1u), subgroupBroadcast(pb, 1u),
+                       subgroupBroadcast(rb, 1u), subgroupBroadcast(rh, 1u), &acc);
+                take(o, on, base + 2u, lo, hi, subgroupBroadcast(b, 2u), subgroupBroadcast(pb, 2u),
+                       subgroupBroadcast(rb, 2u), subgroupBroadcast(rh, 2u), &acc);
+                take(o, on, base + 3u, lo, hi, subgroupBroadcast(b, 3u), subgroupBroadcast(pb, 3u),
+                       subgroupBroadcast(rb, 3u), subgroupBroadcast(rh, 3u), &acc);
+                take(o, on, base + 4u, lo, hi, subgroupBroadcast(b, 4u), subgroupBroadcast(pb, 4u),
+                       subgroupBroadcast(rb, 4u), subgroupBroadcast(rh, 4u), &acc);
+                take(o, on, base + 5u, lo, hi, subgroupBroadcast(b, 5u), subgroupBroadcast(pb, 5u),
+                       subgroupBroadcast(rb, 5u), subgroupBroadcast(rh, 5u), &acc);
+                take(o, on, base + 6u, lo, hi, subgroupBroadcast(b, 6u), subgroupBroadcast(pb, 6u),
+                       subgroupBroadcast(rb, 6u), subgroupBroadcast(rh, 6u), &acc);
+                take(o, on, base + 7u, lo, hi, subgroupBroadcast(b, 7u), subgroupBroadcast(pb, 7u),
+                       subgroupBroadcast(rb, 7u), subgroupBroadcast(rh, 7u), &acc);
+            }
+        } else if (on) {
+            for (var g = 0; g < 2; g = g + 1) {
+                let kend = start[runs[g].y];
+                for (var k = start[runs[g].x]; k < kend; k = k + 1u) {
+                    let b = sorted[k];
+                    pair(o, b, pv[b], rpm[b], rh_of(b), &acc);
+                }
+            }
+        }
+    }
+    if (i < prm.n_particles) {
+        if (on) {
+            ad[a].z = acc.x + prm.diff_coef * 2.0 * acc.y;
+        } else {
+            ad[a].z = 0.0;
+        }
+    }
+}
