@@ -62,9 +62,11 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     var mk_a = 0.0;
     var me_a = 0.0;
     if (WITH_TURB_DIFFUSION) {
-        mk_a = ra4.x * (prm.nu0 + ta.x / cp.sigma_k);
-        me_a = ra4.x * (prm.nu0 + ta.x / cp.sigma_eps);
+        mk_a = ra4.x * (prm.nu0 + ta.x * cp.inv_sigma_k);
+        me_a = ra4.x * (prm.nu0 + ta.x * cp.inv_sigma_eps);
     }
+    // k_a / rho_a of the (2/3) rho k term
+    let ka = ta.z / ra4.x;
     var dk = 0.0;
     var de = 0.0;
     var tx = 0.0;
@@ -133,7 +135,8 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     if (kind_of(rb4.w) == WALL) {
                         ub = uw[b].xy;
                     }
-                    if (two_sided_of(rb4.w) && d.x > 0.0) {
+                    let right_side = two_sided_of(rb4.w) && d.x > 0.0;
+                    if (right_side) {
                         let r = uw[prm.n_particles + b];
                         pb = r.x;
                         rb = r.y;
@@ -159,13 +162,17 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     }
                     if (turb) {
                         let tb = nu_k[b];
-                        if (WITH_TURB_DIFFUSION) {
-                            let fd = gf * (d.x * d.x + d.y * d.y) / (r2 + prm.eta2);
-                            let cd = rb4.z / (ra * rb4.x) * fd;
-                            dk += cd * (mk_a + rb4.x * (prm.nu0 + tb.x / cp.sigma_k)) * (ta.z - tb.z);
-                            de += cd * (me_a + rb4.x * (prm.nu0 + tb.x / cp.sigma_eps)) * (ta.w - tb.w);
+                        // m_b F_ab / (rho_a rho_b): b's own density (diffusion, also right of a
+                        // gate), the right side's for the eddy terms
+                        let c_own = rb4.z / (ra * rb4.x) * fab;
+                        var cc = c_own;
+                        if (right_side) {
+                            cc = rb4.z / (ra * rb) * fab;
                         }
-                        let cc = rb4.z / (ra * rb) * fab;
+                        if (WITH_TURB_DIFFUSION) {
+                            dk += c_own * (mk_a + rb4.x * (prm.nu0 + tb.x * cp.inv_sigma_k)) * (ta.z - tb.z);
+                            de += c_own * (me_a + rb4.x * (prm.nu0 + tb.x * cp.inv_sigma_eps)) * (ta.w - tb.w);
+                        }
                         let iso = cc * (ra * ta.x + rb * tb.x);
                         let anti = cc * (ra * ta.y + rb * tb.y);
                         var fx = iso * ux + anti * uy;
@@ -176,7 +183,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                             fy = 0.0;
                         }
                         if (k_term) {
-                            let kt = rb4.z * (2.0 / 3.0) * (ta.z / ra + tb.z / rb);
+                            let kt = rb4.z * (2.0 / 3.0) * (ka + tb.z / rb);
                             fx -= kt * gx;
                             fy -= kt * gy;
                         }

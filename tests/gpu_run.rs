@@ -15,7 +15,7 @@ fn janosi_d38_gpu_follows_the_cpu_path() {
     if !gpu_available() {
         return;
     }
-    compare_paths(Overrides { dr_m: Some(0.005), ..Default::default() }, 1.0);
+    compare_paths(Overrides { dr_m: Some(0.005), ..Default::default() }, 1.0, 0.01);
 }
 
 /// The same with the non-linear closure (k, eps, the tensor eddy viscosity, the wall function),
@@ -23,7 +23,16 @@ fn janosi_d38_gpu_follows_the_cpu_path() {
 /// crossing the 1 cm threshold moves it by a spacing or more, and after 0.1 s the two paths'
 /// rounding differences (1e-7 per pass) decide such crossings (measured: 1.5 cm apart at 0.2 s
 /// while the energies agreed to 0.1 %). So the fronts are held to one dr at 0.1 s and to three
-/// dr after; the energies to 1 % throughout, as in the laminar test.
+/// dr after.
+///
+/// The energies are held to 1 % at 0.1 and 0.2 s (measured: 0.02 %), and to 3 % at 0.3 s, after
+/// the jet has plunged. Widened from 1 % in the sixth session, because this case's kinetic
+/// energy at 0.3 s moves by more than 1 % with nothing but the time steps that output times
+/// clip. Measured on the CPU path (`remous run --dr 0.008 --closure nonlinear --t-end 0.3` with
+/// `times_s` of the case edited): 9.46 to 9.93 J/m over five output schedules. For the same
+/// schedule, the GPU path (lavapipe, Mesa 25.0.7) was 1.8 % above to 0.55 % below the CPU path.
+/// At 0.3 s this test therefore catches gross errors only, and the twin tests of every pass
+/// catch the small ones.
 #[test]
 fn janosi_d38_nonlinear_closure_gpu_follows_the_cpu_path() {
     if !gpu_available() {
@@ -32,11 +41,13 @@ fn janosi_d38_nonlinear_closure_gpu_follows_the_cpu_path() {
     compare_paths(
         Overrides { dr_m: Some(0.008), closure: Some(remous::case::ClosureKind::Nonlinear), ..Default::default() },
         3.0,
+        0.03,
     );
 }
 
-/// Fronts within one dr at 0.1 s and `late_fronts` dr after; energies within 1 %.
-fn compare_paths(ov: Overrides, late_fronts: f64) {
+/// Fronts within one dr at 0.1 s and `late_fronts` dr after; energies within 1 % up to 0.2 s
+/// and within `late_energy` (relative) at 0.3 s.
+fn compare_paths(ov: Overrides, late_fronts: f64, late_energy: f64) {
     let case = common::load("janosi_d38", ov);
     let dr = case.numerics.dr_m;
     let mut runs = vec![];
@@ -65,8 +76,17 @@ fn compare_paths(ov: Overrides, late_fronts: f64) {
         assert!((c.0 - g.0).abs() < 1e-6, "times {} {}", c.0, g.0);
         let tol = if c.0 < 0.15 { dr } else { late_fronts * dr };
         assert!((c.1 - g.1).abs() <= tol, "front differs by more than {tol} m at t = {}", c.0);
-        assert!((c.2 - g.2).abs() <= 0.01 * c.2, "kinetic energy differs by more than 1 % at t = {}", c.0);
-        assert!((c.3 - g.3).abs() <= 0.01 * c.3, "potential energy differs by more than 1 % at t = {}", c.0);
+        let etol = if c.0 < 0.25 { 0.01 } else { late_energy };
+        assert!(
+            (c.2 - g.2).abs() <= etol * c.2,
+            "kinetic energy differs by more than {etol} (relative) at t = {}",
+            c.0
+        );
+        assert!(
+            (c.3 - g.3).abs() <= etol * c.3,
+            "potential energy differs by more than {etol} (relative) at t = {}",
+            c.0
+        );
         assert!((c.4 - g.4).abs() <= 1e-6 * c.4, "mass");
     }
 }

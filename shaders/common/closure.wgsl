@@ -20,6 +20,11 @@ struct ClosureP {
     // 0 smooth, 1 rough, 2 none
     wall_function: u32,
     k_s: f32,
+    // 1 / sigma_k and 1 / sigma_eps, taken once on the host (both paths multiply by them)
+    inv_sigma_k: f32,
+    inv_sigma_eps: f32,
+    pad0: u32,
+    pad1: u32,
 }
 
 const EPS_FLOOR: f32 = 1e-10;

@@ -27,6 +27,11 @@ pub struct GpuClosure {
     /// 0 smooth, 1 rough, 2 none
     pub wall_function: u32,
     pub k_s: f32,
+    /// 1 / sigma_k and 1 / sigma_eps in f32, taken once on the host, so that both paths'
+    /// per-pair diffusivities multiply by the same numbers
+    pub inv_sigma_k: f32,
+    pub inv_sigma_eps: f32,
+    pub pad: [u32; 2],
 }
 
 /// A closure with its constants, in f32.
@@ -101,7 +106,20 @@ impl ClosureParams {
                 WallFunction::None => 2,
             },
             k_s: self.k_s,
+            inv_sigma_k: self.inv_sigma_k(),
+            inv_sigma_eps: self.inv_sigma_eps(),
+            pad: [0; 2],
         }
+    }
+
+    /// 1 / sigma_k (f32), the factor of nu_T in mu_k (GpuClosure::inv_sigma_k).
+    pub fn inv_sigma_k(&self) -> f32 {
+        1.0 / self.sigma_k
+    }
+
+    /// 1 / sigma_eps (f32), the factor of nu_T in mu_eps.
+    pub fn inv_sigma_eps(&self) -> f32 {
+        1.0 / self.sigma_eps
     }
 
     /// The smallest of sigma_k, sigma_eps and 1: the k and eps diffusivities are at most

@@ -51,7 +51,9 @@ pub struct Continuity<'a> {
 /// The diffusion of k and eps (k-models), summed in the forces loop over the fluid and wall
 /// neighbours with the closure state of `Turbulence`:
 /// D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
-/// D_eps likewise with sigma_eps (rho_b a wall's own, also right of a gate).
+/// D_eps likewise with sigma_eps (rho_b a wall's own, also right of a gate). F_ab is the
+/// viscous terms' r_ab . grad_a w_ab / (r_ab^2 + eta^2), and 1/sigma the f32 reciprocal
+/// that the shaders get (GpuClosure::inv_sigma_k).
 pub struct Diffusion<'a> {
     pub cp: &'a ClosureParams,
     /// out: (D_k, D_eps), 0 for non-fluid particles
@@ -124,8 +126,10 @@ pub fn forces(
         // k and eps diffusion: mu_k and mu_eps of a, the sums
         let (mut dk, mut de) = (0f32, 0f32);
         let (mk_a, me_a) = dcp.map_or((0.0, 0.0), |cp| {
-            (rho[a] * (prm.nu0 + ta[0] / cp.sigma_k), rho[a] * (prm.nu0 + ta[0] / cp.sigma_eps))
+            (rho[a] * (prm.nu0 + ta[0] * cp.inv_sigma_k()), rho[a] * (prm.nu0 + ta[0] * cp.inv_sigma_eps()))
         });
+        // k_a / rho_a of the (2/3) rho k term
+        let ka = ta[2] / rho[a];
         let k_term = turb.is_some_and(|t| t.k_term);
         let (mut tx, mut ty, mut px, mut py) = (0f32, 0f32, 0f32, 0f32);
         let (ua, ra) = (uw[a], rho[a]);
@@ -154,7 +158,8 @@ pub fn forces(
                     d += mass[b] / rho[b] * drab * fab;
                 }
             }
-            let (pb, rb, ub) = if two_sided[b] != 0 && dx > 0.0 {
+            let right_side = two_sided[b] != 0 && dx > 0.0;
+            let (pb, rb, ub) = if right_side {
                 let r = right[b];
                 (r[0], r[1], [r[2], r[3]])
             } else {
@@ -182,14 +187,15 @@ pub fn forces(
             }
             if let Some(t) = turb {
                 let tb = t.nu_k[b];
+                // m_b F_ab / (rho_a rho_b) with b's own density (diffusion: also right of a
+                // gate), and with the right side's density for the eddy terms
+                let c_own = mass[b] / (ra * rho[b]) * fab;
+                let c = if right_side { mass[b] / (ra * rb) * fab } else { c_own };
                 if let Some(cp) = dcp {
-                    // a wall's own density, also right of a gate
-                    let fd = gf * (dx * dx + dy * dy) / (r2 + prm.eta2);
-                    let c = mass[b] / (rho[a] * rho[b]) * fd;
-                    dk += c * (mk_a + rho[b] * (prm.nu0 + tb[0] / cp.sigma_k)) * (ta[2] - tb[2]);
-                    de += c * (me_a + rho[b] * (prm.nu0 + tb[0] / cp.sigma_eps)) * (ta[3] - tb[3]);
+                    let (sk, se) = (cp.inv_sigma_k(), cp.inv_sigma_eps());
+                    dk += c_own * (mk_a + rho[b] * (prm.nu0 + tb[0] * sk)) * (ta[2] - tb[2]);
+                    de += c_own * (me_a + rho[b] * (prm.nu0 + tb[0] * se)) * (ta[3] - tb[3]);
                 }
-                let c = mass[b] / (ra * rb) * fab;
                 let iso = c * (ra * ta[0] + rb * tb[0]);
                 let anti = c * (ra * ta[1] + rb * tb[1]);
                 // eddy-viscous force, J u = (u_y, -u_x)
@@ -201,7 +207,7 @@ pub fn forces(
                     fy = 0.0;
                 }
                 if k_term {
-                    let kt = mass[b] * (2.0 / 3.0) * (ta[2] / ra + tb[2] / rb);
+                    let kt = mass[b] * (2.0 / 3.0) * (ka + tb[2] / rb);
                     fx -= kt * gx;
                     fy -= kt * gy;
                 }
