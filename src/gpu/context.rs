@@ -76,7 +76,13 @@ pub fn is_software(info: &wgpu::AdapterInfo) -> bool {
 }
 
 pub fn describe(info: &wgpu::AdapterInfo) -> String {
-    format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+    // the driver's own version (lavapipe: the Mesa release), where the backend reports one
+    let driver = info.driver_info.trim();
+    if driver.is_empty() {
+        format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+    } else {
+        format!("{} ({:?}, {:?}; {driver})", info.name, info.backend, info.device_type)
+    }
 }
 
 /// The `remous info` report: every adapter with the limits that matter, and which one a run uses.
