@@ -1,6 +1,7 @@
 // Session 4 (notes/2026-12-12-session-4.md), subgroup variant session 5. Not built with the
 // crate: copy it to examples/ and run `cargo run --release --example gather_probe`;
-// ONLY=buffer|texture|noload|subgroup picks one
+// ONLY=buffer|texture|noload|subgroup|block picks one (block, session 6: workgroups of 8
+// consecutive particles walking the union of their cells with workgroup-uniform loads)
 // variant, REACH=1|2 the cell size (R/reach), REPS the timed passes. Instruction counts:
 // LP_NUM_THREADS=0 valgrind --tool=callgrind --smc-check=all on REPS=12 minus REPS=2. The
 // "position first" variant of the notes edited SRC_MAIN's loop (load pv[k].xy, test, then the
@@ -132,6 +133,78 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(subgroup_size) s
 }
 "#;
 
+const SRC_BLK: &str = r#"
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+
+@compute @workgroup_size(8)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
+    let first = wg.x * 8u;
+    let last = min(first + 7u, prm.n - 1u);
+    let a = first + lid;
+    let ac = min(a, prm.n - 1u);
+    let pa = pv[ac];
+    let pf = pv[first];
+    let pl = pv[last];
+    let cx0 = i32(pf.x / prm.cs);
+    let cy0 = i32(pf.y / prm.cs);
+    let cx1 = i32(pl.x / prm.cs);
+    let cy1 = i32(pl.y / prm.cs);
+    var s = 0.0;
+    var t = 0.0;
+    if (cy0 == cy1) {
+        for (var oy = -RR; oy <= RR; oy++) {
+            let y = cy0 + oy;
+            if (y < 0 || y >= i32(prm.ncy)) { continue; }
+            let x0 = max(cx0 - RR, 0);
+            let x1 = min(cx1 + RR, i32(prm.ncx) - 1);
+            let c0 = u32(y) * prm.ncx + u32(x0);
+            let c1 = u32(y) * prm.ncx + u32(x1) + 1u;
+            let kend = start[c1];
+            for (var k = start[c0]; k < kend; k++) {
+                let pb = pv[k];
+                let rb = rpm[k];
+                let d = pa.xy - pb.xy;
+                let r2 = dot(d, d);
+                if (k != a && r2 < prm.r2) {
+                    let q = sqrt(r2);
+                    let g = (1.0 - q) * (1.0 - q) * (1.0 - q);
+                    s += rb.z * g * dot(pa.zw - pb.zw, d);
+                    t += rb.z / rb.x * g * (pa.w - rb.y);
+                }
+            }
+        }
+    } else {
+        let cx = i32(pa.x / prm.cs);
+        let cy = i32(pa.y / prm.cs);
+        for (var oy = -RR; oy <= RR; oy++) {
+            let y = cy + oy;
+            if (y < 0 || y >= i32(prm.ncy)) { continue; }
+            let x0 = max(cx - RR, 0);
+            let x1 = min(cx + RR, i32(prm.ncx) - 1);
+            let c0 = u32(y) * prm.ncx + u32(x0);
+            let c1 = u32(y) * prm.ncx + u32(x1) + 1u;
+            let kend = start[c1];
+            for (var k = start[c0]; k < kend; k++) {
+                let pb = pv[k];
+                let d = pa.xy - pb.xy;
+                let r2 = dot(d, d);
+                if (k != a && r2 < prm.r2) {
+                    let rb = rpm[k];
+                    let q = sqrt(r2);
+                    let g = (1.0 - q) * (1.0 - q) * (1.0 - q);
+                    s += rb.z * g * dot(pa.zw - pb.zw, d);
+                    t += rb.z / rb.x * g * (pa.w - rb.y);
+                }
+            }
+        }
+    }
+    if (a < prm.n) {
+        outb[a] = vec4<f32>(s, t, 0.0, 0.0);
+    }
+}
+"#;
+
 fn main() {
     let inst = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
     let adapter = pollster::block_on(inst.request_adapter(&wgpu::RequestAdapterOptions::default())).unwrap();
@@ -187,9 +260,9 @@ fn main() {
     let reps = std::env::var("REPS").ok().and_then(|s| s.parse().ok()).unwrap_or(50u32);
     let only = std::env::var("ONLY").unwrap_or_default();
     let mut results = vec![];
-    for (name, body) in [("buffer", SRC_BUF), ("texture", SRC_TEX), ("noload", SRC_NOLOAD), ("subgroup", "")] {
+    for (name, body) in [("buffer", SRC_BUF), ("texture", SRC_TEX), ("noload", SRC_NOLOAD), ("subgroup", ""), ("block", "")] {
         if !only.is_empty() && only != name { continue; }
-        let src = if name == "subgroup" { format!("{SRC_COMMON}{}", SRC_SG.replace("RR", &reach.to_string())) } else { format!("{SRC_COMMON}{body}{}", SRC_MAIN.replace("RR", &reach.to_string())) };
+        let src = if name == "block" { format!("{SRC_COMMON}{}", SRC_BLK.replace("RR", &reach.to_string())) } else if name == "subgroup" { format!("{SRC_COMMON}{}", SRC_SG.replace("RR", &reach.to_string())) } else { format!("{SRC_COMMON}{body}{}", SRC_MAIN.replace("RR", &reach.to_string())) };
         let m = dev.create_shader_module(wgpu::ShaderModuleDescriptor { label: None, source: wgpu::ShaderSource::Wgsl(src.into()) });
         let pl = dev.create_compute_pipeline(&wgpu::ComputePipelineDescriptor { label: None, layout: None, module: &m, entry_point: Some("main"), compilation_options: Default::default(), cache: None });
         let bgl = pl.get_bind_group_layout(0);
@@ -206,7 +279,7 @@ fn main() {
             let mut enc = dev.create_command_encoder(&Default::default());
             { let mut cp = enc.begin_compute_pass(&Default::default());
               cp.set_pipeline(&pl); cp.set_bind_group(0, &bg, &[]);
-              for _ in 0..k { cp.dispatch_workgroups((n as u32 + 127) / 128, 1, 1); } }
+              let wgs = if name == "block" { (n as u32 + 7) / 8 } else { (n as u32 + 127) / 128 }; for _ in 0..k { cp.dispatch_workgroups(wgs, 1, 1); } }
             q.submit([enc.finish()]);
             dev.poll(wgpu::PollType::wait_indefinitely()).unwrap();
         };
