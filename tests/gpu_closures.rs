@@ -80,7 +80,21 @@ fn every_closure_pass_matches_its_cpu_twin() {
         let mut grad = vec![[0f32; 4]; n];
         let k_before = col(&nu_k, 2, n);
         if kind != ClosureKind::Constant {
+            // the form with loads shared across a subgroup first: the same sums in the same
+            // order as velocity_gradient, and the same wall function
+            let sub = g.ctx.shared_neighbour_loads().then(|| {
+                g.run_pass("velocity_gradient_subgroup");
+                let r: (Vec<[f32; 4]>, Vec<[f32; 4]>) = (g.read_buffer(bind::GRAD), g.read_buffer(bind::NU_K));
+                g.write_buffer(bind::GRAD, &vec![[f32::NAN; 4]; n]);
+                g.write_buffer(bind::NU_K, &nu_k);
+                r
+            });
             g.run_pass("velocity_gradient");
+            if let Some((sg, sk)) = sub {
+                let (gg, gk): (Vec<[f32; 4]>, Vec<[f32; 4]>) = (g.read_buffer(bind::GRAD), g.read_buffer(bind::NU_K));
+                assert_eq!(sg, gg, "{kind:?}: velocity_gradient_subgroup against velocity_gradient");
+                assert_eq!(sk, gk, "{kind:?}: the wall function of velocity_gradient_subgroup");
+            }
             let wall =
                 cp.wall_law().map(|_| cpu::velocity_gradient::WallLaw { cp: &cp, vel: &ps.vel, nu_k: &mut nu_k });
             cpu::velocity_gradient::velocity_gradient(

@@ -93,3 +93,21 @@ pub fn velocity_gradient(
         }
     });
 }
+
+/// Twin of shaders/velocity_gradient_subgroup.wgsl: velocity_gradient's sums in its order, and
+/// its wall function (the shader shares neighbour loads across a subgroup; what it sums is the
+/// same).
+#[allow(clippy::too_many_arguments)]
+pub fn velocity_gradient_subgroup(
+    prm: &SimParams,
+    grid: &Grid,
+    pos: &[[f32; 2]],
+    uw: &[[f32; 2]],
+    rho: &[f32],
+    mass: &[f32],
+    kind: &[u32],
+    wall: Option<WallLaw>,
+    grad: &mut [[f32; 4]],
+) {
+    velocity_gradient(prm, grid, pos, uw, rho, mass, kind, wall, grad)
+}

@@ -26,6 +26,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("time_advance", include_str!("../../shaders/time_advance.wgsl")),
     ("nan_check", include_str!("../../shaders/nan_check.wgsl")),
     ("velocity_gradient", include_str!("../../shaders/velocity_gradient.wgsl")),
+    ("velocity_gradient_subgroup", include_str!("../../shaders/velocity_gradient_subgroup.wgsl")),
     ("closure_constant", include_str!("../../shaders/closure_constant.wgsl")),
     ("closure_mixing_length", include_str!("../../shaders/closure_mixing_length.wgsl")),
     ("closure_one_equation", include_str!("../../shaders/closure_one_equation.wgsl")),
@@ -37,7 +38,7 @@ pub const SHADERS: &[(&str, &str)] = &[
 
 /// Shaders that use subgroup operations: built only on adapters with the SUBGROUP feature,
 /// where they replace the pass of the same name without the suffix.
-pub const SUBGROUP_SHADERS: &[&str] = &["density_rate_subgroup"];
+pub const SUBGROUP_SHADERS: &[&str] = &["density_rate_subgroup", "velocity_gradient_subgroup"];
 
 /// A pipeline made from a shader of SHADERS with pipeline-overridable constants set:
 /// (pipeline name, shader name, constants).

@@ -591,7 +591,7 @@ impl GpuSolver {
         };
         let mut v = vec![];
         if self.cp.kind != ClosureKind::Constant {
-            v.push("velocity_gradient");
+            v.push(if self.ctx.shared_neighbour_loads() { "velocity_gradient_subgroup" } else { "velocity_gradient" });
         }
         // the diffusion of k and eps follows in the forces loop (forces_pipeline)
         v.extend([model, "wall_turbulence"]);
