@@ -134,7 +134,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
             check(&format!("wall turbulence {c}"), &pick(&gk), &pick(&nu_k), 1e-5);
         }
         // forces with the eddy viscosity (and k term)
-        g.run_pass("forces");
+        common::run_forces_checking_subgroup_form(&mut g, "forces");
         let (mut acc, mut ratio) = (vec![[0f32; 2]; n], vec![0f32; n]);
         let turb = cpu::forces::Turbulence { nu_k: &nu_k, k_term: kind.has_k(), wall_law: cp.wall_law(), vel: &ps.vel };
         // with a k-model, also the diffusion of k and eps (the forces*_diffusion pipelines below)
@@ -167,7 +167,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
         // of are held to 1e-5 just above
         check("stress ratio", &col(&ad, 3, n), &ratio, 1e-4);
         // the fused pipeline of the predictor-corrector step: the same forces, and d rho/dt
-        g.run_pass("forces_density");
+        common::run_forces_checking_subgroup_form(&mut g, "forces_density");
         let fused: Vec<[f32; 4]> = g.read_buffer(bind::AD);
         for c in [0, 1, 3] {
             assert_eq!(col(&fused, c, n), col(&ad, c, n), "{kind:?}: forces_density column {c}");
@@ -181,7 +181,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
             assert!(d.iter().any(|x| x[0] != 0.0 && x[1] != 0.0), "{kind:?}: no diffusion to compare");
             for pipeline in ["forces_diffusion", "forces_density_diffusion"] {
                 g.write_buffer(bind::PROD, &prod.iter().map(|&p| [p, f32::NAN, f32::NAN, 0.0]).collect::<Vec<_>>());
-                g.run_pass(pipeline);
+                common::run_forces_checking_subgroup_form(&mut g, pipeline);
                 let gad: Vec<[f32; 4]> = g.read_buffer(bind::AD);
                 for c in [0, 1, 3] {
                     assert_eq!(col(&gad, c, n), col(&ad, c, n), "{kind:?}: {pipeline} column {c}");

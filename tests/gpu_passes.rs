@@ -153,7 +153,7 @@ fn neighbour_passes(src: &str, seed: u64) {
     }
 
     g.run_pass("density_rate");
-    g.run_pass("forces");
+    common::run_forces_checking_subgroup_form(&mut g, "forces");
     let mut drho = vec![0f32; n];
     let mut acc = vec![[0f32; 2]; n];
     cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
@@ -188,7 +188,7 @@ fn neighbour_passes(src: &str, seed: u64) {
     assert_close("acceleration y", &col(&ad, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>(), 1e-5);
     // the fused pipeline of the predictor-corrector step gives both from one neighbour loop
     g.write_buffer(bind::AD, &vec![[f32::NAN; 4]; n]);
-    g.run_pass("forces_density");
+    common::run_forces_checking_subgroup_form(&mut g, "forces_density");
     let fused: Vec<[f32; 4]> = g.read_buffer(bind::AD);
     assert_close("forces_density: density rate", &col(&fused, 2, n), &drho, 1e-5);
     assert_close(

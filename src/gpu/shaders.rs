@@ -16,6 +16,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("density_rate", include_str!("../../shaders/density_rate.wgsl")),
     ("density_rate_subgroup", include_str!("../../shaders/density_rate_subgroup.wgsl")),
     ("forces", include_str!("../../shaders/forces.wgsl")),
+    ("forces_subgroup", include_str!("../../shaders/forces_subgroup.wgsl")),
     ("dt_reduce", include_str!("../../shaders/dt_reduce.wgsl")),
     ("dt_final", include_str!("../../shaders/dt_final.wgsl")),
     ("integrate_euler_velocity", include_str!("../../shaders/integrate_euler_velocity.wgsl")),
@@ -38,7 +39,7 @@ pub const SHADERS: &[(&str, &str)] = &[
 
 /// Shaders that use subgroup operations: built only on adapters with the SUBGROUP feature,
 /// where they replace the pass of the same name without the suffix.
-pub const SUBGROUP_SHADERS: &[&str] = &["density_rate_subgroup", "velocity_gradient_subgroup"];
+pub const SUBGROUP_SHADERS: &[&str] = &["density_rate_subgroup", "velocity_gradient_subgroup", "forces_subgroup"];
 
 /// A pipeline made from a shader of SHADERS with pipeline-overridable constants set:
 /// (pipeline name, shader name, constants).
@@ -52,6 +53,10 @@ pub const VARIANTS: &[Variant] = &[
     // ... and the diffusion of k and eps (k-models, once per step)
     ("forces_diffusion", "forces", &[("WITH_TURB_DIFFUSION", 1.0)]),
     ("forces_density_diffusion", "forces", &[("WITH_DENSITY", 1.0), ("WITH_TURB_DIFFUSION", 1.0)]),
+    // the same with neighbour loads shared by a subgroup (SUBGROUP_SHADERS)
+    ("forces_density_subgroup", "forces_subgroup", &[("WITH_DENSITY", 1.0)]),
+    ("forces_diffusion_subgroup", "forces_subgroup", &[("WITH_TURB_DIFFUSION", 1.0)]),
+    ("forces_density_diffusion_subgroup", "forces_subgroup", &[("WITH_DENSITY", 1.0), ("WITH_TURB_DIFFUSION", 1.0)]),
 ];
 
 /// The shader a pipeline is made from (itself, or the base of a variant).
@@ -65,6 +70,7 @@ const COMMON: &[(&str, &str)] = &[
     ("common/kernel.wgsl", include_str!("../../shaders/common/kernel.wgsl")),
     ("common/closure.wgsl", include_str!("../../shaders/common/closure.wgsl")),
     ("common/cell_order.wgsl", include_str!("../../shaders/common/cell_order.wgsl")),
+    ("common/forces_pair.wgsl", include_str!("../../shaders/common/forces_pair.wgsl")),
 ];
 
 /// The source of shader `name` with its includes resolved; None for an unknown name.

@@ -381,8 +381,12 @@ impl GpuSolver {
             ("wall_turbulence", Size::Particles),
             ("turbulence_update", Size::Particles),
         ];
-        let subgroup_passes = shaders::SUBGROUP_SHADERS.iter().map(|&s| (s, Size::Particles));
-        let subgroup_passes = subgroup_passes.filter(|_| self.ctx.shared_neighbour_loads());
+        // the subgroup shaders and their variants
+        let subgroup_variants =
+            shaders::VARIANTS.iter().filter(|v| shaders::SUBGROUP_SHADERS.contains(&v.1)).map(|v| v.0);
+        let subgroup_passes = shaders::SUBGROUP_SHADERS.iter().copied().chain(subgroup_variants);
+        let subgroup_passes =
+            subgroup_passes.map(|s| (s, Size::Particles)).filter(|_| self.ctx.shared_neighbour_loads());
         for (name, size) in sizes.into_iter().chain(subgroup_passes) {
             let bg = self.bind_group(name, &[]);
             let p = Pass { name, pipeline: self.pipeline_index(name), bind_group: bg, size };
@@ -612,11 +616,16 @@ impl GpuSolver {
     /// predictor-corrector step) and, at the step's first evaluation with a k-model, the
     /// diffusion of k and eps.
     fn forces_pipeline(&self, density: bool, first: bool) -> &'static str {
-        match (density, first && self.cp.kind.has_k()) {
-            (false, false) => "forces",
-            (false, true) => "forces_diffusion",
-            (true, false) => "forces_density",
-            (true, true) => "forces_density_diffusion",
+        let shared = self.ctx.shared_neighbour_loads();
+        match (density, first && self.cp.kind.has_k(), shared) {
+            (false, false, false) => "forces",
+            (false, true, false) => "forces_diffusion",
+            (true, false, false) => "forces_density",
+            (true, true, false) => "forces_density_diffusion",
+            (false, false, true) => "forces_subgroup",
+            (false, true, true) => "forces_diffusion_subgroup",
+            (true, false, true) => "forces_density_subgroup",
+            (true, true, true) => "forces_density_diffusion_subgroup",
         }
     }
 

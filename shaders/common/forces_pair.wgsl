@@ -1,0 +1,250 @@
+// The body of the forces loop, shared by forces.wgsl (one lane, one particle) and
+// forces_subgroup.wgsl (neighbour loads shared by a subgroup): what particle a brings
+// (forces_own), one pair (forces_pair), and what follows the loop (forces_finish). See
+// forces.wgsl for the terms. Needs the bindings of forces.wgsl, its overrides WITH_DENSITY and
+// WITH_TURB_DIFFUSION, params.wgsl, kernel.wgsl and closure.wgsl.
+
+// particle a, as the loop sees it
+struct FOwn {
+    a: u32,
+    pa: vec4<f32>,
+    uwa: vec4<f32>,
+    ra4: vec4<f32>,
+    ta: vec4<f32>,
+    // mu_k and mu_eps of a (sigma_k, sigma_eps are set for the k-models only)
+    mk_a: f32,
+    me_a: f32,
+    // k_a / rho_a of the (2/3) rho k term
+    ka: f32,
+    pra: f32,
+    mua: f32,
+    turb: bool,
+    k_term: bool,
+    law: bool,
+}
+
+// the loop's sums
+struct FAcc {
+    a: vec2<f32>,
+    // turbulent and pressure forces (the ratio)
+    t: vec2<f32>,
+    p: vec2<f32>,
+    // continuity: velocity term, diffusion term; k and eps diffusion
+    s: f32,
+    dsum: f32,
+    dk: f32,
+    de: f32,
+    // the wall law: nearest wall particle, wall normal, the viscous terms of wall pairs (laminar,
+    // eddy), of which only the wall-normal part is kept
+    r2min: f32,
+    wall_u: vec2<f32>,
+    n: vec2<f32>,
+    wl: vec2<f32>,
+    we: vec2<f32>,
+}
+
+// b's data that the pair may read beyond pv: rpm[b] (an argument of its own), uw[b], uw[n + b]
+// (the right side of a two-sided wall) and nu_k[b]; with `loaded` false the pair loads them
+// itself where it needs them, as the one-lane loop does
+struct FNb {
+    uwb: vec4<f32>,
+    right: vec4<f32>,
+    tb: vec4<f32>,
+}
+
+fn forces_own(a: u32, ra4: vec4<f32>) -> FOwn {
+    let turb = prm.closure != 0u;
+    var ta = vec4<f32>(0.0);
+    if (turb) {
+        ta = nu_k[a];
+    }
+    var mk_a = 0.0;
+    var me_a = 0.0;
+    if (WITH_TURB_DIFFUSION) {
+        mk_a = ra4.x * (prm.nu0 + ta.x * cp.inv_sigma_k);
+        me_a = ra4.x * (prm.nu0 + ta.x * cp.inv_sigma_eps);
+    }
+    let ka = ta.z / ra4.x;
+    let ra = ra4.x;
+    let k_term = prm.closure >= 3u;
+    return FOwn(a, pv[a], uw[a], ra4, ta, mk_a, me_a, ka, ra4.y / (ra * ra), ra * prm.nu0, turb, k_term,
+                k_term && cp.wall_function != 2u);
+}
+
+fn forces_acc() -> FAcc {
+    return FAcc(vec2<f32>(prm.gx, prm.gy), vec2<f32>(0.0), vec2<f32>(0.0), 0.0, 0.0, 0.0, 0.0, 3.4e38,
+                vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0));
+}
+
+fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, loaded: bool, acc: ptr<function, FAcc>) {
+    if (b == o.a) {
+        return;
+    }
+    let d = separation(prm, o.pa.xy, pb4.xy);
+    let r2 = dot(d, d);
+    if (r2 >= prm.radius * prm.radius) {
+        return;
+    }
+    var rb4 = rb4_in;
+    if (!loaded) {
+        rb4 = rpm[b];
+    }
+    if (kind_of(rb4.w) == OUT) {
+        return;
+    }
+    let ra = o.ra4.x;
+    let gf = kernel_grad_factor(prm, sqrt(r2));
+    let gx = gf * d.x;
+    let gy = gf * d.y;
+    let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
+    if (WITH_DENSITY) {
+        // b's own velocity and density, as in density_rate
+        (*acc).s += rb4.z * ((o.pa.z - pb4.z) * gx + (o.pa.w - pb4.w) * gy);
+        if (prm.diffusion != 0u && kind_of(rb4.w) == FLUID) {
+            var drab = ra - rb4.x;
+            if (prm.diffusion == 2u) {
+                var rhb = nb.uwb.z;
+                if (!loaded) {
+                    rhb = uw[b].z;
+                }
+                drab -= o.uwa.z - rhb;
+            }
+            (*acc).dsum += rb4.z / rb4.x * drab * fab;
+        }
+    }
+    var pb = rb4.y;
+    var rb = rb4.x;
+    // u_w of a fluid particle is its velocity (wall_extrapolation): load uw only for walls
+    var ub = pb4.zw;
+    if (kind_of(rb4.w) == WALL) {
+        ub = nb.uwb.xy;
+        if (!loaded) {
+            ub = uw[b].xy;
+        }
+    }
+    let right_side = two_sided_of(rb4.w) && d.x > 0.0;
+    if (right_side) {
+        var r = nb.right;
+        if (!loaded) {
+            r = uw[prm.n_particles + b];
+        }
+        pb = r.x;
+        rb = r.y;
+        ub = r.zw;
+    }
+    let pt = rb4.z * (o.pra + pb / (rb * rb));
+    let vis = rb4.z * (o.mua + rb * prm.nu0) / (ra * rb) * fab;
+    let ux = o.uwa.x - ub.x;
+    let uy = o.uwa.y - ub.y;
+    let wall_pair = o.law && kind_of(rb4.w) == WALL;
+    if (wall_pair) {
+        (*acc).wl += vec2<f32>(vis * ux, vis * uy);
+        (*acc).n -= rb4.z / rb4.x * vec2<f32>(gx, gy);
+        if (r2 < (*acc).r2min) {
+            (*acc).r2min = r2;
+            (*acc).wall_u = pb4.zw;
+        }
+        (*acc).a.x -= pt * gx;
+        (*acc).a.y -= pt * gy;
+    } else {
+        (*acc).a.x += -pt * gx + vis * ux;
+        (*acc).a.y += -pt * gy + vis * uy;
+    }
+    if (o.turb) {
+        var tb = nb.tb;
+        if (!loaded) {
+            tb = nu_k[b];
+        }
+        let ta = o.ta;
+        // m_b F_ab / (rho_a rho_b): b's own density (diffusion, also right of a gate), the
+        // right side's for the eddy terms
+        let c_own = rb4.z / (ra * rb4.x) * fab;
+        var cc = c_own;
+        if (right_side) {
+            cc = rb4.z / (ra * rb) * fab;
+        }
+        if (WITH_TURB_DIFFUSION) {
+            (*acc).dk += c_own * (o.mk_a + rb4.x * (prm.nu0 + tb.x * cp.inv_sigma_k)) * (ta.z - tb.z);
+            (*acc).de += c_own * (o.me_a + rb4.x * (prm.nu0 + tb.x * cp.inv_sigma_eps)) * (ta.w - tb.w);
+        }
+        let iso = cc * (ra * ta.x + rb * tb.x);
+        let anti = cc * (ra * ta.y + rb * tb.y);
+        var fx = iso * ux + anti * uy;
+        var fy = iso * uy - anti * ux;
+        if (wall_pair) {
+            (*acc).we += vec2<f32>(fx, fy);
+            fx = 0.0;
+            fy = 0.0;
+        }
+        if (o.k_term) {
+            let kt = rb4.z * (2.0 / 3.0) * (o.ka + tb.z / rb);
+            fx -= kt * gx;
+            fy -= kt * gy;
+        }
+        (*acc).t.x += fx;
+        (*acc).t.y += fy;
+        (*acc).p.x -= pt * gx;
+        (*acc).p.y -= pt * gy;
+    }
+}
+
+// after the loop: the wall law, the turbulent force and its ratio, the outputs of particle a
+fn forces_finish(o: FOwn, acc_in: FAcc) {
+    var acc = acc_in;
+    let a = o.a;
+    var ax = acc.a.x;
+    var ay = acc.a.y;
+    var tx = acc.t.x;
+    var ty = acc.t.y;
+    if (o.law) {
+        let y = max(sqrt(acc.r2min) - 0.5 * prm.dr, 0.1 * prm.dr);
+        let n = acc.n;
+        let nn = sqrt(n.x * n.x + n.y * n.y);
+        if (acc.r2min < 3.4e38 && nn > 0.0) {
+            let nx = n.x / nn;
+            let ny = n.y / nn;
+            let l = acc.wl.x * nx + acc.wl.y * ny;
+            let e = acc.we.x * nx + acc.we.y * ny;
+            ax += l * nx;
+            ay += l * ny;
+            tx += e * nx;
+            ty += e * ny;
+            let sv = along_wall(o.uwa.xy - acc.wall_u, vec2<f32>(nx, ny));
+            let u_t = sqrt(sv.x * sv.x + sv.y * sv.y);
+            if (u_t > 0.0) {
+                let u_star = friction_velocity(cp, u_t, y, prm.nu0);
+                let cw = u_star * u_star * 2.0 * nn / u_t;
+                tx -= cw * sv.x;
+                ty -= cw * sv.y;
+            }
+        }
+    }
+    var ratio = 0.0;
+    if (o.turb) {
+        ax += tx;
+        ay += ty;
+        let px = acc.p.x;
+        let py = acc.p.y;
+        ratio = sqrt(tx * tx + ty * ty) / max(sqrt(px * px + py * py), 1e-30);
+    }
+    if (WITH_TURB_DIFFUSION) {
+        prod[a] = vec4<f32>(prod[a].x, acc.dk, acc.de, 0.0);
+    }
+    if (WITH_DENSITY) {
+        ad[a] = vec4<f32>(ax, ay, acc.s + prm.diff_coef * 2.0 * acc.dsum, ratio);
+    } else {
+        ad[a] = vec4<f32>(ax, ay, ad[a].z, ratio);
+    }
+}
+
+// a particle that is not fluid: zero outputs
+fn forces_not_fluid(a: u32) {
+    if (WITH_DENSITY) {
+        ad[a] = vec4<f32>(0.0);
+    } else {
+        ad[a] = vec4<f32>(0.0, 0.0, ad[a].z, 0.0);
+    }
+    if (WITH_TURB_DIFFUSION) {
+        prod[a] = vec4<f32>(prod[a].x, 0.0, 0.0, 0.0);
+    }
+}

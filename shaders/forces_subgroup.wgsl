@@ -1,0 +1,138 @@
+// forces for CPU adapters (lavapipe): the same sums in the same order, with the neighbour
+// loads shared by a subgroup, as density_rate_subgroup does it. The 8 lanes of a SIMD batch,
+// taking particles of one row of cells, walk the union of their runs of the cell list in
+// batches of 8: lane j loads candidate base + j (pv, rpm, uw, the right side uw[n + b], and with
+// a closure nu_k), and every lane takes the 8 by subgroupBroadcast, keeping those of its own
+// run. Where the lanes span two rows of cells, a periodic seam, or a subgroup is not 8 wide, each
+// lane loops over its own runs. The loop body is common/forces_pair.wgsl, as in forces.wgsl,
+// and so are the overrides and their pipelines (suffix _subgroup). Needs the SUBGROUP feature.
+// Twin: src/cpu/forces.rs forces_subgroup (= forces)
+#include "common/params.wgsl"
+#include "common/cell_order.wgsl"
+#include "common/kernel.wgsl"
+#include "common/closure.wgsl"
+#include "common/forces_pair.wgsl"
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+// uw[a]: (u_w, v_w, rho_h, 0); uw[n + a]: the right side (p, rho, u_w, v_w) of a two-sided wall
+@group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
+@group(0) @binding(11) var<storage, read> start: array<u32>;
+@group(0) @binding(13) var<storage, read> sorted: array<u32>;
+@group(0) @binding(20) var<storage, read> nu_k: array<vec4<f32>>;
+@group(0) @binding(22) var<uniform> cp: ClosureP;
+
+// also the continuity equation in the same loop (see density_rate.wgsl for its terms)
+override WITH_DENSITY: bool = false;
+// also the diffusion of k and eps (k-models) into prod.yz:
+// D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
+// D_eps likewise with sigma_eps, over fluid and wall neighbours (a wall's own rho)
+override WITH_TURB_DIFFUSION: bool = false;
+@group(0) @binding(21) var<storage, read_write> prod: array<vec4<f32>>;
+
+// candidate j of a batch, from the lane that loaded it; kept when k is in the lane's run
+fn take(o: FOwn, on: bool, k: u32, lo: u32, hi: u32, b: u32, pb: vec4<f32>, rb: vec4<f32>, nb: FNb,
+          acc: ptr<function, FAcc>) {
+    if (on && k >= lo && k < hi) {
+        forces_pair(o, b, pb, rb, nb, true, acc);
+    }
+}
+
+fn nb_of(b: u32, turb: bool) -> FNb {
+    var tb = vec4<f32>(0.0);
+    if (turb) {
+        tb = nu_k[b];
+    }
+    return FNb(uw[b], uw[prm.n_particles + b], tb);
+}
+
+fn cast_nb(nb: FNb, j: u32) -> FNb {
+    switch j {
+        case 0u: { return FNb(subgroupBroadcast(nb.uwb, 0u), subgroupBroadcast(nb.right, 0u), subgroupBroadcast(nb.tb, 0u)); }
+        case 1u: { return FNb(subgroupBroadcast(nb.uwb, 1u), subgroupBroadcast(nb.right, 1u), subgroupBroadcast(nb.tb, 1u)); }
+        case 2u: { return FNb(subgroupBroadcast(nb.uwb, 2u), subgroupBroadcast(nb.right, 2u), subgroupBroadcast(nb.tb, 2u)); }
+        case 3u: { return FNb(subgroupBroadcast(nb.uwb, 3u), subgroupBroadcast(nb.right, 3u), subgroupBroadcast(nb.tb, 3u)); }
+        case 4u: { return FNb(subgroupBroadcast(nb.uwb, 4u), subgroupBroadcast(nb.right, 4u), subgroupBroadcast(nb.tb, 4u)); }
+        case 5u: { return FNb(subgroupBroadcast(nb.uwb, 5u), subgroupBroadcast(nb.right, 5u), subgroupBroadcast(nb.tb, 5u)); }
+        case 6u: { return FNb(subgroupBroadcast(nb.uwb, 6u), subgroupBroadcast(nb.right, 6u), subgroupBroadcast(nb.tb, 6u)); }
+        default: { return FNb(subgroupBroadcast(nb.uwb, 7u), subgroupBroadcast(nb.right, 7u), subgroupBroadcast(nb.tb, 7u)); }
+    }
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32, @builtin(subgroup_size) sgs: u32,
+        @builtin(subgroup_invocation_id) lane: u32) {
+    // no early return: every lane takes part in the subgroup operations
+    let i = flat_index(wg, nwg, lid, 128u);
+    let a = select(prm.n_particles - 1u, sorted[min(i, prm.n_particles - 1u)], i < prm.n_particles);
+    let ra4 = rpm[a];
+    let fluid = i < prm.n_particles && kind_of(ra4.w) == FLUID;
+    let o = forces_own(a, ra4);
+    var acc = forces_acc();
+    var c = cell_of(prm, o.pa.xy);
+    let on = fluid && c != NONE;
+    if (!on) {
+        c = 0u;
+    }
+    let cy = select(0xffffffffu, c / prm.ncell.x, on);
+    let cy_lo = subgroupMin(cy);
+    let cy_hi = subgroupMax(select(0u, cy, on));
+    // one row of cells for every active lane, and no lane's runs wrap a seam
+    var wraps = false;
+    if (on && prm.periodic != 0u) {
+        let cx = i32(c % prm.ncell.x);
+        wraps = cx < i32(prm.reach) || cx + i32(prm.reach) >= i32(prm.ncell.x);
+    }
+    let batched = sgs == 8u && cy_lo == cy_hi && !subgroupAny(wraps);
+    for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
+        let runs = row_runs(prm, c, oy);
+        if (batched) {
+            let lo = start[runs[0].x];
+            let hi = start[runs[0].y];
+            let kmin = subgroupMin(select(0xffffffffu, lo, on && hi > lo));
+            let kmax = subgroupMax(select(0u, hi, on && hi > lo));
+            for (var base = kmin; base < kmax; base = base + 8u) {
+                let b = sorted[min(base + lane, kmax - 1u)];
+                let pb = pv[b];
+                let rb = rpm[b];
+                let nb = nb_of(b, o.turb);
+                take(o, on, base, lo, hi, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
+                       subgroupBroadcast(rb, 0u), cast_nb(nb, 0u), &acc);
+                take(o, on, base + 1u, lo, hi, subgroupBroadcast(b, 1u), subgroupBroadcast(pb, 1u),
+                       subgroupBroadcast(rb, 1u), cast_nb(nb, 1u), &acc);
+                take(o, on, base + 2u, lo, hi, subgroupBroadcast(b, 2u), subgroupBroadcast(pb, 2u),
+                       subgroupBroadcast(rb, 2u), cast_nb(nb, 2u), &acc);
+                take(o, on, base + 3u, lo, hi, subgroupBroadcast(b, 3u), subgroupBroadcast(pb, 3u),
+                       subgroupBroadcast(rb, 3u), cast_nb(nb, 3u), &acc);
+                take(o, on, base + 4u, lo, hi, subgroupBroadcast(b, 4u), subgroupBroadcast(pb, 4u),
+                       subgroupBroadcast(rb, 4u), cast_nb(nb, 4u), &acc);
+                take(o, on, base + 5u, lo, hi, subgroupBroadcast(b, 5u), subgroupBroadcast(pb, 5u),
+                       subgroupBroadcast(rb, 5u), cast_nb(nb, 5u), &acc);
+                take(o, on, base + 6u, lo, hi, subgroupBroadcast(b, 6u), subgroupBroadcast(pb, 6u),
+                       subgroupBroadcast(rb, 6u), cast_nb(nb, 6u), &acc);
+                take(o, on, base + 7u, lo, hi, subgroupBroadcast(b, 7u), subgroupBroadcast(pb, 7u),
+                       subgroupBroadcast(rb, 7u), cast_nb(nb, 7u), &acc);
+            }
+        } else if (on) {
+            let none = FNb(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+            for (var g = 0; g < 2; g = g + 1) {
+                let kend = start[runs[g].y];
+                for (var k = start[runs[g].x]; k < kend; k = k + 1u) {
+                    let b = sorted[k];
+                    forces_pair(o, b, pv[b], vec4<f32>(0.0), none, false, &acc);
+                }
+            }
+        }
+    }
+    if (i >= prm.n_particles) {
+        return;
+    }
+    if (!fluid) {
+        forces_not_fluid(a);
+        return;
+    }
+    forces_finish(o, acc);
+}
