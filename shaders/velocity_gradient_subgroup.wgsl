@@ -8,6 +8,7 @@
 // Twin: src/cpu/velocity_gradient.rs velocity_gradient_subgroup (= velocity_gradient)
 #include "common/params.wgsl"
 #include "common/kernel.wgsl"
+#include "common/subgroup_batch.wgsl"
 #include "common/closure.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
@@ -85,7 +86,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
         @builtin(subgroup_invocation_id) lane: u32) {
     // no early return: every lane takes part in the subgroup operations
     let i = flat_index(wg, nwg, lid, 128u);
-    let a = select(prm.n_particles - 1u, sorted[min(i, prm.n_particles - 1u)], i < prm.n_particles);
+    let a = batch_particle(i);
     let ra4 = rpm[a];
     let fluid = i < prm.n_particles && kind_of(ra4.w) == FLUID;
     // the wall law of the k-models: slip walls in the gradient, and the wall function
@@ -96,24 +97,16 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     if (!on) {
         c = 0u;
     }
-    let cy = select(0xffffffffu, c / prm.ncell.x, on);
-    let cy_lo = subgroupMin(cy);
-    let cy_hi = subgroupMax(select(0u, cy, on));
-    // one row of cells for every active lane, and no lane's runs wrap a seam
-    var wraps = false;
-    if (on && prm.periodic != 0u) {
-        let cx = i32(c % prm.ncell.x);
-        wraps = cx < i32(prm.reach) || cx + i32(prm.reach) >= i32(prm.ncell.x);
-    }
-    let batched = sgs == 8u && cy_lo == cy_hi && !subgroupAny(wraps);
+    let batched = batch_together(on, c, sgs);
     var acc = Acc(vec4<f32>(0.0), vec2<f32>(0.0), 3.4e38, vec2<f32>(0.0));
     for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
         let runs = row_runs(prm, c, oy);
         if (batched) {
             let lo = start[runs[0].x];
             let hi = start[runs[0].y];
-            let kmin = subgroupMin(select(0xffffffffu, lo, on && hi > lo));
-            let kmax = subgroupMax(select(0u, hi, on && hi > lo));
+            let u = batch_union(on, lo, hi);
+            let kmin = u.x;
+            let kmax = u.y;
             for (var base = kmin; base < kmax; base = base + 8u) {
                 let b = sorted[min(base + lane, kmax - 1u)];
                 let pb = pv[b];

@@ -71,6 +71,7 @@ const COMMON: &[(&str, &str)] = &[
     ("common/closure.wgsl", include_str!("../../shaders/common/closure.wgsl")),
     ("common/cell_order.wgsl", include_str!("../../shaders/common/cell_order.wgsl")),
     ("common/forces_pair.wgsl", include_str!("../../shaders/common/forces_pair.wgsl")),
+    ("common/subgroup_batch.wgsl", include_str!("../../shaders/common/subgroup_batch.wgsl")),
 ];
 
 /// The source of shader `name` with its includes resolved; None for an unknown name.
