@@ -24,6 +24,8 @@ pub struct GpuContext {
     pub info: wgpu::AdapterInfo,
     pub limits: wgpu::Limits,
     pub timestamps: bool,
+    /// see `shared_neighbour_loads`; decided once, when the device is made
+    shared_loads: bool,
 }
 
 /// An instance for some backends; `WGPU_BACKEND` (vulkan, gl, ...) narrows them further.
@@ -139,12 +141,11 @@ impl GpuContext {
         };
         let (device, queue) = pollster::block_on(adapter.request_device(&desc))
             .map_err(|e| GpuError::Device { adapter: describe(&info), message: e.to_string() })?;
-        Ok(GpuContext { device, queue, timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY), info, limits })
-    }
-
-    /// Subgroup operations (the SUBGROUP feature: lavapipe has it, GL llvmpipe not).
-    pub fn subgroups(&self) -> bool {
-        self.device.features().contains(wgpu::Features::SUBGROUP)
+        let timestamps = features.contains(wgpu::Features::TIMESTAMP_QUERY);
+        let shared_loads = features.contains(wgpu::Features::SUBGROUP)
+            && info.device_type == wgpu::DeviceType::Cpu
+            && std::env::var_os("REMOUS_NO_SUBGROUP").is_none();
+        Ok(GpuContext { device, queue, timestamps, info, limits, shared_loads })
     }
 
     /// Whether the neighbour passes that have a form with loads shared across a subgroup
@@ -152,9 +153,7 @@ impl GpuContext {
     /// measured faster (lavapipe), unless REMOUS_NO_SUBGROUP is set (for comparisons). On a GPU
     /// the plain passes serve.
     pub fn shared_neighbour_loads(&self) -> bool {
-        self.subgroups()
-            && self.info.device_type == wgpu::DeviceType::Cpu
-            && std::env::var_os("REMOUS_NO_SUBGROUP").is_none()
+        self.shared_loads
     }
 
     pub fn adapter_name(&self) -> String {
