@@ -595,20 +595,20 @@ impl GpuSolver {
         };
         let mut v = vec![];
         if self.cp.kind != ClosureKind::Constant {
-            v.push(if self.ctx.shared_neighbour_loads() { "velocity_gradient_subgroup" } else { "velocity_gradient" });
+            v.push(self.form("velocity_gradient", "velocity_gradient_subgroup"));
         }
         // the diffusion of k and eps follows in the forces loop (forces_pipeline)
         v.extend([model, "wall_turbulence"]);
         v
     }
 
-    /// density_rate, or on a CPU adapter with subgroups its form with shared neighbour loads
-    /// (the same sums in the same order).
-    pub fn density_rate_pass(&self) -> &'static str {
+    /// A neighbour pass, or on a CPU adapter with subgroups its form with shared neighbour
+    /// loads (the same sums in the same order; gpu::shaders::SUBGROUP_SHADERS).
+    fn form(&self, plain: &'static str, shared: &'static str) -> &'static str {
         if self.ctx.shared_neighbour_loads() {
-            "density_rate_subgroup"
+            shared
         } else {
-            "density_rate"
+            plain
         }
     }
 
@@ -616,17 +616,13 @@ impl GpuSolver {
     /// predictor-corrector step) and, at the step's first evaluation with a k-model, the
     /// diffusion of k and eps.
     fn forces_pipeline(&self, density: bool, first: bool) -> &'static str {
-        let shared = self.ctx.shared_neighbour_loads();
-        match (density, first && self.cp.kind.has_k(), shared) {
-            (false, false, false) => "forces",
-            (false, true, false) => "forces_diffusion",
-            (true, false, false) => "forces_density",
-            (true, true, false) => "forces_density_diffusion",
-            (false, false, true) => "forces_subgroup",
-            (false, true, true) => "forces_diffusion_subgroup",
-            (true, false, true) => "forces_density_subgroup",
-            (true, true, true) => "forces_density_diffusion_subgroup",
-        }
+        let (plain, shared) = match (density, first && self.cp.kind.has_k()) {
+            (false, false) => ("forces", "forces_subgroup"),
+            (false, true) => ("forces_diffusion", "forces_diffusion_subgroup"),
+            (true, false) => ("forces_density", "forces_density_subgroup"),
+            (true, true) => ("forces_density_diffusion", "forces_density_diffusion_subgroup"),
+        };
+        self.form(plain, shared)
     }
 
     /// One time step: the fixed list of passes of the integrator; with `reorder`, the particle
@@ -645,7 +641,7 @@ impl GpuSolver {
                     enc,
                     &[
                         "integrate_euler_velocity",
-                        self.density_rate_pass(),
+                        self.form("density_rate", "density_rate_subgroup"),
                         "integrate_euler_position",
                         "time_advance",
                         "gate_motion",
