@@ -5,10 +5,12 @@
 // loads the candidate base + j (one gather for 8 candidates instead of one per candidate and
 // lane), and every lane takes the 8 candidates in turn by subgroupBroadcast, keeping those of its
 // own run. Where the lanes span two rows of cells, a periodic seam, or a subgroup is not 8 wide
-// (GPUs), each lane loops over its own runs as density_rate does. Needs the SUBGROUP feature.
+// (GPUs), each lane loops over its own runs as density_rate does. The pair is density_rate's
+// (common/density_pair.wgsl). Needs the SUBGROUP feature.
 // Twin: src/cpu/density_rate.rs density_rate_subgroup (= density_rate)
 #include "common/params.wgsl"
 #include "common/kernel.wgsl"
+#include "common/density_pair.wgsl"
 #include "common/subgroup_batch.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
@@ -20,37 +22,6 @@
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 
-struct Own {
-    a: u32,
-    pa: vec4<f32>,
-    ra: f32,
-    rha: f32,
-}
-
-// the pair (a, b) of density_rate's loop body; acc = (velocity term, diffusion term)
-fn pair(o: Own, b: u32, pb: vec4<f32>, rb4: vec4<f32>, rhb: f32, acc: ptr<function, vec2<f32>>) {
-    if (b == o.a) {
-        return;
-    }
-    let d = separation(prm, o.pa.xy, pb.xy);
-    let r2 = dot(d, d);
-    if (r2 >= prm.radius * prm.radius) {
-        return;
-    }
-    let gf = kernel_grad_factor(prm, sqrt(r2));
-    let gx = gf * d.x;
-    let gy = gf * d.y;
-    (*acc).x += rb4.z * ((o.pa.z - pb.z) * gx + (o.pa.w - pb.w) * gy);
-    if (prm.diffusion != 0u && kind_of(rb4.w) == FLUID) {
-        let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
-        var drab = o.ra - rb4.x;
-        if (prm.diffusion == 2u) {
-            drab -= o.rha - rhb;
-        }
-        (*acc).y += rb4.z / rb4.x * drab * fab;
-    }
-}
-
 fn rh_of(b: u32) -> f32 {
     if (prm.diffusion == 2u) {
         return uw[b].z;
@@ -59,10 +30,10 @@ fn rh_of(b: u32) -> f32 {
 }
 
 // candidate j of a batch, from the lane that loaded it; kept when k is in the lane's run
-fn take(o: Own, on: bool, k: u32, lo: u32, hi: u32, b: u32, pb: vec4<f32>, rb: vec4<f32>, rh: f32,
+fn take(o: DrOwn, on: bool, k: u32, lo: u32, hi: u32, b: u32, pb: vec4<f32>, rb: vec4<f32>, rh: f32,
           acc: ptr<function, vec2<f32>>) {
     if (on && k >= lo && k < hi) {
-        pair(o, b, pb, rb, rh, acc);
+        dr_pair(o, b, pb, rb, rh, true, acc);
     }
 }
 
@@ -74,7 +45,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let i = flat_index(wg, nwg, lid, 128u);
     let a = batch_particle(i);
     let ra4 = rpm[a];
-    let o = Own(a, pv[a], ra4.x, uw[a].z);
+    let o = DrOwn(a, pv[a], ra4.x, uw[a].z);
     var c = cell_of(prm, o.pa.xy);
     let on = i < prm.n_particles && kind_of(ra4.w) == FLUID && c != NONE;
     if (!on) {
@@ -117,7 +88,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                 let kend = start[runs[g].y];
                 for (var k = start[runs[g].x]; k < kend; k = k + 1u) {
                     let b = sorted[k];
-                    pair(o, b, pv[b], rpm[b], rh_of(b), &acc);
+                    dr_pair(o, b, pv[b], vec4<f32>(0.0), 0.0, false, &acc);
                 }
             }
         }

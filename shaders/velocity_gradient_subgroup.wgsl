@@ -3,13 +3,15 @@
 // batch, taking particles of one row of cells, walk the union of their runs of the cell list in
 // batches of 8: lane j loads candidate base + j, and every lane takes the 8 by
 // subgroupBroadcast, keeping those of its own run. Where the lanes span two rows of cells, a
-// periodic seam, or a subgroup is not 8 wide, each lane loops over its own runs. The wall
-// function after the loop is velocity_gradient's. Needs the SUBGROUP feature.
+// periodic seam, or a subgroup is not 8 wide, each lane loops over its own runs. The loop body
+// and the wall function after it are velocity_gradient's (common/velocity_gradient_pair.wgsl).
+// Needs the SUBGROUP feature.
 // Twin: src/cpu/velocity_gradient.rs velocity_gradient_subgroup (= velocity_gradient)
 #include "common/params.wgsl"
 #include "common/kernel.wgsl"
 #include "common/subgroup_batch.wgsl"
 #include "common/closure.wgsl"
+#include "common/velocity_gradient_pair.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
@@ -21,62 +23,11 @@
 @group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
 @group(0) @binding(22) var<uniform> cp: ClosureP;
 
-struct Own {
-    a: u32,
-    pa: vec4<f32>,
-    ua: vec2<f32>,
-    slip: bool,
-}
-
-// the sums of velocity_gradient's loop
-struct Acc {
-    g: vec4<f32>,
-    n: vec2<f32>,
-    r2min: f32,
-    wall_u: vec2<f32>,
-}
-
-// the pair (a, b) of velocity_gradient's loop body
-fn pair(o: Own, b: u32, pb: vec4<f32>, rb4: vec4<f32>, uwb: vec2<f32>, acc: ptr<function, Acc>) {
-    if (b == o.a) {
-        return;
-    }
-    let d = separation(prm, o.pa.xy, pb.xy);
-    let r2 = dot(d, d);
-    if (r2 >= prm.radius * prm.radius) {
-        return;
-    }
-    let kb = kind_of(rb4.w);
-    if (!(kb == FLUID || kb == WALL)) {
-        return;
-    }
-    let gf = kernel_grad_factor(prm, sqrt(r2));
-    let gx = gf * d.x;
-    let gy = gf * d.y;
-    var ub = uwb;
-    if (o.slip && kb == WALL) {
-        let vb = pb.zw;
-        ub = 2.0 * vb - ub;
-        (*acc).n.x -= gf * d.x;
-        (*acc).n.y -= gf * d.y;
-        if (r2 < (*acc).r2min) {
-            (*acc).r2min = r2;
-            (*acc).wall_u = vb;
-        }
-    }
-    let du = o.ua.x - ub.x;
-    let dv = o.ua.y - ub.y;
-    (*acc).g.x += rb4.z * du * gx;
-    (*acc).g.y += rb4.z * du * gy;
-    (*acc).g.z += rb4.z * dv * gx;
-    (*acc).g.w += rb4.z * dv * gy;
-}
-
 // candidate j of a batch, from the lane that loaded it; kept when k is in the lane's run
-fn take(o: Own, on: bool, k: u32, lo: u32, hi: u32, b: u32, pb: vec4<f32>, rb: vec4<f32>, ub: vec2<f32>,
-          acc: ptr<function, Acc>) {
+fn take(o: VgOwn, on: bool, k: u32, lo: u32, hi: u32, b: u32, pb: vec4<f32>, rb: vec4<f32>, ub: vec2<f32>,
+          acc: ptr<function, VgAcc>) {
     if (on && k >= lo && k < hi) {
-        pair(o, b, pb, rb, ub, acc);
+        vg_pair(o, b, pb, rb, ub, true, acc);
     }
 }
 
@@ -89,16 +40,14 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let a = batch_particle(i);
     let ra4 = rpm[a];
     let fluid = i < prm.n_particles && kind_of(ra4.w) == FLUID;
-    // the wall law of the k-models: slip walls in the gradient, and the wall function
-    let slip = prm.closure >= 3u && cp.wall_function != 2u;
-    let o = Own(a, pv[a], uw[a].xy, slip);
+    let o = vg_own(a);
     var c = cell_of(prm, o.pa.xy);
     let on = fluid && c != NONE;
     if (!on) {
         c = 0u;
     }
     let batched = batch_together(on, c, sgs);
-    var acc = Acc(vec4<f32>(0.0), vec2<f32>(0.0), 3.4e38, vec2<f32>(0.0));
+    var acc = vg_acc();
     for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
         let runs = row_runs(prm, c, oy);
         if (batched) {
@@ -134,7 +83,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                 let kend = start[runs[q].y];
                 for (var k = start[runs[q].x]; k < kend; k = k + 1u) {
                     let b = sorted[k];
-                    pair(o, b, pv[b], rpm[b], uw[b].xy, &acc);
+                    vg_pair(o, b, pv[b], vec4<f32>(0.0), vec2<f32>(0.0), false, &acc);
                 }
             }
         }
@@ -146,25 +95,5 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
         grad[a] = vec4<f32>(0.0);
         return;
     }
-    let g = acc.g;
-    let inv = -1.0 / ra4.x;
-    grad[a] = vec4<f32>(g.x * inv, g.y * inv, g.z * inv, g.w * inv);
-    if (!slip || acc.r2min == 3.4e38) {
-        return;
-    }
-    let y = max(sqrt(acc.r2min) - 0.5 * prm.dr, 0.1 * prm.dr);
-    let n = acc.n;
-    let nn = sqrt(n.x * n.x + n.y * n.y);
-    if (y >= prm.dr || nn <= 0.0) {
-        return;
-    }
-    let tv = along_wall(o.pa.zw - acc.wall_u, n / nn);
-    let u_t = sqrt(tv.x * tv.x + tv.y * tv.y);
-    let u_star = friction_velocity(cp, u_t, y, prm.nu0);
-    var t = nu_k[a];
-    t.z = max(u_star * u_star / sqrt(cp.c_mu), K_FLOOR);
-    if (cp.kind == 4u || cp.kind == 5u) {
-        t.w = max(u_star * u_star * u_star / (KAPPA * y), EPS_FLOOR);
-    }
-    nu_k[a] = t;
+    vg_finish(o, ra4.x, acc);
 }

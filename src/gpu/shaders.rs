@@ -72,6 +72,8 @@ const COMMON: &[(&str, &str)] = &[
     ("common/cell_order.wgsl", include_str!("../../shaders/common/cell_order.wgsl")),
     ("common/forces_pair.wgsl", include_str!("../../shaders/common/forces_pair.wgsl")),
     ("common/subgroup_batch.wgsl", include_str!("../../shaders/common/subgroup_batch.wgsl")),
+    ("common/density_pair.wgsl", include_str!("../../shaders/common/density_pair.wgsl")),
+    ("common/velocity_gradient_pair.wgsl", include_str!("../../shaders/common/velocity_gradient_pair.wgsl")),
 ];
 
 /// The source of shader `name` with its includes resolved; None for an unknown name.

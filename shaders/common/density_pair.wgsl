@@ -1,0 +1,45 @@
+// The pair of the continuity loop, shared by density_rate.wgsl (one lane, one particle) and
+// density_rate_subgroup.wgsl (neighbour loads shared by a subgroup). See density_rate.wgsl for
+// the terms. Needs its bindings, params.wgsl and kernel.wgsl.
+
+// particle a, as the loop sees it: its index, pv, rho and hydrostatic density (uw.z)
+struct DrOwn {
+    a: u32,
+    pa: vec4<f32>,
+    ra: f32,
+    rha: f32,
+}
+
+// the pair (a, b); acc = (velocity term, diffusion term). b's rpm and hydrostatic density are
+// arguments when `loaded`, else the pair loads them where it needs them, as the one-lane loop does
+fn dr_pair(o: DrOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, rhb_in: f32, loaded: bool,
+           acc: ptr<function, vec2<f32>>) {
+    if (b == o.a) {
+        return;
+    }
+    let d = separation(prm, o.pa.xy, pb.xy);
+    let r2 = dot(d, d);
+    if (r2 >= prm.radius * prm.radius) {
+        return;
+    }
+    var rb4 = rb4_in;
+    if (!loaded) {
+        rb4 = rpm[b];
+    }
+    let gf = kernel_grad_factor(prm, sqrt(r2));
+    let gx = gf * d.x;
+    let gy = gf * d.y;
+    (*acc).x += rb4.z * ((o.pa.z - pb.z) * gx + (o.pa.w - pb.w) * gy);
+    if (prm.diffusion != 0u && kind_of(rb4.w) == FLUID) {
+        let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
+        var drab = o.ra - rb4.x;
+        if (prm.diffusion == 2u) {
+            var rhb = rhb_in;
+            if (!loaded) {
+                rhb = uw[b].z;
+            }
+            drab -= o.rha - rhb;
+        }
+        (*acc).y += rb4.z / rb4.x * drab * fab;
+    }
+}
