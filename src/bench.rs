@@ -24,12 +24,13 @@ pub struct BenchRow {
     pub repeats: usize,
     /// ms per step of every round, in the order run.
     pub ms_per_step_rounds: Vec<f64>,
-    /// (pass, ms per step) from timestamp queries on the GPU; empty where not measured.
+    /// (pass, ms per step): timestamp queries on the GPU (empty where the adapter has none), the
+    /// wall clock around each pass on the CPU.
     pub passes: Vec<(String, f64)>,
 }
 
-/// Profiled steps (timestamps around every pass) after the timed ones; each pass reports its
-/// median over them.
+/// Profiled steps (timestamps, or on the CPU the wall clock, around every pass) after the timed
+/// ones; each pass reports its median over them.
 pub const PROFILE_STEPS: usize = 9;
 
 /// Warm up, then time `steps` steps. Output times do not apply: the run is not capped.
@@ -45,7 +46,14 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
                 c.advance(f64::MAX);
             }
             let ms = t0.elapsed().as_secs_f64() * 1e3 / steps as f64;
-            (ms, c.bytes() as f64 / c.ps.len() as f64, vec![])
+            let profiles: Vec<_> = (0..PROFILE_STEPS)
+                .map(|_| {
+                    c.clock = Some(vec![]);
+                    c.advance(f64::MAX);
+                    c.clock.take().unwrap_or_default()
+                })
+                .collect();
+            (ms, c.bytes() as f64 / c.ps.len() as f64, pass_medians(&profiles))
         }
         Engine::Gpu(g) => {
             g.set_t_out(1e30);
@@ -60,18 +68,7 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
             let ms = t0.elapsed().as_secs_f64() * 1e3 / steps as f64;
             // one profiled step is as noisy as the machine: the median of PROFILE_STEPS per pass
             let profiles: Vec<_> = (0..PROFILE_STEPS).map_while(|_| g.profile_step()).collect();
-            let passes = match profiles.first() {
-                Some(first) => first
-                    .iter()
-                    .map(|(name, _)| {
-                        let ms: Vec<f64> =
-                            profiles.iter().map(|p| p.iter().filter(|q| q.0 == *name).map(|q| q.1).sum()).collect();
-                        (name.to_string(), median(&ms))
-                    })
-                    .collect(),
-                None => vec![],
-            };
-            (ms, g.bytes_per_particle(), passes)
+            (ms, g.bytes_per_particle(), pass_medians(&profiles))
         }
     };
     let n = engine.particles();
@@ -92,6 +89,26 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
         ms_per_step_rounds: vec![ms],
         passes,
     })
+}
+
+/// Per pass, in the order of the first profiled step (a pass run twice in a step, as forces
+/// in the predictor-corrector, listed once): the median over the profiled steps of its ms in a step.
+fn pass_medians<S: AsRef<str>>(profiles: &[Vec<(S, f64)>]) -> Vec<(String, f64)> {
+    let Some(first) = profiles.first() else { return vec![] };
+    let mut names: Vec<&str> = vec![];
+    for (name, _) in first {
+        if !names.contains(&name.as_ref()) {
+            names.push(name.as_ref());
+        }
+    }
+    names
+        .iter()
+        .map(|name| {
+            let ms: Vec<f64> =
+                profiles.iter().map(|p| p.iter().filter(|q| q.0.as_ref() == *name).map(|q| q.1).sum()).collect();
+            (name.to_string(), median(&ms))
+        })
+        .collect()
 }
 
 fn median(v: &[f64]) -> f64 {
@@ -186,8 +203,9 @@ pub fn table(rows: &[BenchRow]) -> String {
         );
         if !r.passes.is_empty() {
             let total: f64 = r.passes.iter().map(|p| p.1).sum();
+            let how = if r.backend == Backend::Cpu { "wall clock" } else { "timestamps" };
             let _ =
-                writeln!(o, "  ms per pass (timestamps, median of {PROFILE_STEPS} profiled steps; sum {total:.3} ms):");
+                writeln!(o, "  ms per pass ({how}, median of {PROFILE_STEPS} profiled steps; sum {total:.3} ms):");
             for (name, ms) in &r.passes {
                 let _ = writeln!(o, "    {name:<26} {ms:>9.3}");
             }

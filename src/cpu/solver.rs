@@ -21,6 +21,19 @@ use crate::params::SimParams;
 /// step of every submission, every 8 to 200 steps).
 pub const REORDER_EVERY: u64 = 32;
 
+/// Runs `$e` as pass `$name`, timing it when the solver's pass clock is on (the profiled steps
+/// of `remous bench`); the names are the GPU passes' (bin: bin_count to bin_scatter).
+macro_rules! pass {
+    ($clock:expr, $name:expr, $e:expr) => {{
+        let t0 = $clock.as_ref().map(|_| std::time::Instant::now());
+        let r = $e;
+        if let (Some(c), Some(t0)) = ($clock.as_mut(), t0) {
+            c.push(($name, t0.elapsed().as_secs_f64() * 1e3));
+        }
+        r
+    }};
+}
+
 pub struct CpuSolver {
     pub prm: SimParams,
     pub ps: Particles,
@@ -55,6 +68,8 @@ pub struct CpuSolver {
     pub id: Vec<u32>,
     /// The inverse: the slot of each input index.
     pub slot: Vec<u32>,
+    /// Pass timings (name, ms) of the steps taken while it is Some.
+    pub clock: Option<Vec<(&'static str, f64)>>,
 }
 
 impl CpuSolver {
@@ -93,6 +108,7 @@ impl CpuSolver {
             ratio: vec![0.0; n],
             id: (0..n as u32).collect(),
             slot: (0..n as u32).collect(),
+            clock: None,
         };
         let (k0, eps0) = if s.cp.kind.has_k() { (s.cp.k0, s.cp.eps0) } else { (0.0, 0.0) };
         s.nu_k.iter_mut().for_each(|t| *t = [0.0, 0.0, k0, eps0]);
@@ -103,7 +119,11 @@ impl CpuSolver {
 
     fn move_walls(&mut self, t: f64) {
         let ps = &mut self.ps;
-        gate_motion(&self.prm, &self.motions, t as f32, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
+        pass!(
+            self.clock,
+            "gate_motion",
+            gate_motion(&self.prm, &self.motions, t as f32, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel)
+        );
     }
 
     /// periodic_wrap, flag_out, bin, wall_extrapolation at time t.
@@ -139,16 +159,16 @@ impl CpuSolver {
         {
             let prm = &self.prm;
             let ps = &mut self.ps;
-            periodic_wrap(prm, &mut ps.pos);
-            self.escaped += flag_out(prm, &ps.pos, &mut ps.kind);
-            bin_reordered(prm, &ps.pos, &ps.kind, &self.slot, &mut self.grid);
+            pass!(self.clock, "periodic_wrap", periodic_wrap(prm, &mut ps.pos));
+            self.escaped += pass!(self.clock, "flag_out", flag_out(prm, &ps.pos, &mut ps.kind));
+            pass!(self.clock, "bin", bin_reordered(prm, &ps.pos, &ps.kind, &self.slot, &mut self.grid));
         }
         if reorder {
-            self.reorder();
+            pass!(self.clock, "bin_reorder", self.reorder());
         }
         let prm = &self.prm;
         let ps = &mut self.ps;
-        wall_extrapolation(
+        pass!(self.clock, "wall_extrapolation", wall_extrapolation(
             prm,
             &self.grid,
             &self.motions,
@@ -163,7 +183,7 @@ impl CpuSolver {
             &mut self.uw,
             &mut self.right,
             &mut self.rho_h,
-        );
+        ));
     }
 
     /// The closure passes at the current state: velocity gradient (and wall function), eddy
@@ -176,7 +196,7 @@ impl CpuSolver {
         if self.cp.kind != ClosureKind::Constant {
             // with a wall law, the wall function is taken in the same loop
             let wall = self.cp.wall_law().map(|_| WallLaw { cp: &self.cp, vel: &ps.vel, nu_k: &mut self.nu_k });
-            velocity_gradient(
+            pass!(self.clock, "velocity_gradient", velocity_gradient(
                 &self.prm,
                 &self.grid,
                 &ps.pos,
@@ -186,17 +206,21 @@ impl CpuSolver {
                 &ps.kind,
                 wall,
                 &mut self.grad,
-            );
+            ));
         }
-        closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production);
-        wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k);
+        pass!(self.clock, "closure", closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production));
+        pass!(self.clock, "wall_turbulence", wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k));
         // k and eps diffusion: in the forces loop that follows (rates)
     }
 
     /// k and eps over the step just taken (rates of its start; the positivity-preserving update).
     fn closure_update(&mut self, dt: f32) {
         if self.cp.kind.has_k() {
-            turbulence_update(&self.cp, dt, &self.ps.kind, &self.production, &self.dturb, &mut self.nu_k);
+            pass!(
+                self.clock,
+                "turbulence_update",
+                turbulence_update(&self.cp, dt, &self.ps.kind, &self.production, &self.dturb, &mut self.nu_k)
+            );
         }
     }
 
@@ -215,7 +239,7 @@ impl CpuSolver {
             diffusion: (with_diffusion && self.cp.kind.has_k())
                 .then_some(Diffusion { cp: &self.cp, d: &mut self.dturb }),
         };
-        forces(
+        pass!(self.clock, "forces", forces(
             &self.prm,
             &self.grid,
             &ps.pos,
@@ -230,7 +254,7 @@ impl CpuSolver {
             also,
             &mut self.acc,
             &mut self.ratio,
-        );
+        ));
     }
 
     /// One time step, dt capped at `dt_cap` (to land on output times). Assumes `prepare` was
@@ -241,12 +265,16 @@ impl CpuSolver {
             Integrator::SymplecticEuler => {
                 self.closure_passes();
                 self.rates(false, true);
-                let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, &self.nu_k, self.cp.sigma_min());
+                let dt = pass!(
+                    self.clock,
+                    "dt_reduce",
+                    dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, &self.nu_k, self.cp.sigma_min())
+                );
                 let dt = (dt as f64).min(dt_cap) as f32;
                 self.closure_update(dt);
                 let ps = &mut self.ps;
-                integrate_euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel);
-                density_rate(
+                pass!(self.clock, "integrate_euler_velocity", integrate_euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel));
+                pass!(self.clock, "density_rate", density_rate(
                     &self.prm,
                     &self.grid,
                     &ps.pos,
@@ -256,8 +284,8 @@ impl CpuSolver {
                     &ps.kind,
                     &self.rho_h,
                     &mut self.drho,
-                );
-                integrate_euler_position(
+                ));
+                pass!(self.clock, "integrate_euler_position", integrate_euler_position(
                     &self.prm,
                     dt,
                     &ps.kind,
@@ -266,21 +294,25 @@ impl CpuSolver {
                     &mut ps.pos,
                     &mut ps.rho,
                     &mut ps.p,
-                );
+                ));
                 self.finish(t + dt as f64)
             }
             Integrator::Symplectic => {
                 // the eddy viscosity of the step's start serves both evaluations
                 self.closure_passes();
                 self.rates(true, true);
-                let dt = dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, &self.nu_k, self.cp.sigma_min());
+                let dt = pass!(
+                    self.clock,
+                    "dt_reduce",
+                    dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, &self.nu_k, self.cp.sigma_min())
+                );
                 let dt = (dt as f64).min(dt_cap) as f32;
                 self.closure_update(dt);
                 self.vel_n.clone_from(&self.ps.vel);
                 self.rho_n.clone_from(&self.ps.rho);
                 {
                     let ps = &mut self.ps;
-                    integrate_predictor(
+                    pass!(self.clock, "integrate_predictor", integrate_predictor(
                         &self.prm,
                         dt,
                         &ps.kind,
@@ -290,14 +322,14 @@ impl CpuSolver {
                         &mut ps.vel,
                         &mut ps.rho,
                         &mut ps.p,
-                    );
+                    ));
                 }
                 let th = t + 0.5 * dt as f64;
                 self.move_walls(th);
                 self.prepare(th);
                 self.rates(true, false);
                 let ps = &mut self.ps;
-                integrate_corrector(
+                pass!(self.clock, "integrate_corrector", integrate_corrector(
                     &self.prm,
                     dt,
                     &ps.kind,
@@ -309,7 +341,7 @@ impl CpuSolver {
                     &mut ps.vel,
                     &mut ps.rho,
                     &mut ps.p,
-                );
+                ));
                 self.finish(t + dt as f64)
             }
         }
