@@ -282,15 +282,22 @@ impl GpuSolver {
         let mut pipelines = vec![];
         let plain = shaders::SHADERS.iter().map(|s| (s.0, s.0, &[][..]));
         let subgroups = ctx.shared_neighbour_loads();
+        let runtime_checks = wgpu::ShaderRuntimeChecks {
+            force_loop_bounding: std::env::var_os("REMOUS_LOOP_BOUNDING").is_some_and(|v| v == "1"),
+            ..wgpu::ShaderRuntimeChecks::checked()
+        };
         for (name, shader, constants) in plain.chain(shaders::VARIANTS.iter().copied()) {
             if shaders::SUBGROUP_SHADERS.contains(&shader) && !subgroups {
                 continue;
             }
             let src = shaders::source(shader).expect("listed shader");
-            let module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(name),
-                source: wgpu::ShaderSource::Wgsl(src.into()),
-            });
+            let desc = wgpu::ShaderModuleDescriptor { label: Some(name), source: wgpu::ShaderSource::Wgsl(src.into()) };
+            // SAFETY: naga's loop guard (a counter in every loop) is left out: every loop in
+            // shaders/ ends (counted loops over cell runs, scan levels and cells, whose bounds
+            // come from the binning). Bounds checks stay. REMOUS_LOOP_BOUNDING=1 puts the guard
+            // back (a hang to debug); without it the neighbour passes run about 12 % faster
+            // through lavapipe (notes/2026-12-12-session-7.md).
+            let module = unsafe { dev.create_shader_module_trusted(desc, runtime_checks) };
             let pipeline = dev.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some(name),
                 layout: None,
