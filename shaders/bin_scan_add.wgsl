@@ -1,5 +1,6 @@
 // Second half of a scan level: add the scanned block totals back to each block of 4096 values
-// (one invocation per value). Twin: src/cpu/bin.rs bin_scan_add
+// (one workgroup per block; invocation l takes values l, l + 256, ...). Twin: src/cpu/bin.rs
+// bin_scan_add
 struct ScanParams {
     n: u32,
     _p0: u32,
@@ -13,12 +14,18 @@ struct ScanParams {
 
 // = src/cpu/bin.rs SCAN_BLOCK (tests/gpu_passes.rs scans two levels against it)
 const BLOCK: u32 = 4096u;
+// BLOCK / 256 invocations
+const PER_LANE: u32 = 16u;
 
 @compute @workgroup_size(256)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
-    let i = (wg.y * nwg.x + wg.x) * 256u + lid;
-    if (i < sp.n) {
-        data[i] = data[i] + sums[i / BLOCK];
+    let block = wg.y * nwg.x + wg.x;
+    let add = sums[block];
+    for (var j = 0u; j < PER_LANE; j = j + 1u) {
+        let i = block * BLOCK + j * 256u + lid;
+        if (i < sp.n) {
+            data[i] = data[i] + add;
+        }
     }
 }

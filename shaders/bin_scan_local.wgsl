@@ -1,7 +1,8 @@
 // One level of the reduce-then-scan prefix sum: exclusive scan of each block of 4096 values
-// (256 invocations x 16 consecutive values) in place, block totals to `sums`. Each invocation
-// sums its 16 values serially, the workgroup scans the 256 sums, and each invocation writes its
-// values back: the barriers of the workgroup scan are paid once per 4096 values, not per 256.
+// (64 invocations x 64 consecutive values) in place, block totals to `sums`. Each invocation
+// sums its 64 values serially, the workgroup scans the 64 sums, and each invocation writes its
+// values back: the barriers of the workgroup scan are paid once per 4096 values, and a narrow
+// workgroup pays few of them (on a CPU adapter each barrier switches every SIMD batch).
 // Twin: src/cpu/bin.rs bin_scan_local
 struct ScanParams {
     n: u32,
@@ -14,15 +15,16 @@ struct ScanParams {
 @group(0) @binding(16) var<storage, read_write> sums: array<u32>;
 @group(0) @binding(17) var<uniform> sp: ScanParams;
 
-// PER_LANE x 256 = src/cpu/bin.rs SCAN_BLOCK (tests/gpu_passes.rs scans two levels against it)
-const PER_LANE: u32 = 16u;
-var<workgroup> buf: array<u32, 256>;
+// PER_LANE x WG = src/cpu/bin.rs SCAN_BLOCK (tests/gpu_passes.rs scans two levels against it)
+const PER_LANE: u32 = 64u;
+const WG: u32 = 64u;
+var<workgroup> buf: array<u32, WG>;
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(64)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     let block = wg.y * nwg.x + wg.x;
-    let first = (block * 256u + lid) * PER_LANE;
+    let first = (block * WG + lid) * PER_LANE;
     var total = 0u;
     for (var j = 0u; j < PER_LANE; j = j + 1u) {
         if (first + j < sp.n) {
@@ -32,7 +34,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     buf[lid] = total;
     workgroupBarrier();
     // Hillis-Steele inclusive scan of the lane totals
-    for (var off = 1u; off < 256u; off = off * 2u) {
+    for (var off = 1u; off < WG; off = off * 2u) {
         var add = 0u;
         if (lid >= off) {
             add = buf[lid - off];
@@ -49,7 +51,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             acc += v;
         }
     }
-    if (lid == 255u) {
-        sums[block] = buf[255];
+    if (lid == WG - 1u) {
+        sums[block] = buf[WG - 1u];
     }
 }

@@ -36,10 +36,9 @@ pub fn bin_count(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], cell: &mut [u3
     }
 }
 
-/// Block size of one scan level: the shader's workgroup of 256 invocations, 16 values each.
+/// Block size of one scan level: bin_scan_local's workgroup of 64 invocations, 64 values each;
+/// bin_scan_add takes a block per workgroup too.
 pub const SCAN_BLOCK: usize = 4096;
-/// Workgroup size of bin_scan_add (one invocation per value).
-pub const SCAN_ADD_WG: usize = 256;
 
 /// One scan level: exclusive scan of each block of SCAN_BLOCK values in place, block totals to
 /// `sums` (len = number of blocks).

@@ -5,7 +5,7 @@
 use super::context::{GpuContext, GpuError};
 use super::shaders;
 use crate::case::{Case, ClosureKind, Integrator};
-use crate::cpu::bin::{SCAN_ADD_WG, SCAN_BLOCK};
+use crate::cpu::bin::SCAN_BLOCK;
 use crate::cpu::closure::ClosureParams;
 use crate::cpu::gate_motion::GpuMotion;
 use crate::geometry::{self, Particles, NO_BODY};
@@ -419,7 +419,7 @@ impl GpuSolver {
             if l.3.div_ceil(SCAN_BLOCK as u32) <= 1 {
                 continue;
             }
-            let groups = l.3.div_ceil(SCAN_ADD_WG as u32);
+            let groups = l.3.div_ceil(SCAN_BLOCK as u32);
             let bg = self.bind_group(
                 "bin_scan_add",
                 &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)],
