@@ -59,8 +59,8 @@ pub mod bind {
 pub const MAX_PARTICLES: u64 = 1 << 24;
 
 const WG: u32 = 128;
-const REDUCE_WG: u32 = 256;
-const REDUCE_PER_LANE: u32 = 16;
+const REDUCE_WG: u32 = 64;
+const REDUCE_PER_LANE: u32 = 64;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
