@@ -2,7 +2,8 @@
 // (64 invocations x 64 consecutive values) in place, block totals to `sums`. Each invocation
 // sums its 64 values serially, the workgroup scans the 64 sums, and each invocation writes its
 // values back: the barriers of the workgroup scan are paid once per 4096 values, and a narrow
-// workgroup pays few of them (on a CPU adapter each barrier switches every SIMD batch).
+// workgroup pays few of them (llvmpipe, as far as we know, switches through every SIMD batch of
+// the workgroup at each barrier; measured: notes/2026-12-12-session-7.md).
 // Twin: src/cpu/bin.rs bin_scan_local
 struct ScanParams {
     n: u32,

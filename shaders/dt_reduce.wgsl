@@ -10,7 +10,8 @@
 @group(0) @binding(20) var<storage, read> nu_k: array<vec4<f32>>;
 
 // = src/gpu/solver.rs REDUCE_WG: a narrow workgroup pays few barrier rounds on a CPU adapter
-// (each switches every SIMD batch of the workgroup)
+// (llvmpipe, as far as we know, switches through every SIMD batch of the workgroup at each;
+// measured: notes/2026-12-12-session-7.md)
 const WG: u32 = 64u;
 var<workgroup> bu: array<f32, WG>;
 var<workgroup> ba: array<f32, WG>;

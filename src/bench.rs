@@ -204,8 +204,7 @@ pub fn table(rows: &[BenchRow]) -> String {
         if !r.passes.is_empty() {
             let total: f64 = r.passes.iter().map(|p| p.1).sum();
             let how = if r.backend == Backend::Cpu { "wall clock" } else { "timestamps" };
-            let _ =
-                writeln!(o, "  ms per pass ({how}, median of {PROFILE_STEPS} profiled steps; sum {total:.3} ms):");
+            let _ = writeln!(o, "  ms per pass ({how}, median of {PROFILE_STEPS} profiled steps; sum {total:.3} ms):");
             for (name, ms) in &r.passes {
                 let _ = writeln!(o, "    {name:<26} {ms:>9.3}");
             }

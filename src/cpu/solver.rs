@@ -168,22 +168,26 @@ impl CpuSolver {
         }
         let prm = &self.prm;
         let ps = &mut self.ps;
-        pass!(self.clock, "wall_extrapolation", wall_extrapolation(
-            prm,
-            &self.grid,
-            &self.motions,
-            t as f32,
-            &ps.pos,
-            &ps.vel,
-            &ps.kind,
-            &ps.body,
-            &ps.two_sided,
-            &mut ps.p,
-            &mut ps.rho,
-            &mut self.uw,
-            &mut self.right,
-            &mut self.rho_h,
-        ));
+        pass!(
+            self.clock,
+            "wall_extrapolation",
+            wall_extrapolation(
+                prm,
+                &self.grid,
+                &self.motions,
+                t as f32,
+                &ps.pos,
+                &ps.vel,
+                &ps.kind,
+                &ps.body,
+                &ps.two_sided,
+                &mut ps.p,
+                &mut ps.rho,
+                &mut self.uw,
+                &mut self.right,
+                &mut self.rho_h,
+            )
+        );
     }
 
     /// The closure passes at the current state: velocity gradient (and wall function), eddy
@@ -196,17 +200,21 @@ impl CpuSolver {
         if self.cp.kind != ClosureKind::Constant {
             // with a wall law, the wall function is taken in the same loop
             let wall = self.cp.wall_law().map(|_| WallLaw { cp: &self.cp, vel: &ps.vel, nu_k: &mut self.nu_k });
-            pass!(self.clock, "velocity_gradient", velocity_gradient(
-                &self.prm,
-                &self.grid,
-                &ps.pos,
-                &self.uw,
-                &ps.rho,
-                &ps.mass,
-                &ps.kind,
-                wall,
-                &mut self.grad,
-            ));
+            pass!(
+                self.clock,
+                "velocity_gradient",
+                velocity_gradient(
+                    &self.prm,
+                    &self.grid,
+                    &ps.pos,
+                    &self.uw,
+                    &ps.rho,
+                    &ps.mass,
+                    &ps.kind,
+                    wall,
+                    &mut self.grad,
+                )
+            );
         }
         pass!(self.clock, "closure", closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production));
         pass!(self.clock, "wall_turbulence", wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k));
@@ -239,22 +247,26 @@ impl CpuSolver {
             diffusion: (with_diffusion && self.cp.kind.has_k())
                 .then_some(Diffusion { cp: &self.cp, d: &mut self.dturb }),
         };
-        pass!(self.clock, "forces", forces(
-            &self.prm,
-            &self.grid,
-            &ps.pos,
-            &self.uw,
-            &ps.rho,
-            &ps.p,
-            &ps.mass,
-            &ps.kind,
-            &ps.two_sided,
-            &self.right,
-            turb,
-            also,
-            &mut self.acc,
-            &mut self.ratio,
-        ));
+        pass!(
+            self.clock,
+            "forces",
+            forces(
+                &self.prm,
+                &self.grid,
+                &ps.pos,
+                &self.uw,
+                &ps.rho,
+                &ps.p,
+                &ps.mass,
+                &ps.kind,
+                &ps.two_sided,
+                &self.right,
+                turb,
+                also,
+                &mut self.acc,
+                &mut self.ratio,
+            )
+        );
     }
 
     /// One time step, dt capped at `dt_cap` (to land on output times). Assumes `prepare` was
@@ -273,28 +285,40 @@ impl CpuSolver {
                 let dt = (dt as f64).min(dt_cap) as f32;
                 self.closure_update(dt);
                 let ps = &mut self.ps;
-                pass!(self.clock, "integrate_euler_velocity", integrate_euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel));
-                pass!(self.clock, "density_rate", density_rate(
-                    &self.prm,
-                    &self.grid,
-                    &ps.pos,
-                    &ps.vel,
-                    &ps.rho,
-                    &ps.mass,
-                    &ps.kind,
-                    &self.rho_h,
-                    &mut self.drho,
-                ));
-                pass!(self.clock, "integrate_euler_position", integrate_euler_position(
-                    &self.prm,
-                    dt,
-                    &ps.kind,
-                    &ps.vel,
-                    &self.drho,
-                    &mut ps.pos,
-                    &mut ps.rho,
-                    &mut ps.p,
-                ));
+                pass!(
+                    self.clock,
+                    "integrate_euler_velocity",
+                    integrate_euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel)
+                );
+                pass!(
+                    self.clock,
+                    "density_rate",
+                    density_rate(
+                        &self.prm,
+                        &self.grid,
+                        &ps.pos,
+                        &ps.vel,
+                        &ps.rho,
+                        &ps.mass,
+                        &ps.kind,
+                        &self.rho_h,
+                        &mut self.drho,
+                    )
+                );
+                pass!(
+                    self.clock,
+                    "integrate_euler_position",
+                    integrate_euler_position(
+                        &self.prm,
+                        dt,
+                        &ps.kind,
+                        &ps.vel,
+                        &self.drho,
+                        &mut ps.pos,
+                        &mut ps.rho,
+                        &mut ps.p,
+                    )
+                );
                 self.finish(t + dt as f64)
             }
             Integrator::Symplectic => {
@@ -312,36 +336,44 @@ impl CpuSolver {
                 self.rho_n.clone_from(&self.ps.rho);
                 {
                     let ps = &mut self.ps;
-                    pass!(self.clock, "integrate_predictor", integrate_predictor(
-                        &self.prm,
-                        dt,
-                        &ps.kind,
-                        &self.acc,
-                        &self.drho,
-                        &mut ps.pos,
-                        &mut ps.vel,
-                        &mut ps.rho,
-                        &mut ps.p,
-                    ));
+                    pass!(
+                        self.clock,
+                        "integrate_predictor",
+                        integrate_predictor(
+                            &self.prm,
+                            dt,
+                            &ps.kind,
+                            &self.acc,
+                            &self.drho,
+                            &mut ps.pos,
+                            &mut ps.vel,
+                            &mut ps.rho,
+                            &mut ps.p,
+                        )
+                    );
                 }
                 let th = t + 0.5 * dt as f64;
                 self.move_walls(th);
                 self.prepare(th);
                 self.rates(true, false);
                 let ps = &mut self.ps;
-                pass!(self.clock, "integrate_corrector", integrate_corrector(
-                    &self.prm,
-                    dt,
-                    &ps.kind,
-                    &self.acc,
-                    &self.drho,
-                    &self.vel_n,
-                    &self.rho_n,
-                    &mut ps.pos,
-                    &mut ps.vel,
-                    &mut ps.rho,
-                    &mut ps.p,
-                ));
+                pass!(
+                    self.clock,
+                    "integrate_corrector",
+                    integrate_corrector(
+                        &self.prm,
+                        dt,
+                        &ps.kind,
+                        &self.acc,
+                        &self.drho,
+                        &self.vel_n,
+                        &self.rho_n,
+                        &mut ps.pos,
+                        &mut ps.vel,
+                        &mut ps.rho,
+                        &mut ps.p,
+                    )
+                );
                 self.finish(t + dt as f64)
             }
         }
