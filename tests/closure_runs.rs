@@ -38,3 +38,34 @@ fn every_closure_runs_the_gate_case() {
         }
     }
 }
+
+/// The pass clock of `remous bench` on the CPU path: it names every pass of a step once per
+/// call (forces twice in the predictor-corrector step), the closure passes only with a closure,
+/// and timing a step does not change it.
+#[test]
+fn pass_clock_names_the_passes_and_leaves_the_step_alone() {
+    for kind in [ClosureKind::Laminar, ClosureKind::KEpsilon] {
+        let ov = Overrides { dr_m: Some(0.01), closure: Some(kind), ..Default::default() };
+        let case = common::load("janosi_d38", ov);
+        let (mut timed, mut plain) = (CpuSolver::new(&case), CpuSolver::new(&case));
+        for _ in 0..3 {
+            timed.clock = Some(vec![]);
+            timed.advance(f64::MAX);
+            plain.advance(f64::MAX);
+        }
+        let clock = timed.clock.take().unwrap();
+        let count = |name: &str| clock.iter().filter(|p| p.0 == name).count();
+        assert!(clock.iter().all(|p| p.1.is_finite() && p.1 >= 0.0), "{clock:?}");
+        assert_eq!(count("forces"), 2, "{}: {clock:?}", kind.name());
+        for name in ["dt_reduce", "integrate_predictor", "integrate_corrector", "gate_motion", "bin"] {
+            assert!(count(name) >= 1, "{}: no {name} in {clock:?}", kind.name());
+        }
+        let closure_passes = ["velocity_gradient", "closure", "wall_turbulence", "turbulence_update"];
+        for name in closure_passes {
+            assert_eq!(count(name), usize::from(kind != ClosureKind::Laminar), "{}: {name}", kind.name());
+        }
+        assert!(plain.clock.is_none());
+        assert_eq!(timed.ps.pos, plain.ps.pos, "{}: timing changed the step", kind.name());
+        assert_eq!(timed.nu_k, plain.nu_k, "{}: timing changed the closure state", kind.name());
+    }
+}
