@@ -22,7 +22,8 @@ use crate::params::SimParams;
 pub const REORDER_EVERY: u64 = 32;
 
 /// Runs `$e` as pass `$name`, timing it when the solver's pass clock is on (the profiled steps
-/// of `remous bench`); the names are the GPU passes' (bin: bin_count to bin_scatter).
+/// of `remous bench`); the names are the GPU passes' (bin: bin_count to bin_scatter;
+/// closure: closure_<model>).
 macro_rules! pass {
     ($clock:expr, $name:expr, $e:expr) => {{
         let t0 = $clock.as_ref().map(|_| std::time::Instant::now());
