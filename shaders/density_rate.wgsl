@@ -7,7 +7,9 @@
 #include "common/kernel.wgsl"
 #include "common/density_pair.wgsl"
 
-@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(0) var<uniform> prm_u: Params;
+// prm in invocation-private memory, copied at main's start (common/params.wgsl)
+var<private> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
 // uw.z: hydrostatic density of fluid particles (wall_extrapolation)
@@ -19,6 +21,7 @@
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
+    prm = prm_u;
     let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (a >= prm.n_particles) {
         return;
@@ -32,8 +35,9 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     var acc = vec2<f32>(0.0);
     let c = cell_of(prm, o.pa.xy);
     if (c != NONE) {
+        let cxy = cell_xy(prm, c);
         for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
-            let runs = row_runs(prm, c, oy);
+            let runs = row_runs(prm, cxy, oy);
             for (var g = 0; g < 2; g = g + 1) {
                 let kend = start[runs[g].y];
                 for (var k = start[runs[g].x]; k < kend; k = k + 1u) {

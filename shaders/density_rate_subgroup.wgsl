@@ -13,7 +13,9 @@
 #include "common/density_pair.wgsl"
 #include "common/subgroup_batch.wgsl"
 
-@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(0) var<uniform> prm_u: Params;
+// prm in invocation-private memory, copied at main's start (common/params.wgsl)
+var<private> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
 // uw.z: hydrostatic density of fluid particles (wall_extrapolation)
@@ -41,6 +43,7 @@ fn take(o: DrOwn, on: bool, k: u32, lo: u32, hi: u32, b: u32, pb: vec4<f32>, rb:
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32, @builtin(subgroup_size) sgs: u32,
         @builtin(subgroup_invocation_id) lane: u32) {
+    prm = prm_u;
     // no early return: every lane takes part in the subgroup operations
     let i = flat_index(wg, nwg, lid, 128u);
     let a = batch_particle(i);
@@ -51,10 +54,11 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     if (!on) {
         c = 0u;
     }
-    let batched = batch_together(on, c, sgs);
+    let cxy = cell_xy(prm, c);
+    let batched = batch_together(on, cxy, sgs);
     var acc = vec2<f32>(0.0);
     for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
-        let runs = row_runs(prm, c, oy);
+        let runs = row_runs(prm, cxy, oy);
         if (batched) {
             let lo = start[runs[0].x];
             let hi = start[runs[0].y];

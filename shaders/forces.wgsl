@@ -16,7 +16,9 @@
 #include "common/closure.wgsl"
 #include "common/forces_pair.wgsl"
 
-@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(0) var<uniform> prm_u: Params;
+// prm and cp in invocation-private memory, copied at main's start (common/params.wgsl)
+var<private> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
 // uw[a]: (u_w, v_w, rho_h, 0); uw[n + a]: the right side (p, rho, u_w, v_w) of a two-sided wall
@@ -25,7 +27,8 @@
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 @group(0) @binding(20) var<storage, read> nu_k: array<vec4<f32>>;
-@group(0) @binding(22) var<uniform> cp: ClosureP;
+@group(0) @binding(22) var<uniform> cp_u: ClosureP;
+var<private> cp: ClosureP;
 
 // also the continuity equation in the same loop (see density_rate.wgsl for its terms)
 override WITH_DENSITY: bool = false;
@@ -38,6 +41,8 @@ override WITH_TURB_DIFFUSION: bool = false;
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
+    prm = prm_u;
+    cp = cp_u;
     let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (a >= prm.n_particles) {
         return;
@@ -52,8 +57,9 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let none = FNb(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
     let c = cell_of(prm, o.pa.xy);
     if (c != NONE) {
+        let cxy = cell_xy(prm, c);
         for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
-            let runs = row_runs(prm, c, oy);
+            let runs = row_runs(prm, cxy, oy);
             for (var g = 0; g < 2; g = g + 1) {
                 let kend = start[runs[g].y];
                 for (var k = start[runs[g].x]; k < kend; k = k + 1u) {

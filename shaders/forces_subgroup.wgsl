@@ -14,7 +14,9 @@
 #include "common/closure.wgsl"
 #include "common/forces_pair.wgsl"
 
-@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(0) var<uniform> prm_u: Params;
+// prm and cp in invocation-private memory, copied at main's start (common/params.wgsl)
+var<private> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
 // uw[a]: (u_w, v_w, rho_h, 0); uw[n + a]: the right side (p, rho, u_w, v_w) of a two-sided wall
@@ -23,7 +25,8 @@
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 @group(0) @binding(20) var<storage, read> nu_k: array<vec4<f32>>;
-@group(0) @binding(22) var<uniform> cp: ClosureP;
+@group(0) @binding(22) var<uniform> cp_u: ClosureP;
+var<private> cp: ClosureP;
 
 // also the continuity equation in the same loop (see density_rate.wgsl for its terms)
 override WITH_DENSITY: bool = false;
@@ -66,6 +69,8 @@ fn cast_nb(nb: FNb, j: u32) -> FNb {
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32, @builtin(subgroup_size) sgs: u32,
         @builtin(subgroup_invocation_id) lane: u32) {
+    prm = prm_u;
+    cp = cp_u;
     // no early return: every lane takes part in the subgroup operations
     let i = flat_index(wg, nwg, lid, 128u);
     let a = batch_particle(i);
@@ -78,9 +83,10 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     if (!on) {
         c = 0u;
     }
-    let batched = batch_together(on, c, sgs);
+    let cxy = cell_xy(prm, c);
+    let batched = batch_together(on, cxy, sgs);
     for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
-        let runs = row_runs(prm, c, oy);
+        let runs = row_runs(prm, cxy, oy);
         if (batched) {
             let lo = start[runs[0].x];
             let hi = start[runs[0].y];

@@ -10,7 +10,9 @@
 #include "common/closure.wgsl"
 #include "common/velocity_gradient_pair.wgsl"
 
-@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(0) var<uniform> prm_u: Params;
+// prm and cp in invocation-private memory, copied at main's start (common/params.wgsl)
+var<private> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
 @group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
@@ -18,11 +20,14 @@
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 @group(0) @binding(19) var<storage, read_write> grad: array<vec4<f32>>;
 @group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
-@group(0) @binding(22) var<uniform> cp: ClosureP;
+@group(0) @binding(22) var<uniform> cp_u: ClosureP;
+var<private> cp: ClosureP;
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
+    prm = prm_u;
+    cp = cp_u;
     let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (a >= prm.n_particles) {
         return;
@@ -36,8 +41,9 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     var acc = vg_acc();
     let c = cell_of(prm, o.pa.xy);
     if (c != NONE) {
+        let cxy = cell_xy(prm, c);
         for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
-            let runs = row_runs(prm, c, oy);
+            let runs = row_runs(prm, cxy, oy);
             for (var q = 0; q < 2; q = q + 1) {
                 let kend = start[runs[q].y];
                 for (var k = start[runs[q].x]; k < kend; k = k + 1u) {

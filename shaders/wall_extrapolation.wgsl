@@ -7,7 +7,9 @@
 #include "common/state.wgsl"
 #include "common/kernel.wgsl"
 
-@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(0) var<uniform> prm_u: Params;
+// prm in invocation-private memory, copied at main's start (common/params.wgsl)
+var<private> prm: Params;
 @group(0) @binding(1) var<storage, read> st: State;
 @group(0) @binding(2) var<storage, read> motions: array<Motion>;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
@@ -38,6 +40,7 @@ fn finish(s: Sums, g: vec2<f32>, u_wall: vec2<f32>) -> vec4<f32> {
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
+    prm = prm_u;
     let w = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (w >= prm.n_particles) {
         return;
@@ -66,8 +69,9 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let r2max = prm.radius * prm.radius;
     let c = cell_of(prm, pw4.xy);
     if (c != NONE) {
+        let cxy = cell_xy(prm, c);
         for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
-            let runs = row_runs(prm, c, oy);
+            let runs = row_runs(prm, cxy, oy);
             for (var g = 0; g < 2; g = g + 1) {
                 let kend = start[runs[g].y];
                 for (var k = start[runs[g].x]; k < kend; k = k + 1u) {

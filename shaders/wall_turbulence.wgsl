@@ -5,7 +5,9 @@
 #include "common/kernel.wgsl"
 #include "common/closure.wgsl"
 
-@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(0) var<uniform> prm_u: Params;
+// prm in invocation-private memory, copied at main's start (common/params.wgsl)
+var<private> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
@@ -15,6 +17,7 @@
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
+    prm = prm_u;
     let w = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (w >= prm.n_particles || kind_of(rpm[w].w) != WALL) {
         return;
@@ -25,8 +28,9 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let r2max = prm.radius * prm.radius;
     let c = cell_of(prm, pw);
     if (c != NONE) {
+        let cxy = cell_xy(prm, c);
         for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
-            let runs = row_runs(prm, c, oy);
+            let runs = row_runs(prm, cxy, oy);
             for (var q = 0; q < 2; q = q + 1) {
                 let kend = start[runs[q].y];
                 for (var k = start[runs[q].x]; k < kend; k = k + 1u) {

@@ -67,6 +67,11 @@ impl Kernel {
         Kernel { kind, h, inv_h: 1.0 / h, radius: kind.support() * h, sigma }
     }
 
+    /// The 2D normalisation: w(r) = sigma f(r / h).
+    pub fn sigma(&self) -> f32 {
+        self.sigma
+    }
+
     /// w(r).
     #[inline]
     pub fn w(&self, r: f32) -> f32 {

@@ -57,7 +57,10 @@ pub struct SimParams {
     /// Cells per support radius each way (numerics.cell_reach): neighbour passes visit rows
     /// -reach..=reach, each a run of 2 reach + 1 cells.
     pub reach: u32,
-    pub _pad: [u32; 3],
+    /// The kernel's 2D normalisation (Kernel::sigma), so that the shaders do not divide for it
+    /// at every pair.
+    pub sigma: f32,
+    pub _pad: [u32; 2],
 }
 
 impl SimParams {
@@ -115,7 +118,8 @@ impl SimParams {
             n_cells: (ncx * ncy) as u32,
             closure: case.closure.kind.code(),
             reach,
-            _pad: [0; 3],
+            sigma: kernel.sigma(),
+            _pad: [0; 2],
         }
     }
 

@@ -335,6 +335,18 @@ fn a_run_too_large_for_the_adapter_is_refused_with_the_count_that_fits() {
     assert!(err.contains("at most about 512 particles would fit"), "{err}");
 }
 
+#[test]
+fn a_grid_wider_than_the_shaders_index_is_refused() {
+    let Some(ctx) = context() else { return };
+    let (_, mut prm, ps, motions) = random_state(TANK, 1);
+    prm.ncell[0] = 1 << 23;
+    let err = match GpuSolver::with_context(ctx, prm, &ps, &motions, Integrator::Symplectic, laminar()) {
+        Ok(_) => panic!("a grid of 2^23 columns was taken"),
+        Err(e) => e.to_string(),
+    };
+    assert!(err.contains("8388608 x"), "{err}");
+}
+
 /// The reorder of the particle arrays (bin_reorder for every field, then bin_cells) equals its
 /// CPU twin exactly on the binned particles, and the particles outside the cells (which follow
 /// in the GPU's atomic order) as a set; afterwards the cell list is the identity, a fresh

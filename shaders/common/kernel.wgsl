@@ -4,16 +4,10 @@ fn pos_part(x: f32) -> f32 {
     return max(x, 0.0);
 }
 
+// the normalisation, 96 / (1199 pi h^2) (quartic), 7 / (4 pi h^2) (Wendland C2) or 10 / (7 pi h^2)
+// (cubic), in f32 on the host as the twin computes it: a division per pair less
 fn kernel_sigma(prm: Params) -> f32 {
-    let pi = 3.14159265358979;
-    let h2 = prm.h * prm.h;
-    if (prm.kernel == 0u) {
-        return 96.0 / (1199.0 * pi * h2);
-    }
-    if (prm.kernel == 1u) {
-        return 7.0 / (4.0 * pi * h2);
-    }
-    return 10.0 / (7.0 * pi * h2);
+    return prm.sigma;
 }
 
 fn kernel_w(prm: Params, r: f32) -> f32 {

@@ -1,6 +1,9 @@
 // Shared declarations. Keep in sync with src/params.rs (SimParams), src/gpu/layout.rs
 // (GpuState, GpuMotion) and src/geometry.rs (kinds).
 
+// The neighbour passes bind the uniform as prm_u and copy it into a private `prm` (and `cp`)
+// at main's start: lavapipe reads a uniform's field in a loop as a bounds-checked scalar load
+// each time, where a private copy stays in registers.
 struct Params {
     h: f32,
     inv_h: f32,
@@ -34,7 +37,8 @@ struct Params {
     closure: u32,
     // cells per support radius each way: neighbour loops visit rows -reach..=reach
     reach: u32,
-    _pad0: u32,
+    // the kernel's normalisation (src/kernel.rs Kernel::sigma), computed once on the host
+    sigma: f32,
     _pad1: u32,
     _pad2: u32,
 }
@@ -57,21 +61,31 @@ const NONE: u32 = 0xffffffffu;
 // rpm.w carries the particle's flags as an exactly representable number (not as bits: GPUs
 // may flush denormals and canonicalise NaNs): kind + 4 two_sided + 8 (body + 1), body + 1 = 0
 // for a fixed wall or fluid. Twin: src/gpu/solver.rs flags().
+//
+// The bits of the flags. small_u32: an integer n in [0, 2^23) is the mantissa of n + 2^23
+// exactly, so a bitcast gives u32(n) without an f32 -> u32 conversion, which lavapipe makes one
+// scalar, clamped conversion per lane (neighbour loops test a candidate's kind).
+fn small_u32(x: f32) -> u32 {
+    return bitcast<u32>(x + 8388608.0) & 0x7fffffu;
+}
+fn flag_bits(flags: f32) -> u32 {
+    return small_u32(flags);
+}
 fn kind_of(flags: f32) -> u32 {
-    return u32(flags) & 3u;
+    return flag_bits(flags) & 3u;
 }
 fn two_sided_of(flags: f32) -> bool {
-    return ((u32(flags) >> 2u) & 1u) != 0u;
+    return ((flag_bits(flags) >> 2u) & 1u) != 0u;
 }
 fn body_of(flags: f32) -> u32 {
-    let b = u32(flags) >> 3u;
+    let b = flag_bits(flags) >> 3u;
     if (b == 0u) {
         return NO_BODY;
     }
     return b - 1u;
 }
 fn with_kind(flags: f32, k: u32) -> f32 {
-    return f32((u32(flags) & ~3u) | k);
+    return f32((flag_bits(flags) & ~3u) | k);
 }
 
 // Linear index of an invocation in a (possibly 2D) dispatch of workgroups of WG threads.
@@ -120,9 +134,11 @@ fn cell_of(prm: Params, p: vec2<f32>) -> u32 {
     if (!(fx >= 0.0 && fy >= 0.0)) {
         return NONE;
     }
-    // f32 -> u32 saturates like Rust's `as` for large values
-    var cx = u32(min(fx, 4.0e9));
-    var cy = u32(min(fy, 4.0e9));
+    // u32(x) saturates like Rust's `as` for large values; clamped below 2^23 (far more cells
+    // than a grid has, so such a position is outside it either way) and truncated by floor,
+    // small_u32 gives the same cell without lavapipe's scalar conversion per lane
+    var cx = small_u32(floor(min(fx, 8388607.0)));
+    var cy = small_u32(floor(min(fy, 8388607.0)));
     if (cx == prm.ncell.x && p.x <= prm.domain_max.x) {
         cx = cx - 1u;
     }
@@ -135,17 +151,23 @@ fn cell_of(prm: Params, p: vec2<f32>) -> u32 {
     return cy * prm.ncell.x + cx;
 }
 
-// The cells of row oy around cell c (columns cx - reach ..= cx + reach) as up to two runs of
-// consecutive cells, (first, last + 1) each, (0, 0) when empty; a run's particles are
+// Column and row of cell c (not NONE). Computed once per particle: a division of a value per
+// lane is one scalar division per lane on a CPU adapter.
+fn cell_xy(prm: Params, c: u32) -> vec2<i32> {
+    return vec2<i32>(i32(c % prm.ncell.x), i32(c / prm.ncell.x));
+}
+
+// The cells of row oy around cell cxy = cell_xy(c) (columns cx - reach ..= cx + reach) as up to
+// two runs of consecutive cells, (first, last + 1) each, (0, 0) when empty; a run's particles are
 // sorted[start[first]..start[last + 1]]. Wraps in x when periodic (the grid then has at least
 // 2 reach + 1 columns). Twin: src/cpu/mod.rs Grid::row_runs.
-fn row_runs(prm: Params, c: u32, oy: i32) -> array<vec2<u32>, 2> {
+fn row_runs(prm: Params, cxy: vec2<i32>, oy: i32) -> array<vec2<u32>, 2> {
     var runs = array<vec2<u32>, 2>(vec2<u32>(0u), vec2<u32>(0u));
     let ncx = i32(prm.ncell.x);
     let ncy = i32(prm.ncell.y);
     let reach = i32(prm.reach);
-    let cx = i32(c % prm.ncell.x);
-    let y = i32(c / prm.ncell.x) + oy;
+    let cx = cxy.x;
+    let y = cxy.y + oy;
     if (y < 0 || y >= ncy) {
         return runs;
     }

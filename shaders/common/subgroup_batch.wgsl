@@ -9,15 +9,15 @@ fn batch_particle(i: u32) -> u32 {
     return select(prm.n_particles - 1u, sorted[min(i, prm.n_particles - 1u)], i < prm.n_particles);
 }
 
-// whether the lanes walk together: every active lane (`on`, in cell c) in one row of cells,
-// no lane's runs wrapping a periodic seam, and a subgroup 8 lanes wide
-fn batch_together(on: bool, c: u32, sgs: u32) -> bool {
-    let cy = select(0xffffffffu, c / prm.ncell.x, on);
+// whether the lanes walk together: every active lane (`on`, in the cell of column and row cxy)
+// in one row of cells, no lane's runs wrapping a periodic seam, and a subgroup 8 lanes wide
+fn batch_together(on: bool, cxy: vec2<i32>, sgs: u32) -> bool {
+    let cy = select(0xffffffffu, u32(cxy.y), on);
     let cy_lo = subgroupMin(cy);
     let cy_hi = subgroupMax(select(0u, cy, on));
     var wraps = false;
     if (on && prm.periodic != 0u) {
-        let cx = i32(c % prm.ncell.x);
+        let cx = cxy.x;
         wraps = cx < i32(prm.reach) || cx + i32(prm.reach) >= i32(prm.ncell.x);
     }
     return sgs == 8u && cy_lo == cy_hi && !subgroupAny(wraps);

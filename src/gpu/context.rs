@@ -13,6 +13,8 @@ pub enum GpuError {
     Device { adapter: String, message: String },
     #[error("the run does not fit the adapter {adapter}: {what}; at most about {fits} particles would fit")]
     TooLarge { adapter: String, what: String, fits: u64 },
+    #[error("the cell grid of {ncx} x {ncy} cells is wider than the shaders index (columns and rows below 2^23); make [domain] smaller or dr coarser")]
+    GridTooWide { ncx: u32, ncy: u32 },
     #[error("GPU error: {0}")]
     Wgpu(String),
 }

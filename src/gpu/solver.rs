@@ -201,6 +201,10 @@ impl GpuSolver {
                 fits: n as u64 * max_bind / (4 * (ncell as u64 + 1)),
             });
         }
+        // the shaders' cell_of takes a column or row below 2^23 (params.wgsl small_u32)
+        if prm.ncell.iter().any(|&c| c >= 1 << 23) {
+            return Err(GpuError::GridTooWide { ncx: prm.ncell[0], ncy: prm.ncell[1] });
+        }
         let groups = (n as u64).div_ceil(WG as u64);
         let max_dim = ctx.limits.max_compute_workgroups_per_dimension as u64;
         if groups > max_dim * max_dim {
