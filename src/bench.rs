@@ -12,6 +12,8 @@ pub struct BenchRow {
     pub closure: String,
     pub kernel: String,
     pub integrator: String,
+    /// numerics.cell_reach: cells of R / cell_reach.
+    pub cell_reach: u32,
     pub particles: usize,
     pub steps: u64,
     pub ms_per_step: f64,
@@ -79,6 +81,7 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
         closure: case.closure.kind.name().into(),
         kernel: case.numerics.kernel.name().into(),
         integrator: case.numerics.integrator.name().into(),
+        cell_reach: case.numerics.cell_reach,
         particles: n,
         steps,
         ms_per_step: ms,

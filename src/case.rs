@@ -570,6 +570,7 @@ pub struct Overrides {
     pub kernel: Option<KernelKind>,
     pub integrator: Option<Integrator>,
     pub closure: Option<ClosureKind>,
+    pub cell_reach: Option<u32>,
 }
 
 impl Case {
@@ -593,6 +594,9 @@ impl Case {
         }
         if let Some(k) = ov.kernel {
             case.numerics.kernel = k;
+        }
+        if let Some(r) = ov.cell_reach {
+            case.numerics.cell_reach = r;
         }
         if let Some(i) = ov.integrator {
             case.numerics.integrator = i;

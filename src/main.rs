@@ -50,6 +50,10 @@ struct CaseArgs {
     /// End time in seconds, overriding `case.t_end_s`.
     #[arg(long, value_name = "SECONDS")]
     t_end: Option<f64>,
+    /// Cells per kernel support each way (1, 2 or 3), overriding `numerics.cell_reach`:
+    /// cells of R / N, neighbours sought in 2 N + 1 rows of 2 N + 1 cells.
+    #[arg(long, value_name = "N")]
+    cell_reach: Option<u32>,
 }
 
 #[derive(Args)]
@@ -143,6 +147,7 @@ impl CaseArgs {
             kernel: self.kernel,
             integrator: self.integrator,
             closure: self.closure,
+            cell_reach: self.cell_reach,
         };
         Case::load(&self.case, &ov)
     }
@@ -195,7 +200,7 @@ fn main() -> ExitCode {
                 rounds.push(rows);
             }
             let rows = remous::bench::combine_rounds(rounds);
-            println!("{} (dr = {} m):", case.case.name, case.numerics.dr_m);
+            println!("{} (dr = {} m, cell reach {}):", case.case.name, case.numerics.dr_m, case.numerics.cell_reach);
             let mut seen = vec![];
             for r in &rows {
                 if !seen.contains(&r.backend) {

@@ -196,6 +196,27 @@ fn a_run_that_blows_up_names_step_time_and_field_and_keeps_the_last_good_state()
 /// `remous bench --json` writes one object per row with the keys; with `--repeat` the
 /// median of the rounds and every round's figure; laminar's cost relative to itself is 1.
 #[test]
+fn cell_reach_is_overridden_and_checked_from_the_command_line() {
+    let case = common::case_path("janosi_d38");
+    let tmp = tempfile::tempdir().unwrap();
+    let json = tmp.path().join("bench.json");
+    remous()
+        .args(["bench", case.to_str().unwrap(), "--backend", "cpu", "--dr", "0.01", "--steps", "2", "--warmup", "0"])
+        .args(["--cell-reach", "1", "--json"])
+        .arg(&json)
+        .assert()
+        .success()
+        .stdout(predicates::str::contains("cell reach 1"));
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(rows[0]["cell_reach"], 1);
+    remous()
+        .args(["run", case.to_str().unwrap(), "--backend", "cpu", "--cell-reach", "4"])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("numerics.cell_reach").and(predicates::str::contains("must be 1, 2 or 3")));
+}
+
+#[test]
 fn bench_writes_its_table_as_json_with_repeats() {
     let tmp = tempfile::tempdir().unwrap();
     let json = tmp.path().join("bench.json");
@@ -218,6 +239,7 @@ fn bench_writes_its_table_as_json_with_repeats() {
         "ms_per_step",
         "particle_steps_per_second",
         "bytes_per_particle",
+        "cell_reach",
     ] {
         assert!(rows.iter().all(|r| r.get(key).is_some()), "no key {key}");
     }
@@ -234,6 +256,7 @@ fn bench_writes_its_table_as_json_with_repeats() {
         assert!((pss - n / (s[1] * 1e-3)).abs() <= 1e-9 * pss);
     }
     assert_eq!(rows[0]["closure"], "laminar");
+    assert_eq!(rows[0]["cell_reach"], 2, "the case's default");
     assert_eq!(rows[0]["cost_vs_laminar"].as_f64(), Some(1.0));
     assert_eq!(rows[1]["closure"], "k-epsilon");
     assert!(rows[1]["cost_vs_laminar"].as_f64().unwrap() > 0.0);
