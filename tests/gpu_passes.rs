@@ -226,6 +226,17 @@ fn wall_density_force_and_dt_passes_match_in_a_tank_with_a_gate() {
     neighbour_passes(TANK, 11);
 }
 
+/// The kernel is a pipeline constant (common/kernel.wgsl KERNEL) and the cell reach sets the
+/// runs: the other two kernels, at the other two reaches.
+#[test]
+fn neighbour_passes_match_with_the_wendland_and_cubic_kernels_at_reach_1_and_3() {
+    for (kernel, reach, seed) in [("wendland-c2", 1, 13), ("cubic", 3, 17)] {
+        let case = TANK.replace("[numerics]\n", &format!("[numerics]\nkernel = \"{kernel}\"\ncell_reach = {reach}\n"));
+        assert!(case.contains(kernel));
+        neighbour_passes(&case, seed);
+    }
+}
+
 #[test]
 fn wall_density_force_and_dt_passes_match_across_a_periodic_seam() {
     neighbour_passes(CHANNEL, 23);

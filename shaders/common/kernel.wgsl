@@ -1,5 +1,10 @@
 // SPH kernels in 2D; twin of src/kernel.rs. Needs params.wgsl (Params).
 
+// The kernel, KernelKind::code() (0 quartic, 1 Wendland C2, 2 cubic): a pipeline constant the
+// host sets from prm.kernel, so that a pipeline carries one kernel's code (with the parameters
+// in private memory, a branch on prm.kernel is one a CPU adapter masks lane by lane).
+override KERNEL: u32 = 0u;
+
 fn pos_part(x: f32) -> f32 {
     return max(x, 0.0);
 }
@@ -13,7 +18,7 @@ fn kernel_sigma(prm: Params) -> f32 {
 fn kernel_w(prm: Params, r: f32) -> f32 {
     let q = r * prm.inv_h;
     let s = kernel_sigma(prm);
-    if (prm.kernel == 0u) {
+    if (KERNEL == 0u) {
         let a = pos_part(2.5 - q);
         let b = pos_part(1.5 - q);
         let c = pos_part(0.5 - q);
@@ -22,7 +27,7 @@ fn kernel_w(prm: Params, r: f32) -> f32 {
         let c2 = c * c;
         return s * (a2 * a2 - 5.0 * (b2 * b2) + 10.0 * (c2 * c2));
     }
-    if (prm.kernel == 1u) {
+    if (KERNEL == 1u) {
         if (q >= 2.0) {
             return 0.0;
         }
@@ -38,13 +43,13 @@ fn kernel_w(prm: Params, r: f32) -> f32 {
 fn kernel_dwdr(prm: Params, r: f32) -> f32 {
     let q = r * prm.inv_h;
     let s = kernel_sigma(prm) * prm.inv_h;
-    if (prm.kernel == 0u) {
+    if (KERNEL == 0u) {
         let a = pos_part(2.5 - q);
         let b = pos_part(1.5 - q);
         let c = pos_part(0.5 - q);
         return -4.0 * s * (a * a * a - 5.0 * (b * b * b) + 10.0 * (c * c * c));
     }
-    if (prm.kernel == 1u) {
+    if (KERNEL == 1u) {
         if (q >= 2.0) {
             return 0.0;
         }

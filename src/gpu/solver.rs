@@ -295,6 +295,11 @@ impl GpuSolver {
                 continue;
             }
             let src = shaders::source(shader).expect("listed shader");
+            // the kernel as a pipeline constant where the shader has it (common/kernel.wgsl)
+            let mut constants = constants.to_vec();
+            if src.contains("override KERNEL") {
+                constants.push(("KERNEL", prm.kernel as f64));
+            }
             let desc = wgpu::ShaderModuleDescriptor { label: Some(name), source: wgpu::ShaderSource::Wgsl(src.into()) };
             // SAFETY: naga's loop guard (a counter in every loop) is left out: every loop in
             // shaders/ ends (counted loops over cell runs, scan levels and cells, whose bounds
@@ -308,7 +313,7 @@ impl GpuSolver {
                 layout: None,
                 module: &module,
                 entry_point: Some("main"),
-                compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
+                compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
                 cache: None,
             });
             pipelines.push((name.to_string(), pipeline));
