@@ -25,7 +25,7 @@ var<private> prm: Params;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 
 fn rh_of(b: u32) -> f32 {
-    if (prm.diffusion == 2u) {
+    if (DIFFUSION == 2u) {
         return uw[b].z;
     }
     return 0.0;

@@ -24,7 +24,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     var a2 = 0.0;
     var nt = 0.0;
     let stride = nwg.x * WG;
-    let turb = prm.closure != 0u;
+    let turb = CLOSURE != 0u;
     for (var i = wg.x * WG + lid; i < prm.n_particles; i = i + stride) {
         if (kind_of(rpm[i].w) == FLUID) {
             let u = pv[i].zw;

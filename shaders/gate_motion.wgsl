@@ -24,7 +24,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     let m = motion_at(motions[b], st.t_eval);
     var x = p0[i].x + m[0].x;
-    if (prm.periodic != 0u) {
+    if (PERIODIC != 0u) {
         let l = period(prm);
         x = x - l * floor((x - prm.domain_min.x) / l);
     }

@@ -8,7 +8,7 @@
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
     let i = flat_index(wg, nwg, lid, 128u);
-    if (i >= prm.n_particles || prm.periodic == 0u) {
+    if (i >= prm.n_particles || PERIODIC == 0u) {
         return;
     }
     var p = pv[i];

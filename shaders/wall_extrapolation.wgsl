@@ -50,7 +50,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     if (kind_of(rw.w) != WALL) {
         // fluid: u_w = u, and the hydrostatic density for fourtakas diffusion, once per particle
         var rh = 0.0;
-        if (prm.diffusion == 2u) {
+        if (DIFFUSION == 2u) {
             rh = rho_hydro(prm, pw4.y);
         }
         uw[w] = vec4<f32>(pw4.zw, rh, 0.0);

@@ -30,10 +30,10 @@ fn dr_pair(o: DrOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, rhb_in: f32, load
     let gx = gf * d.x;
     let gy = gf * d.y;
     (*acc).x += rb4.z * ((o.pa.z - pb.z) * gx + (o.pa.w - pb.w) * gy);
-    if (prm.diffusion != 0u && kind_of(rb4.w) == FLUID) {
+    if (DIFFUSION != 0u && kind_of(rb4.w) == FLUID) {
         let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
         var drab = o.ra - rb4.x;
-        if (prm.diffusion == 2u) {
+        if (DIFFUSION == 2u) {
             var rhb = rhb_in;
             if (!loaded) {
                 rhb = uw[b].z;

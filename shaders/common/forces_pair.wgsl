@@ -53,7 +53,7 @@ struct FNb {
 }
 
 fn forces_own(a: u32, ra4: vec4<f32>) -> FOwn {
-    let turb = prm.closure != 0u;
+    let turb = CLOSURE != 0u;
     var ta = vec4<f32>(0.0);
     if (turb) {
         ta = nu_k[a];
@@ -66,7 +66,7 @@ fn forces_own(a: u32, ra4: vec4<f32>) -> FOwn {
     }
     let ka = ta.z / ra4.x;
     let ra = ra4.x;
-    let k_term = prm.closure >= 3u;
+    let k_term = CLOSURE >= 3u;
     return FOwn(a, pv[a], uw[a], ra4, ta, mk_a, me_a, ka, ra4.y / (ra * ra), ra * prm.nu0, turb, k_term,
                 k_term && cp.wall_function != 2u);
 }
@@ -100,9 +100,9 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
     if (WITH_DENSITY) {
         // b's own velocity and density, as in density_rate
         (*acc).s += rb4.z * ((o.pa.z - pb4.z) * gx + (o.pa.w - pb4.w) * gy);
-        if (prm.diffusion != 0u && kind_of(rb4.w) == FLUID) {
+        if (DIFFUSION != 0u && kind_of(rb4.w) == FLUID) {
             var drab = ra - rb4.x;
-            if (prm.diffusion == 2u) {
+            if (DIFFUSION == 2u) {
                 var rhb = nb.uwb.z;
                 if (!loaded) {
                     rhb = uw[b].z;

@@ -43,6 +43,14 @@ struct Params {
     _pad2: u32,
 }
 
+// Pipeline constants the host sets from prm (GpuSolver::with_context, with KERNEL of
+// kernel.wgsl): prm.periodic, prm.diffusion, prm.closure. A pipeline then carries only its
+// case's branches; with the parameters in private memory, a branch on a field of prm is one a
+// CPU adapter masks lane by lane.
+override PERIODIC: u32 = 0u;
+override DIFFUSION: u32 = 0u;
+override CLOSURE: u32 = 0u;
+
 // Prescribed motion of a moving wall (closed form; t_stop precomputed on the host).
 struct Motion {
     start: f32,
@@ -174,10 +182,10 @@ fn row_runs(prm: Params, cxy: vec2<i32>, oy: i32) -> array<vec2<u32>, 2> {
     let row = u32(y * ncx);
     let x0 = cx - reach;
     let x1 = cx + reach;
-    if (prm.periodic != 0u && x0 < 0) {
+    if (PERIODIC != 0u && x0 < 0) {
         runs[0] = vec2<u32>(row + u32(ncx + x0), row + u32(ncx));
         runs[1] = vec2<u32>(row, row + u32(x1 + 1));
-    } else if (prm.periodic != 0u && x1 >= ncx) {
+    } else if (PERIODIC != 0u && x1 >= ncx) {
         runs[0] = vec2<u32>(row + u32(x0), row + u32(ncx));
         runs[1] = vec2<u32>(row, row + u32(x1 + 1 - ncx));
     } else {
@@ -189,7 +197,7 @@ fn row_runs(prm: Params, cxy: vec2<i32>, oy: i32) -> array<vec2<u32>, 2> {
 // r_a - r_b with the minimum image across a periodic seam.
 fn separation(prm: Params, pa: vec2<f32>, pb: vec2<f32>) -> vec2<f32> {
     var dx = pa.x - pb.x;
-    if (prm.periodic != 0u) {
+    if (PERIODIC != 0u) {
         dx = min_image(dx, period(prm));
     }
     return vec2<f32>(dx, pa.y - pb.y);

@@ -16,7 +16,7 @@ fn batch_together(on: bool, cxy: vec2<i32>, sgs: u32) -> bool {
     let cy_lo = subgroupMin(cy);
     let cy_hi = subgroupMax(select(0u, cy, on));
     var wraps = false;
-    if (on && prm.periodic != 0u) {
+    if (on && PERIODIC != 0u) {
         let cx = cxy.x;
         wraps = cx < i32(prm.reach) || cx + i32(prm.reach) >= i32(prm.ncell.x);
     }

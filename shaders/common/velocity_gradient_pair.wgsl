@@ -23,7 +23,7 @@ struct VgAcc {
 }
 
 fn vg_own(a: u32) -> VgOwn {
-    return VgOwn(a, pv[a], uw[a].xy, prm.closure >= 3u && cp.wall_function != 2u);
+    return VgOwn(a, pv[a], uw[a].xy, CLOSURE >= 3u && cp.wall_function != 2u);
 }
 
 fn vg_acc() -> VgAcc {

@@ -295,10 +295,18 @@ impl GpuSolver {
                 continue;
             }
             let src = shaders::source(shader).expect("listed shader");
-            // the kernel as a pipeline constant where the shader has it (common/kernel.wgsl)
+            // the case's switches as pipeline constants where the shader has them
+            // (common/params.wgsl, common/kernel.wgsl)
             let mut constants = constants.to_vec();
-            if src.contains("override KERNEL") {
-                constants.push(("KERNEL", prm.kernel as f64));
+            for (name, value) in [
+                ("KERNEL", prm.kernel),
+                ("PERIODIC", prm.periodic),
+                ("DIFFUSION", prm.diffusion),
+                ("CLOSURE", prm.closure),
+            ] {
+                if src.contains(&format!("override {name}:")) {
+                    constants.push((name, value as f64));
+                }
             }
             let desc = wgpu::ShaderModuleDescriptor { label: Some(name), source: wgpu::ShaderSource::Wgsl(src.into()) };
             // SAFETY: naga's loop guard (a counter in every loop) is left out: every loop in
