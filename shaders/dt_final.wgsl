@@ -19,16 +19,18 @@ struct ReduceParams {
 @group(0) @binding(18) var<uniform> rp: ReduceParams;
 @group(0) @binding(22) var<uniform> cp: ClosureP;
 
-var<workgroup> bu: array<f32, 256>;
-var<workgroup> ba: array<f32, 256>;
-var<workgroup> bn: array<f32, 256>;
+var<workgroup> bu: array<f32, 64>;
+var<workgroup> ba: array<f32, 64>;
+var<workgroup> bn: array<f32, 64>;
 
-@compute @workgroup_size(256)
+// 64 lanes: a CPU adapter runs a workgroup as batches of 8 lanes and switches through all of
+// them at every barrier (as bin_scan_local and dt_reduce)
+@compute @workgroup_size(64)
 fn main(@builtin(local_invocation_index) lid: u32) {
     var u2 = 0.0;
     var a2 = 0.0;
     var nt = 0.0;
-    for (var i = lid; i < rp.n_partial; i = i + 256u) {
+    for (var i = lid; i < rp.n_partial; i = i + 64u) {
         u2 = max(u2, partial[i].x);
         a2 = max(a2, partial[i].y);
         nt = max(nt, partial[i].z);
@@ -37,7 +39,7 @@ fn main(@builtin(local_invocation_index) lid: u32) {
     ba[lid] = a2;
     bn[lid] = nt;
     workgroupBarrier();
-    for (var off = 128u; off > 0u; off = off / 2u) {
+    for (var off = 32u; off > 0u; off = off / 2u) {
         if (lid < off) {
             bu[lid] = max(bu[lid], bu[lid + off]);
             ba[lid] = max(ba[lid], ba[lid + off]);
