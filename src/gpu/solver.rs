@@ -600,7 +600,12 @@ impl GpuSolver {
     /// into cell order), wall_extrapolation (at st.t_eval). The reorder comes at a step's start
     /// only: the predictor-corrector's mid-step state keeps the order of the step.
     fn encode_prepare(&self, enc: &mut wgpu::CommandEncoder, reorder: bool) {
-        self.dispatch_names(enc, &["periodic_wrap", "flag_out"]);
+        // periodic_wrap leaves a case without a periodic seam as it is: not dispatched there
+        // (a dispatch costs about 0.1 ms through lavapipe however little it does)
+        if self.prm.periodic != 0 {
+            self.dispatch_names(enc, &["periodic_wrap"]);
+        }
+        self.dispatch_names(enc, &["flag_out"]);
         self.encode_bin(enc);
         if reorder {
             self.encode_reorder(enc);
