@@ -9,9 +9,10 @@
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read_write> sorted: array<u32>;
 
-// the input index of the particle in slot k (an integer-valued float, exact below 2^24)
+// the input index of the particle in slot k (an integer-valued float, exact below 2^24;
+// index_u32: without lavapipe's scalar conversion per lane)
 fn id_of(k: u32) -> u32 {
-    return u32(p0[k].z);
+    return index_u32(p0[k].z);
 }
 
 @compute @workgroup_size(128)

@@ -346,6 +346,91 @@ fn a_run_too_large_for_the_adapter_is_refused_with_the_count_that_fits() {
     assert!(err.contains("at most about 512 particles would fit"), "{err}");
 }
 
+/// small_u32 and index_u32 (common/params.wgsl), which the shaders use in place of u32(f32)
+/// (lavapipe converts one lane at a time), equal Rust's `as u32` on integers: at the ends of
+/// their ranges and at random in them.
+#[test]
+fn the_shaders_float_to_integer_conversions_are_exact() {
+    let Some(ctx) = context() else { return };
+    let mut xs: Vec<f32> = vec![0.0, 1.0, 2.0, 3.0, 8388606.0, 8388607.0, 8388608.0, 8388609.0, 16777214.0, 16777215.0];
+    let mut rng = Rng(7);
+    xs.extend((0..4000).map(|_| (rng.f() * 16777216.0).floor().min(16777215.0)));
+    let src = format!(
+        "{}\n{}",
+        remous::gpu::shaders::common("common/params.wgsl").unwrap(),
+        r#"
+@group(0) @binding(0) var<storage, read> xin: array<f32>;
+@group(0) @binding(1) var<storage, read_write> out: array<vec2<u32>>;
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) g: vec3<u32>) {
+    let i = g.x;
+    if (i >= arrayLength(&xin)) {
+        return;
+    }
+    let x = xin[i];
+    out[i] = vec2<u32>(index_u32(x), select(0xffffffffu, small_u32(x), x < 8388608.0));
+}
+"#
+    );
+    use wgpu::util::DeviceExt;
+    let dev = &ctx.device;
+    let module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: None,
+        source: wgpu::ShaderSource::Wgsl(src.into()),
+    });
+    let pipeline = dev.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: None,
+        layout: None,
+        module: &module,
+        entry_point: Some("main"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let input = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: None,
+        contents: bytemuck::cast_slice(&xs),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let size = 8 * xs.len() as u64;
+    let output = dev.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let staging = dev.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bg = dev.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: input.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: output.as_entire_binding() },
+        ],
+    });
+    let mut enc = dev.create_command_encoder(&Default::default());
+    {
+        let mut cp = enc.begin_compute_pass(&Default::default());
+        cp.set_pipeline(&pipeline);
+        cp.set_bind_group(0, &bg, &[]);
+        cp.dispatch_workgroups((xs.len() as u32).div_ceil(64), 1, 1);
+    }
+    enc.copy_buffer_to_buffer(&output, 0, &staging, 0, size);
+    ctx.queue.submit([enc.finish()]);
+    staging.slice(..).map_async(wgpu::MapMode::Read, |r| r.unwrap());
+    dev.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    let got: Vec<[u32; 2]> = bytemuck::cast_slice(&staging.slice(..).get_mapped_range().unwrap()).to_vec();
+    for (x, g) in xs.iter().zip(&got) {
+        assert_eq!(g[0], *x as u32, "index_u32({x})");
+        let small = if *x < 8388608.0 { *x as u32 } else { u32::MAX };
+        assert_eq!(g[1], small, "small_u32({x})");
+    }
+}
+
 #[test]
 fn a_grid_wider_than_the_shaders_index_is_refused() {
     let Some(ctx) = context() else { return };

@@ -76,6 +76,11 @@ const NONE: u32 = 0xffffffffu;
 fn small_u32(x: f32) -> u32 {
     return bitcast<u32>(x + 8388608.0) & 0x7fffffu;
 }
+// u32(x) of an integer x in [0, 2^24) (a particle index carried in an f32), in two halves
+fn index_u32(x: f32) -> u32 {
+    let hi = x >= 8388608.0;
+    return small_u32(select(x, x - 8388608.0, hi)) + select(0u, 8388608u, hi);
+}
 fn flag_bits(flags: f32) -> u32 {
     return small_u32(flags);
 }

@@ -76,6 +76,11 @@ const COMMON: &[(&str, &str)] = &[
     ("common/velocity_gradient_pair.wgsl", include_str!("../../shaders/common/velocity_gradient_pair.wgsl")),
 ];
 
+/// The text of a shared file of shaders/common ("common/params.wgsl"), without its includes.
+pub fn common(name: &str) -> Option<&'static str> {
+    COMMON.iter().find(|c| c.0 == name).map(|c| c.1)
+}
+
 /// The source of shader `name` with its includes resolved; None for an unknown name.
 pub fn source(name: &str) -> Option<String> {
     let src = SHADERS.iter().find(|s| s.0 == name)?.1;
