@@ -44,12 +44,24 @@ fn take(o: FOwn, on: bool, k: u32, lo: u32, hi: u32, b: u32, pb: vec4<f32>, rb: 
     }
 }
 
-fn nb_of(b: u32, turb: bool) -> FNb {
+// b's data beyond pv and rpm, loaded only where forces_pair reads it: uw[b] for a wall (its
+// velocity) or, with the continuity equation and Fourtakas diffusion, for every candidate (its
+// hydrostatic density); the right side for a two-sided wall. A load a lane skips costs a CPU
+// adapter a mask test, a load it makes about ten instructions per component.
+fn nb_of(b: u32, rb: vec4<f32>, turb: bool) -> FNb {
     var tb = vec4<f32>(0.0);
     if (turb) {
         tb = nu_k[b];
     }
-    return FNb(uw[b], uw[prm.n_particles + b], tb);
+    var uwb = vec4<f32>(0.0);
+    if (kind_of(rb.w) == WALL || (WITH_DENSITY && DIFFUSION == 2u)) {
+        uwb = uw[b];
+    }
+    var right = vec4<f32>(0.0);
+    if (two_sided_of(rb.w)) {
+        right = uw[prm.n_particles + b];
+    }
+    return FNb(uwb, right, tb);
 }
 
 fn cast_nb(nb: FNb, j: u32) -> FNb {
@@ -97,7 +109,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                 let b = sorted[min(base + lane, kmax - 1u)];
                 let pb = pv[b];
                 let rb = rpm[b];
-                let nb = nb_of(b, o.turb);
+                let nb = nb_of(b, rb, o.turb);
                 take(o, on, base, lo, hi, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
                        subgroupBroadcast(rb, 0u), cast_nb(nb, 0u), &acc);
                 take(o, on, base + 1u, lo, hi, subgroupBroadcast(b, 1u), subgroupBroadcast(pb, 1u),

@@ -66,7 +66,11 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                 let b = sorted[min(base + lane, kmax - 1u)];
                 let pb = pv[b];
                 let rb = rpm[b];
-                let ub = uw[b].xy;
+                // u_w of a fluid particle is its velocity (wall_extrapolation): uw for walls only
+                var ub = pb.zw;
+                if (kind_of(rb.w) == WALL) {
+                    ub = uw[b].xy;
+                }
                 take(o, on, base, lo, hi, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
                        subgroupBroadcast(rb, 0u), subgroupBroadcast(ub, 0u), &acc);
                 take(o, on, base + 1u, lo, hi, subgroupBroadcast(b, 1u), subgroupBroadcast(pb, 1u),
