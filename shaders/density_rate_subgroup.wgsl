@@ -24,8 +24,9 @@ var<private> prm: Params;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 
-fn rh_of(b: u32) -> f32 {
-    if (DIFFUSION == 2u) {
+// b's hydrostatic density, which dr_pair reads for a fluid neighbour with Fourtakas diffusion
+fn rh_of(b: u32, rb: vec4<f32>) -> f32 {
+    if (DIFFUSION == 2u && kind_of(rb.w) == FLUID) {
         return uw[b].z;
     }
     return 0.0;
@@ -66,10 +67,17 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             let kmin = u.x;
             let kmax = u.y;
             for (var base = kmin; base < kmax; base = base + 8u) {
-                let b = sorted[min(base + lane, kmax - 1u)];
-                let pb = pv[b];
-                let rb = rpm[b];
-                let rh = rh_of(b);
+                // a lane past the union's end loads nothing: its candidate is in no lane's run
+                var b = 0u;
+                var pb = vec4<f32>(0.0);
+                var rb = vec4<f32>(0.0);
+                var rh = 0.0;
+                if (base + lane < kmax) {
+                    b = sorted[base + lane];
+                    pb = pv[b];
+                    rb = rpm[b];
+                    rh = rh_of(b, rb);
+                }
                 take(o, on, base, lo, hi, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
                        subgroupBroadcast(rb, 0u), subgroupBroadcast(rh, 0u), &acc);
                 take(o, on, base + 1u, lo, hi, subgroupBroadcast(b, 1u), subgroupBroadcast(pb, 1u),

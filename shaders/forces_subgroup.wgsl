@@ -106,10 +106,17 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             let kmin = u.x;
             let kmax = u.y;
             for (var base = kmin; base < kmax; base = base + 8u) {
-                let b = sorted[min(base + lane, kmax - 1u)];
-                let pb = pv[b];
-                let rb = rpm[b];
-                let nb = nb_of(b, rb, o.turb);
+                // a lane past the union's end loads nothing: its candidate is in no lane's run
+                var b = 0u;
+                var pb = vec4<f32>(0.0);
+                var rb = vec4<f32>(0.0);
+                var nb = FNb(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+                if (base + lane < kmax) {
+                    b = sorted[base + lane];
+                    pb = pv[b];
+                    rb = rpm[b];
+                    nb = nb_of(b, rb, o.turb);
+                }
                 take(o, on, base, lo, hi, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
                        subgroupBroadcast(rb, 0u), cast_nb(nb, 0u), &acc);
                 take(o, on, base + 1u, lo, hi, subgroupBroadcast(b, 1u), subgroupBroadcast(pb, 1u),

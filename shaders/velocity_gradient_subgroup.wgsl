@@ -63,13 +63,20 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             let kmin = u.x;
             let kmax = u.y;
             for (var base = kmin; base < kmax; base = base + 8u) {
-                let b = sorted[min(base + lane, kmax - 1u)];
-                let pb = pv[b];
-                let rb = rpm[b];
+                // a lane past the union's end loads nothing: its candidate is in no lane's run;
                 // u_w of a fluid particle is its velocity (wall_extrapolation): uw for walls only
-                var ub = pb.zw;
-                if (kind_of(rb.w) == WALL) {
-                    ub = uw[b].xy;
+                var b = 0u;
+                var pb = vec4<f32>(0.0);
+                var rb = vec4<f32>(0.0);
+                var ub = vec2<f32>(0.0);
+                if (base + lane < kmax) {
+                    b = sorted[base + lane];
+                    pb = pv[b];
+                    rb = rpm[b];
+                    ub = pb.zw;
+                    if (kind_of(rb.w) == WALL) {
+                        ub = uw[b].xy;
+                    }
                 }
                 take(o, on, base, lo, hi, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
                        subgroupBroadcast(rb, 0u), subgroupBroadcast(ub, 0u), &acc);
