@@ -6,7 +6,6 @@
 #include "common/cell_order.wgsl"
 #include "common/state.wgsl"
 #include "common/kernel.wgsl"
-#include "common/wall_pair.wgsl"
 
 @group(0) @binding(0) var<uniform> prm_u: Params;
 // prm in invocation-private memory, copied at main's start (common/params.wgsl)
@@ -19,6 +18,24 @@ var<private> prm: Params;
 @group(0) @binding(5) var<storage, read_write> uw: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
+
+// w, p w, rho dx w, rho dy w, u w, v w
+struct Sums {
+    w: f32,
+    pw: f32,
+    rx: f32,
+    ry: f32,
+    ux: f32,
+    uy: f32,
+}
+
+fn finish(s: Sums, g: vec2<f32>, u_wall: vec2<f32>) -> vec4<f32> {
+    if (s.w > 0.0) {
+        let pw = (s.pw + g.x * s.rx + g.y * s.ry) / s.w;
+        return vec4<f32>(pw, eos_inv(prm, pw), 2.0 * u_wall.x - s.ux / s.w, 2.0 * u_wall.y - s.uy / s.w);
+    }
+    return vec4<f32>(0.0, prm.rho0, u_wall.x, u_wall.y);
+}
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -69,7 +86,22 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     if (r2 >= r2max) {
                         continue;
                     }
-                    wall_add(split, d, r2, rf, pf, &sl, &sr);
+                    let wf = kernel_w(prm, sqrt(r2));
+                    if (split && d.x < 0.0) {
+                        sr.w += wf;
+                        sr.pw += rf.y * wf;
+                        sr.rx += rf.x * d.x * wf;
+                        sr.ry += rf.x * d.y * wf;
+                        sr.ux += pf.z * wf;
+                        sr.uy += pf.w * wf;
+                    } else {
+                        sl.w += wf;
+                        sl.pw += rf.y * wf;
+                        sl.rx += rf.x * d.x * wf;
+                        sl.ry += rf.x * d.y * wf;
+                        sl.ux += pf.z * wf;
+                        sl.uy += pf.w * wf;
+                    }
                 }
             }
         }

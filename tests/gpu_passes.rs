@@ -131,15 +131,6 @@ fn neighbour_passes(src: &str, seed: u64) {
 
     g.run_pass("bin");
     g.run_pass("wall_extrapolation");
-    // the form with loads shared across a subgroup: the same sums in the same order
-    if g.ctx.shared_neighbour_loads() {
-        let bits = |v: Vec<[f32; 4]>| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<u32>>();
-        let (rpm, uw) = (g.read_buffer(bind::RPM), g.read_buffer(bind::UW));
-        g.write_buffer(bind::UW, &vec![[f32::NAN; 4]; uw.len()]);
-        g.run_pass("wall_extrapolation_subgroup");
-        assert!(bits(g.read_buffer(bind::RPM)) == bits(rpm.clone()), "wall_extrapolation_subgroup: rpm differs");
-        assert!(bits(g.read_buffer(bind::UW)) == bits(uw.clone()), "wall_extrapolation_subgroup: uw differs");
-    }
     let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
     let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
     let guw: Vec<[f32; 4]> = g.read_buffer(bind::UW);

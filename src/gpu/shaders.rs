@@ -13,7 +13,6 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("bin_sort_cells", include_str!("../../shaders/bin_sort_cells.wgsl")),
     ("bin_reorder", include_str!("../../shaders/bin_reorder.wgsl")),
     ("wall_extrapolation", include_str!("../../shaders/wall_extrapolation.wgsl")),
-    ("wall_extrapolation_subgroup", include_str!("../../shaders/wall_extrapolation_subgroup.wgsl")),
     ("density_rate", include_str!("../../shaders/density_rate.wgsl")),
     ("density_rate_subgroup", include_str!("../../shaders/density_rate_subgroup.wgsl")),
     ("forces", include_str!("../../shaders/forces.wgsl")),
@@ -40,8 +39,7 @@ pub const SHADERS: &[(&str, &str)] = &[
 
 /// Shaders that use subgroup operations: built only on adapters with the SUBGROUP feature,
 /// where they replace the pass of the same name without the suffix.
-pub const SUBGROUP_SHADERS: &[&str] =
-    &["density_rate_subgroup", "velocity_gradient_subgroup", "forces_subgroup", "wall_extrapolation_subgroup"];
+pub const SUBGROUP_SHADERS: &[&str] = &["density_rate_subgroup", "velocity_gradient_subgroup", "forces_subgroup"];
 
 /// A pipeline made from a shader of SHADERS with pipeline-overridable constants set:
 /// (pipeline name, shader name, constants).
@@ -76,7 +74,6 @@ const COMMON: &[(&str, &str)] = &[
     ("common/subgroup_batch.wgsl", include_str!("../../shaders/common/subgroup_batch.wgsl")),
     ("common/density_pair.wgsl", include_str!("../../shaders/common/density_pair.wgsl")),
     ("common/velocity_gradient_pair.wgsl", include_str!("../../shaders/common/velocity_gradient_pair.wgsl")),
-    ("common/wall_pair.wgsl", include_str!("../../shaders/common/wall_pair.wgsl")),
 ];
 
 /// The text of a shared file of shaders/common ("common/params.wgsl"), without its includes.
