@@ -23,6 +23,9 @@ log="$out/device-check.log"
   echo "== bench janosi_d38 dr = 0.0003 (about 1.1 million particles: the H100 goal's size), wendland-c2, symplectic-euler (gpu)"
   ./target/release/remous bench cases/janosi_d38.toml --dr 0.0003 --kernel wendland-c2 --integrator symplectic-euler \
     --backend gpu --steps 200 --json "$out/bench-gpu-wendland-0.0003.json"
+  echo "== the same with cells of 2h (--cell-reach 1, as GPU codes bin)"
+  ./target/release/remous bench cases/janosi_d38.toml --dr 0.0003 --kernel wendland-c2 --integrator symplectic-euler \
+    --cell-reach 1 --backend gpu --steps 200 --json "$out/bench-gpu-wendland-reach1-0.0003.json"
   echo "== closures on the GPU, dr = 0.001"
   ./target/release/remous bench cases/janosi_d38.toml --dr 0.001 --backend gpu --closures all --steps 100 --json "$out/bench-gpu-closures.json"
   echo "== bench janosi_d38 dr = 0.001 (cpu, 16 cores)"
