@@ -93,6 +93,22 @@ fn binning_and_scan_are_exact() {
         let mut tail = sorted[binned..ps.len()].to_vec();
         tail.sort_unstable();
         assert_eq!(&tail[..], &grid.sorted[binned..], "particles outside the cells");
+        // bin_sort_cells on its own: every cell's run reversed (an order an atomic scatter may
+        // leave; lavapipe's often leaves them in order), the cursors at the cells' ends as
+        // bin_scatter leaves them
+        let ncell = prm.n_cells as usize;
+        let mut shuffled = sorted[..ps.len()].to_vec();
+        for c in 0..ncell {
+            shuffled[grid.start[c] as usize..grid.start[c + 1] as usize].reverse();
+        }
+        assert_ne!(&shuffled[..binned], &grid.sorted[..binned], "no cell holds two particles");
+        let mut cursor = grid.start[1..=ncell].to_vec();
+        cursor.push(ps.len() as u32);
+        g.write_buffer(bind::SORTED, &shuffled);
+        g.write_buffer(bind::CURSOR, &cursor);
+        g.run_pass("bin_sort_cells");
+        let resorted: Vec<u32> = g.read_buffer(bind::SORTED);
+        assert_eq!(&resorted[..binned], &grid.sorted[..binned], "bin_sort_cells on reversed cells");
         // the scan on random counts; ncell + 1 is no multiple of a block
         let n = prm.n_cells as usize + 1;
         assert!(n % remous::cpu::bin::SCAN_BLOCK != 0);

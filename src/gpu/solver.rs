@@ -85,7 +85,6 @@ pub fn kind_of_flags(f: f32) -> u32 {
 #[derive(Clone, Copy)]
 enum Size {
     Particles,
-    Cells,
     Groups(u32),
     One,
 }
@@ -381,7 +380,7 @@ impl GpuSolver {
             ("bin_count", Size::Particles),
             ("bin_cells", Size::Particles),
             ("bin_scatter", Size::Particles),
-            ("bin_sort_cells", Size::Cells),
+            ("bin_sort_cells", Size::Particles),
             ("wall_extrapolation", Size::Particles),
             ("density_rate", Size::Particles),
             ("forces", Size::Particles),
@@ -484,7 +483,6 @@ impl GpuSolver {
     fn groups(&self, size: Size) -> (u32, u32) {
         let g = match size {
             Size::Particles => (self.n as u32).div_ceil(WG),
-            Size::Cells => self.prm.n_cells.div_ceil(WG),
             Size::Groups(g) => g,
             Size::One => 1,
         }
