@@ -76,10 +76,50 @@ pub fn bulk_cluster(prm: &SimParams, grid: &Grid, ps: &Particles) -> Vec<bool> {
     (0..n).map(|i| ps.kind[i] == FLUID && find(&mut parent, i) == root).collect()
 }
 
-/// Front position (PHYSICS.md section 5): on a wet bed of depth d, the largest x of a bulk
-/// fluid particle standing more than 1 cm above the layer; on a dry bed the largest x of the
-/// bulk. Only x >= x_min counts. None when nothing qualifies.
-pub fn front_position(ps: &Particles, bulk: &[bool], layer_depth: Option<f64>, x_min: Option<f64>) -> Option<f64> {
+/// Front position (PHYSICS.md section 5, the bore's toe).
+///
+/// On a wet bed of depth d: the bulk fluid at x >= x_min is cut into columns of width `column`
+/// (2 dr in the runs); a column is raised where a bulk particle in it stands more than 1 cm
+/// above the layer. The toe is the largest x of a raised particle in the last column of the
+/// unbroken run of raised columns that begins at the first raised one. A splash that lands on
+/// the layer ahead of the bore, with still layer between, joins the bulk but not the bore, and
+/// does not move the toe; [`front_position_any`] is the reading that counts it.
+///
+/// On a dry bed: the largest x of the bulk. None when nothing qualifies.
+pub fn front_position(
+    ps: &Particles,
+    bulk: &[bool],
+    layer_depth: Option<f64>,
+    x_min: Option<f64>,
+    column: f64,
+) -> Option<f64> {
+    let Some(d) = layer_depth else {
+        return front_position_any(ps, bulk, None, x_min);
+    };
+    assert!(column > 0.0, "front column width {column} must be positive");
+    let lim = d + 0.01;
+    let raised: Vec<(f64, f64)> = (0..ps.len())
+        .filter(|&i| bulk[i])
+        .map(|i| (ps.pos[i][0] as f64, ps.pos[i][1] as f64))
+        .filter(|&(x, y)| y > lim && x_min.is_none_or(|m| x >= m))
+        .collect();
+    let x0 = x_min.unwrap_or_else(|| raised.iter().map(|p| p.0).fold(f64::INFINITY, f64::min));
+    // furthest raised x of each column
+    let mut top: Vec<Option<f64>> = vec![];
+    for &(x, _) in &raised {
+        let c = ((x - x0) / column).floor().max(0.0) as usize;
+        if c >= top.len() {
+            top.resize(c + 1, None);
+        }
+        top[c] = Some(top[c].map_or(x, |b: f64| b.max(x)));
+    }
+    let first = top.iter().position(|c| c.is_some())?;
+    top[first..].iter().map_while(|c| *c).last()
+}
+
+/// The largest x of a bulk fluid particle standing more than 1 cm above the layer (on a dry
+/// bed, of the bulk), x >= x_min: the front with splashes that landed ahead of the bore.
+pub fn front_position_any(ps: &Particles, bulk: &[bool], layer_depth: Option<f64>, x_min: Option<f64>) -> Option<f64> {
     let ymin = layer_depth.map(|d| d + 0.01);
     let mut best: Option<f64> = None;
     for i in 0..ps.len() {
@@ -135,4 +175,68 @@ pub fn probe(prm: &SimParams, ps: &Particles, point: [f64; 2]) -> Option<(f64, [
         }
     }
     (sw > 0.0).then(|| (sp / sw, [su / sw, sv / sw]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fluid on a lattice of spacing `dr` over the given (x0, x1, top) strips.
+    fn strips(dr: f64, strips: &[(f64, f64, f64)]) -> Particles {
+        let mut ps = Particles::default();
+        for &(x0, x1, top) in strips {
+            let (nx, ny) = (((x1 - x0) / dr).round() as usize, (top / dr).round() as usize);
+            for i in 0..nx {
+                for j in 0..ny {
+                    ps.pos.push([(x0 + (i as f64 + 0.5) * dr) as f32, ((j as f64 + 0.5) * dr) as f32]);
+                    ps.kind.push(FLUID);
+                }
+            }
+        }
+        ps
+    }
+
+    #[test]
+    fn the_toe_ends_at_the_bore_and_a_splash_ahead_does_not_move_it() {
+        let (dr, d) = (0.004, 0.038);
+        // bore 8 cm deep to x = 0.60, still layer, a splash clump 2 cm high at 0.70-0.72, layer
+        let ps = strips(dr, &[(0.38, 0.60, 0.08), (0.60, 0.70, 0.04), (0.70, 0.72, 0.06), (0.72, 1.0, 0.04)]);
+        let bulk = vec![true; ps.len()];
+        let toe = front_position(&ps, &bulk, Some(d), Some(0.38), 2.0 * dr).unwrap();
+        assert!((toe - 0.598).abs() < 1e-6, "toe {toe}");
+        let any = front_position_any(&ps, &bulk, Some(d), Some(0.38)).unwrap();
+        assert!((any - 0.718).abs() < 1e-6, "largest raised x {any}");
+        // with the splash in touch with the bore the toe is the splash's end
+        let ps = strips(dr, &[(0.38, 0.60, 0.08), (0.60, 0.62, 0.06), (0.62, 1.0, 0.04)]);
+        let toe = front_position(&ps, &vec![true; ps.len()], Some(d), Some(0.38), 2.0 * dr).unwrap();
+        assert!((toe - 0.618).abs() < 1e-6, "toe {toe}");
+        // a gap narrower than a column does not break the run; one of two columns does
+        let ps = strips(dr, &[(0.38, 0.60, 0.08), (0.60, 0.604, 0.04), (0.604, 0.62, 0.08), (0.62, 1.0, 0.04)]);
+        let toe = front_position(&ps, &vec![true; ps.len()], Some(d), Some(0.38), 2.0 * dr).unwrap();
+        assert!((toe - 0.618).abs() < 1e-6, "toe {toe}");
+        let ps = strips(dr, &[(0.38, 0.60, 0.08), (0.60, 0.616, 0.04), (0.616, 0.64, 0.08), (0.64, 1.0, 0.04)]);
+        let toe = front_position(&ps, &vec![true; ps.len()], Some(d), Some(0.38), 2.0 * dr).unwrap();
+        assert!((toe - 0.598).abs() < 1e-6, "toe {toe}");
+    }
+
+    #[test]
+    fn the_front_leaves_out_what_is_not_bulk_or_before_x_min() {
+        let dr = 0.004;
+        let ps = strips(dr, &[(0.30, 0.60, 0.08), (0.60, 1.0, 0.04)]);
+        let mut bulk = vec![true; ps.len()];
+        // nothing raised at or past x_min: no toe
+        assert_eq!(front_position(&ps, &bulk, Some(0.038), Some(0.61), 2.0 * dr), None);
+        // a raised particle that is not bulk (a droplet) does not count
+        let last = (0..ps.len()).filter(|&i| ps.pos[i][0] < 0.6).max_by(|&a, &b| ps.pos[a][0].total_cmp(&ps.pos[b][0]));
+        let col: Vec<usize> = (0..ps.len()).filter(|&i| ps.pos[i][0] == ps.pos[last.unwrap()][0]).collect();
+        for &i in &col {
+            bulk[i] = false;
+        }
+        let toe = front_position(&ps, &bulk, Some(0.038), Some(0.38), 2.0 * dr).unwrap();
+        assert!((toe - 0.594).abs() < 1e-6, "toe {toe}");
+        // dry bed: the furthest bulk particle
+        let all = vec![true; ps.len()];
+        let dry = front_position(&ps, &all, None, None, 2.0 * dr).unwrap();
+        assert!((dry - 0.998).abs() < 1e-6, "dry-bed front {dry}");
+    }
 }

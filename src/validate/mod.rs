@@ -240,7 +240,12 @@ pub struct Record {
     /// "completed" or the error that stopped the run.
     pub status: String,
     pub times: Vec<f64>,
+    /// The bore's toe at each output time (analysis::front_position).
     pub fronts: Vec<Option<f64>>,
+    /// The front with splashes landed ahead of the bore (analysis::front_position_any; empty in
+    /// records written before it was kept).
+    #[serde(default)]
+    pub fronts_any: Vec<Option<f64>>,
     pub surfaces: Vec<SurfaceAt>,
     /// Smallest k and eps of any fluid particle over the outputs (k-models).
     pub k_min: Option<f64>,
@@ -265,6 +270,10 @@ impl Record {
         self.times.iter().position(|&x| (x - t).abs() < 1e-9).and_then(|i| self.fronts[i])
     }
 }
+
+/// What a record's figures mean; a record of another format is run again. 2: `fronts` is the
+/// bore's toe (contiguous raised columns), `fronts_any` the largest raised x.
+const RECORD_FORMAT: u32 = 2;
 
 /// A simple, stable fingerprint (FNV-1a) of a record's inputs.
 fn fingerprint(s: &str) -> String {
@@ -317,7 +326,7 @@ impl Runner {
     ) -> Result<Record, RunError> {
         case.output.times_s = times.to_vec();
         case.output.interval_s = None;
-        let ident = serde_json::to_string(&(&case, self.opts.backend, keep, env!("CARGO_PKG_VERSION")))
+        let ident = serde_json::to_string(&(&case, self.opts.backend, keep, env!("CARGO_PKG_VERSION"), RECORD_FORMAT))
             .expect("case serialises");
         let key = fingerprint(&ident);
         let path = self.runs_dir.join(format!("{label}.json"));
@@ -357,6 +366,7 @@ impl Runner {
             status: "completed".into(),
             times: vec![],
             fronts: vec![],
+            fronts_any: vec![],
             surfaces: vec![],
             k_min: None,
             eps_min: None,
@@ -396,9 +406,10 @@ impl Runner {
                 engine.start_towards(next);
             }
             let h = engine.finish_output(pending);
-            let (surface, front) = crate::surface_and_front(&case, &h.prm, &h.grid, &h.ps);
+            let (surface, front, front_any) = crate::surface_and_fronts(&case, &h.prm, &h.grid, &h.ps);
             rec.times.push(t_out);
             rec.fronts.push(front);
+            rec.fronts_any.push(front_any);
             if keep.iter().any(|&k| (k - t_out).abs() < 1e-9) {
                 let points = (0..h.ps.len()).filter(|&i| surface[i]).map(|i| h.ps.pos[i]).collect();
                 rec.surfaces.push(SurfaceAt { t: t_out, points });

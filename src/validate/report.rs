@@ -39,12 +39,21 @@ pub fn errors(rec: &Record, profiles: &[Profile]) -> Vec<Option<f64>> {
     profiles.iter().map(|p| rec.surface_at(p.t).and_then(|s| experiment::surface_error(p, &pts64(&s.points)))).collect()
 }
 
-/// Front speed (m/s): least-squares slope of the front over the fit window.
+/// Front speed (m/s): least-squares slope of the front (the bore's toe) over the fit window.
 pub fn front_speed(rec: &Record) -> Option<f64> {
-    let pts: Vec<(f64, f64)> = rec
-        .times
+    speed_of(&rec.times, &rec.fronts)
+}
+
+/// The same slope of the front that counts splashes landed ahead of the bore (None for a
+/// record that did not keep it).
+pub fn front_speed_any(rec: &Record) -> Option<f64> {
+    speed_of(&rec.times, &rec.fronts_any)
+}
+
+fn speed_of(times: &[f64], fronts: &[Option<f64>]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = times
         .iter()
-        .zip(&rec.fronts)
+        .zip(fronts)
         .filter(|(t, _)| **t >= SPEED_WINDOW[0] - 1e-9 && **t <= SPEED_WINDOW[1] + 1e-9)
         .filter_map(|(t, f)| f.map(|x| (*t, x)))
         .collect();
@@ -161,18 +170,20 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
     let s38 = stoker::wet_dam_break(0.15, 0.038, 9.81).2;
     let _ = writeln!(
         md,
-        "\nFront (bore toe: the largest x where the surface stands 1 cm above the layer) minus the \
-         experiment's toe, in cm; front speed fitted over {}-{} s (experiment's toe: {} m/s; \
-         Stoker's bore: {:.3} m/s).\n",
+        "\nFront (the bore's toe: the end of the unbroken run of 2 dr columns where the surface \
+         stands 1 cm above the layer) minus the experiment's toe, in cm; front speed fitted over \
+         {}-{} s (experiment's toe: {} m/s; Stoker's bore: {:.3} m/s). The last column is the \
+         same fit to the largest x standing 1 cm above the layer, which also counts a splash \
+         landed ahead of the bore.\n",
         SPEED_WINDOW[0],
         SPEED_WINDOW[1],
         fmt(toe_speed, 1.0, 3),
         s38
     );
-    let _ = writeln!(md, "{head} max abs | speed (m/s) |\n{rule}---|---|");
+    let _ = writeln!(md, "{head} max abs | speed (m/s) | with splashes (m/s) |\n{rule}---|---|---|");
     let _ = writeln!(
         md,
-        "| experiment's toe (m) | {} | | {} |",
+        "| experiment's toe (m) | {} | | {} | |",
         toes.iter().map(|x| fmt(*x, 1.0, 3)).collect::<Vec<_>>().join(" | "),
         fmt(toe_speed, 1.0, 3)
     );
@@ -187,13 +198,15 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
             .collect();
         let worst = max_of(d.iter().map(|x| x.map(f64::abs)));
         let speed = front_speed(g);
+        let speed_any = front_speed_any(g);
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} |",
             g.closure,
             d.iter().map(|x| fmt(*x, 100.0, 1)).collect::<Vec<_>>().join(" | "),
             fmt(worst, 100.0, 1),
-            fmt(speed, 1.0, 3)
+            fmt(speed, 1.0, 3),
+            fmt(speed_any, 1.0, 3)
         );
         let item = format!("d38 {} {}", g.closure, mm(g.dr_m));
         checks.push(Check::new(
@@ -212,6 +225,9 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
             Some(0.2),
             plan.speed_kind,
         ));
+        if let Some(v) = speed_any {
+            checks.push(Check::new(&item, "front speed with splashes", v, "m/s", None, Kind::Info));
+        }
     }
     // figures
     let dir = &r.figures_dir;
