@@ -1,18 +1,26 @@
-// Cell of every particle and the number of particles per cell (counts cleared before).
-// Twin: src/cpu/bin.rs bin_count
+// The out-of-domain flag, then the cell of every particle and the number of particles per cell
+// (counts cleared before): a fluid particle outside the domain box is flagged OUT and counted in
+// escaped (a non-finite position is left for nan_check), and an OUT particle has no cell.
+// Twin: src/cpu/flag_out.rs flag_out, then src/cpu/bin.rs bin_count
 // The pipeline bin_cells (CELLS_ONLY) follows bin_reorder: the particles are then in cell
-// order, so it writes the cells and the identity cell list, and leaves the counts (whose scan,
-// start, is unchanged by the reorder). Twin: src/cpu/bin.rs bin_cells
+// order, so it writes the cells and the identity cell list, and leaves the flags and the counts
+// (whose scan, start, is unchanged by the reorder). Twin: src/cpu/bin.rs bin_cells
 #include "common/params.wgsl"
+#include "common/state.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(1) var<storage, read_write> st: StateAtomic;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
 @group(0) @binding(10) var<storage, read_write> cell: array<u32>;
 @group(0) @binding(11) var<storage, read_write> counts: array<atomic<u32>>;
 @group(0) @binding(13) var<storage, read_write> sorted: array<u32>;
 
 override CELLS_ONLY: bool = false;
+
+fn finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
+}
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -21,9 +29,21 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     if (i >= prm.n_particles) {
         return;
     }
+    let r = rpm[i];
+    let p = pv[i].xy;
+    var kind = kind_of(r.w);
+    if (!CELLS_ONLY && kind == FLUID && finite(p.x) && finite(p.y)) {
+        let inside = p.x >= prm.domain_min.x && p.x <= prm.domain_max.x
+            && p.y >= prm.domain_min.y && p.y <= prm.domain_max.y;
+        if (!inside) {
+            rpm[i] = vec4<f32>(r.xyz, with_kind(r.w, OUT));
+            atomicAdd(&st.escaped, 1u);
+            kind = OUT;
+        }
+    }
     var c = NONE;
-    if (kind_of(rpm[i].w) != OUT) {
-        c = cell_of(prm, pv[i].xy);
+    if (kind != OUT) {
+        c = cell_of(prm, p);
     }
     cell[i] = c;
     if (CELLS_ONLY) {

@@ -1,7 +1,11 @@
 // Second stage: reduce the partials and set dt = min(C h/(c0+|u|), 0.25 sqrt(h/|a|),
 // 0.125 h^2/nu, dt_max), capped to land on t_out (0 once t_out is reached); nu is the larger of
 // nu_max and nu0 + max eddy viscosity / min(sigma_k, sigma_eps, 1).
-// Twin: src/cpu/dt_reduce.rs dt_final
+// With ADVANCE (pipeline constant) it goes on to the step's times, saving a dispatch of one
+// invocation: 1 (dt_final_advance, the symplectic Euler step) does time_advance, t += dt and
+// t_eval = t; 2 (dt_final_half, the predictor-corrector) does time_half, t_eval = t + dt/2. No
+// other pass of the step reads t or t_eval before the walls are moved to t_eval.
+// Twin: src/cpu/dt_reduce.rs dt_final (then src/cpu/time.rs time_advance or time_half)
 #include "common/params.wgsl"
 #include "common/state.wgsl"
 #include "common/closure.wgsl"
@@ -18,6 +22,8 @@ struct ReduceParams {
 @group(0) @binding(14) var<storage, read> partial: array<vec4<f32>>;
 @group(0) @binding(18) var<uniform> rp: ReduceParams;
 @group(0) @binding(22) var<uniform> cp: ClosureP;
+
+override ADVANCE: u32 = 0u;
 
 var<workgroup> bu: array<f32, 64>;
 var<workgroup> ba: array<f32, 64>;
@@ -65,8 +71,15 @@ fn main(@builtin(local_invocation_index) lid: u32) {
         } else {
             dt = min(dt, remaining);
         }
-        st.dt = dt;
-        st.umax = umax;
-        st.amax = amax;
+        var s = st;
+        s.dt = dt;
+        s.umax = umax;
+        s.amax = amax;
+        if (ADVANCE == 1u) {
+            s = state_after(s, dt);
+        } else if (ADVANCE == 2u) {
+            s.t_eval = s.t_hi + (s.t_lo + 0.5 * dt);
+        }
+        st = s;
     }
 }

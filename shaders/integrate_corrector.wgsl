@@ -1,14 +1,20 @@
 // Symplectic corrector with the mid-step rates: u = u_n + dt a, x += dt/2 u,
-// rho = rho_n (2 - e)/(2 + e), e = -dt drho/rho. Twin: src/cpu/integrate.rs integrate_corrector
+// rho = rho_n (2 - e)/(2 + e), e = -dt drho/rho; moving walls to the step's end, t + dt as
+// time_advance (which follows) sums it.
+// Twin: src/cpu/integrate.rs integrate_corrector, then gate_motion at time_advance's t_eval
 #include "common/params.wgsl"
 #include "common/state.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(1) var<storage, read> st: State;
+@group(0) @binding(2) var<storage, read> motions: array<Motion>;
 @group(0) @binding(3) var<storage, read_write> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read> ad: array<vec4<f32>>;
 @group(0) @binding(8) var<storage, read> sn: array<vec4<f32>>;
+@group(0) @binding(9) var<storage, read> p0: array<vec4<f32>>;
+
+#include "common/move_wall.wgsl"
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -19,6 +25,9 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     let r = rpm[i];
     if (kind_of(r.w) != FLUID) {
+        let t = time_after(st.t_hi, st.t_lo, st.dt);
+        let te = t.x + t.y;
+        move_wall(i, r.w, te);
         return;
     }
     let dt = st.dt;

@@ -1,13 +1,18 @@
-// Symplectic Euler, second half: x += dt u, rho += dt drho, p = EOS(rho).
-// Twin: src/cpu/integrate.rs integrate_euler_position
+// Symplectic Euler, second half: x += dt u, rho += dt drho, p = EOS(rho); moving walls to
+// t_eval, the step's end (dt_final_advance set it).
+// Twin: src/cpu/integrate.rs integrate_euler_position, then gate_motion at t_eval
 #include "common/params.wgsl"
 #include "common/state.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(1) var<storage, read> st: State;
+@group(0) @binding(2) var<storage, read> motions: array<Motion>;
 @group(0) @binding(3) var<storage, read_write> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read> ad: array<vec4<f32>>;
+@group(0) @binding(9) var<storage, read> p0: array<vec4<f32>>;
+
+#include "common/move_wall.wgsl"
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -18,6 +23,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     let r = rpm[i];
     if (kind_of(r.w) != FLUID) {
+        move_wall(i, r.w, st.t_eval);
         return;
     }
     let dt = st.dt;

@@ -1,14 +1,19 @@
 // Symplectic predictor: save state n, then half a step: x += dt/2 u, u += dt/2 a,
-// rho += dt/2 drho. Twin: src/cpu/integrate.rs integrate_predictor
+// rho += dt/2 drho; moving walls to t_eval, the step's middle (dt_final_half set it).
+// Twin: src/cpu/integrate.rs integrate_predictor, then gate_motion at t_eval
 #include "common/params.wgsl"
 #include "common/state.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(1) var<storage, read> st: State;
+@group(0) @binding(2) var<storage, read> motions: array<Motion>;
 @group(0) @binding(3) var<storage, read_write> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read> ad: array<vec4<f32>>;
 @group(0) @binding(8) var<storage, read_write> sn: array<vec4<f32>>;
+@group(0) @binding(9) var<storage, read> p0: array<vec4<f32>>;
+
+#include "common/move_wall.wgsl"
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
@@ -19,6 +24,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     let r = rpm[i];
     if (kind_of(r.w) != FLUID) {
+        move_wall(i, r.w, st.t_eval);
         return;
     }
     let h = 0.5 * st.dt;

@@ -1,13 +1,7 @@
 // Flags the first non-finite fluid field: nan = 1 position, 2 velocity, 3 density, 4 pressure
 // (the smallest code wins). Twin: src/cpu/nan_check.rs
 #include "common/params.wgsl"
-
-struct StateAtomic {
-    t_hi: f32, t_lo: f32, dt: f32, t_out: f32, t_eval: f32, step: u32,
-    escaped: atomic<u32>,
-    nan: atomic<u32>,
-    umax: f32, amax: f32, dt_min: f32, dt_max: f32,
-}
+#include "common/state.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(1) var<storage, read_write> st: StateAtomic;

@@ -281,15 +281,29 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
         assert_close(&format!("{what} p"), &col(&rpm, 1, n), &c.p, 1e-5);
     };
     use remous::cpu::integrate::*;
+    // the integrators also move the walls (the moving top wall, across the seam): to t_eval, and
+    // the corrector to the step's end as time_advance sums it
+    let st0 = state_with_time(0.1, dt);
+    let move_walls = |c: &mut Particles, t: f32| {
+        cpu::gate_motion::gate_motion(&prm, &motions, t, &c.pos0, &c.kind, &c.body, &mut c.pos, &mut c.vel)
+    };
+    let t_end = {
+        let mut st = st0;
+        cpu::time::time_advance(&mut st);
+        st.t_eval
+    };
+    assert!(t_end > st0.t_eval);
     // symplectic Euler, both halves
     let mut c = ps.clone();
     g.upload(&ps);
     g.write_buffer(bind::AD, &ad);
-    g.write_state(&state_with_time(0.1, dt));
+    g.write_state(&st0);
     g.run_pass("integrate_euler_velocity");
     g.run_pass("integrate_euler_position");
     integrate_euler_velocity(dt, &c.kind, &acc, &mut c.vel);
     integrate_euler_position(&prm, dt, &c.kind, &c.vel, &drho, &mut c.pos, &mut c.rho, &mut c.p);
+    move_walls(&mut c, st0.t_eval);
+    assert!(c.pos != ps.pos, "the walls moved");
     compare("symplectic Euler", &g, &c);
     // predictor then corrector
     let mut c = ps.clone();
@@ -297,9 +311,11 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     g.run_pass("integrate_predictor");
     let (vel_n, rho_n) = (c.vel.clone(), c.rho.clone());
     integrate_predictor(&prm, dt, &c.kind, &acc, &drho, &mut c.pos, &mut c.vel, &mut c.rho, &mut c.p);
+    move_walls(&mut c, st0.t_eval);
     compare("predictor", &g, &c);
     g.run_pass("integrate_corrector");
     integrate_corrector(&prm, dt, &c.kind, &acc, &drho, &vel_n, &rho_n, &mut c.pos, &mut c.vel, &mut c.rho, &mut c.p);
+    move_walls(&mut c, t_end);
     compare("corrector", &g, &c);
     // periodic wrap and the out-of-domain flag, on particles pushed across the seam and out
     let mut c = ps.clone();
@@ -313,7 +329,8 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     }
     g.upload(&c);
     g.run_pass("periodic_wrap");
-    g.run_pass("flag_out");
+    // the out-of-domain flag is bin_count's first part
+    g.run_pass("bin");
     cpu::periodic_wrap::periodic_wrap(&prm, &mut c.pos);
     let flagged = cpu::flag_out::flag_out(&prm, &c.pos, &mut c.kind);
     assert!(flagged > 0);
@@ -327,14 +344,32 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     let mut st = state_with_time(0.3, 1.7e-4);
     st.t_lo = 3e-9;
     g.write_state(&st);
-    g.run_pass("time_half");
-    cpu::time::time_half(&mut st);
-    assert_eq!(g.state(), st, "time_half");
     for _ in 0..3 {
         g.run_pass("time_advance");
         cpu::time::time_advance(&mut st);
     }
     assert_eq!(g.state(), st, "time_advance");
+    // dt_final's variants go on to the step's times: dt_final, then time_half or time_advance
+    g.upload(&ps);
+    g.write_buffer(bind::AD, &ad);
+    g.run_pass("dt_reduce");
+    let dt0 = st.dt;
+    for pass in ["dt_final_half", "dt_final_advance", "dt_final_advance", "dt_final_half"] {
+        g.write_state(&st);
+        g.run_pass("dt_final");
+        let mut want = g.state();
+        assert!(want.dt > 0.0 && want.dt != dt0, "dt_final set dt: {want:?}");
+        if pass == "dt_final_half" {
+            cpu::time::time_half(&mut want);
+        } else {
+            cpu::time::time_advance(&mut want);
+        }
+        g.write_state(&st);
+        g.run_pass(pass);
+        assert_eq!(g.state(), want, "{pass}");
+        st = want;
+    }
+    assert_eq!(st.step, 5, "two dt_final_advance after three time_advance");
     // nan check
     let mut c = ps.clone();
     let k = (0..n).find(|&i| c.kind[i] == FLUID && i > 100).unwrap();

@@ -1,4 +1,4 @@
-//! Twin of shaders/flag_out.wgsl: fluid particles that leave the domain box are flagged OUT and
+//! Twin of the out-of-domain flag, the first part of shaders/bin_count.wgsl: fluid particles that leave the domain box are flagged OUT and
 //! excluded from every later pass. A non-finite position is left alone for the NaN check.
 
 use crate::geometry::{FLUID, OUT};

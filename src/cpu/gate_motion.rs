@@ -1,4 +1,5 @@
-//! Twin of shaders/gate_motion.wgsl: moving walls follow their prescribed motion,
+//! Twin of shaders/gate_motion.wgsl and of the wall motion inside the integrators
+//! (shaders/common/move_wall.wgsl): moving walls follow their prescribed motion,
 //! pos = pos0 + displacement(t), vel = velocity(t), in closed form from the motion's start,
 //! stop time, initial velocity and acceleration (f32, as the shader computes it).
 

@@ -1,4 +1,5 @@
-//! Twin of shaders/time_half.wgsl and time_advance.wgsl: the GPU keeps simulated time as a
+//! Twin of shaders/time_advance.wgsl and of the step times of dt_final_advance and
+//! dt_final_half (shaders/dt_final.wgsl, ADVANCE): the GPU keeps simulated time as a
 //! compensated f32 pair in its status block (the CPU solver itself keeps f64).
 
 use crate::params::GpuState;

@@ -4,7 +4,6 @@
 /// (name, source) of every compute shader: one entry point `main` per file.
 pub const SHADERS: &[(&str, &str)] = &[
     ("periodic_wrap", include_str!("../../shaders/periodic_wrap.wgsl")),
-    ("flag_out", include_str!("../../shaders/flag_out.wgsl")),
     ("gate_motion", include_str!("../../shaders/gate_motion.wgsl")),
     ("bin_count", include_str!("../../shaders/bin_count.wgsl")),
     ("bin_scan_local", include_str!("../../shaders/bin_scan_local.wgsl")),
@@ -23,7 +22,6 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("integrate_euler_position", include_str!("../../shaders/integrate_euler_position.wgsl")),
     ("integrate_predictor", include_str!("../../shaders/integrate_predictor.wgsl")),
     ("integrate_corrector", include_str!("../../shaders/integrate_corrector.wgsl")),
-    ("time_half", include_str!("../../shaders/time_half.wgsl")),
     ("time_advance", include_str!("../../shaders/time_advance.wgsl")),
     ("nan_check", include_str!("../../shaders/nan_check.wgsl")),
     ("velocity_gradient", include_str!("../../shaders/velocity_gradient.wgsl")),
@@ -50,6 +48,9 @@ pub const VARIANTS: &[Variant] = &[
     ("bin_cells", "bin_count", &[("CELLS_ONLY", 1.0)]),
     // forces and the continuity equation in one neighbour loop (the predictor-corrector step)
     ("forces_density", "forces", &[("WITH_DENSITY", 1.0)]),
+    // dt, then the step's times: time_advance (symplectic Euler) or time_half (predictor-corrector)
+    ("dt_final_advance", "dt_final", &[("ADVANCE", 1.0)]),
+    ("dt_final_half", "dt_final", &[("ADVANCE", 2.0)]),
     // ... and the diffusion of k and eps (k-models, once per step)
     ("forces_diffusion", "forces", &[("WITH_TURB_DIFFUSION", 1.0)]),
     ("forces_density_diffusion", "forces", &[("WITH_DENSITY", 1.0), ("WITH_TURB_DIFFUSION", 1.0)]),
@@ -67,6 +68,7 @@ pub fn shader_of(pipeline: &str) -> &str {
 const COMMON: &[(&str, &str)] = &[
     ("common/params.wgsl", include_str!("../../shaders/common/params.wgsl")),
     ("common/state.wgsl", include_str!("../../shaders/common/state.wgsl")),
+    ("common/move_wall.wgsl", include_str!("../../shaders/common/move_wall.wgsl")),
     ("common/kernel.wgsl", include_str!("../../shaders/common/kernel.wgsl")),
     ("common/closure.wgsl", include_str!("../../shaders/common/closure.wgsl")),
     ("common/cell_order.wgsl", include_str!("../../shaders/common/cell_order.wgsl")),

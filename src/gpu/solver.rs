@@ -375,7 +375,6 @@ impl GpuSolver {
     fn build_passes(&mut self) {
         let sizes: [(&'static str, Size); 30] = [
             ("periodic_wrap", Size::Particles),
-            ("flag_out", Size::Particles),
             ("gate_motion", Size::Particles),
             ("bin_count", Size::Particles),
             ("bin_cells", Size::Particles),
@@ -389,11 +388,12 @@ impl GpuSolver {
             ("forces_density_diffusion", Size::Particles),
             ("dt_reduce", Size::Groups(self.n_partial)),
             ("dt_final", Size::One),
+            ("dt_final_advance", Size::One),
+            ("dt_final_half", Size::One),
             ("integrate_euler_velocity", Size::Particles),
             ("integrate_euler_position", Size::Particles),
             ("integrate_predictor", Size::Particles),
             ("integrate_corrector", Size::Particles),
-            ("time_half", Size::One),
             ("time_advance", Size::One),
             ("nan_check", Size::Particles),
             ("velocity_gradient", Size::Particles),
@@ -594,7 +594,7 @@ impl GpuSolver {
         self.dispatch_names(enc, &["bin_cells"]);
     }
 
-    /// periodic_wrap, flag_out, binning, (with `reorder`, the reorder of the particle arrays
+    /// periodic_wrap, binning (its first pass flags the particles out of the domain box), (with `reorder`, the reorder of the particle arrays
     /// into cell order), wall_extrapolation (at st.t_eval). The reorder comes at a step's start
     /// only: the predictor-corrector's mid-step state keeps the order of the step.
     fn encode_prepare(&self, enc: &mut wgpu::CommandEncoder, reorder: bool) {
@@ -603,7 +603,6 @@ impl GpuSolver {
         if self.prm.periodic != 0 {
             self.dispatch_names(enc, &["periodic_wrap"]);
         }
-        self.dispatch_names(enc, &["flag_out"]);
         self.encode_bin(enc);
         if reorder {
             self.encode_reorder(enc);
@@ -655,7 +654,10 @@ impl GpuSolver {
 
     /// One time step: the fixed list of passes of the integrator; with `reorder`, the particle
     /// arrays are first reordered into cell order (the first step of every submission: sums
-    /// take neighbours by input index, so results do not depend on when it happens).
+    /// take neighbours by input index, so results do not depend on when it happens). The step's
+    /// times are set in dt_final (its variants) and the moving walls moved by the integrators,
+    /// in the dispatches that were there anyway (through lavapipe a dispatch costs about 0.1 ms
+    /// however little it does); time_half and gate_motion are not dispatched.
     pub fn encode_step(&self, enc: &mut wgpu::CommandEncoder, reorder: bool) {
         self.encode_prepare(enc, reorder);
         let closure = self.closure_passes();
@@ -663,7 +665,7 @@ impl GpuSolver {
         let update: &[&str] = if self.cp.kind.has_k() { &["turbulence_update"] } else { &[] };
         match self.integrator {
             Integrator::SymplecticEuler => {
-                self.dispatch_names(enc, &[self.forces_pipeline(false, true), "dt_reduce", "dt_final"]);
+                self.dispatch_names(enc, &[self.forces_pipeline(false, true), "dt_reduce", "dt_final_advance"]);
                 self.dispatch_names(enc, update);
                 self.dispatch_names(
                     enc,
@@ -671,21 +673,16 @@ impl GpuSolver {
                         "integrate_euler_velocity",
                         self.form("density_rate", "density_rate_subgroup"),
                         "integrate_euler_position",
-                        "time_advance",
-                        "gate_motion",
                     ],
                 );
             }
             Integrator::Symplectic => {
                 // the eddy viscosity of the step's start serves both evaluations
-                self.dispatch_names(enc, &[self.forces_pipeline(true, true), "dt_reduce", "dt_final"]);
+                self.dispatch_names(enc, &[self.forces_pipeline(true, true), "dt_reduce", "dt_final_half"]);
                 self.dispatch_names(enc, update);
-                self.dispatch_names(enc, &["integrate_predictor", "time_half", "gate_motion"]);
+                self.dispatch_names(enc, &["integrate_predictor"]);
                 self.encode_prepare(enc, false);
-                self.dispatch_names(
-                    enc,
-                    &[self.forces_pipeline(true, false), "integrate_corrector", "time_advance", "gate_motion"],
-                );
+                self.dispatch_names(enc, &[self.forces_pipeline(true, false), "integrate_corrector", "time_advance"]);
             }
         }
     }
