@@ -78,12 +78,15 @@ pub fn bulk_cluster(prm: &SimParams, grid: &Grid, ps: &Particles) -> Vec<bool> {
 
 /// Front position (PHYSICS.md section 5, the bore's toe).
 ///
-/// On a wet bed of depth d: the bulk fluid at x >= x_min is cut into columns of width `column`
-/// (2 dr in the runs); a column is raised where a bulk particle in it stands more than 1 cm
+/// On a wet bed of depth d: the fluid at x >= x_min is cut into columns of width `column`
+/// (2 dr in the runs); a column is raised where a fluid particle in it stands more than 1 cm
 /// above the layer. The toe is the largest x of a raised particle in the last column of the
 /// unbroken run of raised columns that begins at the first raised one. A splash that lands on
-/// the layer ahead of the bore, with still layer between, joins the bulk but not the bore, and
-/// does not move the toe; [`front_position_any`] is the reading that counts it.
+/// the layer ahead of the bore, with still layer between, is not part of that run and does not
+/// move the toe; [`front_position_any`] is the reading that counts it. Every fluid particle
+/// counts here, not only the bulk cluster: at a few particles across, the overturning jet
+/// parts from the bulk's 1.5 dr links now and then, and the run must not end under it; spray
+/// ahead of the bore stands over columns that are not raised, so the run does not reach it.
 ///
 /// On a dry bed: the largest x of the bulk. None when nothing qualifies.
 pub fn front_position(
@@ -99,7 +102,7 @@ pub fn front_position(
     assert!(column > 0.0, "front column width {column} must be positive");
     let lim = d + 0.01;
     let raised: Vec<(f64, f64)> = (0..ps.len())
-        .filter(|&i| bulk[i])
+        .filter(|&i| ps.kind[i] == FLUID)
         .map(|i| (ps.pos[i][0] as f64, ps.pos[i][1] as f64))
         .filter(|&(x, y)| y > lim && x_min.is_none_or(|m| x >= m))
         .collect();
@@ -180,6 +183,7 @@ pub fn probe(prm: &SimParams, ps: &Particles, point: [f64; 2]) -> Option<(f64, [
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::OUT;
 
     /// Fluid on a lattice of spacing `dr` over the given (x0, x1, top) strips.
     fn strips(dr: f64, strips: &[(f64, f64, f64)]) -> Particles {
@@ -220,23 +224,31 @@ mod tests {
     }
 
     #[test]
-    fn the_front_leaves_out_what_is_not_bulk_or_before_x_min() {
+    fn the_toe_counts_a_jet_parted_from_the_bulk_but_not_spray_ahead_or_fluid_before_x_min() {
         let dr = 0.004;
-        let ps = strips(dr, &[(0.30, 0.60, 0.08), (0.60, 1.0, 0.04)]);
+        let mut ps = strips(dr, &[(0.30, 0.60, 0.08), (0.60, 1.0, 0.04)]);
         let mut bulk = vec![true; ps.len()];
         // nothing raised at or past x_min: no toe
         assert_eq!(front_position(&ps, &bulk, Some(0.038), Some(0.61), 2.0 * dr), None);
-        // a raised particle that is not bulk (a droplet) does not count
-        let last = (0..ps.len()).filter(|&i| ps.pos[i][0] < 0.6).max_by(|&a, &b| ps.pos[a][0].total_cmp(&ps.pos[b][0]));
-        let col: Vec<usize> = (0..ps.len()).filter(|&i| ps.pos[i][0] == ps.pos[last.unwrap()][0]).collect();
-        for &i in &col {
-            bulk[i] = false;
+        // the last raised column parted from the bulk (a jet) still counts
+        let x_last = ps.pos.iter().map(|p| p[0]).filter(|&x| x < 0.6).fold(f32::MIN, f32::max);
+        for i in 0..ps.len() {
+            if ps.pos[i][0] == x_last {
+                bulk[i] = false;
+            }
         }
         let toe = front_position(&ps, &bulk, Some(0.038), Some(0.38), 2.0 * dr).unwrap();
-        assert!((toe - 0.594).abs() < 1e-6, "toe {toe}");
+        assert!((toe - 0.598).abs() < 1e-6, "toe {toe}");
+        // a droplet in flight 5 cm ahead of the bore, and one past the box (OUT), do not
+        for (x, kind) in [(0.65, FLUID), (0.605, OUT)] {
+            ps.pos.push([x, 0.07]);
+            ps.kind.push(kind);
+            bulk.push(false);
+        }
+        let toe = front_position(&ps, &bulk, Some(0.038), Some(0.38), 2.0 * dr).unwrap();
+        assert!((toe - 0.598).abs() < 1e-6, "toe {toe}");
         // dry bed: the furthest bulk particle
-        let all = vec![true; ps.len()];
-        let dry = front_position(&ps, &all, None, None, 2.0 * dr).unwrap();
+        let dry = front_position(&ps, &bulk, None, None, 2.0 * dr).unwrap();
         assert!((dry - 0.998).abs() < 1e-6, "dry-bed front {dry}");
     }
 }

@@ -271,9 +271,10 @@ impl Record {
     }
 }
 
-/// What a record's figures mean; a record of another format is run again. 2: `fronts` is the
-/// bore's toe (contiguous raised columns), `fronts_any` the largest raised x.
-const RECORD_FORMAT: u32 = 2;
+/// What a record's figures mean; a record of another format is run again. 3: `fronts` is the
+/// bore's toe (the unbroken run of raised columns, any fluid), `fronts_any` the largest raised x
+/// of the bulk.
+const RECORD_FORMAT: u32 = 3;
 
 /// A simple, stable fingerprint (FNV-1a) of a record's inputs.
 fn fingerprint(s: &str) -> String {

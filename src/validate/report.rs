@@ -170,8 +170,8 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
     let s38 = stoker::wet_dam_break(0.15, 0.038, 9.81).2;
     let _ = writeln!(
         md,
-        "\nFront (the bore's toe: the end of the unbroken run of 2 dr columns where the surface \
-         stands 1 cm above the layer) minus the experiment's toe, in cm; front speed fitted over \
+        "\nFront (the bore's toe: the end of the unbroken run of 2 dr columns where fluid stands \
+         1 cm above the layer) minus the experiment's toe, in cm; front speed fitted over \
          {}-{} s (experiment's toe: {} m/s; Stoker's bore: {:.3} m/s). The last column is the \
          same fit to the largest x standing 1 cm above the layer, which also counts a splash \
          landed ahead of the bore.\n",
