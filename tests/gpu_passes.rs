@@ -76,6 +76,7 @@ fn binning_and_scan_are_exact() {
     let big_box = TANK.replace("max_m = [1.05, 0.6]", "max_m = [12.0, 6.0]");
     assert_ne!(big_box, TANK);
     let mut blocks = 0;
+    let mut subgroup_scans = 0;
     for src in [TANK, CHANNEL, big_box.as_str()] {
         let (_, prm, ps, motions) = random_state(src, 7);
         let mut g = solver(ctx_clone_or_new(&ctx), prm, &ps, &motions);
@@ -120,9 +121,16 @@ fn binning_and_scan_are_exact() {
         let mut want = vec![];
         bin_scan(&counts[..n - 1], &mut want);
         assert_eq!(&got[..n - 1], &want[..n - 1], "scan");
+        if ctx.subgroup_scan() {
+            // bin_scan_subgroup writes the cursors too (no copy after it)
+            let cursor: Vec<u32> = g.read_buffer(bind::CURSOR);
+            assert_eq!(&cursor[..n - 1], &want[..n - 1], "cursors of the subgroup scan");
+            subgroup_scans += 1;
+        }
         blocks = blocks.max(n.div_ceil(remous::cpu::bin::SCAN_BLOCK));
     }
     assert!(blocks > 1, "no case scanned more than one block");
+    eprintln!("{subgroup_scans} of 3 scans by bin_scan_reduce_subgroup + bin_scan_subgroup");
 }
 
 /// Contexts cannot be cloned; every solver opens its own.

@@ -158,6 +158,14 @@ impl GpuContext {
         self.shared_loads
     }
 
+    /// Whether the scan of the cell counts takes bin_scan_reduce_subgroup + bin_scan_subgroup
+    /// (workgroups of one 8-lane subgroup, loads of consecutive values): where the shared
+    /// neighbour loads serve and subgroups are exactly 8 wide (lavapipe on AVX2). Elsewhere
+    /// bin_scan_local + bin_scan_add and a copy to the cursors.
+    pub fn subgroup_scan(&self) -> bool {
+        self.shared_loads && self.info.subgroup_min_size == 8 && self.info.subgroup_max_size == 8
+    }
+
     pub fn adapter_name(&self) -> String {
         describe(&self.info)
     }

@@ -408,7 +408,9 @@ impl GpuSolver {
         // the subgroup shaders and their variants
         let subgroup_variants =
             shaders::VARIANTS.iter().filter(|v| shaders::SUBGROUP_SHADERS.contains(&v.1)).map(|v| v.0);
-        let subgroup_passes = shaders::SUBGROUP_SHADERS.iter().copied().chain(subgroup_variants);
+        // (the scan's subgroup passes are built with the scan below)
+        let subgroup_passes =
+            shaders::SUBGROUP_SHADERS.iter().copied().chain(subgroup_variants).filter(|s| !s.starts_with("bin_scan"));
         let subgroup_passes =
             subgroup_passes.map(|s| (s, Size::Particles)).filter(|_| self.ctx.shared_neighbour_loads());
         for (name, size) in sizes.into_iter().chain(subgroup_passes) {
@@ -416,36 +418,52 @@ impl GpuSolver {
             let p = Pass { name, pipeline: self.pipeline_index(name), bind_group: bg, size };
             self.passes.insert(name.to_string(), p);
         }
-        // scan: local passes up the levels, add passes back down
+        // scan: on lavapipe the two subgroup passes over level 0 (writing the cursors too);
+        // elsewhere local passes up the levels, add passes back down
         let mut scan = vec![];
-        for l in &self.scan_levels {
-            let bg = self.bind_group(
-                "bin_scan_local",
-                &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)],
-            );
+        if self.ctx.subgroup_scan() {
+            let l = &self.scan_levels[0];
             let groups = l.3.div_ceil(SCAN_BLOCK as u32);
-            scan.push(Pass {
-                name: "bin_scan_local",
-                pipeline: self.pipeline_index("bin_scan_local"),
-                bind_group: bg,
-                size: Size::Groups(groups),
-            });
-        }
-        for l in self.scan_levels.iter().rev() {
-            if l.3.div_ceil(SCAN_BLOCK as u32) <= 1 {
-                continue;
+            for name in ["bin_scan_reduce_subgroup", "bin_scan_subgroup"] {
+                let bg = self
+                    .bind_group(name, &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)]);
+                scan.push(Pass {
+                    name,
+                    pipeline: self.pipeline_index(name),
+                    bind_group: bg,
+                    size: Size::Groups(groups),
+                });
             }
-            let groups = l.3.div_ceil(SCAN_BLOCK as u32);
-            let bg = self.bind_group(
-                "bin_scan_add",
-                &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)],
-            );
-            scan.push(Pass {
-                name: "bin_scan_add",
-                pipeline: self.pipeline_index("bin_scan_add"),
-                bind_group: bg,
-                size: Size::Groups(groups),
-            });
+        } else {
+            for l in &self.scan_levels {
+                let bg = self.bind_group(
+                    "bin_scan_local",
+                    &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)],
+                );
+                let groups = l.3.div_ceil(SCAN_BLOCK as u32);
+                scan.push(Pass {
+                    name: "bin_scan_local",
+                    pipeline: self.pipeline_index("bin_scan_local"),
+                    bind_group: bg,
+                    size: Size::Groups(groups),
+                });
+            }
+            for l in self.scan_levels.iter().rev() {
+                if l.3.div_ceil(SCAN_BLOCK as u32) <= 1 {
+                    continue;
+                }
+                let groups = l.3.div_ceil(SCAN_BLOCK as u32);
+                let bg = self.bind_group(
+                    "bin_scan_add",
+                    &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)],
+                );
+                scan.push(Pass {
+                    name: "bin_scan_add",
+                    pipeline: self.pipeline_index("bin_scan_add"),
+                    bind_group: bg,
+                    size: Size::Groups(groups),
+                });
+            }
         }
         self.scan_passes = scan;
         // the reorder: each persistent field into scratch that the step rewrites before it reads
@@ -572,8 +590,11 @@ impl GpuSolver {
                 self.dispatch(&mut cp, p);
             }
         }
-        let size = self.buffers[&bind::START].size();
-        enc.copy_buffer_to_buffer(&self.buffers[&bind::START], 0, &self.buffers[&bind::CURSOR], 0, size);
+        // bin_scan_subgroup writes the cursors itself
+        if !self.ctx.subgroup_scan() {
+            let size = self.buffers[&bind::START].size();
+            enc.copy_buffer_to_buffer(&self.buffers[&bind::START], 0, &self.buffers[&bind::CURSOR], 0, size);
+        }
         self.dispatch_names(enc, &["bin_scatter", "bin_sort_cells"]);
     }
 
