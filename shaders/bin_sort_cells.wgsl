@@ -20,13 +20,8 @@ fn id_of(k: u32) -> u32 {
     return index_u32(p0[k].z);
 }
 
-@compute @workgroup_size(128)
-fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let i = flat_index(wg, nwg, lid, 128u);
-    if (i >= prm.n_particles) {
-        return;
-    }
+// one particle (PER_INVOCATION of them per invocation: common/params.wgsl particle_index)
+fn one_particle(i: u32) {
     let c = cell[i];
     if (c == NONE) {
         return;
@@ -59,5 +54,17 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             b = b - 1u;
         }
         sorted[b] = v;
+    }
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    for (var q = 0u; q < PER_INVOCATION; q = q + 1u) {
+        let i = particle_index(wg, nwg, lid, q);
+        if (i >= prm.n_particles) {
+            return;
+        }
+        one_particle(i);
     }
 }

@@ -9,13 +9,8 @@
 @group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
 @group(0) @binding(21) var<storage, read_write> prod: array<vec4<f32>>;
 @group(0) @binding(22) var<uniform> cp: ClosureP;
-@compute @workgroup_size(128)
-fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let a = flat_index(wg, nwg, lid, 128u);
-    if (a >= prm.n_particles) {
-        return;
-    }
+// one particle (PER_INVOCATION of them per invocation: common/params.wgsl particle_index)
+fn one_particle(a: u32) {
     if (kind_of(rpm[a].w) != FLUID) {
         // no production off the fluid (walls, particles out of the domain)
         prod[a].x = 0.0;
@@ -31,4 +26,16 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     nu_k[a] = vec4<f32>(o.x, o.y, t.z, eps_out);
     prod[a].x = o.z;
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    for (var q = 0u; q < PER_INVOCATION; q = q + 1u) {
+        let a = particle_index(wg, nwg, lid, q);
+        if (a >= prm.n_particles) {
+            return;
+        }
+        one_particle(a);
+    }
 }

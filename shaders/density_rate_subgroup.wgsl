@@ -42,8 +42,10 @@ fn take(o: DrOwn, on: bool, k: u32, lo: u32, hi: u32, b: u32, pb: vec4<f32>, rb:
 
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32, @builtin(subgroup_size) sgs: u32,
+        @builtin(subgroup_id) sg_index: u32, @builtin(subgroup_size) sgs: u32,
         @builtin(subgroup_invocation_id) lane: u32) {
+    // the index in the workgroup from the subgroup's (gpu::shaders::SUBGROUP_INDEX says why)
+    let lid = sg_index * sgs + lane;
     prm = prm_u;
     // no early return: every lane takes part in the subgroup operations
     let i = flat_index(wg, nwg, lid, 128u);

@@ -14,13 +14,8 @@
 
 #include "common/move_wall.wgsl"
 
-@compute @workgroup_size(128)
-fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let i = flat_index(wg, nwg, lid, 128u);
-    if (i >= prm.n_particles) {
-        return;
-    }
+// one particle (PER_INVOCATION of them per invocation: common/params.wgsl particle_index)
+fn one_particle(i: u32) {
     let r = rpm[i];
     if (kind_of(r.w) != FLUID) {
         move_wall(i, r.w, st.t_eval);
@@ -31,4 +26,16 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     pv[i] = vec4<f32>(p.x + dt * p.z, p.y + dt * p.w, p.z, p.w);
     let rho = r.x + dt * ad[i].z;
     rpm[i] = vec4<f32>(rho, eos(prm, rho), r.z, r.w);
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    for (var q = 0u; q < PER_INVOCATION; q = q + 1u) {
+        let i = particle_index(wg, nwg, lid, q);
+        if (i >= prm.n_particles) {
+            return;
+        }
+        one_particle(i);
+    }
 }

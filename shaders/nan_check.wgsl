@@ -12,13 +12,8 @@ fn bad(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
 }
 
-@compute @workgroup_size(128)
-fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let i = flat_index(wg, nwg, lid, 128u);
-    if (i >= prm.n_particles) {
-        return;
-    }
+// one particle (PER_INVOCATION of them per invocation: common/params.wgsl particle_index)
+fn one_particle(i: u32) {
     let r = rpm[i];
     if (kind_of(r.w) != FLUID) {
         return;
@@ -40,5 +35,17 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     if (code != 0u) {
         // lowest code, then lowest particle index: (code << 28) | i, kept by atomicMin
         atomicMin(&st.nan, (code << 28u) | min(i, 0x0fffffffu));
+    }
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    for (var q = 0u; q < PER_INVOCATION; q = q + 1u) {
+        let i = particle_index(wg, nwg, lid, q);
+        if (i >= prm.n_particles) {
+            return;
+        }
+        one_particle(i);
     }
 }

@@ -12,11 +12,9 @@
 @group(0) @binding(21) var<storage, read> prod: array<vec4<f32>>;
 @group(0) @binding(22) var<uniform> cp: ClosureP;
 
-@compute @workgroup_size(128)
-fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let a = flat_index(wg, nwg, lid, 128u);
-    if (a >= prm.n_particles || kind_of(rpm[a].w) != FLUID) {
+// one particle (PER_INVOCATION of them per invocation: common/params.wgsl particle_index)
+fn one_particle(a: u32) {
+    if (kind_of(rpm[a].w) != FLUID) {
         return;
     }
     let dt = st.dt;
@@ -30,4 +28,16 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
         eps_new = max((eps + dt * (pr.z + cp.c_eps1 * eps * pr.x / k)) / (1.0 + dt * cp.c_eps2 * eps / k), EPS_FLOOR);
     }
     nu_k[a] = vec4<f32>(t.x, t.y, k_new, eps_new);
+}
+
+@compute @workgroup_size(128)
+fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
+        @builtin(local_invocation_index) lid: u32) {
+    for (var q = 0u; q < PER_INVOCATION; q = q + 1u) {
+        let a = particle_index(wg, nwg, lid, q);
+        if (a >= prm.n_particles) {
+            return;
+        }
+        one_particle(a);
+    }
 }

@@ -27,6 +27,29 @@ fn every_shader_parses_and_validates() {
     }
 }
 
+/// On an adapter with subgroups the shaders take their index in the workgroup from the
+/// subgroup's (gpu::shaders::source_for): that form validates too, and every shader that had
+/// the local index lost it.
+#[test]
+fn every_shader_validates_with_its_index_from_the_subgroup() {
+    use remous::gpu::shaders::{source_for, LOCAL_INDEX};
+    let mut changed = 0;
+    for (name, _) in SHADERS {
+        let plain = source(name).unwrap();
+        let src = source_for(name, true).unwrap();
+        assert!(!src.contains("local_invocation_index"), "{name} keeps the local index");
+        changed += usize::from(plain.contains(LOCAL_INDEX));
+        let module =
+            naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&src)));
+        let mut v =
+            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::SUBGROUP);
+        v.subgroup_stages(naga::valid::ShaderStages::COMPUTE)
+            .subgroup_operations(naga::valid::SubgroupOperationSet::all());
+        v.validate(&module).unwrap_or_else(|e| panic!("{name}: {e:?}"));
+    }
+    assert!(changed >= 20, "only {changed} shaders took the local index");
+}
+
 #[test]
 fn every_shader_file_is_listed_and_has_a_cpu_twin() {
     let dir = common::root().join("shaders");
@@ -89,4 +112,13 @@ fn every_pipeline_variant_sets_declared_overrides() {
             }
         }
     }
+}
+
+/// The host dispatches the simple per-particle passes for PER_INVOCATION particles per
+/// invocation; the shaders must take as many (fewer would leave particles out).
+#[test]
+fn the_host_and_the_shaders_agree_on_particles_per_invocation() {
+    let params = remous::gpu::shaders::common("common/params.wgsl").unwrap();
+    let want = format!("const PER_INVOCATION: u32 = {}u;", remous::gpu::solver::PER_INVOCATION);
+    assert!(params.contains(&want), "common/params.wgsl lacks `{want}`");
 }

@@ -106,6 +106,19 @@ fn flat_index(wg: vec3<u32>, nwg: vec3<u32>, lid: u32, wg_size: u32) -> u32 {
     return (wg.y * nwg.x + wg.x) * wg_size + lid;
 }
 
+// Particles per invocation of the simple per-particle passes (workgroups of 128; = src/gpu/solver.rs
+// PER_INVOCATION): through lavapipe each SIMD batch of an invocation's workgroup begins with two
+// integer divisions per lane (its local invocation id from the linear one), as much as such a
+// pass's own work; four particles share them. Invocation lid of a workgroup takes particles
+// lid, lid + 128, lid + 256, lid + 384 of the workgroup's 512 (consecutive lanes, consecutive
+// particles, as a GPU wants them).
+const PER_INVOCATION: u32 = 4u;
+
+// particle q (0 .. PER_INVOCATION) of invocation lid of workgroup wg, workgroups of 128
+fn particle_index(wg: vec3<u32>, nwg: vec3<u32>, lid: u32, q: u32) -> u32 {
+    return ((wg.y * nwg.x + wg.x) * PER_INVOCATION + q) * 128u + lid;
+}
+
 fn eos(prm: Params, rho: f32) -> f32 {
     let x = rho / prm.rho0;
     var xg: f32;

@@ -28,6 +28,8 @@ pub struct GpuContext {
     pub timestamps: bool,
     /// see `shared_neighbour_loads`; decided once, when the device is made
     shared_loads: bool,
+    /// the device has the SUBGROUP feature
+    subgroups: bool,
 }
 
 /// An instance for some backends; `WGPU_BACKEND` (vulkan, gl, ...) narrows them further.
@@ -147,7 +149,8 @@ impl GpuContext {
         let shared_loads = features.contains(wgpu::Features::SUBGROUP)
             && info.device_type == wgpu::DeviceType::Cpu
             && std::env::var_os("REMOUS_NO_SUBGROUP").is_none();
-        Ok(GpuContext { device, queue, timestamps, info, limits, shared_loads })
+        let subgroups = features.contains(wgpu::Features::SUBGROUP);
+        Ok(GpuContext { device, queue, timestamps, info, limits, shared_loads, subgroups })
     }
 
     /// Whether the neighbour passes that have a form with loads shared across a subgroup
@@ -156,6 +159,13 @@ impl GpuContext {
     /// the plain passes serve.
     pub fn shared_neighbour_loads(&self) -> bool {
         self.shared_loads
+    }
+
+    /// Whether the shaders take their index in the workgroup from the subgroup's
+    /// (gpu::shaders::SUBGROUP_INDEX): wherever the adapter has subgroups, unless
+    /// REMOUS_NO_SUBGROUP_IDS is set (for comparisons).
+    pub fn subgroup_ids(&self) -> bool {
+        self.subgroups && std::env::var_os("REMOUS_NO_SUBGROUP_IDS").is_none()
     }
 
     /// Whether the scan of the cell counts takes bin_scan_reduce_subgroup + bin_scan_subgroup

@@ -98,6 +98,26 @@ pub fn source(name: &str) -> Option<String> {
     Some(resolve(src, &mut seen))
 }
 
+/// The entry-point parameter the shaders take their index in the workgroup by.
+pub const LOCAL_INDEX: &str = "@builtin(local_invocation_index) lid: u32) {";
+
+/// What [`source_for`] puts in its place where the adapter has subgroups: the index from the
+/// subgroup's (a bijection onto the workgroup whenever the workgroup is a whole number of
+/// subgroups, as every workgroup of shaders/ is on lavapipe's 8 lanes and GPUs' 32 or 64).
+/// Through lavapipe the local index costs each SIMD batch two integer divisions per lane and
+/// more: a pass over 100 000 particles took 2.4-3.8 ms with it and 0.16-0.27 ms without, both
+/// cores busy (notes/experiments/per_lane_probe.rs).
+pub const SUBGROUP_INDEX: &str = "@builtin(subgroup_id) sg_index: u32, @builtin(subgroup_invocation_id) sg_lane: u32,
+        @builtin(subgroup_size) sg_width: u32) {
+    let lid = sg_index * sg_width + sg_lane;";
+
+/// [`source`] for an adapter: with `subgroup_ids`, the local index taken from the subgroup's
+/// ([`SUBGROUP_INDEX`]); the subgroup forms of SUBGROUP_SHADERS do so themselves.
+pub fn source_for(name: &str, subgroup_ids: bool) -> Option<String> {
+    let src = source(name)?;
+    Some(if subgroup_ids { src.replace(LOCAL_INDEX, SUBGROUP_INDEX) } else { src })
+}
+
 fn resolve(src: &str, seen: &mut Vec<String>) -> String {
     let mut out = String::with_capacity(src.len() * 2);
     for line in src.lines() {

@@ -59,6 +59,9 @@ pub mod bind {
 pub const MAX_PARTICLES: u64 = 1 << 24;
 
 const WG: u32 = 128;
+/// Particles per invocation of the simple per-particle passes (= PER_INVOCATION of
+/// shaders/common/params.wgsl, which says why).
+pub const PER_INVOCATION: u32 = 4;
 const REDUCE_WG: u32 = 64;
 const REDUCE_PER_LANE: u32 = 64;
 
@@ -84,7 +87,10 @@ pub fn kind_of_flags(f: f32) -> u32 {
 /// One dispatch of the step list.
 #[derive(Clone, Copy)]
 enum Size {
+    /// One invocation per particle (the neighbour passes)
     Particles,
+    /// PER_INVOCATION particles per invocation (the simple per-particle passes)
+    Simple,
     Groups(u32),
     One,
 }
@@ -293,7 +299,7 @@ impl GpuSolver {
             if shaders::SUBGROUP_SHADERS.contains(&shader) && !subgroups {
                 continue;
             }
-            let src = shaders::source(shader).expect("listed shader");
+            let src = shaders::source_for(shader, ctx.subgroup_ids()).expect("listed shader");
             // the case's switches as pipeline constants where the shader has them
             // (common/params.wgsl, common/kernel.wgsl)
             let mut constants = constants.to_vec();
@@ -374,12 +380,12 @@ impl GpuSolver {
 
     fn build_passes(&mut self) {
         let sizes: [(&'static str, Size); 30] = [
-            ("periodic_wrap", Size::Particles),
-            ("gate_motion", Size::Particles),
-            ("bin_count", Size::Particles),
-            ("bin_cells", Size::Particles),
-            ("bin_scatter", Size::Particles),
-            ("bin_sort_cells", Size::Particles),
+            ("periodic_wrap", Size::Simple),
+            ("gate_motion", Size::Simple),
+            ("bin_count", Size::Simple),
+            ("bin_cells", Size::Simple),
+            ("bin_scatter", Size::Simple),
+            ("bin_sort_cells", Size::Simple),
             ("wall_extrapolation", Size::Particles),
             ("density_rate", Size::Particles),
             ("forces", Size::Particles),
@@ -390,20 +396,20 @@ impl GpuSolver {
             ("dt_final", Size::One),
             ("dt_final_advance", Size::One),
             ("dt_final_half", Size::One),
-            ("integrate_euler_velocity", Size::Particles),
-            ("integrate_euler_position", Size::Particles),
-            ("integrate_predictor", Size::Particles),
-            ("integrate_corrector", Size::Particles),
+            ("integrate_euler_velocity", Size::Simple),
+            ("integrate_euler_position", Size::Simple),
+            ("integrate_predictor", Size::Simple),
+            ("integrate_corrector", Size::Simple),
             ("time_advance", Size::One),
-            ("nan_check", Size::Particles),
+            ("nan_check", Size::Simple),
             ("velocity_gradient", Size::Particles),
-            ("closure_constant", Size::Particles),
-            ("closure_mixing_length", Size::Particles),
-            ("closure_one_equation", Size::Particles),
-            ("closure_k_epsilon", Size::Particles),
-            ("closure_nonlinear", Size::Particles),
+            ("closure_constant", Size::Simple),
+            ("closure_mixing_length", Size::Simple),
+            ("closure_one_equation", Size::Simple),
+            ("closure_k_epsilon", Size::Simple),
+            ("closure_nonlinear", Size::Simple),
             ("wall_turbulence", Size::Particles),
-            ("turbulence_update", Size::Particles),
+            ("turbulence_update", Size::Simple),
         ];
         // the subgroup shaders and their variants
         let subgroup_variants =
@@ -491,7 +497,7 @@ impl GpuSolver {
                 name: "bin_reorder",
                 pipeline: self.pipeline_index("bin_reorder"),
                 bind_group: bg,
-                size: Size::Particles,
+                size: Size::Simple,
             };
             reorder.push((p, scratch, offset, field));
         }
@@ -501,6 +507,7 @@ impl GpuSolver {
     fn groups(&self, size: Size) -> (u32, u32) {
         let g = match size {
             Size::Particles => (self.n as u32).div_ceil(WG),
+            Size::Simple => (self.n as u32).div_ceil(WG * PER_INVOCATION),
             Size::Groups(g) => g,
             Size::One => 1,
         }
