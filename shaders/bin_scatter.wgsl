@@ -10,7 +10,7 @@
 @group(0) @binding(12) var<storage, read_write> cursor: array<atomic<u32>>;
 @group(0) @binding(13) var<storage, read_write> sorted: array<u32>;
 
-// one particle (PER_INVOCATION of them per invocation: common/params.wgsl particle_index)
+// one particle (the entry point, common/per_particle.wgsl, takes PER_INVOCATION an invocation)
 fn one_particle(i: u32) {
     let c = cell[i];
     var slot = c;
@@ -21,14 +21,4 @@ fn one_particle(i: u32) {
     sorted[k] = i;
 }
 
-@compute @workgroup_size(128)
-fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    for (var q = 0u; q < PER_INVOCATION; q = q + 1u) {
-        let i = particle_index(wg, nwg, lid, q);
-        if (i >= prm.n_particles) {
-            return;
-        }
-        one_particle(i);
-    }
-}
+#include "common/per_particle.wgsl"

@@ -9,7 +9,7 @@
 @group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
 @group(0) @binding(21) var<storage, read_write> prod: array<vec4<f32>>;
 @group(0) @binding(22) var<uniform> cp: ClosureP;
-// one particle (PER_INVOCATION of them per invocation: common/params.wgsl particle_index)
+// one particle (the entry point, common/per_particle.wgsl, takes PER_INVOCATION an invocation)
 fn one_particle(a: u32) {
     if (kind_of(rpm[a].w) != FLUID) {
         // no production off the fluid (walls, particles out of the domain)
@@ -28,14 +28,4 @@ fn one_particle(a: u32) {
     prod[a].x = o.z;
 }
 
-@compute @workgroup_size(128)
-fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    for (var q = 0u; q < PER_INVOCATION; q = q + 1u) {
-        let a = particle_index(wg, nwg, lid, q);
-        if (a >= prm.n_particles) {
-            return;
-        }
-        one_particle(a);
-    }
-}
+#include "common/per_particle.wgsl"

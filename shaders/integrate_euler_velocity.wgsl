@@ -8,7 +8,7 @@
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read> ad: array<vec4<f32>>;
 
-// one particle (PER_INVOCATION of them per invocation: common/params.wgsl particle_index)
+// one particle (the entry point, common/per_particle.wgsl, takes PER_INVOCATION an invocation)
 fn one_particle(i: u32) {
     if (kind_of(rpm[i].w) != FLUID) {
         return;
@@ -19,14 +19,4 @@ fn one_particle(i: u32) {
     pv[i] = vec4<f32>(p.x, p.y, p.z + dt * a.x, p.w + dt * a.y);
 }
 
-@compute @workgroup_size(128)
-fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    for (var q = 0u; q < PER_INVOCATION; q = q + 1u) {
-        let i = particle_index(wg, nwg, lid, q);
-        if (i >= prm.n_particles) {
-            return;
-        }
-        one_particle(i);
-    }
-}
+#include "common/per_particle.wgsl"
