@@ -5,12 +5,7 @@
 // workgroup pays few of them (llvmpipe, as far as we know, switches through every SIMD batch of
 // the workgroup at each barrier; measured: notes/2026-12-12-session-7.md).
 // Twin: src/cpu/bin.rs bin_scan_local
-struct ScanParams {
-    n: u32,
-    _p0: u32,
-    _p1: u32,
-    _p2: u32,
-}
+#include "common/scan.wgsl"
 
 @group(0) @binding(15) var<storage, read_write> data: array<u32>;
 @group(0) @binding(16) var<storage, read_write> sums: array<u32>;
@@ -24,7 +19,7 @@ var<workgroup> buf: array<u32, WG>;
 @compute @workgroup_size(64)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
-    let block = wg.y * nwg.x + wg.x;
+    let block = scan_block(wg, nwg);
     let first = (block * WG + lid) * PER_LANE;
     var total = 0u;
     for (var j = 0u; j < PER_LANE; j = j + 1u) {

@@ -3,24 +3,16 @@
 // SIMD batch and so no barrier, per block; lane l reads values l, l + 8, ... Twin: src/cpu/bin.rs
 // bin_scan_reduce_subgroup. Needs the SUBGROUP feature and subgroups 8 wide (the host takes
 // bin_scan_local and bin_scan_add otherwise).
-struct ScanParams {
-    n: u32,
-    _p0: u32,
-    _p1: u32,
-    _p2: u32,
-}
+#include "common/scan.wgsl"
 
 @group(0) @binding(15) var<storage, read> data: array<u32>;
 @group(0) @binding(16) var<storage, read_write> sums: array<u32>;
 @group(0) @binding(17) var<uniform> sp: ScanParams;
 
-// = src/cpu/bin.rs SCAN_BLOCK
-const BLOCK: u32 = 4096u;
-
 @compute @workgroup_size(8)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(subgroup_invocation_id) lane: u32) {
-    let block = wg.y * nwg.x + wg.x;
+    let block = scan_block(wg, nwg);
     let first = block * BLOCK;
     // a workgroup past the last block (the dispatch's second dimension) has nothing to do
     if (first >= sp.n) {

@@ -7,25 +7,17 @@
 // (lavapipe's 64 values per lane of bin_scan_local are gathered one lane at a time).
 // Twin: src/cpu/bin.rs bin_scan_subgroup (= bin_scan). Needs the SUBGROUP feature and subgroups
 // 8 wide.
-struct ScanParams {
-    n: u32,
-    _p0: u32,
-    _p1: u32,
-    _p2: u32,
-}
+#include "common/scan.wgsl"
 
 @group(0) @binding(12) var<storage, read_write> cursor: array<u32>;
 @group(0) @binding(15) var<storage, read_write> data: array<u32>;
 @group(0) @binding(16) var<storage, read> sums: array<u32>;
 @group(0) @binding(17) var<uniform> sp: ScanParams;
 
-// = src/cpu/bin.rs SCAN_BLOCK
-const BLOCK: u32 = 4096u;
-
 @compute @workgroup_size(8)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(subgroup_invocation_id) lane: u32) {
-    let block = wg.y * nwg.x + wg.x;
+    let block = scan_block(wg, nwg);
     let first = block * BLOCK;
     // a workgroup past the last block (the dispatch's second dimension) has nothing to do
     if (first >= sp.n) {

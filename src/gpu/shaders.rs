@@ -78,6 +78,7 @@ const COMMON: &[(&str, &str)] = &[
     ("common/state.wgsl", include_str!("../../shaders/common/state.wgsl")),
     ("common/move_wall.wgsl", include_str!("../../shaders/common/move_wall.wgsl")),
     ("common/per_particle.wgsl", include_str!("../../shaders/common/per_particle.wgsl")),
+    ("common/scan.wgsl", include_str!("../../shaders/common/scan.wgsl")),
     ("common/kernel.wgsl", include_str!("../../shaders/common/kernel.wgsl")),
     ("common/closure.wgsl", include_str!("../../shaders/common/closure.wgsl")),
     ("common/cell_order.wgsl", include_str!("../../shaders/common/cell_order.wgsl")),
