@@ -122,7 +122,11 @@ fn binning_and_scan_are_exact() {
         bin_scan(&counts[..n - 1], &mut want);
         assert_eq!(&got[..n - 1], &want[..n - 1], "scan");
         if ctx.subgroup_scan() {
-            // bin_scan_subgroup writes the cursors too (no copy after it)
+            // bin_scan_reduce_subgroup's block totals against its twin; bin_scan_subgroup writes
+            // the cursors too (no copy after it)
+            let mut sums = vec![0; n.div_ceil(remous::cpu::bin::SCAN_BLOCK)];
+            remous::cpu::bin::bin_scan_reduce_subgroup(&counts, &mut sums);
+            assert_eq!(&g.scan_sums()[..sums.len()], &sums[..], "block totals of bin_scan_reduce_subgroup");
             let cursor: Vec<u32> = g.read_buffer(bind::CURSOR);
             assert_eq!(&cursor[..n - 1], &want[..n - 1], "cursors of the subgroup scan");
             subgroup_scans += 1;

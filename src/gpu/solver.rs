@@ -815,6 +815,11 @@ impl GpuSolver {
         self.read_raw(&self.buffers[&binding])
     }
 
+    /// The block totals of the scan's first level (for the tests of the scan passes).
+    pub fn scan_sums(&self) -> Vec<u32> {
+        self.read_raw(&self.scan_levels[0].1)
+    }
+
     pub fn read_raw<T: Pod>(&self, buf: &wgpu::Buffer) -> Vec<T> {
         let dev = &self.ctx.device;
         let size = buf.size();
