@@ -268,7 +268,8 @@ impl GpuSolver {
             bind::REDUCE_PARAMS,
             uniform("reduce params", bytemuck::bytes_of(&Count4 { n: n_partial, _p: [0; 3] })),
         );
-        // scan levels: level 0 scans START in place (ncell + 1 values)
+        // scan levels: level 0 scans START in place (ncell + 1 values), each level's block totals
+        // the next
         let mut scan_levels = vec![];
         let mut len = ncell as u32 + 1;
         loop {
@@ -282,7 +283,9 @@ impl GpuSolver {
                 prev.1.clone()
             };
             scan_levels.push((data, sums, sp, len));
-            if nb <= 1 {
+            // the subgroup scan (ctx.subgroup_scan) takes level 0 only: each block sums the totals
+            // before it
+            if nb <= 1 || ctx.subgroup_scan() {
                 break;
             }
             len = nb;
