@@ -1,5 +1,7 @@
 // Positivity-preserving update of k (and eps for the two-equation models) over dt:
-// k' = (k + dt (P + D_k)) / (1 + dt eps/k), eps' = (eps + dt (D_eps + C1 eps P/k)) / (1 + dt C2 eps/k).
+// k' = (k + dt (P + D_k)) / (1 + dt eps/k), eps' = (eps + dt (D_eps + C1 eps P/k)) / (1 + dt C2 eps/k);
+// a first-layer particle (prod.w = 1) takes the wall function's k and eps in prod.yz instead
+// (common/forces_pair.wgsl).
 // Twin: src/cpu/turbulence.rs turbulence_update
 #include "common/params.wgsl"
 #include "common/state.wgsl"
@@ -22,6 +24,11 @@ fn one_particle(a: u32) {
     let pr = prod[a];
     let k = t.z;
     let eps = t.w;
+    if (pr.w == 1.0) {
+        // a first-layer particle: the wall function's k and eps (forces loop)
+        nu_k[a] = vec4<f32>(t.x, t.y, pr.y, pr.z);
+        return;
+    }
     let k_new = max((k + dt * (pr.x + pr.y)) / (1.0 + dt * eps / k), K_FLOOR);
     var eps_new = eps;
     if (cp.kind == 4u || cp.kind == 5u) {

@@ -1,9 +1,9 @@
 // (G_a)_ij = du_i/dx_j = -(1/rho_a) sum_b m_b (u_a - u_b)_i (grad_a w_ab)_j over fluid and wall
-// neighbours, walls with u_w; with the momentum wall function, walls with the fluid's
-// extrapolated velocity 2 u_wall - u_w, and the same loop gives the log-law wall function
-// (PHYSICS.md 4.1; first-layer fluid particles get k = u*^2/sqrt(C_mu), eps = u*^3/(kappa y);
-// exact form in src/cpu/wall_function.rs). The loop body is common/velocity_gradient_pair.wgsl,
-// shared with velocity_gradient_subgroup.wgsl. Twin: src/cpu/velocity_gradient.rs
+// neighbours, walls with u_w; with the momentum wall function (k-models), walls with the
+// fluid's extrapolated velocity 2 u_wall - u_w. For the closures whose eddy viscosity needs the
+// gradient (mixing-length, nonlinear); one-equation and k-epsilon take it in the forces loop
+// (common/forces_pair.wgsl). The loop body is common/velocity_gradient_pair.wgsl, shared with
+// velocity_gradient_subgroup.wgsl. Twin: src/cpu/velocity_gradient.rs
 #include "common/params.wgsl"
 #include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
@@ -19,7 +19,6 @@ var<private> prm: Params;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 @group(0) @binding(19) var<storage, read_write> grad: array<vec4<f32>>;
-@group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
 @group(0) @binding(22) var<uniform> cp_u: ClosureP;
 var<private> cp: ClosureP;
 

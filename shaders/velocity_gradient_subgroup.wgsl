@@ -4,7 +4,7 @@
 // batches of 8: lane j loads candidate base + j, and every lane takes the 8 by
 // subgroupBroadcast, keeping those of its own run. Where the lanes span two rows of cells, a
 // periodic seam, or a subgroup is not 8 wide, each lane loops over its own runs. The loop body
-// and the wall function after it are velocity_gradient's (common/velocity_gradient_pair.wgsl).
+// and what follows it are velocity_gradient's (common/velocity_gradient_pair.wgsl).
 // Needs the SUBGROUP feature.
 // Twin: src/cpu/velocity_gradient.rs velocity_gradient_subgroup (= velocity_gradient)
 #include "common/params.wgsl"
@@ -22,7 +22,6 @@ var<private> prm: Params;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
 @group(0) @binding(19) var<storage, read_write> grad: array<vec4<f32>>;
-@group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
 @group(0) @binding(22) var<uniform> cp_u: ClosureP;
 var<private> cp: ClosureP;
 

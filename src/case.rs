@@ -236,6 +236,13 @@ impl ClosureKind {
         matches!(self, ClosureKind::KEpsilon | ClosureKind::Nonlinear)
     }
 
+    /// Closures whose eddy viscosity needs no velocity gradient (one-equation, k-epsilon): no
+    /// velocity-gradient pass; the step's first forces loop sums the gradient and gives the
+    /// production (shaders/common/forces_pair.wgsl `production_in_forces`, src/cpu/forces.rs).
+    pub fn production_in_forces(self) -> bool {
+        matches!(self, ClosureKind::OneEquation | ClosureKind::KEpsilon)
+    }
+
     /// GPU code (keep in sync with shaders/common/params.wgsl).
     pub fn code(self) -> u32 {
         self as u32

@@ -44,7 +44,7 @@ fn every_closure_runs_the_gate_case() {
 /// and timing a step does not change it.
 #[test]
 fn pass_clock_names_the_passes_and_leaves_the_step_alone() {
-    for kind in [ClosureKind::Laminar, ClosureKind::KEpsilon] {
+    for kind in [ClosureKind::Laminar, ClosureKind::KEpsilon, ClosureKind::Nonlinear] {
         let ov = Overrides { dr_m: Some(0.01), closure: Some(kind), ..Default::default() };
         let case = common::load("janosi_d38", ov);
         let (mut timed, mut plain) = (CpuSolver::new(&case), CpuSolver::new(&case));
@@ -62,7 +62,9 @@ fn pass_clock_names_the_passes_and_leaves_the_step_alone() {
         }
         let closure_passes = ["velocity_gradient", "closure", "wall_turbulence", "turbulence_update"];
         for name in closure_passes {
-            assert_eq!(count(name), usize::from(kind != ClosureKind::Laminar), "{}: {name}", kind.name());
+            // k-epsilon sums its gradient in the forces loop: no velocity_gradient pass
+            let want = kind != ClosureKind::Laminar && !(name == "velocity_gradient" && kind.production_in_forces());
+            assert_eq!(count(name), usize::from(want), "{}: {name}", kind.name());
         }
         assert!(plain.clock.is_none());
         assert_eq!(timed.ps.pos, plain.ps.pos, "{}: timing changed the step", kind.name());

@@ -192,7 +192,7 @@ faces = ["bottom", "top"]
 
 /// The smooth wall function on a log-law profile u = u* (ln(y u*/nu)/kappa + 5.2) over a flat
 /// bed (periodic channel): first-layer particles (y = dr/2, y+ = 25) get k = u*^2/sqrt(C_mu)
-/// and eps = u*^3/(kappa y); the others keep their k and eps.
+/// and eps = u*^3/(kappa y) at the step's end; the others take the transport update.
 #[test]
 fn smooth_wall_function_recovers_the_friction_velocity() {
     use remous::case::{Case, Overrides};
@@ -235,9 +235,10 @@ faces = ["bottom"]
         }
     }
     s.prepare(0.0);
-    let before = s.nu_k.clone();
-    // the wall function is taken in the velocity-gradient pass
-    gradient(&mut s, true);
+    // the wall function is taken in the step's first forces loop and set by turbulence_update
+    s.rates(false, true);
+    s.closure_update(1e-7);
+    let (k_w, first_layer) = (s.dturb.clone(), s.first_layer.clone());
     let (mut first, mut others) = (0, 0);
     for i in 0..s.ps.len() {
         if s.ps.kind[i] != FLUID {
@@ -249,9 +250,10 @@ faces = ["bottom"]
             let eps = u_star.powi(3) / (kappa * y);
             assert!((s.nu_k[i][2] - k).abs() <= 1e-4 * k, "k = {} want {k}", s.nu_k[i][2]);
             assert!((s.nu_k[i][3] - eps).abs() <= 1e-4 * eps, "eps = {} want {eps}", s.nu_k[i][3]);
+            assert!(first_layer[i] && k_w[i] == [s.nu_k[i][2], s.nu_k[i][3]]);
             first += 1;
         } else {
-            assert_eq!(s.nu_k[i], before[i], "a particle beyond the first layer changed");
+            assert!(!first_layer[i], "a particle beyond the first layer took the wall function");
             others += 1;
         }
     }
@@ -265,8 +267,8 @@ faces = ["bottom"]
 
 /// The velocity-gradient pass on a solver's state; with `wall_law`, also the wall function.
 fn gradient(s: &mut remous::cpu::CpuSolver, wall_law: bool) {
-    use remous::cpu::velocity_gradient::{velocity_gradient, WallLaw};
-    let wall = wall_law.then_some(WallLaw { cp: &s.cp, vel: &s.ps.vel, nu_k: &mut s.nu_k });
+    use remous::cpu::velocity_gradient::velocity_gradient;
     let ps = &s.ps;
+    let wall = wall_law.then_some(ps.vel.as_slice());
     velocity_gradient(&s.prm, &s.grid, &ps.pos, &s.uw, &ps.rho, &ps.mass, &ps.kind, wall, &mut s.grad);
 }

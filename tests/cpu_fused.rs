@@ -1,7 +1,8 @@
 //! The CPU path's fused neighbour loop (forces with `Also`, the twin of the forces pipelines) gives
 //! what the separate sums give: density_rate's d rho/dt and forces' accelerations and stress
 //! ratios bit for bit, laminar and with a k-model and wall law; and the diffusion of k and eps
-//! the all-pairs sum of its formula gives.
+//! the all-pairs sum of its formula gives; with k-epsilon, the production of velocity_gradient's
+//! gradient bit for bit.
 
 mod common;
 use common::{random_state, TANK};
@@ -20,7 +21,7 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
     let mut rng = common::Rng(3);
     let nu_k: Vec<[f32; 4]> =
         (0..n).map(|_| [1e-4 * rng.f(), 0.0, 1e-3 * (0.1 + rng.f()), 1e-2 * (0.1 + rng.f())]).collect();
-    let k_eps = Turbulence { nu_k: &nu_k, k_term: true, wall_law: Some((0, 0.0)), vel: &ps.vel };
+    let k_eps = Turbulence { nu_k: &nu_k, k_term: true, nonlinear: false, wall_law: Some((0, 0.0)), vel: &ps.vel };
     let mut checked = 0;
     for turb in [None, Some(k_eps)] {
         let mut drho = vec![0f32; n];
@@ -51,16 +52,45 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
         // forces leaves the ratio of laminar runs as it was: start both from 0
         let (mut fused_acc, mut fused_ratio) = (vec![[f32::NAN; 2]; n], vec![0f32; n]);
         let mut dturb = vec![[f32::NAN; 2]; n];
+        let (mut first_layer, mut production) = (vec![false; n], vec![f32::NAN; n]);
         let also = Also {
             continuity: Some(Continuity { vel: &ps.vel, rho_h: &rho_h, drho: &mut fused_drho }),
-            diffusion: turb.map(|_| Diffusion { cp: &cp, d: &mut dturb }),
+            diffusion: turb.map(|_| Diffusion {
+                cp: &cp,
+                d: &mut dturb,
+                first_layer: &mut first_layer,
+                production: &mut production,
+            }),
         };
         forces(also, &mut fused_acc, &mut fused_ratio);
         if turb.is_some() {
+            // k-epsilon's production: the gradient summed in this loop is velocity_gradient's
+            // (walls with the slip velocity of the wall law), bit for bit
+            let mut grad = vec![[0f32; 4]; n];
+            let slip = Some(ps.vel.as_slice());
+            cpu::velocity_gradient::velocity_gradient(
+                &prm, &grid, &ps.pos, &uw, &ps.rho, &ps.mass, &ps.kind, slip, &mut grad,
+            );
+            let want_p: Vec<f32> = (0..n)
+                .map(|i| {
+                    if ps.kind[i] != remous::geometry::FLUID {
+                        return 0.0;
+                    }
+                    let s = remous::closure::invariants(grad[i]).s;
+                    let t = nu_k[i];
+                    remous::closure::production(cp.production, cp.c_mu, t[0], t[2], t[3], s)
+                })
+                .collect();
+            assert!(want_p.iter().any(|&p| p > 0.0));
+            same("production", &production, &want_p);
+            // first-layer particles carry the wall function's k and eps instead of the diffusion
+            let n_first = first_layer.iter().filter(|&&f| f).count();
+            assert!(n_first > 0, "no first-layer particle");
             let want = diffusion_all_pairs(&prm, &cp, &ps, &nu_k);
             let scale = want.iter().flat_map(|d| d.iter()).fold(0f32, |m, x| m.max(x.abs()));
             assert!(scale > 0.0);
             let err = (0..n)
+                .filter(|&i| !first_layer[i])
                 .flat_map(|i| (0..2).map(move |c| (i, c)))
                 .fold(0f32, |m, (i, c)| m.max((dturb[i][c] - want[i][c]).abs()));
             println!("k and eps diffusion: largest difference {:.2e} of {scale:.2e}", err);

@@ -76,42 +76,30 @@ fn every_closure_pass_matches_its_cpu_twin() {
         cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
         g.run_pass("prepare");
         let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
-        // velocity gradient, and with a wall law (k-models) the wall function in the same pass
+        // velocity gradient (the closures whose eddy viscosity needs it; one-equation and
+        // k-epsilon sum it in the forces loop, checked below)
         let mut grad = vec![[0f32; 4]; n];
-        let k_before = col(&nu_k, 2, n);
-        if kind != ClosureKind::Constant {
+        if kind != ClosureKind::Constant && !kind.production_in_forces() {
             // the form with loads shared across a subgroup first: the same sums in the same
-            // order as velocity_gradient, and the same wall function
+            // order as velocity_gradient
             let sub = g.ctx.shared_neighbour_loads().then(|| {
                 g.run_pass("velocity_gradient_subgroup");
-                let r: (Vec<[f32; 4]>, Vec<[f32; 4]>) = (g.read_buffer(bind::GRAD), g.read_buffer(bind::NU_K));
+                let r: Vec<[f32; 4]> = g.read_buffer(bind::GRAD);
                 g.write_buffer(bind::GRAD, &vec![[f32::NAN; 4]; n]);
-                g.write_buffer(bind::NU_K, &nu_k);
                 r
             });
             g.run_pass("velocity_gradient");
-            if let Some((sg, sk)) = sub {
-                let (gg, gk): (Vec<[f32; 4]>, Vec<[f32; 4]>) = (g.read_buffer(bind::GRAD), g.read_buffer(bind::NU_K));
-                assert_eq!(sg, gg, "{kind:?}: velocity_gradient_subgroup against velocity_gradient");
-                assert_eq!(sk, gk, "{kind:?}: the wall function of velocity_gradient_subgroup");
-            }
-            let wall =
-                cp.wall_law().map(|_| cpu::velocity_gradient::WallLaw { cp: &cp, vel: &ps.vel, nu_k: &mut nu_k });
-            cpu::velocity_gradient::velocity_gradient(
-                &prm, &grid, &ps.pos, &uw, &ps.rho, &ps.mass, &ps.kind, wall, &mut grad,
-            );
             let gg: Vec<[f32; 4]> = g.read_buffer(bind::GRAD);
+            if let Some(sg) = sub {
+                assert_eq!(sg, gg, "{kind:?}: velocity_gradient_subgroup against velocity_gradient");
+            }
+            let slip = cp.wall_law().map(|_| ps.vel.as_slice());
+            cpu::velocity_gradient::velocity_gradient(
+                &prm, &grid, &ps.pos, &uw, &ps.rho, &ps.mass, &ps.kind, slip, &mut grad,
+            );
             for c in 0..4 {
                 check(&format!("velocity gradient {c}"), &col(&gg, c, n), &col(&grad, c, n), 1e-5);
             }
-        }
-        if kind.has_k() {
-            assert!(cp.wall_law().is_some(), "{kind:?}: the wall function is not under test");
-            let first_layer = (0..n).filter(|&i| nu_k[i][2] != k_before[i]).count();
-            assert!(first_layer > 0, "{kind:?}: the wall function set no particle's k");
-            let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
-            check("wall function k", &col(&gk, 2, n), &col(&nu_k, 2, n), 1e-5);
-            check("wall function eps", &col(&gk, 3, n), &col(&nu_k, 3, n), 1e-5);
         }
         // the closure
         let pass = format!("closure_{}", kind.name().replace('-', "_"));
@@ -136,11 +124,25 @@ fn every_closure_pass_matches_its_cpu_twin() {
         // forces with the eddy viscosity (and k term)
         common::run_forces_checking_subgroup_form(&mut g, "forces");
         let (mut acc, mut ratio) = (vec![[0f32; 2]; n], vec![0f32; n]);
-        let turb = cpu::forces::Turbulence { nu_k: &nu_k, k_term: kind.has_k(), wall_law: cp.wall_law(), vel: &ps.vel };
-        // with a k-model, also the diffusion of k and eps (the forces*_diffusion pipelines below)
+        let turb = cpu::forces::Turbulence {
+            nu_k: &nu_k,
+            k_term: kind.has_k(),
+            nonlinear: kind == ClosureKind::Nonlinear,
+            wall_law: cp.wall_law(),
+            vel: &ps.vel,
+        };
+        // with a k-model, also the diffusion of k and eps, the wall function and (one-equation,
+        // k-epsilon) the production: the forces*_diffusion pipelines below
         let mut d = vec![[0f32; 2]; n];
+        let mut first_layer = vec![false; n];
+        let prod_closure = prod.clone();
         let also = cpu::forces::Also {
-            diffusion: kind.has_k().then_some(cpu::forces::Diffusion { cp: &cp, d: &mut d }),
+            diffusion: kind.has_k().then_some(cpu::forces::Diffusion {
+                cp: &cp,
+                d: &mut d,
+                first_layer: &mut first_layer,
+                production: &mut prod,
+            }),
             ..Default::default()
         };
         cpu::forces::forces(
@@ -176,11 +178,20 @@ fn every_closure_pass_matches_its_cpu_twin() {
         cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
         check("forces_density: density rate", &col(&fused, 2, n), &drho, 1e-5);
         // with a k-model, the pipelines of a step's first evaluation add the diffusion of k and
-        // eps (prod.yz), the rest unchanged
+        // eps, or the wall function's k and eps (prod.yzw), and for one-equation and k-epsilon
+        // the production (prod.x); the rest unchanged
         if kind.has_k() {
             assert!(d.iter().any(|x| x[0] != 0.0 && x[1] != 0.0), "{kind:?}: no diffusion to compare");
+            let n_first = first_layer.iter().filter(|&&f| f).count();
+            assert!(n_first > 0, "{kind:?}: the wall function is not under test");
+            println!("{kind:?}: {n_first} first-layer particles");
             for pipeline in ["forces_diffusion", "forces_density_diffusion"] {
-                g.write_buffer(bind::PROD, &prod.iter().map(|&p| [p, f32::NAN, f32::NAN, 0.0]).collect::<Vec<_>>());
+                // the production: the closure's, or NaN where the forces loop gives it
+                let p_in = |p: f32| if kind.production_in_forces() { f32::NAN } else { p };
+                g.write_buffer(
+                    bind::PROD,
+                    &prod_closure.iter().map(|&p| [p_in(p), f32::NAN, f32::NAN, 0.5]).collect::<Vec<_>>(),
+                );
                 common::run_forces_checking_subgroup_form(&mut g, pipeline);
                 let gad: Vec<[f32; 4]> = g.read_buffer(bind::AD);
                 for c in [0, 1, 3] {
@@ -190,7 +201,13 @@ fn every_closure_pass_matches_its_cpu_twin() {
                     assert_eq!(col(&gad, 2, n), col(&fused, 2, n), "{kind:?}: {pipeline} density rate");
                 }
                 let gp: Vec<[f32; 4]> = g.read_buffer(bind::PROD);
-                assert_eq!(col(&gp, 0, n), prod, "{kind:?}: {pipeline} kept the production");
+                if kind.production_in_forces() {
+                    check(&format!("{pipeline}: production"), &col(&gp, 0, n), &prod, 1e-5);
+                } else {
+                    assert_eq!(col(&gp, 0, n), prod, "{kind:?}: {pipeline} kept the production");
+                }
+                let flags: Vec<f32> = first_layer.iter().map(|&f| if f { 1.0 } else { 0.0 }).collect();
+                assert_eq!(col(&gp, 3, n), flags, "{kind:?}: {pipeline} first-layer flags");
                 check(&format!("{pipeline}: D_k"), &col(&gp, 1, n), &d.iter().map(|x| x[0]).collect::<Vec<_>>(), 1e-5);
                 check(
                     &format!("{pipeline}: D_eps"),
@@ -215,7 +232,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
         // k and eps update over that dt
         if kind.has_k() {
             g.run_pass("turbulence_update");
-            cpu::turbulence::turbulence_update(&cp, st.dt, &ps.kind, &prod, &d, &mut nu_k);
+            cpu::turbulence::turbulence_update(&cp, st.dt, &ps.kind, &prod, &d, &first_layer, &mut nu_k);
             let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
             check("k update", &col(&gk, 2, n), &col(&nu_k, 2, n), 1e-5);
             check("eps update", &col(&gk, 3, n), &col(&nu_k, 3, n), 1e-5);

@@ -3,6 +3,20 @@
 // (forces_own), one pair (forces_pair), and what follows the loop (forces_finish). See
 // forces.wgsl for the terms. Needs the bindings of forces.wgsl, its overrides WITH_DENSITY and
 // WITH_TURB_DIFFUSION, params.wgsl, kernel.wgsl and closure.wgsl.
+//
+// With WITH_TURB_DIFFUSION (the step's first evaluation, k-models) the loop also gives what k
+// and eps need from the neighbours: their diffusion; the wall function of first-layer
+// particles (from the same nearest wall particle, wall normal and friction velocity as the wall
+// stress); and, for the models whose eddy viscosity needs no gradient (one-equation,
+// k-epsilon: production_in_forces), the velocity gradient (velocity_gradient's sum, walls with
+// the wall law's slip velocity) and from it the production. prod of a fluid particle is then
+// (P, D_k, D_eps, 0), or (P, k_w, eps_w, 1) for a first-layer particle, whose k and eps
+// turbulence_update sets to the wall function's.
+
+// the velocity gradient and the production in the forces loop (see above)
+fn production_in_forces() -> bool {
+    return CLOSURE == 3u || CLOSURE == 4u;
+}
 
 // particle a, as the loop sees it
 struct FOwn {
@@ -34,6 +48,8 @@ struct FAcc {
     dsum: f32,
     dk: f32,
     de: f32,
+    // the velocity gradient sum (production_in_forces)
+    g: vec4<f32>,
     // the wall law: nearest wall particle, wall normal, the viscous terms of wall pairs (laminar,
     // eddy), of which only the wall-normal part is kept
     r2min: f32,
@@ -72,7 +88,7 @@ fn forces_own(a: u32, ra4: vec4<f32>) -> FOwn {
 }
 
 fn forces_acc() -> FAcc {
-    return FAcc(vec2<f32>(prm.gx, prm.gy), vec2<f32>(0.0), vec2<f32>(0.0), 0.0, 0.0, 0.0, 0.0, 3.4e38,
+    return FAcc(vec2<f32>(prm.gx, prm.gy), vec2<f32>(0.0), vec2<f32>(0.0), 0.0, 0.0, 0.0, 0.0, vec4<f32>(0.0), 3.4e38,
                 vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0));
 }
 
@@ -122,6 +138,20 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
             ub = uw[b].xy;
         }
     }
+    if (WITH_TURB_DIFFUSION && production_in_forces()) {
+        // velocity_gradient's sum: b's own u_w (not the right side's); with the wall law, walls
+        // take the fluid's extrapolated velocity 2 u_wall - u_w
+        var ug = ub;
+        if (o.law && kind_of(rb4.w) == WALL) {
+            ug = 2.0 * pb4.zw - ub;
+        }
+        let du = o.uwa.x - ug.x;
+        let dv = o.uwa.y - ug.y;
+        (*acc).g.x += rb4.z * du * gx;
+        (*acc).g.y += rb4.z * du * gy;
+        (*acc).g.z += rb4.z * dv * gx;
+        (*acc).g.w += rb4.z * dv * gy;
+    }
     let right_side = two_sided_of(rb4.w) && d.x > 0.0;
     if (right_side) {
         var r = nb.right;
@@ -168,9 +198,14 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
             (*acc).de += c_own * (o.me_a + rb4.x * (prm.nu0 + tb.x * cp.inv_sigma_eps)) * (ta.w - tb.w);
         }
         let iso = cc * (ra * ta.x + rb * tb.x);
-        let anti = cc * (ra * ta.y + rb * tb.y);
-        var fx = iso * ux + anti * uy;
-        var fy = iso * uy - anti * ux;
+        var fx = iso * ux;
+        var fy = iso * uy;
+        // the antisymmetric part: the non-linear model's only (nu_anti = 0 in the others)
+        if (CLOSURE == 5u) {
+            let anti = cc * (ra * ta.y + rb * tb.y);
+            fx = iso * ux + anti * uy;
+            fy = iso * uy - anti * ux;
+        }
         if (wall_pair) {
             (*acc).we += vec2<f32>(fx, fy);
             fx = 0.0;
@@ -196,6 +231,11 @@ fn forces_finish(o: FOwn, acc_in: FAcc) {
     var ay = acc.a.y;
     var tx = acc.t.x;
     var ty = acc.t.y;
+    // with WITH_TURB_DIFFUSION, the wall function of a first-layer particle: k_w, eps_w
+    // (turbulence_update sets them)
+    var first_layer = false;
+    var kw = 0.0;
+    var ew = 0.0;
     if (o.law) {
         let y = max(sqrt(acc.r2min) - 0.5 * prm.dr, 0.1 * prm.dr);
         let n = acc.n;
@@ -211,11 +251,20 @@ fn forces_finish(o: FOwn, acc_in: FAcc) {
             ty += e * ny;
             let sv = along_wall(o.uwa.xy - acc.wall_u, vec2<f32>(nx, ny));
             let u_t = sqrt(sv.x * sv.x + sv.y * sv.y);
+            // 0 where u_t is 0
+            let u_star = friction_velocity(cp, u_t, y, prm.nu0);
             if (u_t > 0.0) {
-                let u_star = friction_velocity(cp, u_t, y, prm.nu0);
                 let cw = u_star * u_star * 2.0 * nn / u_t;
                 tx -= cw * sv.x;
                 ty -= cw * sv.y;
+            }
+            if (WITH_TURB_DIFFUSION && y < prm.dr) {
+                first_layer = true;
+                kw = max(u_star * u_star / sqrt(cp.c_mu), K_FLOOR);
+                ew = o.ta.w;
+                if (cp.kind == 4u || cp.kind == 5u) {
+                    ew = max(u_star * u_star * u_star / (KAPPA * y), EPS_FLOOR);
+                }
             }
         }
     }
@@ -228,7 +277,17 @@ fn forces_finish(o: FOwn, acc_in: FAcc) {
         ratio = sqrt(tx * tx + ty * ty) / max(sqrt(px * px + py * py), 1e-30);
     }
     if (WITH_TURB_DIFFUSION) {
-        prod[a] = vec4<f32>(prod[a].x, acc.dk, acc.de, 0.0);
+        var pr = prod[a].x;
+        if (production_in_forces()) {
+            let inv = -1.0 / o.ra4.x;
+            let s = invariants(vec4<f32>(acc.g.x * inv, acc.g.y * inv, acc.g.z * inv, acc.g.w * inv)).x;
+            pr = production_of(cp, o.ta.x, o.ta.z, o.ta.w, s);
+        }
+        if (first_layer) {
+            prod[a] = vec4<f32>(pr, kw, ew, 1.0);
+        } else {
+            prod[a] = vec4<f32>(pr, acc.dk, acc.de, 0.0);
+        }
     }
     if (WITH_DENSITY) {
         ad[a] = vec4<f32>(ax, ay, acc.s + prm.diff_coef * 2.0 * acc.dsum, ratio);
@@ -245,6 +304,6 @@ fn forces_not_fluid(a: u32) {
         ad[a] = vec4<f32>(0.0, 0.0, ad[a].z, 0.0);
     }
     if (WITH_TURB_DIFFUSION) {
-        prod[a] = vec4<f32>(prod[a].x, 0.0, 0.0, 0.0);
+        prod[a] = vec4<f32>(0.0);
     }
 }

@@ -182,6 +182,10 @@ fn closure_pass(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut 
         let o = cp.eval(grad[a], t[2], t[3]);
         let eps = if cp.kind.has_k() { o.eps.max(closure::EPS_FLOOR) } else { t[3] };
         *t = [o.nu_iso, o.nu_anti, t[2], eps];
-        *p = o.production;
+        // one-equation and k-epsilon: nu_T needs no gradient, and the production comes from
+        // the forces loop, which sums the gradient (src/cpu/forces.rs `Diffusion`)
+        if !cp.kind.production_in_forces() {
+            *p = o.production;
+        }
     });
 }

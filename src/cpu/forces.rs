@@ -18,7 +18,7 @@
 //! wall length. Pressure and k terms of wall pairs are kept. Without it, no-slip terms with
 //! nu0 + nu_T hold the flow far below the log law (measured on cases/open_channel.toml).
 
-use super::wall_function::{along_wall, friction_velocity};
+use super::wall_function::{along_wall, friction_velocity, wall_function};
 use super::Grid;
 use crate::cpu::closure::ClosureParams;
 use crate::geometry::{FLUID, OUT, WALL};
@@ -31,6 +31,8 @@ use rayon::prelude::*;
 pub struct Turbulence<'a> {
     pub nu_k: &'a [[f32; 4]],
     pub k_term: bool,
+    /// The non-linear model's antisymmetric eddy viscosity nu_anti (0 in the other closures).
+    pub nonlinear: bool,
     /// Wall law for the wall stress: (code 0 smooth / 1 rough, k_s); None: no-slip walls.
     pub wall_law: Option<(u32, f32)>,
     /// Particle velocities (the wall particles' own, for the relative tangential speed).
@@ -48,16 +50,29 @@ pub struct Continuity<'a> {
     pub drho: &'a mut [f32],
 }
 
-/// The diffusion of k and eps (k-models), summed in the forces loop over the fluid and wall
-/// neighbours with the closure state of `Turbulence`:
-/// D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
-/// D_eps likewise with sigma_eps (rho_b a wall's own, also right of a gate). F_ab is the
-/// viscous terms' r_ab . grad_a w_ab / (r_ab^2 + eta^2), and 1/sigma the f32 reciprocal
-/// that the shaders get (GpuClosure::inv_sigma_k).
+/// What k and eps take from the step's first forces loop (k-models), with the closure state
+/// of `Turbulence`:
+/// - their diffusion, summed over the fluid and wall neighbours:
+///   D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
+///   D_eps likewise with sigma_eps (rho_b a wall's own, also right of a gate). F_ab is the
+///   viscous terms' r_ab . grad_a w_ab / (r_ab^2 + eta^2), and 1/sigma the f32 reciprocal
+///   that the shaders get (GpuClosure::inv_sigma_k);
+/// - with a wall law, the wall function of first-layer particles (src/cpu/wall_function.rs),
+///   from the nearest wall particle, wall normal and friction velocity of the wall stress;
+/// - for the closures whose eddy viscosity needs no gradient (`ClosureKind::production_in_forces`:
+///   one-equation, k-epsilon), the velocity gradient, summed as velocity_gradient sums it (walls
+///   with the wall law's slip velocity), and from it the production.
+///
+/// Twin of the shaders' prod = (P, D_k, D_eps, 0), or (P, k_w, eps_w, 1) for a first-layer
+/// particle (turbulence_update then sets its k and eps to the wall function's).
 pub struct Diffusion<'a> {
     pub cp: &'a ClosureParams,
-    /// out: (D_k, D_eps), 0 for non-fluid particles
+    /// out: (D_k, D_eps), or (k_w, eps_w) where `first_layer`; 0 for non-fluid particles
     pub d: &'a mut [[f32; 2]],
+    /// out: whether the wall function applies (false for non-fluid particles)
+    pub first_layer: &'a mut [bool],
+    /// out (production_in_forces only, else untouched): the production, 0 for non-fluid particles
+    pub production: &'a mut [f32],
 }
 
 /// What the forces loop also gives: the twins of the forces pipelines' variants
@@ -93,8 +108,10 @@ pub fn forces(
     assert!(also.diffusion.is_none() || turb.is_some(), "k and eps diffusion needs the closure state");
     let cont = also.continuity.as_ref().map(|c| (c.vel, c.rho_h));
     let dcp = also.diffusion.as_ref().map(|d| d.cp);
+    // the velocity gradient and the production in this loop
+    let in_forces = dcp.is_some_and(|cp| cp.kind.production_in_forces());
     // outputs not asked for go to scratch columns, so that the loop keeps one shape
-    let (mut s1, mut s2) = (vec![], vec![]);
+    let (mut s1, mut s2, mut s3, mut s4) = (vec![], vec![], vec![], vec![]);
     let drho: &mut [f32] = match also.continuity {
         Some(c) => c.drho,
         None => {
@@ -102,22 +119,29 @@ pub fn forces(
             &mut s1
         }
     };
-    let dturb: &mut [[f32; 2]] = match also.diffusion {
-        Some(d) => d.d,
+    let (dturb, first, prod): (&mut [[f32; 2]], &mut [bool], &mut [f32]) = match also.diffusion {
+        Some(d) => (d.d, d.first_layer, d.production),
         None => {
             s2.resize(acc.len(), [0.0; 2]);
-            &mut s2
+            s3.resize(acc.len(), false);
+            s4.resize(acc.len(), 0.0);
+            (&mut s2, &mut s3, &mut s4)
         }
     };
     let k = prm.kernel();
     let zero = [0f32; 4];
     let outs = acc.par_iter_mut().zip(ratio.par_iter_mut()).zip(drho.par_iter_mut()).zip(dturb.par_iter_mut());
-    outs.enumerate().for_each(|(a, (((out, ratio), drho), dturb))| {
+    let outs = outs.zip(first.par_iter_mut()).zip(prod.par_iter_mut());
+    outs.enumerate().for_each(|(a, (((((out, ratio), drho), dturb), first), prod))| {
         if kind[a] != FLUID {
             *out = [0.0, 0.0];
             *ratio = 0.0;
             *drho = 0.0;
             *dturb = [0.0; 2];
+            *first = false;
+            if in_forces {
+                *prod = 0.0;
+            }
             return;
         }
         // continuity sums (velocity term, diffusion term), as in density_rate
@@ -131,6 +155,7 @@ pub fn forces(
         // k_a / rho_a of the (2/3) rho k term
         let ka = ta[2] / rho[a];
         let k_term = turb.is_some_and(|t| t.k_term);
+        let nonlinear = turb.is_some_and(|t| t.nonlinear);
         let (mut tx, mut ty, mut px, mut py) = (0f32, 0f32, 0f32, 0f32);
         let (ua, ra) = (uw[a], rho[a]);
         let pa = p[a] / (ra * ra);
@@ -140,6 +165,8 @@ pub fn forces(
         let (mut r2min, mut wall_u, mut n) = (f32::MAX, [0f32; 2], [0f32; 2]);
         // viscous terms of wall pairs (laminar, eddy): only their wall-normal part is kept
         let (mut wl, mut we) = ([0f32; 2], [0f32; 2]);
+        // the velocity gradient sum (in_forces)
+        let mut g = [0f32; 4];
         grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
             if b == a || kind[b] == OUT {
                 return;
@@ -157,6 +184,21 @@ pub fn forces(
                     }
                     d += mass[b] / rho[b] * drab * fab;
                 }
+            }
+            if in_forces {
+                // velocity_gradient's sum: b's own u_w (not the right side's); with the wall
+                // law, walls take the fluid's extrapolated velocity 2 u_wall - u_w
+                let ug = match turb {
+                    Some(t) if law.is_some() && kind[b] == WALL => {
+                        [2.0 * t.vel[b][0] - uw[b][0], 2.0 * t.vel[b][1] - uw[b][1]]
+                    }
+                    _ => uw[b],
+                };
+                let (du, dv) = (ua[0] - ug[0], ua[1] - ug[1]);
+                g[0] += mass[b] * du * gx;
+                g[1] += mass[b] * du * gy;
+                g[2] += mass[b] * dv * gx;
+                g[3] += mass[b] * dv * gy;
             }
             let right_side = two_sided[b] != 0 && dx > 0.0;
             let (pb, rb, ub) = if right_side {
@@ -197,9 +239,12 @@ pub fn forces(
                     de += c_own * (me_a + rho[b] * (prm.nu0 + tb[0] * se)) * (ta[3] - tb[3]);
                 }
                 let iso = c * (ra * ta[0] + rb * tb[0]);
-                let anti = c * (ra * ta[1] + rb * tb[1]);
-                // eddy-viscous force, J u = (u_y, -u_x)
-                let (mut fx, mut fy) = (iso * ux + anti * uy, iso * uy - anti * ux);
+                // eddy-viscous force, J u = (u_y, -u_x); nu_anti is the non-linear model's only
+                let (mut fx, mut fy) = (iso * ux, iso * uy);
+                if nonlinear {
+                    let anti = c * (ra * ta[1] + rb * tb[1]);
+                    (fx, fy) = (iso * ux + anti * uy, iso * uy - anti * ux);
+                }
                 if wall_pair {
                     we[0] += fx;
                     we[1] += fy;
@@ -217,6 +262,8 @@ pub fn forces(
                 py -= pt * gy;
             }
         });
+        // with diffusion, the wall function of a first-layer particle: (k_w, eps_w)
+        let mut wall_fn = None;
         if let Some((code, k_s)) = law {
             let y = (r2min.sqrt() - 0.5 * prm.dr).max(0.1 * prm.dr);
             let nn = (n[0] * n[0] + n[1] * n[1]).sqrt();
@@ -229,11 +276,15 @@ pub fn forces(
                 ty += e * ny;
                 let [sx, sy] = along_wall([ua[0] - wall_u[0], ua[1] - wall_u[1]], [nx, ny]);
                 let u_t = (sx * sx + sy * sy).sqrt();
+                // 0 where u_t is 0
+                let u_star = friction_velocity(code, k_s, u_t, y, prm.nu0);
                 if u_t > 0.0 {
-                    let u_star = friction_velocity(code, k_s, u_t, y, prm.nu0);
                     let c = u_star * u_star * 2.0 * nn / u_t;
                     tx -= c * sx;
                     ty -= c * sy;
+                }
+                if let Some(cp) = dcp.filter(|_| y < prm.dr) {
+                    wall_fn = Some(wall_function(cp, u_star, y, ta[3]));
                 }
             }
         }
@@ -244,7 +295,13 @@ pub fn forces(
         }
         *out = [ax, ay];
         *drho = s + prm.diff_coef * 2.0 * d;
-        *dturb = [dk, de];
+        *dturb = wall_fn.unwrap_or([dk, de]);
+        *first = wall_fn.is_some();
+        if let Some(cp) = dcp.filter(|_| in_forces) {
+            let inv = -1.0 / ra;
+            let s = crate::closure::invariants([g[0] * inv, g[1] * inv, g[2] * inv, g[3] * inv]).s;
+            *prod = crate::closure::production(cp.production, cp.c_mu, ta[0], ta[2], ta[3], s);
+        }
     });
 }
 

@@ -10,7 +10,7 @@ use super::gate_motion::{gate_motion, GpuMotion};
 use super::integrate::{integrate_corrector, integrate_euler_position, integrate_euler_velocity, integrate_predictor};
 use super::periodic_wrap::periodic_wrap;
 use super::turbulence::{turbulence_update, wall_turbulence};
-use super::velocity_gradient::{velocity_gradient, WallLaw};
+use super::velocity_gradient::velocity_gradient;
 use super::wall_extrapolation::wall_extrapolation;
 use super::Grid;
 use crate::case::{Case, ClosureKind, Integrator};
@@ -63,6 +63,8 @@ pub struct CpuSolver {
     pub nu_k: Vec<[f32; 4]>,
     pub production: Vec<f32>,
     pub dturb: Vec<[f32; 2]>,
+    /// Fluid particles that take the wall function's k and eps (then in `dturb`) at the step's end.
+    pub first_layer: Vec<bool>,
     pub ratio: Vec<f32>,
     /// The input index of the particle in each slot: the arrays are reordered into cell order
     /// every REORDER_EVERY steps (bin_reorder); outputs go back to the input order.
@@ -106,6 +108,7 @@ impl CpuSolver {
             nu_k: vec![[0.0; 4]; n],
             production: vec![0.0; n],
             dturb: vec![[0.0; 2]; n],
+            first_layer: vec![false; n],
             ratio: vec![0.0; n],
             id: (0..n as u32).collect(),
             slot: (0..n as u32).collect(),
@@ -191,16 +194,18 @@ impl CpuSolver {
         );
     }
 
-    /// The closure passes at the current state: velocity gradient (and wall function), eddy
-    /// viscosity and production, wall values.
+    /// The closure passes at the current state: velocity gradient (for the closures whose eddy
+    /// viscosity needs it), eddy viscosity and production, wall values. One-equation and
+    /// k-epsilon take the gradient, the production and the wall function in the forces loop
+    /// that follows (rates); the other k-model, nonlinear, the wall function there.
     fn closure_passes(&mut self) {
         if self.cp.kind == ClosureKind::Laminar {
             return;
         }
         let ps = &self.ps;
-        if self.cp.kind != ClosureKind::Constant {
-            // with a wall law, the wall function is taken in the same loop
-            let wall = self.cp.wall_law().map(|_| WallLaw { cp: &self.cp, vel: &ps.vel, nu_k: &mut self.nu_k });
+        if self.cp.kind != ClosureKind::Constant && !self.cp.kind.production_in_forces() {
+            // with a wall law, walls enter the gradient with the fluid's extrapolated velocity
+            let wall = self.cp.wall_law().map(|_| ps.vel.as_slice());
             pass!(
                 self.clock,
                 "velocity_gradient",
@@ -223,30 +228,44 @@ impl CpuSolver {
     }
 
     /// k and eps over the step just taken (rates of its start; the positivity-preserving update).
-    fn closure_update(&mut self, dt: f32) {
+    pub fn closure_update(&mut self, dt: f32) {
         if self.cp.kind.has_k() {
             pass!(
                 self.clock,
                 "turbulence_update",
-                turbulence_update(&self.cp, dt, &self.ps.kind, &self.production, &self.dturb, &mut self.nu_k)
+                turbulence_update(
+                    &self.cp,
+                    dt,
+                    &self.ps.kind,
+                    &self.production,
+                    &self.dturb,
+                    &self.first_layer,
+                    &mut self.nu_k
+                )
             );
         }
     }
 
     /// Accelerations, and in the same loop over neighbours d rho/dt (`with_density`) and the
-    /// diffusion of k and eps (`with_diffusion`, k-models); the GPU's forces pipelines.
-    fn rates(&mut self, with_density: bool, with_diffusion: bool) {
+    /// diffusion of k and eps (`with_diffusion`, k-models; with it the wall function, and the
+    /// gradient and production of one-equation and k-epsilon); the GPU's forces pipelines.
+    pub fn rates(&mut self, with_density: bool, with_diffusion: bool) {
         let ps = &self.ps;
         let turb = (self.cp.kind != ClosureKind::Laminar).then_some(Turbulence {
             nu_k: &self.nu_k,
             k_term: self.cp.kind.has_k(),
+            nonlinear: self.cp.kind == ClosureKind::Nonlinear,
             wall_law: self.cp.wall_law(),
             vel: &ps.vel,
         });
         let also = Also {
             continuity: with_density.then_some(Continuity { vel: &ps.vel, rho_h: &self.rho_h, drho: &mut self.drho }),
-            diffusion: (with_diffusion && self.cp.kind.has_k())
-                .then_some(Diffusion { cp: &self.cp, d: &mut self.dturb }),
+            diffusion: (with_diffusion && self.cp.kind.has_k()).then_some(Diffusion {
+                cp: &self.cp,
+                d: &mut self.dturb,
+                first_layer: &mut self.first_layer,
+                production: &mut self.production,
+            }),
         };
         pass!(
             self.clock,
@@ -432,6 +451,7 @@ impl CpuSolver {
             + self.nu_k.len() * 16
             + self.production.len() * 4
             + self.dturb.len() * 8
+            + self.first_layer.len()
             + self.ratio.len() * 4;
         per + more
             + closure

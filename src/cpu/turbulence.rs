@@ -45,17 +45,25 @@ pub fn wall_turbulence(prm: &SimParams, grid: &Grid, pos: &[[f32; 2]], kind: &[u
     }
 }
 
-/// Positivity-preserving update of k (and eps for the two-equation models) over dt.
+/// Positivity-preserving update of k (and eps for the two-equation models) over dt; a
+/// first-layer particle takes the wall function's (k_w, eps_w) in `d` instead (the forces loop's
+/// `Diffusion`).
 pub fn turbulence_update(
     cp: &ClosureParams,
     dt: f32,
     kind: &[u32],
     production: &[f32],
     d: &[[f32; 2]],
+    first_layer: &[bool],
     nu_k: &mut [[f32; 4]],
 ) {
     nu_k.par_iter_mut().enumerate().for_each(|(a, t)| {
         if kind[a] != FLUID {
+            return;
+        }
+        if first_layer[a] {
+            t[2] = d[a][0];
+            t[3] = d[a][1];
             return;
         }
         let (k, eps) = (t[2], t[3]);

@@ -5,27 +5,19 @@
 //! take the fluid's extrapolated velocity 2 u_wall - u_w (the Adami Shepard average) instead:
 //! the no-slip mirror would put a shear of u/(y) into the second and third layers, whose
 //! production then drives k there to several times the log-law equilibrium.
-//! With a wall law the same loop gathers what the log-law wall function needs (the nearest
-//! wall particle, the wall normal) and applies it to k and eps (src/cpu/wall_function.rs).
+//! A pass for the closures whose eddy viscosity needs the gradient (mixing-length, nonlinear);
+//! one-equation and k-epsilon sum the same gradient in the forces loop (src/cpu/forces.rs
+//! `Diffusion`), and the wall function of the k-models is taken there too.
 //! Twin of shaders/velocity_gradient.wgsl.
 
-use super::wall_function::wall_function;
 use super::Grid;
-use crate::cpu::closure::ClosureParams;
 use crate::geometry::{FLUID, WALL};
 use crate::params::SimParams;
 use rayon::prelude::*;
 
-/// The wall law of a k-model run: walls enter the gradient with the fluid's extrapolated
-/// velocity, and first-layer fluid particles get the wall function's k and eps in `nu_k`.
-pub struct WallLaw<'a> {
-    pub cp: &'a ClosureParams,
-    /// particle velocities (the walls' own)
-    pub vel: &'a [[f32; 2]],
-    pub nu_k: &'a mut [[f32; 4]],
-}
-
-/// [G11, G12, G21, G22] of every fluid particle (zeros elsewhere).
+/// [G11, G12, G21, G22] of every fluid particle (zeros elsewhere). `slip`: with the wall law
+/// of a k-model, the particle velocities (the walls' own), and walls enter with the fluid's
+/// extrapolated velocity.
 #[allow(clippy::too_many_arguments)]
 pub fn velocity_gradient(
     prm: &SimParams,
@@ -35,49 +27,25 @@ pub fn velocity_gradient(
     rho: &[f32],
     mass: &[f32],
     kind: &[u32],
-    wall: Option<WallLaw>,
+    slip: Option<&[[f32; 2]]>,
     grad: &mut [[f32; 4]],
 ) {
     let k = prm.kernel();
-    // the wall function applies where the closure has a wall law (the k-models)
-    let (law, nu_k) = match wall {
-        Some(w) => (Some((w.cp, w.vel, w.cp.wall_law())), Some(w.nu_k)),
-        None => (None, None),
-    };
-    // without a wall law, a scratch column keeps one loop shape
-    let mut scratch = vec![];
-    let nu_k: &mut [[f32; 4]] = match nu_k {
-        Some(n) => n,
-        None => {
-            scratch.resize(grad.len(), [0.0; 4]);
-            &mut scratch
-        }
-    };
-    grad.par_iter_mut().zip(nu_k.par_iter_mut()).enumerate().for_each(|(a, (out, t))| {
+    grad.par_iter_mut().enumerate().for_each(|(a, out)| {
         *out = [0.0; 4];
         if kind[a] != FLUID {
             return;
         }
         let ua = uw[a];
         let mut g = [0f32; 4];
-        // wall function: nearest wall particle, its velocity, the wall normal
-        let (mut r2min, mut wall_u, mut n) = (f32::MAX, [0f32; 2], [0f32; 2]);
         grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
             if b == a || !(kind[b] == FLUID || kind[b] == WALL) {
                 return;
             }
             let gf = k.grad_factor(r2.sqrt());
             let (gx, gy) = (gf * dx, gf * dy);
-            let ub = match law {
-                Some((_, vel, _)) if kind[b] == WALL => {
-                    n[0] -= gf * dx;
-                    n[1] -= gf * dy;
-                    if r2 < r2min {
-                        r2min = r2;
-                        wall_u = vel[b];
-                    }
-                    [2.0 * vel[b][0] - uw[b][0], 2.0 * vel[b][1] - uw[b][1]]
-                }
+            let ub = match slip {
+                Some(vel) if kind[b] == WALL => [2.0 * vel[b][0] - uw[b][0], 2.0 * vel[b][1] - uw[b][1]],
                 _ => uw[b],
             };
             let (du, dv) = (ua[0] - ub[0], ua[1] - ub[1]);
@@ -88,15 +56,11 @@ pub fn velocity_gradient(
         });
         let inv = -1.0 / rho[a];
         *out = [g[0] * inv, g[1] * inv, g[2] * inv, g[3] * inv];
-        if let Some((cp, vel, Some(code_ks))) = law {
-            wall_function(prm, cp, code_ks, vel[a], r2min, wall_u, n, t);
-        }
     });
 }
 
-/// Twin of shaders/velocity_gradient_subgroup.wgsl: velocity_gradient's sums in its order, and
-/// its wall function (the shader shares neighbour loads across a subgroup; what it sums is the
-/// same).
+/// Twin of shaders/velocity_gradient_subgroup.wgsl: velocity_gradient's sums in its order (the
+/// shader shares neighbour loads across a subgroup; what it sums is the same).
 #[allow(clippy::too_many_arguments)]
 pub fn velocity_gradient_subgroup(
     prm: &SimParams,
@@ -106,8 +70,8 @@ pub fn velocity_gradient_subgroup(
     rho: &[f32],
     mass: &[f32],
     kind: &[u32],
-    wall: Option<WallLaw>,
+    slip: Option<&[[f32; 2]]>,
     grad: &mut [[f32; 4]],
 ) {
-    velocity_gradient(prm, grid, pos, uw, rho, mass, kind, wall, grad)
+    velocity_gradient(prm, grid, pos, uw, rho, mass, kind, slip, grad)
 }

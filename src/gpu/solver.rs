@@ -652,7 +652,8 @@ impl GpuSolver {
             ClosureKind::Nonlinear => "closure_nonlinear",
         };
         let mut v = vec![];
-        if self.cp.kind != ClosureKind::Constant {
+        // one-equation and k-epsilon take the gradient in the forces loop
+        if self.cp.kind != ClosureKind::Constant && !self.cp.kind.production_in_forces() {
             v.push(self.form("velocity_gradient", "velocity_gradient_subgroup"));
         }
         // the diffusion of k and eps follows in the forces loop (forces_pipeline)
