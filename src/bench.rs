@@ -19,8 +19,9 @@ pub struct BenchRow {
     pub ms_per_step: f64,
     pub particle_steps_per_second: f64,
     pub bytes_per_particle: f64,
-    /// ms per step relative to the laminar row of the same backend in the same table (with
-    /// repeats: the median of the rounds' ratios, each round timing every row once).
+    /// ms per step relative to laminar on the same backend: `remous bench` times a laminar row
+    /// just before each other row for it (else the table's laminar row); with repeats, the
+    /// median of the rounds' ratios, each round timing every row once.
     pub cost_vs_laminar: Option<f64>,
     /// Rounds timed (`--repeat`); ms_per_step is their median.
     pub repeats: usize,
@@ -150,12 +151,15 @@ pub fn combine_rounds(mut rounds: Vec<Vec<BenchRow>>) -> Vec<BenchRow> {
         .collect()
 }
 
-/// Fill in each row's cost relative to the laminar row of its backend.
+/// Fill in each row's cost relative to the laminar row of its backend, where it is not set
+/// already (`remous bench` sets it from a laminar row timed just before the row).
 pub fn relate_to_laminar(rows: &mut [BenchRow]) {
     let base: Vec<(Backend, f64)> =
         rows.iter().filter(|r| r.closure == "laminar").map(|r| (r.backend, r.ms_per_step)).collect();
     for r in rows.iter_mut() {
-        r.cost_vs_laminar = base.iter().find(|b| b.0 == r.backend).map(|b| r.ms_per_step / b.1);
+        if r.cost_vs_laminar.is_none() {
+            r.cost_vs_laminar = base.iter().find(|b| b.0 == r.backend).map(|b| r.ms_per_step / b.1);
+        }
     }
 }
 
@@ -180,7 +184,8 @@ pub fn table(rows: &[BenchRow]) -> String {
     if repeats > 1 {
         let _ = writeln!(
             o,
-            "(median of {repeats} rounds, each timing every row once; x laminar: median of the rounds' ratios)"
+            "(median of {repeats} rounds, each timing every row once; x laminar: median of the rounds' ratios)\n\
+             (x laminar of a closure row: its ms over a laminar row's timed just before it)"
         );
     }
     for r in rows {
@@ -214,4 +219,47 @@ pub fn table(rows: &[BenchRow]) -> String {
         }
     }
     o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(closure: &str, ms: f64, ratio: Option<f64>) -> BenchRow {
+        BenchRow {
+            case: "c".into(),
+            backend: Backend::Cpu,
+            adapter: "a".into(),
+            closure: closure.into(),
+            kernel: "k".into(),
+            integrator: "i".into(),
+            cell_reach: 2,
+            particles: 100,
+            steps: 1,
+            ms_per_step: ms,
+            particle_steps_per_second: 0.0,
+            bytes_per_particle: 0.0,
+            cost_vs_laminar: ratio,
+            repeats: 1,
+            ms_per_step_rounds: vec![ms],
+            passes: vec![],
+        }
+    }
+
+    /// A ratio measured against a laminar row timed beside it is kept; one not set comes from
+    /// the table's laminar row; rounds combine into the median ratio.
+    #[test]
+    fn rounds_keep_paired_ratios_and_take_their_median() {
+        let rounds = vec![
+            vec![row("laminar", 2.0, None), row("k-epsilon", 3.0, Some(1.2)), row("nonlinear", 5.0, None)],
+            vec![row("laminar", 4.0, None), row("k-epsilon", 5.0, Some(1.4)), row("nonlinear", 6.0, None)],
+            vec![row("laminar", 3.0, None), row("k-epsilon", 9.0, Some(1.3)), row("nonlinear", 6.0, None)],
+        ];
+        let t = combine_rounds(rounds);
+        assert_eq!(t[0].cost_vs_laminar, Some(1.0));
+        assert_eq!(t[1].cost_vs_laminar, Some(1.3));
+        assert_eq!(t[1].ms_per_step, 5.0);
+        // nonlinear: 5/2, 6/4, 6/3 -> median 2.0
+        assert_eq!(t[2].cost_vs_laminar, Some(2.0));
+    }
 }
