@@ -38,6 +38,16 @@ fn invariants(g: vec4<f32>) -> vec3<f32> {
     return vec3<f32>(sqrt(2.0 * ss), sqrt(2.0 * 2.0 * w12 * w12), w12);
 }
 
+// One neighbour's term of the velocity-gradient sum, before the factor -1/rho_a:
+// m_b (u_a - u_b)_i (grad_a w_ab)_j as (G11, G12, G21, G22); u_b of a wall under the wall law is
+// the fluid's extrapolated velocity 2 u_wall - u_w (the callers choose it). Shared by
+// velocity_gradient and the forces loop. Twin: cpu::velocity_gradient::gradient_term.
+fn gradient_term(m: f32, ua: vec2<f32>, ub: vec2<f32>, gx: f32, gy: f32) -> vec4<f32> {
+    let du = ua.x - ub.x;
+    let dv = ua.y - ub.y;
+    return vec4<f32>(m * du * gx, m * du * gy, m * dv * gx, m * dv * gy);
+}
+
 // Twin: closure::production.
 fn production_of(cp: ClosureP, nu_t: f32, k: f32, eps: f32, s: f32) -> f32 {
     if (cp.production == 0u) {

@@ -145,12 +145,7 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
         if (o.law && kind_of(rb4.w) == WALL) {
             ug = 2.0 * pb4.zw - ub;
         }
-        let du = o.uwa.x - ug.x;
-        let dv = o.uwa.y - ug.y;
-        (*acc).g.x += rb4.z * du * gx;
-        (*acc).g.y += rb4.z * du * gy;
-        (*acc).g.z += rb4.z * dv * gx;
-        (*acc).g.w += rb4.z * dv * gy;
+        (*acc).g += gradient_term(rb4.z, o.uwa.xy, ug, gx, gy);
     }
     let right_side = two_sided_of(rb4.w) && d.x > 0.0;
     if (right_side) {

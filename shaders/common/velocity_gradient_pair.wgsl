@@ -55,12 +55,7 @@ fn vg_pair(o: VgOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, uwb: vec2<f32>, l
     if (o.slip && kb == WALL) {
         ub = 2.0 * pb.zw - ub;
     }
-    let du = o.ua.x - ub.x;
-    let dv = o.ua.y - ub.y;
-    (*acc).g.x += rb4.z * du * gx;
-    (*acc).g.y += rb4.z * du * gy;
-    (*acc).g.z += rb4.z * dv * gx;
-    (*acc).g.w += rb4.z * dv * gy;
+    (*acc).g += gradient_term(rb4.z, o.ua, ub, gx, gy);
 }
 
 // after the loop, for a fluid particle of density rho_a: the gradient

@@ -18,6 +18,7 @@
 //! wall length. Pressure and k terms of wall pairs are kept. Without it, no-slip terms with
 //! nu0 + nu_T hold the flow far below the log law (measured on cases/open_channel.toml).
 
+use super::velocity_gradient::gradient_term;
 use super::wall_function::{along_wall, friction_velocity, wall_function};
 use super::Grid;
 use crate::cpu::closure::ClosureParams;
@@ -194,11 +195,8 @@ pub fn forces(
                     }
                     _ => uw[b],
                 };
-                let (du, dv) = (ua[0] - ug[0], ua[1] - ug[1]);
-                g[0] += mass[b] * du * gx;
-                g[1] += mass[b] * du * gy;
-                g[2] += mass[b] * dv * gx;
-                g[3] += mass[b] * dv * gy;
+                let t = gradient_term(mass[b], ua, ug, gx, gy);
+                (0..4).for_each(|c| g[c] += t[c]);
             }
             let right_side = two_sided[b] != 0 && dx > 0.0;
             let (pb, rb, ub) = if right_side {

@@ -48,15 +48,21 @@ pub fn velocity_gradient(
                 Some(vel) if kind[b] == WALL => [2.0 * vel[b][0] - uw[b][0], 2.0 * vel[b][1] - uw[b][1]],
                 _ => uw[b],
             };
-            let (du, dv) = (ua[0] - ub[0], ua[1] - ub[1]);
-            g[0] += mass[b] * du * gx;
-            g[1] += mass[b] * du * gy;
-            g[2] += mass[b] * dv * gx;
-            g[3] += mass[b] * dv * gy;
+            let t = gradient_term(mass[b], ua, ub, gx, gy);
+            (0..4).for_each(|c| g[c] += t[c]);
         });
         let inv = -1.0 / rho[a];
         *out = [g[0] * inv, g[1] * inv, g[2] * inv, g[3] * inv];
     });
+}
+
+/// One neighbour's term of the velocity-gradient sum, before the factor -1/rho_a:
+/// m_b (u_a - u_b)_i (grad_a w_ab)_j as [G11, G12, G21, G22] (u_b: the caller's choice, the
+/// wall law's slip velocity for walls). Shared with the forces loop (src/cpu/forces.rs). Twin of
+/// gradient_term in shaders/common/closure.wgsl.
+pub fn gradient_term(m: f32, ua: [f32; 2], ub: [f32; 2], gx: f32, gy: f32) -> [f32; 4] {
+    let (du, dv) = (ua[0] - ub[0], ua[1] - ub[1]);
+    [m * du * gx, m * du * gy, m * dv * gx, m * dv * gy]
 }
 
 /// Twin of shaders/velocity_gradient_subgroup.wgsl: velocity_gradient's sums in its order (the
