@@ -106,11 +106,50 @@ pub fn forces(
     acc: &mut [[f32; 2]],
     ratio: &mut [f32],
 ) {
+    // the loop specialised (monomorphised) to what it sums: the gradient (one-equation,
+    // k-epsilon) and nu_anti (nonlinear) cost the other closures nothing
+    let in_forces = also.diffusion.as_ref().is_some_and(|d| d.cp.kind.production_in_forces());
+    let nonlinear = turb.is_some_and(|t| t.nonlinear);
+    match (in_forces, nonlinear) {
+        (false, false) => forces_with::<false, false>(
+            prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, also, acc, ratio,
+        ),
+        (true, false) => {
+            forces_with::<true, false>(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, also, acc, ratio)
+        }
+        (false, true) => {
+            forces_with::<false, true>(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, also, acc, ratio)
+        }
+        (true, true) => {
+            forces_with::<true, true>(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, also, acc, ratio)
+        }
+    }
+}
+
+/// [`forces`] with IN_FORCES (the gradient and production in the loop) and NONLINEAR (nu_anti)
+/// fixed.
+#[allow(clippy::too_many_arguments)]
+fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
+    prm: &SimParams,
+    grid: &Grid,
+    pos: &[[f32; 2]],
+    uw: &[[f32; 2]],
+    rho: &[f32],
+    p: &[f32],
+    mass: &[f32],
+    kind: &[u32],
+    two_sided: &[u32],
+    right: &[[f32; 4]],
+    turb: Option<Turbulence>,
+    also: Also,
+    acc: &mut [[f32; 2]],
+    ratio: &mut [f32],
+) {
     assert!(also.diffusion.is_none() || turb.is_some(), "k and eps diffusion needs the closure state");
     let cont = also.continuity.as_ref().map(|c| (c.vel, c.rho_h));
     let dcp = also.diffusion.as_ref().map(|d| d.cp);
     // the velocity gradient and the production in this loop
-    let in_forces = dcp.is_some_and(|cp| cp.kind.production_in_forces());
+    let in_forces = IN_FORCES;
     // outputs not asked for go to scratch columns, so that the loop keeps one shape
     let (mut s1, mut s2, mut s3, mut s4) = (vec![], vec![], vec![], vec![]);
     let drho: &mut [f32] = match also.continuity {
@@ -156,7 +195,7 @@ pub fn forces(
         // k_a / rho_a of the (2/3) rho k term
         let ka = ta[2] / rho[a];
         let k_term = turb.is_some_and(|t| t.k_term);
-        let nonlinear = turb.is_some_and(|t| t.nonlinear);
+        let nonlinear = NONLINEAR;
         let (mut tx, mut ty, mut px, mut py) = (0f32, 0f32, 0f32, 0f32);
         let (ua, ra) = (uw[a], rho[a]);
         let pa = p[a] / (ra * ra);
