@@ -265,7 +265,8 @@ faces = ["bottom"]
     assert!((u - (nu * u_t / y).sqrt()).abs() < 1e-9 && y * u / nu < 11.06);
 }
 
-/// The velocity-gradient pass on a solver's state; with `wall_law`, also the wall function.
+/// The velocity-gradient pass on a solver's state; with `wall_law`, walls with the wall law's
+/// slip velocity.
 fn gradient(s: &mut remous::cpu::CpuSolver, wall_law: bool) {
     use remous::cpu::velocity_gradient::velocity_gradient;
     let ps = &s.ps;

@@ -1,5 +1,7 @@
 //! The closure pass: from G, k and eps, each particle's eddy viscosity (nu_iso, nu_anti),
-//! production and eps, through the selected model of `crate::closure`.
+//! production and eps, through the selected model of `crate::closure`. One-equation and
+//! k-epsilon leave the production to the step's first forces loop, which sums their gradient
+//! (src/cpu/forces.rs `Diffusion`).
 
 use crate::case::{Case, ClosureKind, WallFunction};
 use crate::closure::{self, invariants, nonlinear::Constants, ClosureOut, Production};
