@@ -53,6 +53,9 @@ pub struct Kernel {
     /// Support radius R = kappa h.
     pub radius: f32,
     sigma: f32,
+    /// Wendland C2's dw/dr / r = grad_c (1 - q/2)^3, grad_c = -5 sigma / h^2 (r cancels): the
+    /// gradient factor without a division (0 for the other kernels).
+    grad_c: f32,
 }
 
 impl Kernel {
@@ -64,7 +67,17 @@ impl Kernel {
             KernelKind::WendlandC2 => 7.0 / (4.0 * pi * h2),
             KernelKind::Cubic => 10.0 / (7.0 * pi * h2),
         };
-        Kernel { kind, h, inv_h: 1.0 / h, radius: kind.support() * h, sigma }
+        let inv_h = 1.0 / h;
+        let grad_c = match kind {
+            KernelKind::WendlandC2 => -5.0 * (sigma * inv_h) * inv_h,
+            _ => 0.0,
+        };
+        Kernel { kind, h, inv_h, radius: kind.support() * h, sigma, grad_c }
+    }
+
+    /// Wendland C2's constant of the gradient factor (see the field; 0 for the other kernels).
+    pub fn grad_c(&self) -> f32 {
+        self.grad_c
     }
 
     /// The 2D normalisation: w(r) = sigma f(r / h).
@@ -128,9 +141,15 @@ impl Kernel {
         }
     }
 
-    /// Gradient factor: grad_a w_ab = gradw_factor(r) * r_ab (zero at r = 0).
+    /// Gradient factor: grad_a w_ab = gradw_factor(r) * r_ab (zero at r = 0; Wendland C2's is
+    /// finite there and is grad_c (1 - q/2)^3, without a division: kernel_grad_factor of
+    /// shaders/common/kernel.wgsl, the same operations).
     #[inline]
     pub fn grad_factor(&self, r: f32) -> f32 {
+        if self.kind == KernelKind::WendlandC2 {
+            let t = pos(1.0 - 0.5 * (r * self.inv_h));
+            return self.grad_c * (t * t * t);
+        }
         if r > 1e-12 * self.h {
             self.dwdr(r) / r
         } else {

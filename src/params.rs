@@ -60,7 +60,9 @@ pub struct SimParams {
     /// The kernel's 2D normalisation (Kernel::sigma), so that the shaders do not divide for it
     /// at every pair.
     pub sigma: f32,
-    pub _pad: [u32; 2],
+    /// Wendland C2's gradient constant (Kernel::grad_c; 0 for the other kernels).
+    pub grad_c: f32,
+    pub _pad: u32,
 }
 
 impl SimParams {
@@ -119,7 +121,8 @@ impl SimParams {
             closure: case.closure.kind.code(),
             reach,
             sigma: kernel.sigma(),
-            _pad: [0; 2],
+            grad_c: kernel.grad_c(),
+            _pad: 0,
         }
     }
 

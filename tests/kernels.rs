@@ -105,3 +105,24 @@ fn derivative_matches_finite_difference() {
         }
     }
 }
+
+/// The gradient factor is dw/dr / r (Wendland C2's is computed without the division, as
+/// grad_c (1 - q/2)^3), zero past the support and at r = 0 for the kernels that divide.
+#[test]
+fn gradient_factor_is_the_derivative_over_r() {
+    for kind in KernelKind::ALL {
+        let k = Kernel::new(kind, 0.013);
+        for i in 1..200 {
+            let r = k.radius * i as f32 / 200.0;
+            let want = k.dwdr(r) / r;
+            let got = k.grad_factor(r);
+            assert!(
+                (got - want).abs() <= 1e-6 * want.abs().max(1e-3 * k.dwdr(0.5 * k.h).abs() / k.h),
+                "{} at r = {r}: {got} vs {want}",
+                kind.name()
+            );
+        }
+        assert_eq!(k.grad_factor(k.radius * 1.001), 0.0, "{}", kind.name());
+        assert_eq!(k.grad_factor(k.radius * 2.0), 0.0, "{}", kind.name());
+    }
+}

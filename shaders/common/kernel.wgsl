@@ -61,8 +61,13 @@ fn kernel_dwdr(prm: Params, r: f32) -> f32 {
     return -0.75 * s * (a * a - 4.0 * (b * b));
 }
 
-// grad_a w_ab = kernel_grad_factor(r) * r_ab
+// grad_a w_ab = kernel_grad_factor(r) * r_ab. Wendland C2's dw/dr / r is grad_c (1 - q/2)^3
+// (r cancels): no division per pair, finite at r = 0 (where r_ab is 0)
 fn kernel_grad_factor(prm: Params, r: f32) -> f32 {
+    if (KERNEL == 1u) {
+        let t = pos_part(1.0 - 0.5 * (r * prm.inv_h));
+        return prm.grad_c * (t * t * t);
+    }
     if (r > 1e-12 * prm.h) {
         return kernel_dwdr(prm, r) / r;
     }

@@ -39,8 +39,9 @@ struct Params {
     reach: u32,
     // the kernel's normalisation (src/kernel.rs Kernel::sigma), computed once on the host
     sigma: f32,
+    // Wendland C2's gradient constant -5 sigma / h^2 (src/kernel.rs Kernel::grad_c)
+    grad_c: f32,
     _pad1: u32,
-    _pad2: u32,
 }
 
 // Pipeline constants the host sets from prm (GpuSolver::with_context, with KERNEL of
