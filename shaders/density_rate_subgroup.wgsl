@@ -79,6 +79,8 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     pb = pv[b];
                     rb = rpm[b];
                     rh = rh_of(b, rb);
+                    // m_b / rho_b in place of p_b (common/density_pair.wgsl)
+                    rb.y = rb.z / rb.x;
                 }
                 take(o, on, base, lo, hi, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
                        subgroupBroadcast(rb, 0u), subgroupBroadcast(rh, 0u), &acc);

@@ -64,6 +64,19 @@ fn nb_of(b: u32, rb: vec4<f32>, turb: bool) -> FNb {
     return FNb(uwb, right, tb);
 }
 
+// b's own divisions, done once by the lane that loaded b (FNb in common/forces_pair.wgsl)
+fn candidate_terms(rb: ptr<function, vec4<f32>>, nb: ptr<function, FNb>) {
+    let r = *rb;
+    if ((WITH_DENSITY && DIFFUSION != 0u) || CLOSURE >= 3u) {
+        (*nb).uwb.w = r.z / r.x;
+    }
+    (*rb).y = r.y / (r.x * r.x);
+    if (two_sided_of(r.w)) {
+        let s = (*nb).right;
+        (*nb).right.x = s.x / (s.y * s.y);
+    }
+}
+
 fn cast_nb(nb: FNb, j: u32) -> FNb {
     switch j {
         case 0u: { return FNb(subgroupBroadcast(nb.uwb, 0u), subgroupBroadcast(nb.right, 0u), subgroupBroadcast(nb.tb, 0u)); }
@@ -118,6 +131,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                     pb = pv[b];
                     rb = rpm[b];
                     nb = nb_of(b, rb, o.turb);
+                    candidate_terms(&rb, &nb);
                 }
                 take(o, on, base, lo, hi, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
                        subgroupBroadcast(rb, 0u), cast_nb(nb, 0u), &acc);

@@ -11,7 +11,10 @@ struct DrOwn {
 }
 
 // the pair (a, b); acc = (velocity term, diffusion term). b's rpm and hydrostatic density are
-// arguments when `loaded`, else the pair loads them where it needs them, as the one-lane loop does
+// arguments when `loaded`, else the pair loads them where it needs them, as the one-lane loop does.
+// A loaded rpm carries m_b / rho_b in .y (p_b, which the pair does not read), computed once by
+// the lane that loaded b (density_rate_subgroup) instead of by every lane of the batch: the same
+// division, so the same bits
 fn dr_pair(o: DrOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, rhb_in: f32, loaded: bool,
            acc: ptr<function, vec2<f32>>) {
     if (b == o.a) {
@@ -40,6 +43,10 @@ fn dr_pair(o: DrOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, rhb_in: f32, load
             }
             drab -= o.rha - rhb;
         }
-        (*acc).y += rb4.z / rb4.x * drab * fab;
+        var mrb = rb4.y;
+        if (!loaded) {
+            mrb = rb4.z / rb4.x;
+        }
+        (*acc).y += mrb * drab * fab;
     }
 }

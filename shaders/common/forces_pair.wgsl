@@ -61,7 +61,10 @@ struct FAcc {
 
 // b's data that the pair may read beyond pv: rpm[b] (an argument of its own), uw[b], uw[n + b]
 // (the right side of a two-sided wall) and nu_k[b]; with `loaded` false the pair loads them
-// itself where it needs them, as the one-lane loop does
+// itself where it needs them, as the one-lane loop does. What is b's alone comes loaded with
+// the divisions done (forces_subgroup, candidate_terms): rpm.y holds p_b / rho_b^2, right.x the
+// right side's p / rho^2, and uwb.w m_b / rho_b; the lane that loaded b divides once for the
+// batch instead of every lane for itself, with the same operands, so the same bits
 struct FNb {
     uwb: vec4<f32>,
     right: vec4<f32>,
@@ -125,10 +128,18 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
                 }
                 drab -= o.uwa.z - rhb;
             }
-            (*acc).dsum += rb4.z / rb4.x * drab * fab;
+            var mrb = nb.uwb.w;
+            if (!loaded) {
+                mrb = rb4.z / rb4.x;
+            }
+            (*acc).dsum += mrb * drab * fab;
         }
     }
-    var pb = rb4.y;
+    // p_b / rho_b^2 (FNb: loaded with the division done)
+    var pq = rb4.y;
+    if (!loaded) {
+        pq = rb4.y / (rb4.x * rb4.x);
+    }
     var rb = rb4.x;
     // u_w of a fluid particle is its velocity (wall_extrapolation): load uw only for walls
     var ub = pb4.zw;
@@ -152,19 +163,25 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
         var r = nb.right;
         if (!loaded) {
             r = uw[prm.n_particles + b];
+            pq = r.x / (r.y * r.y);
+        } else {
+            pq = r.x;
         }
-        pb = r.x;
         rb = r.y;
         ub = r.zw;
     }
-    let pt = rb4.z * (o.pra + pb / (rb * rb));
+    let pt = rb4.z * (o.pra + pq);
     let vis = rb4.z * (o.mua + rb * prm.nu0) / (ra * rb) * fab;
     let ux = o.uwa.x - ub.x;
     let uy = o.uwa.y - ub.y;
     let wall_pair = o.law && kind_of(rb4.w) == WALL;
     if (wall_pair) {
         (*acc).wl += vec2<f32>(vis * ux, vis * uy);
-        (*acc).n -= rb4.z / rb4.x * vec2<f32>(gx, gy);
+        var mrb = nb.uwb.w;
+        if (!loaded) {
+            mrb = rb4.z / rb4.x;
+        }
+        (*acc).n -= mrb * vec2<f32>(gx, gy);
         if (r2 < (*acc).r2min) {
             (*acc).r2min = r2;
             (*acc).wall_u = pb4.zw;
