@@ -19,7 +19,8 @@ struct ReduceParams {
 
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(1) var<storage, read_write> st: State;
-@group(0) @binding(14) var<storage, read> partial: array<vec4<f32>>;
+// the partials of the forces pass, after the n particles' entries (common/dt_partial.wgsl)
+@group(0) @binding(7) var<storage, read> ad: array<vec4<f32>>;
 @group(0) @binding(18) var<uniform> rp: ReduceParams;
 @group(0) @binding(22) var<uniform> cp: ClosureP;
 
@@ -30,16 +31,17 @@ var<workgroup> ba: array<f32, 64>;
 var<workgroup> bn: array<f32, 64>;
 
 // 64 lanes: a CPU adapter runs a workgroup as batches of 8 lanes and switches through all of
-// them at every barrier (as bin_scan_local and dt_reduce)
+// them at every barrier (as bin_scan_local)
 @compute @workgroup_size(64)
 fn main(@builtin(local_invocation_index) lid: u32) {
     var u2 = 0.0;
     var a2 = 0.0;
     var nt = 0.0;
     for (var i = lid; i < rp.n_partial; i = i + 64u) {
-        u2 = max(u2, partial[i].x);
-        a2 = max(a2, partial[i].y);
-        nt = max(nt, partial[i].z);
+        let m = ad[prm.n_particles + i];
+        u2 = max(u2, m.x);
+        a2 = max(a2, m.y);
+        nt = max(nt, m.z);
     }
     bu[lid] = u2;
     ba[lid] = a2;

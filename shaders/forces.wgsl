@@ -9,11 +9,14 @@
 // d rho/dt in ad.z, term for term as density_rate does; with WITH_TURB_DIFFUSION
 // ("*_diffusion", k-models, once per step) the diffusion of k and eps in prod.yz.
 // The loop body is common/forces_pair.wgsl, shared with forces_subgroup.wgsl.
-// Twin: src/cpu/forces.rs (its `Also` for the variants; density_rate.rs for the continuity terms)
+// Each workgroup also writes the first stage of the time-step reduction (common/dt_partial.wgsl).
+// Twin: src/cpu/forces.rs (its `Also` for the variants; density_rate.rs for the continuity terms;
+// dt_reduce.rs dt_reduce for the partials)
 #include "common/params.wgsl"
 #include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
 #include "common/closure.wgsl"
+#include "common/dt_partial.wgsl"
 #include "common/forces_pair.wgsl"
 
 @group(0) @binding(0) var<uniform> prm_u: Params;
@@ -44,13 +47,18 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     prm = prm_u;
     cp = cp_u;
     let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
-    if (a >= prm.n_particles) {
-        return;
+    if (a < prm.n_particles) {
+        dt_partial_add(forces_particle(a));
     }
+    dt_partial_write(wg, nwg, lid);
+}
+
+// particle a's forces; returns its terms of the time step
+fn forces_particle(a: u32) -> vec3<f32> {
     let ra4 = rpm[a];
     if (kind_of(ra4.w) != FLUID) {
         forces_not_fluid(a);
-        return;
+        return vec3<f32>(0.0);
     }
     let o = forces_own(a, ra4);
     var acc = forces_acc();
@@ -69,5 +77,5 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             }
         }
     }
-    forces_finish(o, acc);
+    return forces_finish(o, acc);
 }

@@ -6,12 +6,14 @@
 // run. Where the lanes span two rows of cells, a periodic seam, or a subgroup is not 8 wide, each
 // lane loops over its own runs. The loop body is common/forces_pair.wgsl, as in forces.wgsl,
 // and so are the overrides and their pipelines (suffix _subgroup). Needs the SUBGROUP feature.
-// Twin: src/cpu/forces.rs forces_subgroup (= forces)
+// The partials of the time step as forces.wgsl writes them. Twin: src/cpu/forces.rs
+// forces_subgroup (= forces), and dt_reduce.rs dt_reduce for the partials
 #include "common/params.wgsl"
 #include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
 #include "common/subgroup_batch.wgsl"
 #include "common/closure.wgsl"
+#include "common/dt_partial.wgsl"
 #include "common/forces_pair.wgsl"
 
 @group(0) @binding(0) var<uniform> prm_u: Params;
@@ -161,12 +163,18 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             }
         }
     }
-    if (i >= prm.n_particles) {
-        return;
+    var m = vec3<f32>(0.0);
+    if (i < prm.n_particles) {
+        if (fluid) {
+            m = forces_finish(o, acc);
+        } else {
+            forces_not_fluid(a);
+        }
     }
-    if (!fluid) {
-        forces_not_fluid(a);
-        return;
+    // the subgroup's maxima, then the workgroup's (common/dt_partial.wgsl)
+    m = vec3<f32>(subgroupMax(m.x), subgroupMax(m.y), subgroupMax(m.z));
+    if (lane == 0u) {
+        dt_partial_add(m);
     }
-    forces_finish(o, acc);
+    dt_partial_write(wg, nwg, lid);
 }

@@ -217,8 +217,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
                 );
             }
         }
-        // time step with the eddy viscosity
-        g.run_pass("dt_reduce");
+        // time step with the eddy viscosity: the partials of the forces pass just run
         g.run_pass("dt_final");
         let st = g.state();
         let (want, _, _) = cpu::dt_reduce::dt_final(

@@ -233,8 +233,7 @@ fn neighbour_passes(src: &str, seed: u64) {
     );
     assert_eq!(col(&fused, 3, n), col(&ad, 3, n), "forces_density: stress ratio");
 
-    // dt reduction
-    g.run_pass("dt_reduce");
+    // dt reduction: the partials written by the forces pass just run (forces_density)
     g.run_pass("dt_final");
     let st = g.state();
     let (dt, umax, amax) = cpu::dt_reduce::dt_final(
@@ -362,9 +361,14 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     }
     assert_eq!(g.state(), st, "time_advance");
     // dt_final's variants go on to the step's times: dt_final, then time_half or time_advance
+    // (the partials of the time step, which the forces pass writes: the CPU's reduction in the
+    // first, zeros in the others)
     g.upload(&ps);
-    g.write_buffer(bind::AD, &ad);
-    g.run_pass("dt_reduce");
+    let mut with_partials: Vec<[f32; 4]> = g.read_buffer(bind::AD);
+    with_partials[n..].fill([0.0; 4]);
+    let m = cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind, &vec![[0.0; 4]; n]);
+    with_partials[n] = [m[0], m[1], m[2], 0.0];
+    g.write_buffer(bind::AD, &with_partials);
     let dt0 = st.dt;
     for pass in ["dt_final_half", "dt_final_advance", "dt_final_advance", "dt_final_half"] {
         g.write_state(&st);

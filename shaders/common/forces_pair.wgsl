@@ -2,7 +2,7 @@
 // forces_subgroup.wgsl (neighbour loads shared by a subgroup): what particle a brings
 // (forces_own), one pair (forces_pair), and what follows the loop (forces_finish). See
 // forces.wgsl for the terms. Needs the bindings of forces.wgsl, its overrides WITH_DENSITY and
-// WITH_TURB_DIFFUSION, params.wgsl, kernel.wgsl and closure.wgsl.
+// WITH_TURB_DIFFUSION, params.wgsl, kernel.wgsl, closure.wgsl and dt_partial.wgsl.
 //
 // With WITH_TURB_DIFFUSION (the step's first evaluation, k-models) the loop also gives what k
 // and eps need from the neighbours: their diffusion; the wall function of first-layer
@@ -235,8 +235,9 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
     }
 }
 
-// after the loop: the wall law, the turbulent force and its ratio, the outputs of particle a
-fn forces_finish(o: FOwn, acc_in: FAcc) {
+// after the loop: the wall law, the turbulent force and its ratio, the outputs of particle a;
+// returns its terms of the time step (common/dt_partial.wgsl)
+fn forces_finish(o: FOwn, acc_in: FAcc) -> vec3<f32> {
     var acc = acc_in;
     let a = o.a;
     var ax = acc.a.x;
@@ -306,6 +307,12 @@ fn forces_finish(o: FOwn, acc_in: FAcc) {
     } else {
         ad[a] = vec4<f32>(ax, ay, ad[a].z, ratio);
     }
+    // laminar: no eddy viscosity
+    var nu = 0.0;
+    if (o.turb) {
+        nu = abs(o.ta.x) + abs(o.ta.y);
+    }
+    return dt_terms(o.pa.zw, vec2<f32>(ax, ay), nu);
 }
 
 // a particle that is not fluid: zero outputs

@@ -27,6 +27,8 @@ pub mod bind {
     /// density; at [n + a] the right side (p, rho, u_w, v_w) of a two-sided wall particle a
     pub const UW: u32 = 5;
     /// (ax, ay, drho/dt, 0)
+    /// (a_x, a_y, d rho/dt, stress ratio) per particle, then the partials of the time step, one
+    /// per workgroup of the forces pass
     pub const AD: u32 = 7;
     /// state n of the predictor: (u, v, rho, 0)
     pub const SN: u32 = 8;
@@ -36,7 +38,6 @@ pub mod bind {
     pub const START: u32 = 11;
     pub const CURSOR: u32 = 12;
     pub const SORTED: u32 = 13;
-    pub const PARTIAL: u32 = 14;
     pub const SCAN_DATA: u32 = 15;
     pub const SCAN_SUMS: u32 = 16;
     pub const SCAN_PARAMS: u32 = 17;
@@ -62,8 +63,6 @@ const WG: u32 = 128;
 /// Particles per invocation of the simple per-particle passes (= PER_INVOCATION of
 /// shaders/common/params.wgsl, which says why).
 pub const PER_INVOCATION: u32 = 4;
-const REDUCE_WG: u32 = 64;
-const REDUCE_PER_LANE: u32 = 64;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -93,6 +92,24 @@ enum Size {
     Simple,
     Groups(u32),
     One,
+}
+
+/// The workgroups (x, y) of a dispatch of `size` over n particles: a second dimension past the
+/// adapter's limit per dimension.
+fn groups_for(size: Size, n: usize, limits: &wgpu::Limits) -> (u32, u32) {
+    let g = match size {
+        Size::Particles => (n as u32).div_ceil(WG),
+        Size::Simple => (n as u32).div_ceil(WG * PER_INVOCATION),
+        Size::Groups(g) => g,
+        Size::One => 1,
+    }
+    .max(1);
+    let max = limits.max_compute_workgroups_per_dimension.min(65535);
+    if g <= max {
+        (g, 1)
+    } else {
+        (max, g.div_ceil(max))
+    }
 }
 
 /// Timestamp profiler of one step (adapters with timestamp queries inside passes).
@@ -134,7 +151,6 @@ pub struct GpuSolver {
     /// bin_reorder once per field, and the copies of its scratch back: (pass, scratch
     /// binding, byte offset there, field binding)
     reorder_passes: Vec<(Pass, u32, u64, u32)>,
-    n_partial: u32,
     /// Host copy of what does not change on the GPU: masses are read back, bodies and initial
     /// positions kept here.
     template: Particles,
@@ -240,10 +256,16 @@ impl GpuSolver {
         }
         buffers.insert(bind::MOTIONS, storage(dev, "motions", bytemuck::cast_slice(&mot), 0));
         let v4 = 16 * n as u64;
+        // the forces pass writes one partial of the time step per workgroup after the n
+        // particles' ad (shaders/common/dt_partial.wgsl); dt_final reduces them
+        let n_partial = {
+            let (x, y) = groups_for(Size::Particles, n, &ctx.limits);
+            x * y
+        };
+        buffers.insert(bind::AD, storage(dev, "ad", &[], v4 + 16 * n_partial as u64));
         for (b, label) in [
             (bind::PV, "pv"),
             (bind::RPM, "rpm"),
-            (bind::AD, "ad"),
             (bind::SN, "sn"),
             (bind::P0, "p0"),
             (bind::GRAD, "grad"),
@@ -260,10 +282,6 @@ impl GpuSolver {
         buffers.insert(bind::SORTED, storage(dev, "sorted", &[], 4 * n as u64));
         buffers.insert(bind::START, storage(dev, "start", &[], 4 * (ncell as u64 + 1)));
         buffers.insert(bind::CURSOR, storage(dev, "cursor", &[], 4 * (ncell as u64 + 1)));
-        // each invocation of dt_reduce takes about REDUCE_PER_LANE particles (grid-stride): few
-        // workgroups, so few barrier rounds on a CPU adapter; at most 256 partials for dt_final
-        let n_partial = (n as u32).div_ceil(REDUCE_WG * REDUCE_PER_LANE).clamp(1, 256);
-        buffers.insert(bind::PARTIAL, storage(dev, "partial", &[], 16 * n_partial as u64));
         buffers.insert(
             bind::REDUCE_PARAMS,
             uniform("reduce params", bytemuck::bytes_of(&Count4 { n: n_partial, _p: [0; 3] })),
@@ -348,7 +366,6 @@ impl GpuSolver {
             passes: HashMap::new(),
             scan_passes: vec![],
             reorder_passes: vec![],
-            n_partial,
             template: ps.clone(),
             staging: [HashMap::new(), HashMap::new()],
             next_set: 0,
@@ -382,7 +399,7 @@ impl GpuSolver {
     }
 
     fn build_passes(&mut self) {
-        let sizes: [(&'static str, Size); 30] = [
+        let sizes: [(&'static str, Size); 29] = [
             ("periodic_wrap", Size::Simple),
             ("gate_motion", Size::Simple),
             ("bin_count", Size::Simple),
@@ -395,7 +412,6 @@ impl GpuSolver {
             ("forces_density", Size::Particles),
             ("forces_diffusion", Size::Particles),
             ("forces_density_diffusion", Size::Particles),
-            ("dt_reduce", Size::Groups(self.n_partial)),
             ("dt_final", Size::One),
             ("dt_final_advance", Size::One),
             ("dt_final_half", Size::One),
@@ -508,19 +524,7 @@ impl GpuSolver {
     }
 
     fn groups(&self, size: Size) -> (u32, u32) {
-        let g = match size {
-            Size::Particles => (self.n as u32).div_ceil(WG),
-            Size::Simple => (self.n as u32).div_ceil(WG * PER_INVOCATION),
-            Size::Groups(g) => g,
-            Size::One => 1,
-        }
-        .max(1);
-        let max = self.ctx.limits.max_compute_workgroups_per_dimension.min(65535);
-        if g <= max {
-            (g, 1)
-        } else {
-            (max, g.div_ceil(max))
-        }
+        groups_for(size, self.n, &self.ctx.limits)
     }
 
     fn dispatch(&self, cp: &mut wgpu::ComputePass, p: &Pass) {
@@ -697,7 +701,7 @@ impl GpuSolver {
         let update: &[&str] = if self.cp.kind.has_k() { &["turbulence_update"] } else { &[] };
         match self.integrator {
             Integrator::SymplecticEuler => {
-                self.dispatch_names(enc, &[self.forces_pipeline(false, true), "dt_reduce", "dt_final_advance"]);
+                self.dispatch_names(enc, &[self.forces_pipeline(false, true), "dt_final_advance"]);
                 self.dispatch_names(enc, update);
                 self.dispatch_names(
                     enc,
@@ -710,7 +714,7 @@ impl GpuSolver {
             }
             Integrator::Symplectic => {
                 // the eddy viscosity of the step's start serves both evaluations
-                self.dispatch_names(enc, &[self.forces_pipeline(true, true), "dt_reduce", "dt_final_half"]);
+                self.dispatch_names(enc, &[self.forces_pipeline(true, true), "dt_final_half"]);
                 self.dispatch_names(enc, update);
                 self.dispatch_names(enc, &["integrate_predictor"]);
                 self.encode_prepare(enc, false);

@@ -170,24 +170,37 @@ motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5], acceleration_m_s2 = [0.0, 2
 "#;
 
 /// Runs the forces pipeline `pipeline`; on a CPU adapter with subgroups (where the solver uses
-/// them) first checks that its `_subgroup` form gives the same ad and prod from the same
-/// inputs, bit for bit (the same sums in the same order). Leaves the plain pipeline's results.
+/// them) first checks that its `_subgroup` form gives the same ad (with the partials of the time
+/// step that follow the particles' entries) and prod from the same inputs, bit for bit (the same
+/// sums in the same order). Leaves the plain pipeline's results.
 #[allow(dead_code)]
 pub fn run_forces_checking_subgroup_form(g: &mut remous::gpu::solver::GpuSolver, pipeline: &str) {
     use remous::gpu::solver::bind;
     let bits = |v: Vec<[f32; 4]>| v.iter().flat_map(|x| x.map(f32::to_bits)).collect::<Vec<u32>>();
     let shared = g.ctx.shared_neighbour_loads();
-    let (ad0, prod0): (Vec<[f32; 4]>, Vec<[f32; 4]>) = (g.read_buffer(bind::AD), g.read_buffer(bind::PROD));
+    let (mut ad0, prod0): (Vec<[f32; 4]>, Vec<[f32; 4]>) = (g.read_buffer(bind::AD), g.read_buffer(bind::PROD));
+    // NaN partials, so that one not written shows
+    let n = g.n;
+    ad0[n..].fill([f32::NAN; 4]);
     let sub = shared.then(|| {
+        g.write_buffer(bind::AD, &ad0);
         g.run_pass(&format!("{pipeline}_subgroup"));
         let r = (bits(g.read_buffer(bind::AD)), bits(g.read_buffer(bind::PROD)));
-        g.write_buffer(bind::AD, &ad0);
         g.write_buffer(bind::PROD, &prod0);
         r
     });
+    g.write_buffer(bind::AD, &ad0);
     g.run_pass(pipeline);
     if let Some((ad, prod)) = sub {
-        assert!(ad == bits(g.read_buffer(bind::AD)), "{pipeline}_subgroup: ad differs from {pipeline}'s");
+        let plain = bits(g.read_buffer(bind::AD));
+        assert!(ad[..4 * n] == plain[..4 * n], "{pipeline}_subgroup: ad differs from {pipeline}'s");
+        assert!(
+            ad[4 * n..] == plain[4 * n..],
+            "{pipeline}_subgroup: the partials of the time step differ from {pipeline}'s"
+        );
         assert!(prod == bits(g.read_buffer(bind::PROD)), "{pipeline}_subgroup: prod differs from {pipeline}'s");
     }
+    let written: Vec<[f32; 4]> = g.read_buffer(bind::AD);
+    assert!(written.len() > n, "no partials after the particles' ad");
+    assert!(written[n..].iter().all(|p| p.iter().all(|x| x.is_finite())), "{pipeline}: a partial not written");
 }
