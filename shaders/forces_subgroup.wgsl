@@ -1,9 +1,9 @@
 // forces for CPU adapters (lavapipe): the same sums in the same order, with the neighbour
 // loads shared by a subgroup, as density_rate_subgroup does it. The 8 lanes of a SIMD batch,
-// taking particles of one row of cells, walk the union of their runs of the cell list in
-// batches of 8: lane j loads candidate base + j (pv, rpm, uw, the right side uw[n + b], and with
-// a closure nu_k), and every lane takes the 8 by subgroupBroadcast, keeping those of its own
-// run. Where the lanes span two rows of cells, a periodic seam, or a subgroup is not 8 wide, each
+// taking particles of one row of cells, walk the unions of their runs of the cell list, row
+// after row, in batches of 8 that may straddle two rows: lane j loads the walk's next candidate
+// but j (pv, rpm, uw, the right side uw[n + b], and with a closure nu_k), and every lane takes
+// the 8 by subgroupBroadcast, keeping those whose cell column is in its reach. Where the lanes span two rows of cells, a periodic seam, or a subgroup is not 8 wide, each
 // lane loops over its own runs. The loop body is common/forces_pair.wgsl, as in forces.wgsl,
 // and so are the overrides and their pipelines (suffix _subgroup). Needs the SUBGROUP feature.
 // The partials of the time step as forces.wgsl writes them. Twin: src/cpu/forces.rs
@@ -37,14 +37,6 @@ override WITH_DENSITY: bool = false;
 // D_eps likewise with sigma_eps, over fluid and wall neighbours (a wall's own rho)
 override WITH_TURB_DIFFUSION: bool = false;
 @group(0) @binding(21) var<storage, read_write> prod: array<vec4<f32>>;
-
-// candidate j of a batch, from the lane that loaded it; kept when k is in the lane's run
-fn take(o: FOwn, on: bool, k: u32, lo: u32, hi: u32, b: u32, pb: vec4<f32>, rb: vec4<f32>, nb: FNb,
-          acc: ptr<function, FAcc>) {
-    if (on && k >= lo && k < hi) {
-        forces_pair(o, b, pb, rb, nb, true, acc);
-    }
-}
 
 // b's data beyond pv and rpm, loaded only where forces_pair reads it: uw[b] for a wall (its
 // velocity) or, with the continuity equation and Fourtakas diffusion, for every candidate (its
@@ -92,6 +84,36 @@ fn cast_nb(nb: FNb, j: u32) -> FNb {
     }
 }
 
+// candidate j of a batch, from the lane that loaded it; kept when its column cb is in the
+// lane's reach [cx0, cx1]
+fn take(o: FOwn, on: bool, cb: i32, cx0: i32, cx1: i32, b: u32, pb: vec4<f32>, rb: vec4<f32>, nb: FNb,
+          acc: ptr<function, FAcc>) {
+    if (on && cb >= cx0 && cb <= cx1) {
+        forces_pair(o, b, pb, rb, nb, true, acc);
+    }
+}
+
+// the 8 candidates of a batch in turn
+fn take_all(o: FOwn, on: bool, cb: i32, cx0: i32, cx1: i32, b: u32, pb: vec4<f32>, rb: vec4<f32>, nb: FNb,
+            acc: ptr<function, FAcc>) {
+    take(o, on, subgroupBroadcast(cb, 0u), cx0, cx1, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
+           subgroupBroadcast(rb, 0u), cast_nb(nb, 0u), acc);
+    take(o, on, subgroupBroadcast(cb, 1u), cx0, cx1, subgroupBroadcast(b, 1u), subgroupBroadcast(pb, 1u),
+           subgroupBroadcast(rb, 1u), cast_nb(nb, 1u), acc);
+    take(o, on, subgroupBroadcast(cb, 2u), cx0, cx1, subgroupBroadcast(b, 2u), subgroupBroadcast(pb, 2u),
+           subgroupBroadcast(rb, 2u), cast_nb(nb, 2u), acc);
+    take(o, on, subgroupBroadcast(cb, 3u), cx0, cx1, subgroupBroadcast(b, 3u), subgroupBroadcast(pb, 3u),
+           subgroupBroadcast(rb, 3u), cast_nb(nb, 3u), acc);
+    take(o, on, subgroupBroadcast(cb, 4u), cx0, cx1, subgroupBroadcast(b, 4u), subgroupBroadcast(pb, 4u),
+           subgroupBroadcast(rb, 4u), cast_nb(nb, 4u), acc);
+    take(o, on, subgroupBroadcast(cb, 5u), cx0, cx1, subgroupBroadcast(b, 5u), subgroupBroadcast(pb, 5u),
+           subgroupBroadcast(rb, 5u), cast_nb(nb, 5u), acc);
+    take(o, on, subgroupBroadcast(cb, 6u), cx0, cx1, subgroupBroadcast(b, 6u), subgroupBroadcast(pb, 6u),
+           subgroupBroadcast(rb, 6u), cast_nb(nb, 6u), acc);
+    take(o, on, subgroupBroadcast(cb, 7u), cx0, cx1, subgroupBroadcast(b, 7u), subgroupBroadcast(pb, 7u),
+           subgroupBroadcast(rb, 7u), cast_nb(nb, 7u), acc);
+}
+
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(subgroup_id) sg_index: u32, @builtin(subgroup_size) sgs: u32,
@@ -114,43 +136,39 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     let cxy = cell_xy(prm, c);
     let batched = batch_together(on, cxy, sgs);
+    let cx0 = cxy.x - i32(prm.reach);
+    let cx1 = cxy.x + i32(prm.reach);
+    // the batch being filled: lanes below `held` hold a candidate (uniform over the subgroup)
+    var held = 0u;
+    var b = 0u;
+    var pb = vec4<f32>(0.0);
+    var rb = vec4<f32>(0.0);
+    var nb = FNb(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+    var cb = BATCH_NO_COLUMN;
     for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
         let runs = row_runs(prm, cxy, oy);
         if (batched) {
-            let lo = start[runs[0].x];
-            let hi = start[runs[0].y];
-            let u = batch_union(on, lo, hi);
-            let kmin = u.x;
+            let u = batch_union(on, start[runs[0].x], start[runs[0].y]);
+            var k = u.x;
             let kmax = u.y;
-            for (var base = kmin; base < kmax; base = base + 8u) {
-                // a lane past the union's end loads nothing: its candidate is in no lane's run
-                var b = 0u;
-                var pb = vec4<f32>(0.0);
-                var rb = vec4<f32>(0.0);
-                var nb = FNb(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
-                if (base + lane < kmax) {
-                    b = sorted[base + lane];
+            while (k < kmax) {
+                // lanes from `held` on load the row's next candidates
+                if (lane >= held && k + (lane - held) < kmax) {
+                    b = sorted[k + (lane - held)];
                     pb = pv[b];
                     rb = rpm[b];
                     nb = nb_of(b, rb, o.turb);
                     candidate_terms(&rb, &nb);
+                    cb = batch_column(pb.xy);
                 }
-                take(o, on, base, lo, hi, subgroupBroadcast(b, 0u), subgroupBroadcast(pb, 0u),
-                       subgroupBroadcast(rb, 0u), cast_nb(nb, 0u), &acc);
-                take(o, on, base + 1u, lo, hi, subgroupBroadcast(b, 1u), subgroupBroadcast(pb, 1u),
-                       subgroupBroadcast(rb, 1u), cast_nb(nb, 1u), &acc);
-                take(o, on, base + 2u, lo, hi, subgroupBroadcast(b, 2u), subgroupBroadcast(pb, 2u),
-                       subgroupBroadcast(rb, 2u), cast_nb(nb, 2u), &acc);
-                take(o, on, base + 3u, lo, hi, subgroupBroadcast(b, 3u), subgroupBroadcast(pb, 3u),
-                       subgroupBroadcast(rb, 3u), cast_nb(nb, 3u), &acc);
-                take(o, on, base + 4u, lo, hi, subgroupBroadcast(b, 4u), subgroupBroadcast(pb, 4u),
-                       subgroupBroadcast(rb, 4u), cast_nb(nb, 4u), &acc);
-                take(o, on, base + 5u, lo, hi, subgroupBroadcast(b, 5u), subgroupBroadcast(pb, 5u),
-                       subgroupBroadcast(rb, 5u), cast_nb(nb, 5u), &acc);
-                take(o, on, base + 6u, lo, hi, subgroupBroadcast(b, 6u), subgroupBroadcast(pb, 6u),
-                       subgroupBroadcast(rb, 6u), cast_nb(nb, 6u), &acc);
-                take(o, on, base + 7u, lo, hi, subgroupBroadcast(b, 7u), subgroupBroadcast(pb, 7u),
-                       subgroupBroadcast(rb, 7u), cast_nb(nb, 7u), &acc);
+                let got = min(8u - held, kmax - k);
+                held = held + got;
+                k = k + got;
+                if (held == 8u) {
+                    take_all(o, on, cb, cx0, cx1, b, pb, rb, nb, &acc);
+                    held = 0u;
+                    cb = BATCH_NO_COLUMN;
+                }
             }
         } else if (on) {
             let none = FNb(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
@@ -162,6 +180,9 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
                 }
             }
         }
+    }
+    if (held > 0u) {
+        take_all(o, on, cb, cx0, cx1, b, pb, rb, nb, &acc);
     }
     var m = vec3<f32>(0.0);
     if (i < prm.n_particles) {

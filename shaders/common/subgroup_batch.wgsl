@@ -29,3 +29,19 @@ fn batch_union(on: bool, lo: u32, hi: u32) -> vec2<u32> {
     let kmax = subgroupMax(select(0u, hi, on && hi > lo));
     return vec2<u32>(kmin, kmax);
 }
+
+// The column of a candidate's cell, as cell_of finds it (the candidate is in the cell list, so
+// inside the grid): the lanes of a batch keep a candidate by its column, which holds for every
+// row, so one batch may take candidates of two rows (the streamed walk of the subgroup forms:
+// the rows' unions follow one another, and only the last batch of all is partly filled)
+fn batch_column(p: vec2<f32>) -> i32 {
+    let fx = (p.x - prm.domain_min.x) / prm.cell_size.x;
+    var cx = small_u32(floor(min(fx, 8388607.0)));
+    if (cx == prm.ncell.x && p.x <= prm.domain_max.x) {
+        cx = cx - 1u;
+    }
+    return i32(cx);
+}
+
+// the column of a lane holding no candidate: in no lane's reach
+const BATCH_NO_COLUMN: i32 = -1048576;
