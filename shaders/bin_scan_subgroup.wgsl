@@ -1,12 +1,12 @@
-// The exclusive scan of the cell counts on a CPU adapter with subgroups (lavapipe), second of
-// two passes (after bin_scan_reduce_subgroup): each block of 4096 values sums the totals of the
-// blocks before it, then scans itself in rounds of 8 consecutive values (subgroupInclusiveAdd
-// and a carry), writing start and cursor, the scatter's copy of it. One workgroup of 8
-// invocations, one SIMD batch and so no barrier, per block. Against bin_scan_local +
-// bin_scan_add and the copy to cursor: two dispatches for four, and loads of consecutive values
-// (lavapipe's 64 values per lane of bin_scan_local are gathered one lane at a time).
-// Twin: src/cpu/bin.rs bin_scan_subgroup (= bin_scan). Needs the SUBGROUP feature and subgroups
-// 8 wide.
+// The exclusive scan of the cell counts on a CPU adapter with subgroups (lavapipe), after
+// bin_count, which sums each block's total as it counts (`sums`): each block of 4096 values sums
+// the totals of the blocks before it, then scans itself in rounds of 8 consecutive values
+// (subgroupInclusiveAdd and a carry), writing start and cursor, the scatter's copy of it. One
+// workgroup of 8 invocations, one SIMD batch and so no barrier, per block. Against
+// bin_scan_local + bin_scan_add and the copy to cursor: one dispatch for four, and loads of
+// consecutive values (lavapipe's 64 values per lane of bin_scan_local are gathered one lane at a
+// time). Twin: src/cpu/bin.rs bin_scan_subgroup (= bin_scan). Needs the SUBGROUP feature and
+// subgroups 8 wide.
 #include "common/scan.wgsl"
 
 @group(0) @binding(12) var<storage, read_write> cursor: array<u32>;

@@ -53,17 +53,17 @@ fn scan_of_a_length_that_is_no_multiple_of_a_workgroup() {
     assert_eq!(*start.last().unwrap(), acc);
 }
 
-/// The subgroup form's two passes (lavapipe): block totals, then each block from the totals
-/// before it; equal to the scan by levels, over one block and over several.
+/// The subgroup form's scan (lavapipe): block totals (bin_count's), then each block from the
+/// totals before it; equal to the scan by levels, over one block and over several.
 #[test]
 fn the_subgroup_scan_twins_equal_the_scan_by_levels() {
-    use remous::cpu::bin::{bin_scan_levels, bin_scan_reduce_subgroup, bin_scan_subgroup, SCAN_BLOCK};
+    use remous::cpu::bin::{bin_block_totals, bin_scan_levels, bin_scan_subgroup, SCAN_BLOCK};
     for n in [1, 1000, SCAN_BLOCK, 3 * SCAN_BLOCK + 17] {
         let data: Vec<u32> = (0..n as u32).map(|i| (i * 7919) % 13).collect();
         let mut want = data.clone();
         bin_scan_levels(&mut want);
         let mut sums = vec![0; n.div_ceil(SCAN_BLOCK)];
-        bin_scan_reduce_subgroup(&data, &mut sums);
+        bin_block_totals(&data, &mut sums);
         assert_eq!(sums.iter().sum::<u32>(), data.iter().sum::<u32>());
         let (mut got, mut cursor) = (data.clone(), vec![0; n + 1]);
         bin_scan_subgroup(&mut got, &sums, &mut cursor);

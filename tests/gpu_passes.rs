@@ -90,6 +90,15 @@ fn binning_and_scan_are_exact() {
         assert_eq!(&start[..grid.start.len()], &grid.start[..], "cell starts");
         let binned = *grid.start.last().unwrap() as usize;
         assert_eq!(&sorted[..binned], &grid.sorted[..binned], "sorted indices");
+        if ctx.subgroup_scan() {
+            // bin_count's block totals, which the subgroup scan starts from, against the twin's
+            let counts: Vec<u32> = (0..grid.start.len())
+                .map(|c| if c + 1 < grid.start.len() { grid.start[c + 1] - grid.start[c] } else { 0 })
+                .collect();
+            let mut sums = vec![0; counts.len().div_ceil(remous::cpu::bin::SCAN_BLOCK)];
+            remous::cpu::bin::bin_block_totals(&counts, &mut sums);
+            assert_eq!(&g.scan_sums()[..sums.len()], &sums[..], "block totals of bin_count");
+        }
         // the particles outside the cells follow, in the order of the GPU's atomics
         let mut tail = sorted[binned..ps.len()].to_vec();
         tail.sort_unstable();
@@ -116,17 +125,19 @@ fn binning_and_scan_are_exact() {
         let mut rng = Rng(99);
         let counts: Vec<u32> = (0..n).map(|_| (rng.f() * 20.0) as u32).collect();
         g.write_buffer(bind::START, &counts);
+        // the subgroup scan starts from bin_count's block totals; the plain scan writes its own
+        let mut sums = vec![0; n.div_ceil(remous::cpu::bin::SCAN_BLOCK)];
+        remous::cpu::bin::bin_block_totals(&counts, &mut sums);
+        if ctx.subgroup_scan() {
+            g.write_scan_sums(&sums);
+        }
         g.run_pass("bin_scan");
         let got: Vec<u32> = g.read_buffer(bind::START);
         let mut want = vec![];
         bin_scan(&counts[..n - 1], &mut want);
         assert_eq!(&got[..n - 1], &want[..n - 1], "scan");
         if ctx.subgroup_scan() {
-            // bin_scan_reduce_subgroup's block totals against its twin; bin_scan_subgroup writes
-            // the cursors too (no copy after it)
-            let mut sums = vec![0; n.div_ceil(remous::cpu::bin::SCAN_BLOCK)];
-            remous::cpu::bin::bin_scan_reduce_subgroup(&counts, &mut sums);
-            assert_eq!(&g.scan_sums()[..sums.len()], &sums[..], "block totals of bin_scan_reduce_subgroup");
+            // bin_scan_subgroup writes the cursors too (no copy after it)
             let cursor: Vec<u32> = g.read_buffer(bind::CURSOR);
             assert_eq!(&cursor[..n - 1], &want[..n - 1], "cursors of the subgroup scan");
             subgroup_scans += 1;
@@ -134,7 +145,7 @@ fn binning_and_scan_are_exact() {
         blocks = blocks.max(n.div_ceil(remous::cpu::bin::SCAN_BLOCK));
     }
     assert!(blocks > 1, "no case scanned more than one block");
-    eprintln!("{subgroup_scans} of 3 scans by bin_scan_reduce_subgroup + bin_scan_subgroup");
+    eprintln!("{subgroup_scans} of 3 scans by bin_scan_subgroup");
 }
 
 /// Contexts cannot be cloned; every solver opens its own.

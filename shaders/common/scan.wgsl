@@ -1,5 +1,5 @@
-// Shared by the scan passes (bin_scan_local, bin_scan_add, bin_scan_reduce_subgroup,
-// bin_scan_subgroup): the level's length and the block each workgroup takes.
+// Shared by the scan passes (bin_scan_local, bin_scan_add, bin_scan_subgroup) and bin_count
+// (which adds up the block totals of bin_scan_subgroup): the level's length and the block each workgroup takes.
 struct ScanParams {
     n: u32,
     _p0: u32,

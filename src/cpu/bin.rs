@@ -1,5 +1,5 @@
-//! Twin of shaders/bin_count.wgsl, bin_scan_local.wgsl + bin_scan_add.wgsl (or, on lavapipe,
-//! bin_scan_reduce_subgroup.wgsl + bin_scan_subgroup.wgsl), bin_scatter.wgsl,
+//! Twin of shaders/bin_count.wgsl (bin_count and its block totals, bin_block_totals),
+//! bin_scan_local.wgsl + bin_scan_add.wgsl (or, on lavapipe, bin_scan_subgroup.wgsl), bin_scatter.wgsl,
 //! bin_sort_cells.wgsl and bin_reorder.wgsl: the counting sort by cell, and the reorder of the
 //! particle arrays into cell order.
 
@@ -73,15 +73,16 @@ pub fn bin_scan_levels(data: &mut [u32]) {
     }
 }
 
-/// bin_scan_reduce_subgroup: the total of each block of SCAN_BLOCK values.
-pub fn bin_scan_reduce_subgroup(data: &[u32], sums: &mut [u32]) {
+/// The block totals that bin_count sums as it counts (into the scan's first level, for
+/// bin_scan_subgroup): the total of each block of SCAN_BLOCK values.
+pub fn bin_block_totals(data: &[u32], sums: &mut [u32]) {
     for (b, chunk) in data.chunks(SCAN_BLOCK).enumerate() {
         sums[b] = chunk.iter().sum();
     }
 }
 
 /// bin_scan_subgroup: the exclusive scan in place, each block starting from the totals of the
-/// blocks before it (`sums`, from bin_scan_reduce_subgroup); the scan is also `cursor`.
+/// blocks before it (`sums`, from bin_count: bin_block_totals); the scan is also `cursor`.
 pub fn bin_scan_subgroup(data: &mut [u32], sums: &[u32], cursor: &mut [u32]) {
     for (b, chunk) in data.chunks_mut(SCAN_BLOCK).enumerate() {
         let mut acc: u32 = sums[..b].iter().sum();

@@ -168,7 +168,7 @@ impl GpuContext {
         self.subgroups && std::env::var_os("REMOUS_NO_SUBGROUP_IDS").is_none()
     }
 
-    /// Whether the scan of the cell counts takes bin_scan_reduce_subgroup + bin_scan_subgroup
+    /// Whether the scan of the cell counts takes bin_scan_subgroup after bin_count's block totals
     /// (workgroups of one 8-lane subgroup, loads of consecutive values): where the shared
     /// neighbour loads serve and subgroups are exactly 8 wide (lavapipe on AVX2). Elsewhere
     /// bin_scan_local + bin_scan_add and a copy to the cursors.

@@ -8,7 +8,6 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("bin_count", include_str!("../../shaders/bin_count.wgsl")),
     ("bin_scan_local", include_str!("../../shaders/bin_scan_local.wgsl")),
     ("bin_scan_add", include_str!("../../shaders/bin_scan_add.wgsl")),
-    ("bin_scan_reduce_subgroup", include_str!("../../shaders/bin_scan_reduce_subgroup.wgsl")),
     ("bin_scan_subgroup", include_str!("../../shaders/bin_scan_subgroup.wgsl")),
     ("bin_scatter", include_str!("../../shaders/bin_scatter.wgsl")),
     ("bin_sort_cells", include_str!("../../shaders/bin_sort_cells.wgsl")),
@@ -38,13 +37,8 @@ pub const SHADERS: &[(&str, &str)] = &[
 
 /// Shaders that use subgroup operations: built only on adapters with the SUBGROUP feature,
 /// where they replace the pass of the same name without the suffix.
-pub const SUBGROUP_SHADERS: &[&str] = &[
-    "density_rate_subgroup",
-    "velocity_gradient_subgroup",
-    "forces_subgroup",
-    "bin_scan_reduce_subgroup",
-    "bin_scan_subgroup",
-];
+pub const SUBGROUP_SHADERS: &[&str] =
+    &["density_rate_subgroup", "velocity_gradient_subgroup", "forces_subgroup", "bin_scan_subgroup"];
 
 /// A pipeline made from a shader of SHADERS with pipeline-overridable constants set:
 /// (pipeline name, shader name, constants).

@@ -439,26 +439,22 @@ impl GpuSolver {
         let subgroup_passes =
             subgroup_passes.map(|s| (s, Size::Particles)).filter(|_| self.ctx.shared_neighbour_loads());
         for (name, size) in sizes.into_iter().chain(subgroup_passes) {
-            let bg = self.bind_group(name, &[]);
+            // bin_count (and its bin_cells) sums the block totals into the scan's first level
+            let bg = self.bind_group(name, &[(bind::SCAN_SUMS, &self.scan_levels[0].1)]);
             let p = Pass { name, pipeline: self.pipeline_index(name), bind_group: bg, size };
             self.passes.insert(name.to_string(), p);
         }
-        // scan: on lavapipe the two subgroup passes over level 0 (writing the cursors too);
+        // scan: on lavapipe the subgroup pass over level 0, from bin_count's block totals (writing
+        // the cursors too);
         // elsewhere local passes up the levels, add passes back down
         let mut scan = vec![];
         if self.ctx.subgroup_scan() {
             let l = &self.scan_levels[0];
             let groups = l.3.div_ceil(SCAN_BLOCK as u32);
-            for name in ["bin_scan_reduce_subgroup", "bin_scan_subgroup"] {
-                let bg = self
-                    .bind_group(name, &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)]);
-                scan.push(Pass {
-                    name,
-                    pipeline: self.pipeline_index(name),
-                    bind_group: bg,
-                    size: Size::Groups(groups),
-                });
-            }
+            let name = "bin_scan_subgroup";
+            let bg =
+                self.bind_group(name, &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)]);
+            scan.push(Pass { name, pipeline: self.pipeline_index(name), bind_group: bg, size: Size::Groups(groups) });
         } else {
             for l in &self.scan_levels {
                 let bg = self.bind_group(
@@ -596,6 +592,10 @@ impl GpuSolver {
     /// Binning: clear, count, scan, copy to the cursors, scatter, sort inside cells.
     fn encode_bin(&self, enc: &mut wgpu::CommandEncoder) {
         enc.clear_buffer(&self.buffers[&bind::START], 0, None);
+        // bin_count's block totals, for bin_scan_subgroup (bin_scan_local writes them itself)
+        if self.ctx.subgroup_scan() {
+            enc.clear_buffer(&self.scan_levels[0].1, 0, None);
+        }
         {
             let mut cp =
                 enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("bin"), timestamp_writes: None });
@@ -826,6 +826,12 @@ impl GpuSolver {
     /// The block totals of the scan's first level (for the tests of the scan passes).
     pub fn scan_sums(&self) -> Vec<u32> {
         self.read_raw(&self.scan_levels[0].1)
+    }
+
+    /// Set the scan's first-level block totals (bin_count's output on the subgroup scan), for a
+    /// test of the scan on counts of its own.
+    pub fn write_scan_sums(&mut self, sums: &[u32]) {
+        self.ctx.queue.write_buffer(&self.scan_levels[0].1, 0, bytemuck::cast_slice(sums));
     }
 
     pub fn read_raw<T: Pod>(&self, buf: &wgpu::Buffer) -> Vec<T> {
