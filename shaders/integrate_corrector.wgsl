@@ -33,7 +33,9 @@ fn one_particle(i: u32) {
     pv[i] = vec4<f32>(p.x + 0.5 * dt * u.x, p.y + 0.5 * dt * u.y, u.x, u.y);
     let e = -dt * a.z / r.x;
     let rho = n.z * (2.0 - e) / (2.0 + e);
-    rpm[i] = vec4<f32>(rho, eos(prm, rho), r.z, r.w);
+    // rho and p only (mass and flags stay)
+    rpm[i].x = rho;
+    rpm[i].y = eos(prm, rho);
 }
 
 #include "common/per_particle.wgsl"

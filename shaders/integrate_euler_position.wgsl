@@ -23,9 +23,12 @@ fn one_particle(i: u32) {
     }
     let dt = st.dt;
     let p = pv[i];
-    pv[i] = vec4<f32>(p.x + dt * p.z, p.y + dt * p.w, p.z, p.w);
+    // the components that change only: a CPU adapter stores each component of each lane on its own
+    pv[i].x = p.x + dt * p.z;
+    pv[i].y = p.y + dt * p.w;
     let rho = r.x + dt * ad[i].z;
-    rpm[i] = vec4<f32>(rho, eos(prm, rho), r.z, r.w);
+    rpm[i].x = rho;
+    rpm[i].y = eos(prm, rho);
 }
 
 #include "common/per_particle.wgsl"

@@ -14,9 +14,11 @@ fn one_particle(i: u32) {
         return;
     }
     let dt = st.dt;
-    let p = pv[i];
-    let a = ad[i];
-    pv[i] = vec4<f32>(p.x, p.y, p.z + dt * a.x, p.w + dt * a.y);
+    let u = pv[i].zw;
+    let a = ad[i].xy;
+    // the components that change only: a CPU adapter stores each component of each lane on its own
+    pv[i].z = u.x + dt * a.x;
+    pv[i].w = u.y + dt * a.y;
 }
 
 #include "common/per_particle.wgsl"

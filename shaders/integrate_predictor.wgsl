@@ -28,7 +28,9 @@ fn one_particle(i: u32) {
     sn[i] = vec4<f32>(p.z, p.w, r.x, 0.0);
     pv[i] = vec4<f32>(p.x + h * p.z, p.y + h * p.w, p.z + h * a.x, p.w + h * a.y);
     let rho = r.x + h * a.z;
-    rpm[i] = vec4<f32>(rho, eos(prm, rho), r.z, r.w);
+    // rho and p only (mass and flags stay)
+    rpm[i].x = rho;
+    rpm[i].y = eos(prm, rho);
 }
 
 #include "common/per_particle.wgsl"
