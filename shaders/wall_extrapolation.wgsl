@@ -54,7 +54,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             rh = rho_hydro(prm, pw4.y);
         }
         uw[w] = vec4<f32>(pw4.zw, rh, 0.0);
-        uw[prm.n_particles + w] = vec4<f32>(rw.y, rw.x, pw4.z, pw4.w);
+        // (no right side: the forces read it of two-sided walls only)
         return;
     }
     var acc = vec2<f32>(0.0);

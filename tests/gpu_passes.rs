@@ -185,8 +185,8 @@ fn neighbour_passes(src: &str, seed: u64) {
     for k in 0..4 {
         assert_close(
             &format!("wall right side {k}"),
-            &col(&gwr, k, n),
-            &right.iter().map(|r| r[k]).collect::<Vec<_>>(),
+            &pick(&col(&gwr, k, n)),
+            &pick(&right.iter().map(|r| r[k]).collect::<Vec<_>>()),
             1e-5,
         );
     }

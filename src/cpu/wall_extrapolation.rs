@@ -37,7 +37,8 @@ impl Sums {
 
 /// For every binned wall particle: p, rho and uw (left or only side) and `right` =
 /// (p, rho, uw_x, uw_y) of the right side (a copy of the left for one-sided walls). For fluid
-/// particles uw = u, and `rho_h` their hydrostatic density (fourtakas diffusion; 0 otherwise).
+/// particles uw = u, and `rho_h` their hydrostatic density (fourtakas diffusion; 0 otherwise);
+/// their `right` is left as it is (the forces read the right side of two-sided walls only).
 #[allow(clippy::too_many_arguments)]
 pub fn wall_extrapolation(
     prm: &SimParams,
@@ -97,7 +98,6 @@ pub fn wall_extrapolation(
             None => {
                 uw[i] = vel[i];
                 rho_h[i] = if prm.diffusion == 2 { prm.rho_hydro(pos[i][1]) } else { 0.0 };
-                right[i] = [p[i], rho[i], vel[i][0], vel[i][1]];
             }
         }
     }
