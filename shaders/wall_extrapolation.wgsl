@@ -1,6 +1,7 @@
 // Adami et al. (2012) dummy-wall pressure, density and no-slip velocity; a two-sided (gate)
 // particle sums the fluid left (x_f <= x_w) and right (x_f > x_w) of it separately. Fluid
-// particles get u_w = u and, for fourtakas diffusion, their hydrostatic density in uw.z.
+// particles get their hydrostatic density in uw.z (fourtakas diffusion; 0 otherwise); their u_w
+// is their velocity, which the neighbour passes take from pv (the CPU twin copies it into uw).
 // Twin: src/cpu/wall_extrapolation.rs
 #include "common/params.wgsl"
 #include "common/cell_order.wgsl"
@@ -14,7 +15,7 @@ var<private> prm: Params;
 @group(0) @binding(2) var<storage, read> motions: array<Motion>;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
-// uw[a]: (u_w, v_w, rho_h, 0); uw[n + a]: the right side (p, rho, u_w, v_w) of a two-sided wall
+// uw[a]: (u_w, v_w, 0, 0) of a wall, (-, -, rho_h, -) of a fluid particle; uw[n + a]: the right side (p, rho, u_w, v_w) of a two-sided wall
 @group(0) @binding(5) var<storage, read_write> uw: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(13) var<storage, read> sorted: array<u32>;
@@ -48,13 +49,13 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     let rw = rpm[w];
     let pw4 = pv[w];
     if (kind_of(rw.w) != WALL) {
-        // fluid: u_w = u, and the hydrostatic density for fourtakas diffusion, once per particle
+        // fluid: the hydrostatic density for fourtakas diffusion, once per particle (no u_w, see
+        // above, and no right side: the forces read it of two-sided walls only)
         var rh = 0.0;
         if (DIFFUSION == 2u) {
             rh = rho_hydro(prm, pw4.y);
         }
-        uw[w] = vec4<f32>(pw4.zw, rh, 0.0);
-        // (no right side: the forces read it of two-sided walls only)
+        uw[w].z = rh;
         return;
     }
     var acc = vec2<f32>(0.0);

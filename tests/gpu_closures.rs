@@ -74,6 +74,9 @@ fn every_closure_pass_matches_its_cpu_twin() {
         // walls to t, bins, wall extrapolation on both sides
         g.run_pass("gate_motion");
         cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
+        // uw is the reorder's scratch between steps: NaN wherever wall_extrapolation writes
+        // nothing, so that a pass reading what it did not write fails here
+        g.write_buffer(bind::UW, &vec![[f32::NAN; 4]; 2 * n]);
         g.run_pass("prepare");
         let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
         // velocity gradient (the closures whose eddy viscosity needs it; one-equation and

@@ -169,6 +169,9 @@ fn neighbour_passes(src: &str, seed: u64) {
     assert_close("gate_motion v", &col(&pv, 3, n), &ps.vel.iter().map(|p| p[1]).collect::<Vec<_>>(), 1e-6);
 
     g.run_pass("bin");
+    // uw is the reorder's scratch between steps: NaN wherever wall_extrapolation writes nothing,
+    // so that a pass reading what it did not write fails here (the upload fills it with u)
+    g.write_buffer(bind::UW, &vec![[f32::NAN; 4]; 2 * n]);
     g.run_pass("wall_extrapolation");
     let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
     let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
@@ -179,8 +182,9 @@ fn neighbour_passes(src: &str, seed: u64) {
     let pick = |v: &[f32]| walls.iter().map(|&i| v[i]).collect::<Vec<f32>>();
     assert_close("wall pressure", &pick(&col(&rpm, 1, n)), &pick(&ps.p), 1e-5);
     assert_close("wall density", &pick(&col(&rpm, 0, n)), &pick(&ps.rho), 1e-5);
-    assert_close("wall u_w", &col(&guw, 0, n), &uw.iter().map(|u| u[0]).collect::<Vec<_>>(), 1e-5);
-    assert_close("wall v_w", &col(&guw, 1, n), &uw.iter().map(|u| u[1]).collect::<Vec<_>>(), 1e-5);
+    // (a fluid particle's u_w is its velocity, which the GPU passes take from pv)
+    assert_close("wall u_w", &pick(&col(&guw, 0, n)), &pick(&uw.iter().map(|u| u[0]).collect::<Vec<_>>()), 1e-5);
+    assert_close("wall v_w", &pick(&col(&guw, 1, n)), &pick(&uw.iter().map(|u| u[1]).collect::<Vec<_>>()), 1e-5);
     assert_close("hydrostatic density", &col(&guw, 2, n), &rho_h, 1e-6);
     for k in 0..4 {
         assert_close(

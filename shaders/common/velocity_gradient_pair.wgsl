@@ -18,7 +18,9 @@ struct VgAcc {
 }
 
 fn vg_own(a: u32) -> VgOwn {
-    return VgOwn(a, pv[a], uw[a].xy, CLOSURE >= 3u && cp.wall_function != 2u);
+    // a fluid particle's u_w is its velocity (wall_extrapolation)
+    let pa = pv[a];
+    return VgOwn(a, pa, pa.zw, CLOSURE >= 3u && cp.wall_function != 2u);
 }
 
 fn vg_acc() -> VgAcc {
@@ -48,9 +50,13 @@ fn vg_pair(o: VgOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, uwb: vec2<f32>, l
     let gf = kernel_grad_factor(prm, sqrt(r2));
     let gx = gf * d.x;
     let gy = gf * d.y;
+    // u_w of a fluid particle is its velocity (wall_extrapolation): uw for walls only
     var ub = uwb;
     if (!loaded) {
-        ub = uw[b].xy;
+        ub = pb.zw;
+        if (kb == WALL) {
+            ub = uw[b].xy;
+        }
     }
     if (o.slip && kb == WALL) {
         ub = 2.0 * pb.zw - ub;
