@@ -307,7 +307,11 @@ fn forces_finish(o: FOwn, acc_in: FAcc) -> vec3<f32> {
     if (WITH_DENSITY) {
         ad[a] = vec4<f32>(ax, ay, acc.s + prm.diff_coef * 2.0 * acc.dsum, ratio);
     } else {
-        ad[a] = vec4<f32>(ax, ay, ad[a].z, ratio);
+        // ad.z stays (the components stored one by one: a CPU adapter loads and stores each
+        // component of each lane on its own)
+        ad[a].x = ax;
+        ad[a].y = ay;
+        ad[a].w = ratio;
     }
     // laminar: no eddy viscosity
     var nu = 0.0;
@@ -322,7 +326,9 @@ fn forces_not_fluid(a: u32) {
     if (WITH_DENSITY) {
         ad[a] = vec4<f32>(0.0);
     } else {
-        ad[a] = vec4<f32>(0.0, 0.0, ad[a].z, 0.0);
+        ad[a].x = 0.0;
+        ad[a].y = 0.0;
+        ad[a].w = 0.0;
     }
     if (WITH_TURB_DIFFUSION) {
         prod[a] = vec4<f32>(0.0);
