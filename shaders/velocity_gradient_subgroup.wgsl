@@ -94,22 +94,19 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             var k = u.x;
             let kmax = u.y;
             while (k < kmax) {
-                // lanes from `held` on load the row's next candidates; u_w of a fluid particle
-                // is its velocity (wall_extrapolation): uw for walls only
-                if (lane >= held && k + (lane - held) < kmax) {
-                    b = sorted[k + (lane - held)];
+                let kk = batch_next(lane, held, k, kmax);
+                if (kk != BATCH_NONE) {
+                    b = sorted[kk];
                     pb = pv[b];
                     rb = rpm[b];
+                    // u_w of a fluid particle is its velocity (wall_extrapolation): uw for walls only
                     ub = pb.zw;
                     if (kind_of(rb.w) == WALL) {
                         ub = uw[b].xy;
                     }
                     cb = batch_column(pb.xy);
                 }
-                let got = min(8u - held, kmax - k);
-                held = held + got;
-                k = k + got;
-                if (held == 8u) {
+                if (batch_fill(&held, &k, kmax)) {
                     take_all(o, on, cb, cx0, cx1, b, pb, rb, ub, &acc);
                     held = 0u;
                     cb = BATCH_NO_COLUMN;

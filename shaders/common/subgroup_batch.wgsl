@@ -45,3 +45,23 @@ fn batch_column(p: vec2<f32>) -> i32 {
 
 // the column of a lane holding no candidate: in no lane's reach
 const BATCH_NO_COLUMN: i32 = -1048576;
+
+// The streamed walk through a row's union [k, kmax) with the lanes below `held` holding
+// candidates already: the index in the cell list that lane `lane` loads next (the lanes from
+// `held` on load the row's next candidates), or BATCH_NONE
+const BATCH_NONE: u32 = 0xffffffffu;
+fn batch_next(lane: u32, held: u32, k: u32, kmax: u32) -> u32 {
+    if (lane >= held && k + (lane - held) < kmax) {
+        return k + (lane - held);
+    }
+    return BATCH_NONE;
+}
+
+// after the loads: the walk moves on by what the row gave; true when the batch is full (the
+// caller takes its 8 candidates and starts the next with held = 0)
+fn batch_fill(held: ptr<function, u32>, k: ptr<function, u32>, kmax: u32) -> bool {
+    let got = min(8u - *held, kmax - *k);
+    *held = *held + got;
+    *k = *k + got;
+    return *held == 8u;
+}
