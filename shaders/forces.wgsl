@@ -24,7 +24,8 @@
 var<private> prm: Params;
 @group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
-// uw[a]: (u_w, v_w, 0, 0) of a wall, (-, -, rho_h, -) of a fluid particle; uw[n + a]: the right side (p, rho, u_w, v_w) of a two-sided wall
+// uw[a]: (u_w, v_w, 0, 0) of a wall, (-, -, rho_h, -) of a fluid particle; uw[n + a]: the
+// right side (p, rho, u_w, v_w) of a two-sided wall
 @group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read> start: array<u32>;
