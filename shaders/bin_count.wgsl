@@ -1,6 +1,7 @@
 // The out-of-domain flag, then the cell of every particle and the number of particles per cell
 // (counts cleared before): a fluid particle outside the domain box is flagged OUT and counted in
-// escaped (a non-finite position is left for nan_check), and an OUT particle has no cell. Each
+// escaped (a non-finite position is left for nan_check), and an OUT particle has no cell
+// (common/bin_cell.wgsl). bin_count_subgroup adds the same counts a run of lanes at a time. Each
 // particle in a cell also counts in its block of BLOCK cells (`block_sums`, the scan's first
 // level, cleared before): the block totals that bin_scan_subgroup starts each block from, with no
 // pass of their own (bin_scan_local, on adapters without subgroups, writes them over).
@@ -11,6 +12,7 @@
 #include "common/params.wgsl"
 #include "common/state.wgsl"
 #include "common/scan.wgsl"
+#include "common/bin_cell.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(1) var<storage, read_write> st: StateAtomic;
@@ -23,29 +25,9 @@
 
 override CELLS_ONLY: bool = false;
 
-fn finite(x: f32) -> bool {
-    return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
-}
-
 // one particle (the entry point, common/per_particle.wgsl, takes PER_INVOCATION an invocation)
 fn one_particle(i: u32) {
-    let r = rpm[i];
-    let p = pv[i].xy;
-    var kind = kind_of(r.w);
-    if (!CELLS_ONLY && kind == FLUID && finite(p.x) && finite(p.y)) {
-        let inside = p.x >= prm.domain_min.x && p.x <= prm.domain_max.x
-            && p.y >= prm.domain_min.y && p.y <= prm.domain_max.y;
-        if (!inside) {
-            rpm[i] = vec4<f32>(r.xyz, with_kind(r.w, OUT));
-            atomicAdd(&st.escaped, 1u);
-            kind = OUT;
-        }
-    }
-    var c = NONE;
-    if (kind != OUT) {
-        c = cell_of(prm, p);
-    }
-    cell[i] = c;
+    let c = flag_and_cell(i, !CELLS_ONLY);
     if (CELLS_ONLY) {
         sorted[i] = i;
         return;

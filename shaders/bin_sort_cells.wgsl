@@ -6,6 +6,7 @@
 // first to add to the cell's cursor, which bin_scatter left at the cell's end, sorts it; the
 // others read nothing of `sorted`. Twin: src/cpu/bin.rs bin_sort_cells
 #include "common/params.wgsl"
+#include "common/sort_cell.wgsl"
 
 @group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(9) var<storage, read> p0: array<vec4<f32>>;
@@ -13,12 +14,6 @@
 @group(0) @binding(11) var<storage, read> start: array<u32>;
 @group(0) @binding(12) var<storage, read_write> cursor: array<atomic<u32>>;
 @group(0) @binding(13) var<storage, read_write> sorted: array<u32>;
-
-// the input index of the particle in slot k (an integer-valued float, exact below 2^24;
-// index_u32: without lavapipe's scalar conversion per lane)
-fn id_of(k: u32) -> u32 {
-    return index_u32(p0[k].z);
-}
 
 // one particle (the entry point, common/per_particle.wgsl, takes PER_INVOCATION an invocation)
 fn one_particle(i: u32) {
@@ -35,26 +30,7 @@ fn one_particle(i: u32) {
     if (atomicAdd(&cursor[c], 1u) != e) {
         return;
     }
-    // the largest key so far: a cell left in order by the last reorder costs one key load per
-    // particle
-    var top = id_of(sorted[s]);
-    for (var a = s + 1u; a < e; a = a + 1u) {
-        let v = sorted[a];
-        let key = id_of(v);
-        if (key >= top) {
-            top = key;
-            continue;
-        }
-        var b = a;
-        loop {
-            if (b <= s || id_of(sorted[b - 1u]) <= key) {
-                break;
-            }
-            sorted[b] = sorted[b - 1u];
-            b = b - 1u;
-        }
-        sorted[b] = v;
-    }
+    sort_cell(s, e);
 }
 
 #include "common/per_particle.wgsl"

@@ -69,6 +69,47 @@ fn state_with_time(t: f32, dt: f32) -> GpuState {
     GpuState { t_hi: t, t_eval: t, dt, t_out: 10.0, ..GpuState::initial() }
 }
 
+/// The GPU's binning (the forms `g` takes) against the CPU twin's on the particles as the GPU's
+/// buffers hold them (input indices from p0.z, so each cell lists its particles in input
+/// order): cells, cell starts, cell lists, and bin_count's block totals where the subgroup scan
+/// starts from them. Returns the twin's grid.
+fn binning_matches(g: &mut GpuSolver, ctx: &GpuContext, prm: &SimParams, what: &str) -> Grid {
+    let n = g.n;
+    let pv: Vec<[f32; 4]> = g.read_buffer(bind::PV);
+    let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
+    let p0: Vec<[f32; 4]> = g.read_buffer(bind::P0);
+    let pos: Vec<[f32; 2]> = pv[..n].iter().map(|v| [v[0], v[1]]).collect();
+    let kind: Vec<u32> = rpm[..n].iter().map(|r| remous::gpu::solver::kind_of_flags(r[3])).collect();
+    let mut slot = vec![0u32; n];
+    for (i, q) in p0[..n].iter().enumerate() {
+        slot[q[2] as usize] = i as u32;
+    }
+    g.run_pass("bin");
+    let mut grid = Grid::default();
+    cpu::bin::bin_reordered(prm, &pos, &kind, &slot, &mut grid);
+    let cell: Vec<u32> = g.read_buffer(bind::CELL);
+    let start: Vec<u32> = g.read_buffer(bind::START);
+    let sorted: Vec<u32> = g.read_buffer(bind::SORTED);
+    assert_eq!(&cell[..n], &grid.cell[..], "cells ({what})");
+    assert_eq!(&start[..grid.start.len()], &grid.start[..], "cell starts ({what})");
+    let binned = *grid.start.last().unwrap() as usize;
+    assert_eq!(&sorted[..binned], &grid.sorted[..binned], "sorted indices ({what})");
+    // the particles outside the cells follow, in the order of the GPU's atomics
+    let mut tail = sorted[binned..n].to_vec();
+    tail.sort_unstable();
+    let mut want = grid.sorted[binned..].to_vec();
+    want.sort_unstable();
+    assert_eq!(tail, want, "particles outside the cells ({what})");
+    if ctx.subgroup_scan() {
+        // bin_count's block totals, which the subgroup scan starts from, against the twin's
+        let counts: Vec<u32> = grid.start.windows(2).map(|w| w[1] - w[0]).chain([0]).collect();
+        let mut sums = vec![0; counts.len().div_ceil(remous::cpu::bin::SCAN_BLOCK)];
+        remous::cpu::bin::bin_block_totals(&counts, &mut sums);
+        assert_eq!(&g.scan_sums()[..sums.len()], &sums[..], "block totals of bin_count ({what})");
+    }
+    grid
+}
+
 #[test]
 fn binning_and_scan_are_exact() {
     let Some(ctx) = context() else { return };
@@ -77,75 +118,91 @@ fn binning_and_scan_are_exact() {
     assert_ne!(big_box, TANK);
     let mut blocks = 0;
     let mut subgroup_scans = 0;
+    let mut subgroup_forms = 0;
     for src in [TANK, CHANNEL, big_box.as_str()] {
         let (_, prm, ps, motions) = random_state(src, 7);
-        let mut g = solver(ctx_clone_or_new(&ctx), prm, &ps, &motions);
-        g.run_pass("bin");
-        let mut grid = Grid::default();
-        bin(&prm, &ps.pos, &ps.kind, &mut grid);
-        let cell: Vec<u32> = g.read_buffer(bind::CELL);
-        let start: Vec<u32> = g.read_buffer(bind::START);
-        let sorted: Vec<u32> = g.read_buffer(bind::SORTED);
-        assert_eq!(&cell[..ps.len()], &grid.cell[..], "cells");
-        assert_eq!(&start[..grid.start.len()], &grid.start[..], "cell starts");
-        let binned = *grid.start.last().unwrap() as usize;
-        assert_eq!(&sorted[..binned], &grid.sorted[..binned], "sorted indices");
-        if ctx.subgroup_scan() {
-            // bin_count's block totals, which the subgroup scan starts from, against the twin's
-            let counts: Vec<u32> = (0..grid.start.len())
-                .map(|c| if c + 1 < grid.start.len() { grid.start[c + 1] - grid.start[c] } else { 0 })
-                .collect();
-            let mut sums = vec![0; counts.len().div_ceil(remous::cpu::bin::SCAN_BLOCK)];
+        // the plain passes, then (on a CPU adapter with subgroups) their subgroup forms, which
+        // add a run of lanes in one cell at a time
+        for sub in [false, true] {
+            let mut g = solver(ctx_clone_or_new(&ctx), prm, &ps, &motions);
+            if g.set_subgroup_binning(sub) != sub {
+                continue;
+            }
+            subgroup_forms += usize::from(sub);
+            let form = if sub { "subgroup forms" } else { "plain passes" };
+            // the particles in random order: runs of a lane or two
+            let grid = binning_matches(&mut g, &ctx, &prm, &format!("{form}, input order"));
+            // bin_sort_cells on its own: every cell's run reversed (an order an atomic scatter
+            // may leave; lavapipe's often leaves them in order), the cursors at the cells' ends
+            // as bin_scatter leaves them
+            let binned = *grid.start.last().unwrap() as usize;
+            let ncell = prm.n_cells as usize;
+            let sorted: Vec<u32> = g.read_buffer(bind::SORTED);
+            let mut shuffled = sorted[..ps.len()].to_vec();
+            for c in 0..ncell {
+                shuffled[grid.start[c] as usize..grid.start[c + 1] as usize].reverse();
+            }
+            assert_ne!(&shuffled[..binned], &grid.sorted[..binned], "no cell holds two particles");
+            let mut cursor = grid.start[1..=ncell].to_vec();
+            cursor.push(ps.len() as u32);
+            g.write_buffer(bind::SORTED, &shuffled);
+            g.write_buffer(bind::CURSOR, &cursor);
+            g.run_pass(if sub { "bin_sort_cells_subgroup" } else { "bin_sort_cells" });
+            let resorted: Vec<u32> = g.read_buffer(bind::SORTED);
+            assert_eq!(&resorted[..binned], &grid.sorted[..binned], "{form}: bin_sort_cells on reversed cells");
+            // in cell order (the reorder of a submission's first step): runs of whole cells
+            g.run_pass("bin");
+            g.run_pass("reorder");
+            binning_matches(&mut g, &ctx, &prm, &format!("{form}, cell order"));
+            // then a third of the fluid moved by up to 0.7 cells, as between two reorders:
+            // cells whose particles come from several runs, and out of input order
+            let mut pv: Vec<[f32; 4]> = g.read_buffer(bind::PV);
+            let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
+            let mut rng = Rng(5);
+            for (v, r) in pv.iter_mut().zip(&rpm).take(ps.len()) {
+                if remous::gpu::solver::kind_of_flags(r[3]) == FLUID && rng.f() < 0.33 {
+                    for k in 0..2 {
+                        let moved = v[k] + (rng.f() * 2.0 - 1.0) * 0.7 * prm.cell_size[k];
+                        v[k] = moved.clamp(prm.domain_min[k], prm.domain_max[k]);
+                    }
+                }
+            }
+            g.write_buffer(bind::PV, &pv);
+            binning_matches(&mut g, &ctx, &prm, &format!("{form}, cell order, then moved"));
+            if sub {
+                continue;
+            }
+            // the scan on random counts; ncell + 1 is no multiple of a block
+            let n = prm.n_cells as usize + 1;
+            assert!(n % remous::cpu::bin::SCAN_BLOCK != 0);
+            let mut rng = Rng(99);
+            let counts: Vec<u32> = (0..n).map(|_| (rng.f() * 20.0) as u32).collect();
+            g.write_buffer(bind::START, &counts);
+            // the subgroup scan starts from bin_count's block totals; the plain scan writes its own
+            let mut sums = vec![0; n.div_ceil(remous::cpu::bin::SCAN_BLOCK)];
             remous::cpu::bin::bin_block_totals(&counts, &mut sums);
-            assert_eq!(&g.scan_sums()[..sums.len()], &sums[..], "block totals of bin_count");
+            if ctx.subgroup_scan() {
+                g.write_scan_sums(&sums);
+            }
+            g.run_pass("bin_scan");
+            let got: Vec<u32> = g.read_buffer(bind::START);
+            let mut want = vec![];
+            bin_scan(&counts[..n - 1], &mut want);
+            assert_eq!(&got[..n - 1], &want[..n - 1], "scan");
+            if ctx.subgroup_scan() {
+                // bin_scan_subgroup writes the cursors too (no copy after it)
+                let cursor: Vec<u32> = g.read_buffer(bind::CURSOR);
+                assert_eq!(&cursor[..n - 1], &want[..n - 1], "cursors of the subgroup scan");
+                subgroup_scans += 1;
+            }
+            blocks = blocks.max(n.div_ceil(remous::cpu::bin::SCAN_BLOCK));
         }
-        // the particles outside the cells follow, in the order of the GPU's atomics
-        let mut tail = sorted[binned..ps.len()].to_vec();
-        tail.sort_unstable();
-        assert_eq!(&tail[..], &grid.sorted[binned..], "particles outside the cells");
-        // bin_sort_cells on its own: every cell's run reversed (an order an atomic scatter may
-        // leave; lavapipe's often leaves them in order), the cursors at the cells' ends as
-        // bin_scatter leaves them
-        let ncell = prm.n_cells as usize;
-        let mut shuffled = sorted[..ps.len()].to_vec();
-        for c in 0..ncell {
-            shuffled[grid.start[c] as usize..grid.start[c + 1] as usize].reverse();
-        }
-        assert_ne!(&shuffled[..binned], &grid.sorted[..binned], "no cell holds two particles");
-        let mut cursor = grid.start[1..=ncell].to_vec();
-        cursor.push(ps.len() as u32);
-        g.write_buffer(bind::SORTED, &shuffled);
-        g.write_buffer(bind::CURSOR, &cursor);
-        g.run_pass("bin_sort_cells");
-        let resorted: Vec<u32> = g.read_buffer(bind::SORTED);
-        assert_eq!(&resorted[..binned], &grid.sorted[..binned], "bin_sort_cells on reversed cells");
-        // the scan on random counts; ncell + 1 is no multiple of a block
-        let n = prm.n_cells as usize + 1;
-        assert!(n % remous::cpu::bin::SCAN_BLOCK != 0);
-        let mut rng = Rng(99);
-        let counts: Vec<u32> = (0..n).map(|_| (rng.f() * 20.0) as u32).collect();
-        g.write_buffer(bind::START, &counts);
-        // the subgroup scan starts from bin_count's block totals; the plain scan writes its own
-        let mut sums = vec![0; n.div_ceil(remous::cpu::bin::SCAN_BLOCK)];
-        remous::cpu::bin::bin_block_totals(&counts, &mut sums);
-        if ctx.subgroup_scan() {
-            g.write_scan_sums(&sums);
-        }
-        g.run_pass("bin_scan");
-        let got: Vec<u32> = g.read_buffer(bind::START);
-        let mut want = vec![];
-        bin_scan(&counts[..n - 1], &mut want);
-        assert_eq!(&got[..n - 1], &want[..n - 1], "scan");
-        if ctx.subgroup_scan() {
-            // bin_scan_subgroup writes the cursors too (no copy after it)
-            let cursor: Vec<u32> = g.read_buffer(bind::CURSOR);
-            assert_eq!(&cursor[..n - 1], &want[..n - 1], "cursors of the subgroup scan");
-            subgroup_scans += 1;
-        }
-        blocks = blocks.max(n.div_ceil(remous::cpu::bin::SCAN_BLOCK));
     }
     assert!(blocks > 1, "no case scanned more than one block");
-    eprintln!("{subgroup_scans} of 3 scans by bin_scan_subgroup");
+    if ctx.shared_neighbour_loads() {
+        assert_eq!(subgroup_forms, 3, "the subgroup forms of the binning were not run");
+    }
+    eprintln!("{subgroup_scans} of 3 scans by bin_scan_subgroup; subgroup binning in {subgroup_forms} of 3 cases");
 }
 
 /// Contexts cannot be cloned; every solver opens its own.

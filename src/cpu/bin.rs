@@ -37,6 +37,21 @@ pub fn bin_count(prm: &SimParams, pos: &[[f32; 2]], kind: &[u32], cell: &mut [u3
     }
 }
 
+/// Twin of shaders/bin_count_subgroup.wgsl: bin_count's cells and counts with bin_block_totals'
+/// block totals (the shader adds a run of lanes in one cell, or one block, at a time; what it
+/// counts is the same).
+pub fn bin_count_subgroup(
+    prm: &SimParams,
+    pos: &[[f32; 2]],
+    kind: &[u32],
+    cell: &mut [u32],
+    counts: &mut [u32],
+    sums: &mut [u32],
+) {
+    bin_count(prm, pos, kind, cell, counts);
+    bin_block_totals(counts, sums);
+}
+
 /// Block size of one scan level: bin_scan_local's workgroup of 64 invocations, 64 values each;
 /// bin_scan_add takes a block per workgroup too.
 pub const SCAN_BLOCK: usize = 4096;
@@ -110,6 +125,12 @@ pub fn bin_scatter(cell: &[u32], start: &[u32], sorted: &mut Vec<u32>) {
     bin_scatter_in_order(cell, start, 0..cell.len() as u32, sorted)
 }
 
+/// Twin of shaders/bin_scatter_subgroup.wgsl: bin_scatter's cells (the shader's order inside a
+/// cell is that of its atomics until bin_sort_cells_subgroup sorts it, as bin_scatter's).
+pub fn bin_scatter_subgroup(cell: &[u32], start: &[u32], sorted: &mut Vec<u32>) {
+    bin_scatter(cell, start, sorted)
+}
+
 /// The scatter taking the particles in a given order (every slot once): in input-index order,
 /// each cell comes out in the order bin_sort_cells gives, with no sort.
 pub fn bin_scatter_in_order(cell: &[u32], start: &[u32], order: impl Iterator<Item = u32>, sorted: &mut Vec<u32>) {
@@ -138,6 +159,12 @@ pub fn bin_sort_cells(start: &[u32], id: &[u32], sorted: &mut [u32]) {
             cell.sort_unstable_by_key(|&k| id[k as usize]);
         }
     }
+}
+
+/// Twin of shaders/bin_sort_cells_subgroup.wgsl: bin_sort_cells (the shader picks each cell's
+/// sorter by one atomic per run of lanes; the sort is the same).
+pub fn bin_sort_cells_subgroup(start: &[u32], id: &[u32], sorted: &mut [u32]) {
+    bin_sort_cells(start, id, sorted)
 }
 
 /// bin_reorder: one per-particle field into the cell order of the binning just done,

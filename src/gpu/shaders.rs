@@ -6,11 +6,14 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("periodic_wrap", include_str!("../../shaders/periodic_wrap.wgsl")),
     ("gate_motion", include_str!("../../shaders/gate_motion.wgsl")),
     ("bin_count", include_str!("../../shaders/bin_count.wgsl")),
+    ("bin_count_subgroup", include_str!("../../shaders/bin_count_subgroup.wgsl")),
     ("bin_scan_local", include_str!("../../shaders/bin_scan_local.wgsl")),
     ("bin_scan_add", include_str!("../../shaders/bin_scan_add.wgsl")),
     ("bin_scan_subgroup", include_str!("../../shaders/bin_scan_subgroup.wgsl")),
     ("bin_scatter", include_str!("../../shaders/bin_scatter.wgsl")),
+    ("bin_scatter_subgroup", include_str!("../../shaders/bin_scatter_subgroup.wgsl")),
     ("bin_sort_cells", include_str!("../../shaders/bin_sort_cells.wgsl")),
+    ("bin_sort_cells_subgroup", include_str!("../../shaders/bin_sort_cells_subgroup.wgsl")),
     ("bin_reorder", include_str!("../../shaders/bin_reorder.wgsl")),
     ("wall_extrapolation", include_str!("../../shaders/wall_extrapolation.wgsl")),
     ("density_rate", include_str!("../../shaders/density_rate.wgsl")),
@@ -37,8 +40,15 @@ pub const SHADERS: &[(&str, &str)] = &[
 
 /// Shaders that use subgroup operations: built only on adapters with the SUBGROUP feature,
 /// where they replace the pass of the same name without the suffix.
-pub const SUBGROUP_SHADERS: &[&str] =
-    &["density_rate_subgroup", "velocity_gradient_subgroup", "forces_subgroup", "bin_scan_subgroup"];
+pub const SUBGROUP_SHADERS: &[&str] = &[
+    "density_rate_subgroup",
+    "velocity_gradient_subgroup",
+    "forces_subgroup",
+    "bin_scan_subgroup",
+    "bin_count_subgroup",
+    "bin_scatter_subgroup",
+    "bin_sort_cells_subgroup",
+];
 
 /// A pipeline made from a shader of SHADERS with pipeline-overridable constants set:
 /// (pipeline name, shader name, constants).
@@ -78,6 +88,10 @@ const COMMON: &[(&str, &str)] = &[
     ("common/forces_pair.wgsl", include_str!("../../shaders/common/forces_pair.wgsl")),
     ("common/dt_partial.wgsl", include_str!("../../shaders/common/dt_partial.wgsl")),
     ("common/subgroup_batch.wgsl", include_str!("../../shaders/common/subgroup_batch.wgsl")),
+    ("common/subgroup_runs.wgsl", include_str!("../../shaders/common/subgroup_runs.wgsl")),
+    ("common/per_particle_subgroup.wgsl", include_str!("../../shaders/common/per_particle_subgroup.wgsl")),
+    ("common/bin_cell.wgsl", include_str!("../../shaders/common/bin_cell.wgsl")),
+    ("common/sort_cell.wgsl", include_str!("../../shaders/common/sort_cell.wgsl")),
     ("common/density_pair.wgsl", include_str!("../../shaders/common/density_pair.wgsl")),
     ("common/velocity_gradient_pair.wgsl", include_str!("../../shaders/common/velocity_gradient_pair.wgsl")),
 ];

@@ -157,6 +157,8 @@ pub struct GpuSolver {
     template: Particles,
     pub bytes: u64,
     prof: std::cell::RefCell<Option<Prof>>,
+    /// whether the binning takes its subgroup forms (set_subgroup_binning)
+    subgroup_binning: bool,
     /// Two sets of staging buffers for snapshots (binding -> buffer), used in turn.
     staging: [HashMap<u32, wgpu::Buffer>; 2],
     next_set: usize,
@@ -372,7 +374,9 @@ impl GpuSolver {
             next_set: 0,
             bytes,
             prof: std::cell::RefCell::new(None),
+            subgroup_binning: false,
         };
+        s.subgroup_binning = s.ctx.shared_neighbour_loads();
         s.build_passes();
         s.upload(ps);
         Ok(s)
@@ -437,8 +441,10 @@ impl GpuSolver {
         // (the scan's subgroup passes are built with the scan below)
         let subgroup_passes =
             shaders::SUBGROUP_SHADERS.iter().copied().chain(subgroup_variants).filter(|s| !s.starts_with("bin_scan"));
-        let subgroup_passes =
-            subgroup_passes.map(|s| (s, Size::Particles)).filter(|_| self.ctx.shared_neighbour_loads());
+        // the binning's subgroup forms take PER_INVOCATION particles an invocation, as their
+        // plain forms do; the neighbour passes one
+        let size = |s: &str| if s.starts_with("bin_") { Size::Simple } else { Size::Particles };
+        let subgroup_passes = subgroup_passes.map(|s| (s, size(s))).filter(|_| self.ctx.shared_neighbour_loads());
         for (name, size) in sizes.into_iter().chain(subgroup_passes) {
             // bin_count (and its bin_cells) sums the block totals into the scan's first level
             let bg = self.bind_group(name, &[(bind::SCAN_SUMS, &self.scan_levels[0].1)]);
@@ -600,7 +606,7 @@ impl GpuSolver {
         {
             let mut cp =
                 enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("bin"), timestamp_writes: None });
-            self.dispatch(&mut cp, &self.passes["bin_count"]);
+            self.dispatch(&mut cp, &self.passes[self.bin_form("bin_count")]);
             for p in &self.scan_passes {
                 self.dispatch(&mut cp, p);
             }
@@ -610,7 +616,30 @@ impl GpuSolver {
             let size = self.buffers[&bind::START].size();
             enc.copy_buffer_to_buffer(&self.buffers[&bind::START], 0, &self.buffers[&bind::CURSOR], 0, size);
         }
-        self.dispatch_names(enc, &["bin_scatter", "bin_sort_cells"]);
+        self.dispatch_names(enc, &[self.bin_form("bin_scatter"), self.bin_form("bin_sort_cells")]);
+    }
+
+    /// A binning pass, or on a CPU adapter with subgroups its subgroup form (one atomic per run
+    /// of lanes in one cell: the same counts and cell lists), unless set_subgroup_binning(false).
+    fn bin_form(&self, plain: &'static str) -> &'static str {
+        if !self.subgroup_binning {
+            return plain;
+        }
+        match plain {
+            "bin_count" => "bin_count_subgroup",
+            "bin_scatter" => "bin_scatter_subgroup",
+            "bin_sort_cells" => "bin_sort_cells_subgroup",
+            _ => plain,
+        }
+    }
+
+    /// Whether the binning takes its subgroup forms (bin_count_subgroup, bin_scatter_subgroup,
+    /// bin_sort_cells_subgroup), where they are built (a CPU adapter with subgroups, as the
+    /// other subgroup forms): on by default there; off for the plain passes, which tests and
+    /// comparisons run on the same adapter. Returns whether they are on.
+    pub fn set_subgroup_binning(&mut self, on: bool) -> bool {
+        self.subgroup_binning = on && self.ctx.shared_neighbour_loads();
+        self.subgroup_binning
     }
 
     /// The reorder of the particle arrays into the cell order of the last binning: bin_reorder
