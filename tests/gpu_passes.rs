@@ -251,6 +251,17 @@ fn neighbour_passes(src: &str, seed: u64) {
             1e-5,
         );
     }
+    // the form with loads shared across a subgroup: the same sums in the same order, and
+    // nothing written that the plain pass leaves (it reads only the fluid's rpm, which neither
+    // writes, so it runs on the same input)
+    if g.ctx.shared_neighbour_loads() {
+        g.write_buffer(bind::UW, &vec![[f32::NAN; 4]; 2 * n]);
+        g.run_pass("wall_extrapolation_subgroup");
+        let bits = |v: &[[f32; 4]]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<u32>>();
+        let (srpm, suw): (Vec<[f32; 4]>, Vec<[f32; 4]>) = (g.read_buffer(bind::RPM), g.read_buffer(bind::UW));
+        assert_eq!(bits(&srpm), bits(&rpm), "wall_extrapolation_subgroup against wall_extrapolation: rpm");
+        assert_eq!(bits(&suw), bits(&guw), "wall_extrapolation_subgroup against wall_extrapolation: uw");
+    }
 
     g.run_pass("density_rate");
     common::run_forces_checking_subgroup_form(&mut g, "forces");

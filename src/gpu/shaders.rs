@@ -16,6 +16,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("bin_sort_cells_subgroup", include_str!("../../shaders/bin_sort_cells_subgroup.wgsl")),
     ("bin_reorder", include_str!("../../shaders/bin_reorder.wgsl")),
     ("wall_extrapolation", include_str!("../../shaders/wall_extrapolation.wgsl")),
+    ("wall_extrapolation_subgroup", include_str!("../../shaders/wall_extrapolation_subgroup.wgsl")),
     ("density_rate", include_str!("../../shaders/density_rate.wgsl")),
     ("density_rate_subgroup", include_str!("../../shaders/density_rate_subgroup.wgsl")),
     ("forces", include_str!("../../shaders/forces.wgsl")),
@@ -48,6 +49,7 @@ pub const SUBGROUP_SHADERS: &[&str] = &[
     "bin_count_subgroup",
     "bin_scatter_subgroup",
     "bin_sort_cells_subgroup",
+    "wall_extrapolation_subgroup",
 ];
 
 /// A pipeline made from a shader of SHADERS with pipeline-overridable constants set:
@@ -92,6 +94,7 @@ const COMMON: &[(&str, &str)] = &[
     ("common/per_particle_subgroup.wgsl", include_str!("../../shaders/common/per_particle_subgroup.wgsl")),
     ("common/bin_cell.wgsl", include_str!("../../shaders/common/bin_cell.wgsl")),
     ("common/sort_cell.wgsl", include_str!("../../shaders/common/sort_cell.wgsl")),
+    ("common/wall_pair.wgsl", include_str!("../../shaders/common/wall_pair.wgsl")),
     ("common/density_pair.wgsl", include_str!("../../shaders/common/density_pair.wgsl")),
     ("common/velocity_gradient_pair.wgsl", include_str!("../../shaders/common/velocity_gradient_pair.wgsl")),
 ];

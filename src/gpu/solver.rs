@@ -672,7 +672,7 @@ impl GpuSolver {
         if reorder {
             self.encode_reorder(enc);
         }
-        self.dispatch_names(enc, &["wall_extrapolation"]);
+        self.dispatch_names(enc, &[self.form("wall_extrapolation", "wall_extrapolation_subgroup")]);
     }
 
     /// The closure passes of a step's start (none for laminar); twin of CpuSolver's.
