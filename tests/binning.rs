@@ -58,17 +58,27 @@ fn scan_of_a_length_that_is_no_multiple_of_a_workgroup() {
 #[test]
 fn the_subgroup_scan_twins_equal_the_scan_by_levels() {
     use remous::cpu::bin::{bin_block_totals, bin_scan_levels, bin_scan_subgroup, SCAN_BLOCK};
-    for n in [1, 1000, SCAN_BLOCK, 3 * SCAN_BLOCK + 17] {
-        let data: Vec<u32> = (0..n as u32).map(|i| (i * 7919) % 13).collect();
+    // the last two with blocks of zeros (empty cells), whose cursors are not written but the
+    // total's
+    for (n, zeros) in [(1, 0..0), (1000, 0..0), (SCAN_BLOCK, 0..0), (3 * SCAN_BLOCK + 17, 0..0)].into_iter().chain([
+        (3 * SCAN_BLOCK + 17, SCAN_BLOCK..2 * SCAN_BLOCK),
+        (2 * SCAN_BLOCK + 5, 2 * SCAN_BLOCK..2 * SCAN_BLOCK + 5),
+    ]) {
+        let mut data: Vec<u32> = (0..n as u32).map(|i| (i * 7919) % 13 + 1).collect();
+        data[zeros.clone()].iter_mut().for_each(|v| *v = 0);
         let mut want = data.clone();
         bin_scan_levels(&mut want);
         let mut sums = vec![0; n.div_ceil(SCAN_BLOCK)];
         bin_block_totals(&data, &mut sums);
         assert_eq!(sums.iter().sum::<u32>(), data.iter().sum::<u32>());
-        let (mut got, mut cursor) = (data.clone(), vec![0; n + 1]);
+        assert_eq!(sums.iter().filter(|&&s| s == 0).count(), usize::from(!zeros.is_empty()));
+        let (mut got, mut cursor) = (data.clone(), vec![u32::MAX; n + 1]);
         bin_scan_subgroup(&mut got, &sums, &mut cursor);
         assert_eq!(got, want, "n = {n}");
-        assert_eq!(&cursor[..n], &want[..], "cursors, n = {n}");
+        for i in 0..n {
+            let written = !zeros.contains(&i) || i == n - 1;
+            assert_eq!(cursor[i], if written { want[i] } else { u32::MAX }, "cursor {i}, n = {n}");
+        }
     }
 }
 

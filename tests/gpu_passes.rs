@@ -174,10 +174,18 @@ fn binning_and_scan_are_exact() {
             }
             // the scan on random counts; ncell + 1 is no multiple of a block
             let n = prm.n_cells as usize + 1;
+            const SCAN: usize = remous::cpu::bin::SCAN_BLOCK;
             assert!(n % remous::cpu::bin::SCAN_BLOCK != 0);
             let mut rng = Rng(99);
-            let counts: Vec<u32> = (0..n).map(|_| (rng.f() * 20.0) as u32).collect();
+            let mut counts: Vec<u32> = (0..n).map(|_| (rng.f() * 20.0) as u32).collect();
+            // the last block of empty cells, as above the water: its cursors are not written,
+            // but the total's, the last value's (the slot of the particles outside every cell)
+            let empty = (n - 1) / SCAN * SCAN..n;
+            if n > SCAN {
+                counts[empty.clone()].iter_mut().for_each(|c| *c = 0);
+            }
             g.write_buffer(bind::START, &counts);
+            g.write_buffer(bind::CURSOR, &vec![u32::MAX; n]);
             // the subgroup scan starts from bin_count's block totals; the plain scan writes its own
             let mut sums = vec![0; n.div_ceil(remous::cpu::bin::SCAN_BLOCK)];
             remous::cpu::bin::bin_block_totals(&counts, &mut sums);
@@ -192,7 +200,10 @@ fn binning_and_scan_are_exact() {
             if ctx.subgroup_scan() {
                 // bin_scan_subgroup writes the cursors too (no copy after it)
                 let cursor: Vec<u32> = g.read_buffer(bind::CURSOR);
-                assert_eq!(&cursor[..n - 1], &want[..n - 1], "cursors of the subgroup scan");
+                for i in 0..n {
+                    let expect = if n > SCAN && empty.contains(&i) && i < n - 1 { u32::MAX } else { want[i] };
+                    assert_eq!(cursor[i], expect, "cursor {i} of the subgroup scan");
+                }
                 subgroup_scans += 1;
             }
             blocks = blocks.max(n.div_ceil(remous::cpu::bin::SCAN_BLOCK));

@@ -97,17 +97,24 @@ pub fn bin_block_totals(data: &[u32], sums: &mut [u32]) {
 }
 
 /// bin_scan_subgroup: the exclusive scan in place, each block starting from the totals of the
-/// blocks before it (`sums`, from bin_count: bin_block_totals); the scan is also `cursor`.
+/// blocks before it (`sums`, from bin_count: bin_block_totals); the scan is also `cursor`, the
+/// scatter's cursors, except in blocks whose total is 0 (no particle takes a cursor of their
+/// cells), where only the last value's (the total, the slot of the particles outside every
+/// cell) is written.
 pub fn bin_scan_subgroup(data: &mut [u32], sums: &[u32], cursor: &mut [u32]) {
+    let n = data.len();
     for (b, chunk) in data.chunks_mut(SCAN_BLOCK).enumerate() {
         let mut acc: u32 = sums[..b].iter().sum();
-        for v in chunk.iter_mut() {
+        let first = b * SCAN_BLOCK;
+        for (k, v) in chunk.iter_mut().enumerate() {
             let x = *v;
             *v = acc;
+            if sums[b] != 0 || first + k == n - 1 {
+                cursor[first + k] = acc;
+            }
             acc += x;
         }
     }
-    cursor[..data.len()].copy_from_slice(data);
 }
 
 /// Exclusive prefix sum of the counts, with the total appended (len = counts.len() + 1).
