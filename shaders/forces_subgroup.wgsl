@@ -6,7 +6,8 @@
 // the 8 by subgroupBroadcast, keeping those whose cell column is in its reach. Where the lanes span two rows of cells, a periodic seam, or a subgroup is not 8 wide, each
 // lane loops over its own runs. The loop body is common/forces_pair.wgsl, as in forces.wgsl,
 // and so are the overrides and their pipelines (suffix _subgroup). Needs the SUBGROUP feature.
-// The partials of the time step as forces.wgsl writes them. Twin: src/cpu/forces.rs
+// The partials of the time step one per subgroup (common/dt_partial_subgroup.wgsl), with the
+// same maxima as forces.wgsl's one per workgroup. Twin: src/cpu/forces.rs
 // forces_subgroup (= forces), and dt_reduce.rs dt_reduce for the partials
 #include "common/params.wgsl"
 #include "common/cell_order.wgsl"
@@ -14,6 +15,7 @@
 #include "common/subgroup_batch.wgsl"
 #include "common/closure.wgsl"
 #include "common/dt_partial.wgsl"
+#include "common/dt_partial_subgroup.wgsl"
 #include "common/forces_pair.wgsl"
 
 @group(0) @binding(0) var<uniform> prm_u: Params;
@@ -190,10 +192,6 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             forces_not_fluid(a);
         }
     }
-    // the subgroup's maxima, then the workgroup's (common/dt_partial.wgsl)
-    m = vec3<f32>(subgroupMax(m.x), subgroupMax(m.y), subgroupMax(m.z));
-    if (lane == 0u) {
-        dt_partial_add(m);
-    }
-    dt_partial_write(wg, nwg, lid);
+    // the subgroup's partial of the time step (common/dt_partial.wgsl)
+    dt_partial_subgroup(wg, nwg, sg_index, lane, m);
 }

@@ -4,8 +4,11 @@
 // and |nu_iso| + |nu_anti| over its fluid particles to ad[n + its index] (after the particles'
 // entries: a binding of its own would be the pass's ninth storage buffer); dt_final reduces the
 // partials. The maxima are taken on the bits (non-negative floats order as their bits), so the
-// result is exact and does not depend on the order. Twin: src/cpu/dt_reduce.rs dt_reduce.
-// Needs params.wgsl, the private `prm` and the `ad` binding.
+// result is exact and does not depend on the order. The subgroup forms write one partial per
+// subgroup instead (common/dt_partial_subgroup.wgsl), with no workgroup barrier: through lavapipe a barrier
+// makes the whole shader run as coroutines switching through the workgroup's SIMD batches.
+// Twin: src/cpu/dt_reduce.rs dt_reduce. Needs params.wgsl, the private `prm` and the `ad`
+// binding.
 
 var<workgroup> dt_wmax: array<atomic<u32>, 3>;
 
@@ -36,3 +39,4 @@ fn dt_partial_write(wg: vec3<u32>, nwg: vec3<u32>, lid: u32) {
         ad[prm.n_particles + wg.y * nwg.x + wg.x] = vec4<f32>(m, 0.0);
     }
 }
+

@@ -89,6 +89,7 @@ const COMMON: &[(&str, &str)] = &[
     ("common/cell_order.wgsl", include_str!("../../shaders/common/cell_order.wgsl")),
     ("common/forces_pair.wgsl", include_str!("../../shaders/common/forces_pair.wgsl")),
     ("common/dt_partial.wgsl", include_str!("../../shaders/common/dt_partial.wgsl")),
+    ("common/dt_partial_subgroup.wgsl", include_str!("../../shaders/common/dt_partial_subgroup.wgsl")),
     ("common/subgroup_batch.wgsl", include_str!("../../shaders/common/subgroup_batch.wgsl")),
     ("common/subgroup_runs.wgsl", include_str!("../../shaders/common/subgroup_runs.wgsl")),
     ("common/per_particle_subgroup.wgsl", include_str!("../../shaders/common/per_particle_subgroup.wgsl")),

@@ -57,6 +57,17 @@ pub mod bind {
     pub const REORDER_PARAMS: u32 = 25;
 }
 
+/// Slots for the partials of the time step per workgroup of the forces pass: one, or where its
+/// subgroup form serves (a partial per subgroup, shaders/common/dt_partial_subgroup.wgsl), the
+/// most subgroups a workgroup of 128 holds on the adapter.
+fn dt_partials_per_group(ctx: &GpuContext) -> u32 {
+    if ctx.shared_neighbour_loads() {
+        WG / ctx.info.subgroup_min_size.clamp(1, WG)
+    } else {
+        1
+    }
+}
+
 /// Particles whose original index p0.z (a float, exact up to 2^24) can carry.
 pub const MAX_PARTICLES: u64 = 1 << 24;
 
@@ -260,10 +271,12 @@ impl GpuSolver {
         buffers.insert(bind::MOTIONS, storage(dev, "motions", bytemuck::cast_slice(&mot), 0));
         let v4 = 16 * n as u64;
         // the forces pass writes one partial of the time step per workgroup after the n
-        // particles' ad (shaders/common/dt_partial.wgsl); dt_final reduces them
+        // particles' ad (shaders/common/dt_partial.wgsl), its subgroup form one per subgroup,
+        // DT_PARTIALS_PER_GROUP slots a workgroup; dt_final reduces them
+        let per_group = dt_partials_per_group(&ctx);
         let n_partial = {
             let (x, y) = groups_for(Size::Particles, n, &ctx.limits);
-            x * y
+            x * y * per_group
         };
         buffers.insert(bind::AD, storage(dev, "ad", &[], v4 + 16 * n_partial as u64));
         for (b, label) in [
@@ -332,6 +345,7 @@ impl GpuSolver {
                 ("PERIODIC", prm.periodic),
                 ("DIFFUSION", prm.diffusion),
                 ("CLOSURE", prm.closure),
+                ("DT_PARTIALS_PER_GROUP", dt_partials_per_group(&ctx)),
             ] {
                 if src.contains(&format!("override {name}:")) {
                     constants.push((name, value as f64));

@@ -191,16 +191,33 @@ pub fn run_forces_checking_subgroup_form(g: &mut remous::gpu::solver::GpuSolver,
     });
     g.write_buffer(bind::AD, &ad0);
     g.run_pass(pipeline);
+    // the plain pass writes a partial per workgroup of 128 (the first slots), the subgroup form
+    // one per subgroup (every slot, subgroups 8 wide on lavapipe): the same maxima
+    let groups = n.div_ceil(128);
+    let max_of = |p: &[u32]| -> [u32; 4] {
+        let mut m = [0u32; 4];
+        for q in p.chunks(4) {
+            for k in 0..4 {
+                // non-negative floats order as their bits
+                m[k] = m[k].max(q[k]);
+            }
+        }
+        m
+    };
+    let plain = bits(g.read_buffer(bind::AD));
     if let Some((ad, prod)) = sub {
-        let plain = bits(g.read_buffer(bind::AD));
         assert!(ad[..4 * n] == plain[..4 * n], "{pipeline}_subgroup: ad differs from {pipeline}'s");
-        assert!(
-            ad[4 * n..] == plain[4 * n..],
-            "{pipeline}_subgroup: the partials of the time step differ from {pipeline}'s"
+        let all = &ad[4 * n..];
+        assert!(all.iter().all(|&x| f32::from_bits(x).is_finite()), "{pipeline}_subgroup: a partial not written");
+        assert!(all.len() > 4 * groups, "{pipeline}_subgroup: no more partials than workgroups");
+        assert_eq!(
+            max_of(all),
+            max_of(&plain[4 * n..4 * (n + groups)]),
+            "{pipeline}_subgroup: the partials of the time step reduce otherwise than {pipeline}'s"
         );
         assert!(prod == bits(g.read_buffer(bind::PROD)), "{pipeline}_subgroup: prod differs from {pipeline}'s");
     }
-    let written: Vec<[f32; 4]> = g.read_buffer(bind::AD);
-    assert!(written.len() > n, "no partials after the particles' ad");
-    assert!(written[n..].iter().all(|p| p.iter().all(|x| x.is_finite())), "{pipeline}: a partial not written");
+    let written = &plain[4 * n..4 * (n + groups)];
+    assert!(!written.is_empty(), "no partials after the particles' ad");
+    assert!(written.iter().all(|&x| f32::from_bits(x).is_finite()), "{pipeline}: a partial not written");
 }
