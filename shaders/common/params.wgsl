@@ -66,6 +66,10 @@ const WALL: u32 = 1u;
 const OUT: u32 = 2u;
 const NO_BODY: u32 = 0xffffffu;
 const NONE: u32 = 0xffffffffu;
+// set in cell[i] by the scatter for the one particle of a cell of two or more that sorts it
+// (bin_sort_cells, which clears it); cell indices stay below 2^23 (gpu::solver refuses wider
+// grids)
+const SORTER: u32 = 0x80000000u;
 
 // rpm.w carries the particle's flags as an exactly representable number (not as bits: GPUs
 // may flush denormals and canonicalise NaNs): kind + 4 two_sided + 8 (body + 1), body + 1 = 0

@@ -2,7 +2,7 @@
 // passes' subgroup forms: the lane heading a run adds the run's length at once, for all of it.
 // Consecutive lanes take consecutive particles, which come in cell order after the reorder of
 // every submission's first step, so most runs are a whole cell (bin_count_subgroup,
-// bin_scatter_subgroup, bin_sort_cells_subgroup). Equal keys in lanes that are not consecutive
+// bin_scatter_subgroup). Equal keys in lanes that are not consecutive
 // make runs of their own: fewer lanes per atomic, the same sums. Needs the SUBGROUP feature;
 // every lane of a subgroup calls it, except lanes past the dispatch's end, which are the tail
 // of their subgroup (common/per_particle_subgroup.wgsl).

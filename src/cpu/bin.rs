@@ -133,7 +133,7 @@ pub fn bin_scatter(cell: &[u32], start: &[u32], sorted: &mut Vec<u32>) {
 }
 
 /// Twin of shaders/bin_scatter_subgroup.wgsl: bin_scatter's cells (the shader's order inside a
-/// cell is that of its atomics until bin_sort_cells_subgroup sorts it, as bin_scatter's).
+/// cell is that of its atomics until bin_sort_cells sorts it, as bin_scatter's).
 pub fn bin_scatter_subgroup(cell: &[u32], start: &[u32], sorted: &mut Vec<u32>) {
     bin_scatter(cell, start, sorted)
 }
@@ -166,12 +166,6 @@ pub fn bin_sort_cells(start: &[u32], id: &[u32], sorted: &mut [u32]) {
             cell.sort_unstable_by_key(|&k| id[k as usize]);
         }
     }
-}
-
-/// Twin of shaders/bin_sort_cells_subgroup.wgsl: bin_sort_cells (the shader picks each cell's
-/// sorter by one atomic per run of lanes; the sort is the same).
-pub fn bin_sort_cells_subgroup(start: &[u32], id: &[u32], sorted: &mut [u32]) {
-    bin_sort_cells(start, id, sorted)
 }
 
 /// bin_reorder: one per-particle field into the cell order of the binning just done,

@@ -13,7 +13,6 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("bin_scatter", include_str!("../../shaders/bin_scatter.wgsl")),
     ("bin_scatter_subgroup", include_str!("../../shaders/bin_scatter_subgroup.wgsl")),
     ("bin_sort_cells", include_str!("../../shaders/bin_sort_cells.wgsl")),
-    ("bin_sort_cells_subgroup", include_str!("../../shaders/bin_sort_cells_subgroup.wgsl")),
     ("bin_reorder", include_str!("../../shaders/bin_reorder.wgsl")),
     ("wall_extrapolation", include_str!("../../shaders/wall_extrapolation.wgsl")),
     ("wall_extrapolation_subgroup", include_str!("../../shaders/wall_extrapolation_subgroup.wgsl")),
@@ -48,7 +47,6 @@ pub const SUBGROUP_SHADERS: &[&str] = &[
     "bin_scan_subgroup",
     "bin_count_subgroup",
     "bin_scatter_subgroup",
-    "bin_sort_cells_subgroup",
     "wall_extrapolation_subgroup",
 ];
 
@@ -94,7 +92,6 @@ const COMMON: &[(&str, &str)] = &[
     ("common/subgroup_runs.wgsl", include_str!("../../shaders/common/subgroup_runs.wgsl")),
     ("common/per_particle_subgroup.wgsl", include_str!("../../shaders/common/per_particle_subgroup.wgsl")),
     ("common/bin_cell.wgsl", include_str!("../../shaders/common/bin_cell.wgsl")),
-    ("common/sort_cell.wgsl", include_str!("../../shaders/common/sort_cell.wgsl")),
     ("common/wall_pair.wgsl", include_str!("../../shaders/common/wall_pair.wgsl")),
     ("common/density_pair.wgsl", include_str!("../../shaders/common/density_pair.wgsl")),
     ("common/velocity_gradient_pair.wgsl", include_str!("../../shaders/common/velocity_gradient_pair.wgsl")),

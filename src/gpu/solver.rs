@@ -630,7 +630,7 @@ impl GpuSolver {
             let size = self.buffers[&bind::START].size();
             enc.copy_buffer_to_buffer(&self.buffers[&bind::START], 0, &self.buffers[&bind::CURSOR], 0, size);
         }
-        self.dispatch_names(enc, &[self.bin_form("bin_scatter"), self.bin_form("bin_sort_cells")]);
+        self.dispatch_names(enc, &[self.bin_form("bin_scatter"), "bin_sort_cells"]);
     }
 
     /// A binning pass, or on a CPU adapter with subgroups its subgroup form (one atomic per run
@@ -642,13 +642,12 @@ impl GpuSolver {
         match plain {
             "bin_count" => "bin_count_subgroup",
             "bin_scatter" => "bin_scatter_subgroup",
-            "bin_sort_cells" => "bin_sort_cells_subgroup",
             _ => plain,
         }
     }
 
-    /// Whether the binning takes its subgroup forms (bin_count_subgroup, bin_scatter_subgroup,
-    /// bin_sort_cells_subgroup), where they are built (a CPU adapter with subgroups, as the
+    /// Whether the binning takes its subgroup forms (bin_count_subgroup, bin_scatter_subgroup),
+    /// where they are built (a CPU adapter with subgroups, as the
     /// other subgroup forms): on by default there; off for the plain passes, which tests and
     /// comparisons run on the same adapter. Returns whether they are on.
     pub fn set_subgroup_binning(&mut self, on: bool) -> bool {
