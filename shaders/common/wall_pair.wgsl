@@ -48,20 +48,20 @@ fn wall_pair(pw: vec2<f32>, split: bool, pf: vec4<f32>, rf: vec2<f32>, sl: ptr<f
     }
     let wf = kernel_w(prm, sqrt(r2));
     if (split && d.x < 0.0) {
-        (*sr).w += wf;
-        (*sr).pw += rf.y * wf;
-        (*sr).rx += rf.x * d.x * wf;
-        (*sr).ry += rf.x * d.y * wf;
-        (*sr).ux += pf.z * wf;
-        (*sr).uy += pf.w * wf;
+        sums_add(sr, wf, d, pf, rf);
     } else {
-        (*sl).w += wf;
-        (*sl).pw += rf.y * wf;
-        (*sl).rx += rf.x * d.x * wf;
-        (*sl).ry += rf.x * d.y * wf;
-        (*sl).ux += pf.z * wf;
-        (*sl).uy += pf.w * wf;
+        sums_add(sl, wf, d, pf, rf);
     }
+}
+
+// one fluid neighbour's terms (kernel value wf, separation d, pv pf, rho and p rf) into s
+fn sums_add(s: ptr<function, Sums>, wf: f32, d: vec2<f32>, pf: vec4<f32>, rf: vec2<f32>) {
+    (*s).w += wf;
+    (*s).pw += rf.y * wf;
+    (*s).rx += rf.x * d.x * wf;
+    (*s).ry += rf.x * d.y * wf;
+    (*s).ux += pf.z * wf;
+    (*s).uy += pf.w * wf;
 }
 
 // gravity less the wall's acceleration (a moving body's at st.t_eval)
