@@ -16,9 +16,10 @@
 
 // one particle (the entry point, common/per_particle.wgsl, takes PER_INVOCATION an invocation)
 fn one_particle(i: u32) {
-    let r = rpm[i];
-    if (kind_of(r.w) != FLUID) {
-        move_wall(i, r.w, st.t_eval);
+    // the flags, then rho: the components of rpm the pass reads
+    let f = rpm[i].w;
+    if (kind_of(f) != FLUID) {
+        move_wall(i, f, st.t_eval);
         return;
     }
     let dt = st.dt;
@@ -26,7 +27,7 @@ fn one_particle(i: u32) {
     // the components that change only: a CPU adapter stores each component of each lane on its own
     pv[i].x = p.x + dt * p.z;
     pv[i].y = p.y + dt * p.w;
-    let rho = r.x + dt * ad[i].z;
+    let rho = rpm[i].x + dt * ad[i].z;
     rpm[i].x = rho;
     rpm[i].y = eos(prm, rho);
 }

@@ -30,13 +30,14 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     if (w >= prm.n_particles) {
         return;
     }
-    let rw = rpm[w];
+    // the flags only (a wall's rho and p are this pass's to write, its mass is left)
+    let fw = rpm[w].w;
     let pw4 = pv[w];
-    if (kind_of(rw.w) != WALL) {
+    if (kind_of(fw) != WALL) {
         fluid_rho_h(w, pw4.y);
         return;
     }
-    let split = two_sided_of(rw.w);
+    let split = two_sided_of(fw);
     var sl = sums_zero();
     var sr = sums_zero();
     let c = cell_of(prm, pw4.xy);
@@ -57,5 +58,5 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             }
         }
     }
-    wall_write(w, rw, pw4, split, sl, sr);
+    wall_write(w, fw, pw4, split, sl, sr);
 }

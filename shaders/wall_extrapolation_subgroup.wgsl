@@ -59,13 +59,14 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     // no early return: every lane takes part in the subgroup operations
     let i = flat_index(wg, nwg, lid, 128u);
     let w = batch_particle(i);
-    let rw = rpm[w];
+    // the flags only (a wall's rho and p are this pass's to write, its mass is left)
+    let fw = rpm[w].w;
     let pw4 = pv[w];
-    let wall = i < prm.n_particles && kind_of(rw.w) == WALL;
+    let wall = i < prm.n_particles && kind_of(fw) == WALL;
     if (i < prm.n_particles && !wall) {
         fluid_rho_h(w, pw4.y);
     }
-    let split = two_sided_of(rw.w);
+    let split = two_sided_of(fw);
     var sl = sums_zero();
     var sr = sums_zero();
     var c = cell_of(prm, pw4.xy);
@@ -126,6 +127,6 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
         }
     }
     if (wall) {
-        wall_write(w, rw, pw4, split, sl, sr);
+        wall_write(w, fw, pw4, split, sl, sr);
     }
 }

@@ -9,14 +9,15 @@ fn finite(x: f32) -> bool {
 
 // `flag`: whether to flag particles outside the domain box (not after the reorder, bin_cells)
 fn flag_and_cell(i: u32, flag: bool) -> u32 {
-    let r = rpm[i];
+    // the flags only (a particle flagged OUT keeps rho, p and mass)
+    let f = rpm[i].w;
     let p = pv[i].xy;
-    var kind = kind_of(r.w);
+    var kind = kind_of(f);
     if (flag && kind == FLUID && finite(p.x) && finite(p.y)) {
         let inside = p.x >= prm.domain_min.x && p.x <= prm.domain_max.x
             && p.y >= prm.domain_min.y && p.y <= prm.domain_max.y;
         if (!inside) {
-            rpm[i] = vec4<f32>(r.xyz, with_kind(r.w, OUT));
+            rpm[i].w = with_kind(f, OUT);
             atomicAdd(&st.escaped, 1u);
             kind = OUT;
         }

@@ -74,15 +74,17 @@ fn wall_g(flags: f32) -> vec2<f32> {
     return vec2<f32>(prm.gx, prm.gy) - acc;
 }
 
-// wall w (rpm rw, pv pw4) from its sums: p and rho, u_w, the right side
-fn wall_write(w: u32, rw: vec4<f32>, pw4: vec4<f32>, split: bool, sl: Sums, sr: Sums) {
-    let g = wall_g(rw.w);
+// wall w (flags rpm.w, pv pw4) from its sums: p and rho (the components of rpm that change:
+// through lavapipe every component stored costs per lane), u_w, the right side
+fn wall_write(w: u32, flags: f32, pw4: vec4<f32>, split: bool, sl: Sums, sr: Sums) {
+    let g = wall_g(flags);
     let l = finish(sl, g, pw4.zw);
     var r = l;
     if (split) {
         r = finish(sr, g, pw4.zw);
     }
-    rpm[w] = vec4<f32>(l.y, l.x, rw.z, rw.w);
+    rpm[w].x = l.y;
+    rpm[w].y = l.x;
     uw[w] = vec4<f32>(l.z, l.w, 0.0, 0.0);
     uw[prm.n_particles + w] = r;
 }
