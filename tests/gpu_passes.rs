@@ -132,29 +132,32 @@ fn binning_and_scan_are_exact() {
             let form = if sub { "subgroup forms" } else { "plain passes" };
             // the particles in random order: runs of a lane or two
             let grid = binning_matches(&mut g, &ctx, &prm, &format!("{form}, input order"));
-            // bin_sort_cells on its own: every cell's run reversed (an order an atomic scatter
-            // may leave; lavapipe's often leaves them in order), and each cell of two or more
-            // marked for sorting (SORTER) at its last particle, as the scatter marks one
-            let binned = *grid.start.last().unwrap() as usize;
-            let ncell = prm.n_cells as usize;
-            let sorted: Vec<u32> = g.read_buffer(bind::SORTED);
-            let mut shuffled = sorted[..ps.len()].to_vec();
-            let mut cells = grid.cell.clone();
-            for c in 0..ncell {
-                let (s, e) = (grid.start[c] as usize, grid.start[c + 1] as usize);
-                shuffled[s..e].reverse();
-                if e > s + 1 {
-                    cells[grid.sorted[e - 1] as usize] |= 1 << 31;
+            // bin_sort_cells on its own (one pass for both forms, so with the plain ones only):
+            // every cell's run reversed (an order an atomic scatter may leave; lavapipe's often
+            // leaves them in order), and each cell of two or more marked for sorting (SORTER)
+            // at its last particle, as the scatter marks one
+            if !sub {
+                let binned = *grid.start.last().unwrap() as usize;
+                let ncell = prm.n_cells as usize;
+                let sorted: Vec<u32> = g.read_buffer(bind::SORTED);
+                let mut shuffled = sorted[..ps.len()].to_vec();
+                let mut cells = grid.cell.clone();
+                for c in 0..ncell {
+                    let (s, e) = (grid.start[c] as usize, grid.start[c + 1] as usize);
+                    shuffled[s..e].reverse();
+                    if e > s + 1 {
+                        cells[grid.sorted[e - 1] as usize] |= 1 << 31;
+                    }
                 }
+                assert_ne!(&shuffled[..binned], &grid.sorted[..binned], "no cell holds two particles");
+                g.write_buffer(bind::SORTED, &shuffled);
+                g.write_buffer(bind::CELL, &cells);
+                g.run_pass("bin_sort_cells");
+                let resorted: Vec<u32> = g.read_buffer(bind::SORTED);
+                assert_eq!(&resorted[..binned], &grid.sorted[..binned], "{form}: bin_sort_cells on reversed cells");
+                let cleared: Vec<u32> = g.read_buffer(bind::CELL);
+                assert_eq!(&cleared[..ps.len()], &grid.cell[..], "{form}: bin_sort_cells leaves the marks");
             }
-            assert_ne!(&shuffled[..binned], &grid.sorted[..binned], "no cell holds two particles");
-            g.write_buffer(bind::SORTED, &shuffled);
-            g.write_buffer(bind::CELL, &cells);
-            g.run_pass("bin_sort_cells");
-            let resorted: Vec<u32> = g.read_buffer(bind::SORTED);
-            assert_eq!(&resorted[..binned], &grid.sorted[..binned], "{form}: bin_sort_cells on reversed cells");
-            let cleared: Vec<u32> = g.read_buffer(bind::CELL);
-            assert_eq!(&cleared[..ps.len()], &grid.cell[..], "{form}: bin_sort_cells leaves the marks");
             // in cell order (the reorder of a submission's first step): runs of whole cells
             g.run_pass("bin");
             g.run_pass("reorder");

@@ -455,9 +455,11 @@ impl GpuSolver {
         // (the scan's subgroup passes are built with the scan below)
         let subgroup_passes =
             shaders::SUBGROUP_SHADERS.iter().copied().chain(subgroup_variants).filter(|s| !s.starts_with("bin_scan"));
-        // the binning's subgroup forms take PER_INVOCATION particles an invocation, as their
-        // plain forms do; the neighbour passes one
-        let size = |s: &str| if s.starts_with("bin_") { Size::Simple } else { Size::Particles };
+        // a subgroup form is dispatched as its plain pass is (name without the suffix)
+        let size = |s: &str| {
+            let plain = s.strip_suffix("_subgroup").expect("subgroup forms end in _subgroup");
+            sizes.iter().find(|p| p.0 == plain).unwrap_or_else(|| panic!("no plain pass for {s}")).1
+        };
         let subgroup_passes = subgroup_passes.map(|s| (s, size(s))).filter(|_| self.ctx.shared_neighbour_loads());
         for (name, size) in sizes.into_iter().chain(subgroup_passes) {
             // bin_count (and its bin_cells) sums the block totals into the scan's first level
