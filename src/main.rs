@@ -81,8 +81,8 @@ struct BenchArgs {
     /// Backends to time (repeat or comma-separate).
     #[arg(long, value_enum, value_delimiter = ',', default_value = "gpu")]
     backend: Vec<Backend>,
-    /// Timed steps.
-    #[arg(long, default_value_t = 200)]
+    /// Timed steps (at least 1).
+    #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..))]
     steps: u64,
     /// Untimed steps first.
     #[arg(long, default_value_t = 20)]

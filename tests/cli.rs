@@ -193,6 +193,18 @@ fn a_run_that_blows_up_names_step_time_and_field_and_keeps_the_last_good_state()
     }
 }
 
+/// `remous bench --steps 0` is refused before anything runs: no steps cannot give a time per step.
+#[test]
+fn bench_refuses_zero_steps() {
+    let case = common::case_path("janosi_d38");
+    remous()
+        .args(["bench", case.to_str().unwrap(), "--backend", "cpu", "--dr", "0.01", "--steps", "0"])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("--steps"))
+        .stdout(predicates::str::is_empty());
+}
+
 /// `remous bench --json` writes one object per row with the keys; with `--repeat` the
 /// median of the rounds and every round's figure; laminar's cost relative to itself is 1.
 #[test]
