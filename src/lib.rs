@@ -48,8 +48,9 @@ pub enum RunError {
     Stalled { t: f64, step: u64, t_out: f64 },
     #[error("non-finite {field} at step {step}, t = {t:.6} s (particle {particle}); last good snapshot written as {snapshot}")]
     NonFinite { field: &'static str, step: u64, t: f64, particle: usize, snapshot: String },
-    #[error("i/o error in {path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    // `err` rather than `source`, so that a printed error chain names the cause once
+    #[error("i/o error in {path}: {err}")]
+    Io { path: PathBuf, err: std::io::Error },
 }
 
 /// How a run is carried out.
@@ -94,7 +95,7 @@ pub struct RunSummary {
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
-    move |source| RunError::Io { path: path.to_path_buf(), source }
+    move |err| RunError::Io { path: path.to_path_buf(), err }
 }
 
 /// Prepare the output folder: refuse a non-empty one unless `force`.

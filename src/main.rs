@@ -44,7 +44,7 @@ struct CaseArgs {
     /// Time integrator, overriding `numerics.integrator`.
     #[arg(long, value_enum)]
     integrator: Option<Integrator>,
-    /// Particle spacing in metres, overriding `numerics.dr_m` (geometry is re-lattices).
+    /// Particle spacing in metres, overriding `numerics.dr_m` (the geometry is re-latticed).
     #[arg(long, value_name = "METRES")]
     dr: Option<f64>,
     /// End time in seconds, overriding `case.t_end_s`.

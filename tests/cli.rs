@@ -193,6 +193,27 @@ fn a_run_that_blows_up_names_step_time_and_field_and_keeps_the_last_good_state()
     }
 }
 
+/// An output folder that cannot be made fails the run with the path and its cause, named once.
+#[test]
+fn run_names_an_output_folder_it_cannot_make() {
+    let case = common::case_path("janosi_d38");
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("a_file");
+    std::fs::write(&file, "").unwrap();
+    let out = file.join("out");
+    let got = remous()
+        .args(["run", case.to_str().unwrap(), "--backend", "cpu", "--dr", "0.01", "--t-end", "0.001", "--out"])
+        .arg(&out)
+        .assert()
+        .code(1)
+        .get_output()
+        .stderr
+        .clone();
+    let err = String::from_utf8(got).unwrap();
+    assert!(err.contains("i/o error in") && err.contains("a_file"), "{err}");
+    assert_eq!(err.matches("(os error").count(), 1, "{err}");
+}
+
 /// `remous bench --steps 0` is refused before anything runs: no steps cannot give a time per step.
 #[test]
 fn bench_refuses_zero_steps() {

@@ -310,7 +310,7 @@ impl Runner {
         let runs_dir = opts.out_dir.join("runs");
         let figures_dir = opts.out_dir.join("figures");
         for d in [&runs_dir, &figures_dir] {
-            std::fs::create_dir_all(d).map_err(|e| RunError::Io { path: d.clone(), source: e })?;
+            std::fs::create_dir_all(d).map_err(|e| RunError::Io { path: d.clone(), err: e })?;
         }
         Ok(Runner { opts, records: vec![], runs_dir, figures_dir, started: Instant::now(), reused: 0 })
     }
@@ -438,7 +438,7 @@ impl Runner {
             rec.status, rec.wall_time_s, rec.particles, rec.steps
         );
         let json = serde_json::to_string(&rec).expect("record serialises");
-        std::fs::write(&path, json).map_err(|e| RunError::Io { path: path.clone(), source: e })?;
+        std::fs::write(&path, json).map_err(|e| RunError::Io { path: path.clone(), err: e })?;
         self.records.push(rec.clone());
         Ok(rec)
     }
@@ -593,12 +593,12 @@ pub fn mm(dr: f64) -> String {
 pub fn prepare(dir: &Path) -> Result<(), RunError> {
     if dir.exists() {
         let foreign = std::fs::read_dir(dir)
-            .map_err(|e| RunError::Io { path: dir.to_path_buf(), source: e })?
+            .map_err(|e| RunError::Io { path: dir.to_path_buf(), err: e })?
             .filter_map(|e| e.ok())
             .any(|e| !["runs", "figures", "report.md", "checks.json"].contains(&e.file_name().to_str().unwrap_or("")));
         if foreign {
             return Err(RunError::NotAReport(dir.to_path_buf()));
         }
     }
-    std::fs::create_dir_all(dir).map_err(|e| RunError::Io { path: dir.to_path_buf(), source: e })
+    std::fs::create_dir_all(dir).map_err(|e| RunError::Io { path: dir.to_path_buf(), err: e })
 }

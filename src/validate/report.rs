@@ -18,7 +18,7 @@ const D18_FIGURE_TIMES: [f64; 4] = [0.186, 0.31, 0.434, 0.558];
 const SPEED_WINDOW: [f64; 2] = [0.28, 0.6];
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
-    move |source| RunError::Io { path: path.to_path_buf(), source }
+    move |err| RunError::Io { path: path.to_path_buf(), err }
 }
 
 /// Text for a markdown table cell (| escaped).
