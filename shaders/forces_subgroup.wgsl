@@ -14,7 +14,6 @@
 #include "common/kernel.wgsl"
 #include "common/subgroup_batch.wgsl"
 #include "common/closure.wgsl"
-#include "common/dt_partial.wgsl"
 #include "common/dt_partial_subgroup.wgsl"
 #include "common/forces_pair.wgsl"
 
@@ -192,6 +191,6 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
             forces_not_fluid(a);
         }
     }
-    // the subgroup's partial of the time step (common/dt_partial.wgsl)
+    // the subgroup's partial of the time step (common/dt_partial_subgroup.wgsl)
     dt_partial_subgroup(wg, nwg, sg_index, lane, m);
 }

@@ -1,21 +1,17 @@
 // The first stage of the time-step reduction, done at the end of the forces pass, which holds
 // each fluid particle's u, a and eddy viscosity already (a dispatch of its own re-read them and
-// cost about 0.1 ms through lavapipe however little it did): each workgroup's max |u|^2, |a|^2
-// and |nu_iso| + |nu_anti| over its fluid particles to ad[n + its index] (after the particles'
-// entries: a binding of its own would be the pass's ninth storage buffer); dt_final reduces the
-// partials. The maxima are taken on the bits (non-negative floats order as their bits), so the
-// result is exact and does not depend on the order. The subgroup forms write one partial per
-// subgroup instead (common/dt_partial_subgroup.wgsl), with no workgroup barrier: through lavapipe a barrier
+// cost about 0.1 ms through lavapipe however little it did): each workgroup's max of the terms
+// (dt_terms in common/forces_pair.wgsl: |u|^2, |a|^2, |nu_iso| + |nu_anti|) over its fluid
+// particles to ad[n + its index] (after the particles' entries: a binding of its own would be
+// the pass's ninth storage buffer); dt_final reduces the partials. The maxima are taken on the
+// bits (non-negative floats order as their bits), so the result is exact and does not depend on
+// the order. The subgroup forms write one partial per subgroup instead
+// (common/dt_partial_subgroup.wgsl), with no workgroup barrier: through lavapipe a barrier
 // makes the whole shader run as coroutines switching through the workgroup's SIMD batches.
 // Twin: src/cpu/dt_reduce.rs dt_reduce. Needs params.wgsl, the private `prm` and the `ad`
 // binding.
 
 var<workgroup> dt_wmax: array<atomic<u32>, 3>;
-
-// (|u|^2, |a|^2, nu) of a fluid particle, 0 for the others
-fn dt_terms(u: vec2<f32>, a: vec2<f32>, nu: f32) -> vec3<f32> {
-    return vec3<f32>(dot(u, u), dot(a, a), nu);
-}
 
 // an invocation's terms (or with subgroups, its subgroup's maxima) into the workgroup's
 fn dt_partial_add(m: vec3<f32>) {

@@ -1,5 +1,6 @@
 // The subgroup forms' partials of the time step (common/dt_partial.wgsl), one per subgroup and
-// no workgroup barrier. Needs dt_partial.wgsl, the SUBGROUP feature and the `ad` binding.
+// no workgroup barrier. Needs params.wgsl, the private `prm`, the SUBGROUP feature and the `ad`
+// binding.
 
 // Partials per workgroup of a subgroup form: 128 / the adapter's smallest subgroup size (set by
 // the host; a slot of a wider subgroup's workgroup stays 0, as the buffer was made)

@@ -2,7 +2,7 @@
 // forces_subgroup.wgsl (neighbour loads shared by a subgroup): what particle a brings
 // (forces_own), one pair (forces_pair), and what follows the loop (forces_finish). See
 // forces.wgsl for the terms. Needs the bindings of forces.wgsl, its overrides WITH_DENSITY and
-// WITH_TURB_DIFFUSION, params.wgsl, kernel.wgsl, closure.wgsl and dt_partial.wgsl.
+// WITH_TURB_DIFFUSION, params.wgsl, kernel.wgsl and closure.wgsl.
 //
 // With WITH_TURB_DIFFUSION (the step's first evaluation, k-models) the loop also gives what k
 // and eps need from the neighbours: their diffusion; the wall function of first-layer
@@ -235,6 +235,12 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
         (*acc).p.x -= pt * gx;
         (*acc).p.y -= pt * gy;
     }
+}
+
+// (|u|^2, |a|^2, nu) of a fluid particle, 0 for the others: its terms of the time step, which
+// the pass reduces to partials (common/dt_partial.wgsl, or dt_partial_subgroup.wgsl)
+fn dt_terms(u: vec2<f32>, a: vec2<f32>, nu: f32) -> vec3<f32> {
+    return vec3<f32>(dot(u, u), dot(a, a), nu);
 }
 
 // after the loop: the wall law, the turbulent force and its ratio, the outputs of particle a;
