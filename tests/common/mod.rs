@@ -4,8 +4,13 @@
 use remous::case::{Case, Overrides};
 use std::path::{Path, PathBuf};
 
+/// The repository's root: REMOUS_ROOT where set (a test binary run from another checkout, as
+/// scripts/device-check.sh runs the ones scripts/device-pack.sh built), else the crate's folder.
 pub fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    match std::env::var_os("REMOUS_ROOT") {
+        Some(r) => PathBuf::from(r),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")),
+    }
 }
 
 pub fn case_path(name: &str) -> PathBuf {
