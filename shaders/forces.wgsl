@@ -67,7 +67,7 @@ fn forces_particle(a: u32) -> vec3<f32> {
     let c = cell_of(prm, o.pa.xy);
     if (c != NONE) {
         let cxy = cell_xy(prm, c);
-        for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
+        for (var oy = -i32(prm.reach_y); oy <= i32(prm.reach_y); oy = oy + 1) {
             let runs = row_runs(prm, cxy, oy);
             for (var g = 0; g < 2; g = g + 1) {
                 let kend = start[runs[g].y];

@@ -87,7 +87,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     var rb = vec4<f32>(0.0);
     var ub = vec2<f32>(0.0);
     var cb = BATCH_NO_COLUMN;
-    for (var oy = -i32(prm.reach); oy <= i32(prm.reach); oy = oy + 1) {
+    for (var oy = -i32(prm.reach_y); oy <= i32(prm.reach_y); oy = oy + 1) {
         let runs = row_runs(prm, cxy, oy);
         if (batched) {
             let u = batch_union(on, start[runs[0].x], start[runs[0].y]);

@@ -14,6 +14,8 @@ pub struct BenchRow {
     pub integrator: String,
     /// numerics.cell_reach: cells of R / cell_reach.
     pub cell_reach: u32,
+    /// Cells per support along y (numerics.cell_reach_y, else cell_reach).
+    pub cell_reach_y: u32,
     pub particles: usize,
     pub steps: u64,
     pub ms_per_step: f64,
@@ -83,6 +85,7 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
         kernel: case.numerics.kernel.name().into(),
         integrator: case.numerics.integrator.name().into(),
         cell_reach: case.numerics.cell_reach,
+        cell_reach_y: case.numerics.reach_y(),
         particles: n,
         steps,
         ms_per_step: ms,
@@ -234,6 +237,7 @@ mod tests {
             kernel: "k".into(),
             integrator: "i".into(),
             cell_reach: 2,
+            cell_reach_y: 2,
             particles: 100,
             steps: 1,
             ms_per_step: ms,

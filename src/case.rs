@@ -153,11 +153,33 @@ pub struct Numerics {
     /// Largest allowed time step (s); the adaptive limit applies below it.
     #[serde(default = "d_dt_max")]
     pub dt_max_s: f64,
-    /// Cells of the neighbour grid per kernel support radius, 1 to 3: the neighbour passes visit
+    /// Cells of the neighbour grid per kernel support radius, 1 to 4: the neighbour passes visit
     /// (2 reach + 1)^2 cells of size R / reach. 2 (the default) tests about 30 % fewer
     /// candidates than 1 for four times as many cells.
     #[serde(default = "d_cell_reach")]
     pub cell_reach: u32,
+    /// The same along y alone, 1 to 4, where it differs from cell_reach: cells R / cell_reach
+    /// wide and R / cell_reach_y tall, 2 cell_reach_y + 1 rows of 2 cell_reach + 1 cells visited.
+    #[serde(default)]
+    pub cell_reach_y: Option<u32>,
+}
+
+/// The largest cell reach along either axis.
+pub const MAX_CELL_REACH: u32 = 4;
+
+impl Numerics {
+    /// Cells per support radius along y: cell_reach_y, else cell_reach.
+    pub fn reach_y(&self) -> u32 {
+        self.cell_reach_y.unwrap_or(self.cell_reach)
+    }
+
+    /// "2", or "4 x 1" where the reach along y differs.
+    pub fn reach_label(&self) -> String {
+        match self.reach_y() {
+            ry if ry == self.cell_reach => format!("{ry}"),
+            ry => format!("{} x {ry}", self.cell_reach),
+        }
+    }
 }
 
 fn d_cell_reach() -> u32 {
@@ -578,6 +600,7 @@ pub struct Overrides {
     pub integrator: Option<Integrator>,
     pub closure: Option<ClosureKind>,
     pub cell_reach: Option<u32>,
+    pub cell_reach_y: Option<u32>,
 }
 
 impl Case {
@@ -604,6 +627,9 @@ impl Case {
         }
         if let Some(r) = ov.cell_reach {
             case.numerics.cell_reach = r;
+        }
+        if let Some(r) = ov.cell_reach_y {
+            case.numerics.cell_reach_y = Some(r);
         }
         if let Some(i) = ov.integrator {
             case.numerics.integrator = i;
@@ -683,8 +709,13 @@ impl Case {
         if n.dr_m <= 0.0 {
             return err("numerics.dr_m", format!("particle spacing must be > 0 m, got {}", n.dr_m));
         }
-        if !(1..=3).contains(&n.cell_reach) {
-            return err("numerics.cell_reach", format!("must be 1, 2 or 3, got {}", n.cell_reach));
+        if !(1..=MAX_CELL_REACH).contains(&n.cell_reach) {
+            return err("numerics.cell_reach", format!("must be 1 to {MAX_CELL_REACH}, got {}", n.cell_reach));
+        }
+        if let Some(ry) = n.cell_reach_y {
+            if !(1..=MAX_CELL_REACH).contains(&ry) {
+                return err("numerics.cell_reach_y", format!("must be 1 to {MAX_CELL_REACH}, got {ry}"));
+            }
         }
         if !(1.0..=1.8).contains(&n.h_over_dr) {
             return err("numerics.h_over_dr", format!("must lie in 1.0..=1.8, got {}", n.h_over_dr));
@@ -722,8 +753,9 @@ impl Case {
                 format!("a periodic domain must be at least 3 kernel supports ({:.4} m) wide", 3.0 * r),
             );
         }
-        let rc = r / self.numerics.cell_reach.clamp(1, 3) as f64;
-        let cells = ((d.max_m[0] - d.min_m[0]) / rc).ceil() * ((d.max_m[1] - d.min_m[1]) / rc).ceil();
+        let rc = r / self.numerics.cell_reach.clamp(1, MAX_CELL_REACH) as f64;
+        let rcy = r / self.numerics.reach_y().clamp(1, MAX_CELL_REACH) as f64;
+        let cells = ((d.max_m[0] - d.min_m[0]) / rc).ceil() * ((d.max_m[1] - d.min_m[1]) / rcy).ceil();
         if cells > 5e7 {
             return err("numerics.dr_m", format!("the domain would need {cells:.0} cells; use a larger dr"));
         }

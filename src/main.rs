@@ -50,10 +50,14 @@ struct CaseArgs {
     /// End time in seconds, overriding `case.t_end_s`.
     #[arg(long, value_name = "SECONDS")]
     t_end: Option<f64>,
-    /// Cells per kernel support each way (1, 2 or 3), overriding `numerics.cell_reach`:
+    /// Cells per kernel support each way (1 to 4), overriding `numerics.cell_reach`:
     /// cells of R / N, neighbours sought in 2 N + 1 rows of 2 N + 1 cells.
     #[arg(long, value_name = "N")]
     cell_reach: Option<u32>,
+    /// Cells per kernel support along y alone (1 to 4), overriding `numerics.cell_reach_y`:
+    /// cells R / N tall, neighbours sought in 2 N + 1 rows.
+    #[arg(long, value_name = "N")]
+    cell_reach_y: Option<u32>,
 }
 
 #[derive(Args)]
@@ -148,6 +152,7 @@ impl CaseArgs {
             integrator: self.integrator,
             closure: self.closure,
             cell_reach: self.cell_reach,
+            cell_reach_y: self.cell_reach_y,
         };
         Case::load(&self.case, &ov)
     }
@@ -220,7 +225,7 @@ fn main() -> ExitCode {
                 rounds.push(rows);
             }
             let rows = remous::bench::combine_rounds(rounds);
-            println!("{} (dr = {} m, cell reach {}):", case.case.name, case.numerics.dr_m, case.numerics.cell_reach);
+            println!("{} (dr = {} m, cell reach {}):", case.case.name, case.numerics.dr_m, case.numerics.reach_label());
             let mut seen = vec![];
             for r in &rows {
                 if !seen.contains(&r.backend) {

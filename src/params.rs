@@ -1,7 +1,7 @@
 //! The uniform block every pass reads. Keep in sync with shaders/common/params.wgsl (GPU path):
 //! `#[repr(C)]`, 4-byte fields only, size a multiple of 16.
 
-use crate::case::{Case, DensityDiffusion};
+use crate::case::{Case, DensityDiffusion, MAX_CELL_REACH};
 use crate::kernel::Kernel;
 use bytemuck::{Pod, Zeroable};
 
@@ -54,15 +54,17 @@ pub struct SimParams {
     /// ClosureKind::code().
     pub closure: u32,
 
-    /// Cells per support radius each way (numerics.cell_reach): neighbour passes visit rows
-    /// -reach..=reach, each a run of 2 reach + 1 cells.
+    /// Cells per support radius along x (numerics.cell_reach): a row's run around a cell holds
+    /// 2 reach + 1 cells.
     pub reach: u32,
     /// The kernel's 2D normalisation (Kernel::sigma), so that the shaders do not divide for it
     /// at every pair.
     pub sigma: f32,
     /// Wendland C2's gradient constant (Kernel::grad_c; 0 for the other kernels).
     pub grad_c: f32,
-    pub _pad: u32,
+    /// Cells per support radius along y (numerics.cell_reach_y, else cell_reach): neighbour
+    /// passes visit rows -reach_y..=reach_y.
+    pub reach_y: u32,
 }
 
 impl SimParams {
@@ -70,16 +72,19 @@ impl SimParams {
         let h = case.h();
         let kernel = Kernel::new(case.numerics.kernel, h as f32);
         let d = &case.domain;
-        let reach = case.numerics.cell_reach.clamp(1, 3);
-        // cells of at least R / reach: `reach` cells each way cover the support
+        let reach = case.numerics.cell_reach.clamp(1, MAX_CELL_REACH);
+        let reach_y = case.numerics.reach_y().clamp(1, MAX_CELL_REACH);
+        // cells of at least R / reach wide and R / reach_y tall: `reach` cells each way along x
+        // and `reach_y` along y cover the support
         let r = kernel.radius as f64 / reach as f64;
+        let ry = kernel.radius as f64 / reach_y as f64;
         let lx = d.max_m[0] - d.min_m[0];
         let ly = d.max_m[1] - d.min_m[1];
         // periodic: an integer number of cells spans the period exactly, and the 2 reach + 1
         // cells of a row never overlap across the seam
         let min_cells = (2 * reach + 1) as f64;
         let ncx = if d.periodic_x { (lx / r).floor().max(min_cells) } else { (lx / r).ceil().max(1.0) };
-        let ncy = (ly / r).ceil().max(1.0);
+        let ncy = (ly / ry).ceil().max(1.0);
         let csx = if d.periodic_x { lx / ncx } else { r };
         let n = &case.numerics;
         let f = &case.fluid;
@@ -109,7 +114,7 @@ impl SimParams {
             y_ref: y_ref as f32,
             domain_min: [d.min_m[0] as f32, d.min_m[1] as f32],
             domain_max: [d.max_m[0] as f32, d.max_m[1] as f32],
-            cell_size: [csx as f32, r as f32],
+            cell_size: [csx as f32, ry as f32],
             ncell: [ncx as u32, ncy as u32],
             periodic: d.periodic_x as u32,
             n_particles: n_particles as u32,
@@ -122,7 +127,7 @@ impl SimParams {
             reach,
             sigma: kernel.sigma(),
             grad_c: kernel.grad_c(),
-            _pad: 0,
+            reach_y,
         }
     }
 

@@ -15,6 +15,10 @@ fn params(periodic: bool) -> SimParams {
 }
 
 fn params_reach(periodic: bool, reach: u32) -> SimParams {
+    params_reach_xy(periodic, reach, reach)
+}
+
+fn params_reach_xy(periodic: bool, reach: u32, reach_y: u32) -> SimParams {
     let src = format!(
         r#"
 [case]
@@ -30,6 +34,7 @@ c0_m_s = 10.0
 [numerics]
 dr_m = 0.01
 cell_reach = {reach}
+cell_reach_y = {reach_y}
 [[fluid_block]]
 min_m = [0.1, 0.1]
 max_m = [0.2, 0.2]
@@ -120,9 +125,17 @@ fn counting_sort_equals_a_stable_sort_by_cell() {
 
 #[test]
 fn neighbour_gather_finds_exactly_the_pairs_within_the_support() {
-    for (periodic, reach) in [(false, 1), (false, 2), (false, 3), (true, 1), (true, 2), (true, 3)] {
-        let prm = params_reach(periodic, reach);
-        assert_eq!(prm.reach, reach);
+    // square cells at reach 1 to 4, and cells narrower than tall (reach along x over y)
+    let reaches = [(1, 1), (2, 2), (3, 3), (4, 4), (4, 1), (3, 1), (1, 3)];
+    for (periodic, (reach, reach_y)) in [false, true].into_iter().flat_map(|p| reaches.map(|r| (p, r))) {
+        let prm = params_reach_xy(periodic, reach, reach_y);
+        assert_eq!((prm.reach, prm.reach_y), (reach, reach_y));
+        let cs = [prm.radius / reach as f32, prm.radius / reach_y as f32];
+        assert!(
+            prm.cell_size[0] >= cs[0] * 0.999999 && (prm.cell_size[1] - cs[1]).abs() <= cs[1] * 1e-6,
+            "{:?}",
+            prm.cell_size
+        );
         let mut rng = Rng(12345);
         let n = 3000;
         let pos: Vec<[f32; 2]> = (0..n).map(|_| [rng.f() * 0.999, rng.f() * 0.499]).collect();
@@ -144,7 +157,7 @@ fn neighbour_gather_finds_exactly_the_pairs_within_the_support() {
                     dx * dx + dy * dy < r2max
                 })
                 .collect();
-            assert_eq!(got, want, "particle {a}, periodic {periodic}, reach {reach}");
+            assert_eq!(got, want, "particle {a}, periodic {periodic}, reach {reach} x {reach_y}");
         }
     }
 }

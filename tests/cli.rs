@@ -243,10 +243,24 @@ fn cell_reach_is_overridden_and_checked_from_the_command_line() {
     let rows: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(rows[0]["cell_reach"], 1);
     remous()
-        .args(["run", case.to_str().unwrap(), "--backend", "cpu", "--cell-reach", "4"])
+        .args(["bench", case.to_str().unwrap(), "--backend", "cpu", "--dr", "0.01", "--steps", "2", "--warmup", "0"])
+        .args(["--cell-reach", "4", "--cell-reach-y", "1", "--json"])
+        .arg(&json)
+        .assert()
+        .success()
+        .stdout(predicates::str::contains("cell reach 4 x 1"));
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!((rows[0]["cell_reach"].as_u64(), rows[0]["cell_reach_y"].as_u64()), (Some(4), Some(1)));
+    remous()
+        .args(["run", case.to_str().unwrap(), "--backend", "cpu", "--cell-reach", "5"])
         .assert()
         .code(2)
-        .stderr(predicates::str::contains("numerics.cell_reach").and(predicates::str::contains("must be 1, 2 or 3")));
+        .stderr(predicates::str::contains("numerics.cell_reach").and(predicates::str::contains("must be 1 to 4")));
+    remous()
+        .args(["run", case.to_str().unwrap(), "--backend", "cpu", "--cell-reach-y", "0"])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("numerics.cell_reach_y").and(predicates::str::contains("must be 1 to 4")));
 }
 
 #[test]

@@ -35,13 +35,14 @@ struct Params {
     // ClosureKind code: 0 laminar, 1 constant, 2 mixing-length, 3 one-equation, 4 k-epsilon,
     // 5 nonlinear
     closure: u32,
-    // cells per support radius each way: neighbour loops visit rows -reach..=reach
+    // cells per support radius along x: a row's run around a cell holds 2 reach + 1 cells
     reach: u32,
     // the kernel's normalisation (src/kernel.rs Kernel::sigma), computed once on the host
     sigma: f32,
     // Wendland C2's gradient constant -5 sigma / h^2 (src/kernel.rs Kernel::grad_c)
     grad_c: f32,
-    _pad1: u32,
+    // cells per support radius along y: neighbour loops visit rows -reach_y..=reach_y
+    reach_y: u32,
 }
 
 // Pipeline constants the host sets from prm (GpuSolver::with_context, with KERNEL of

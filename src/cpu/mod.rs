@@ -67,7 +67,7 @@ impl Grid {
 
     /// Call `f(b, dx, dy, r2)` for every binned particle b with r2 = |r_a - r_b|^2 < R^2
     /// (b = a included, with r2 = 0). (dx, dy) = r_a - r_b, minimum image across a periodic seam.
-    /// Visits the 2 reach + 1 rows of cells around a's cell as runs of consecutive cells.
+    /// Visits the 2 reach_y + 1 rows of cells around a's cell as runs of consecutive cells.
     #[inline]
     pub fn for_neighbours(&self, prm: &SimParams, pos: &[[f32; 2]], a: usize, mut f: impl FnMut(usize, f32, f32, f32)) {
         let c = self.cell[a];
@@ -78,8 +78,8 @@ impl Grid {
         let pa = pos[a];
         let period = prm.period();
         let periodic = prm.periodic != 0;
-        let reach = prm.reach as i32;
-        for oy in -reach..=reach {
+        let reach_y = prm.reach_y as i32;
+        for oy in -reach_y..=reach_y {
             for (first, end) in Grid::row_runs(prm, c, oy) {
                 let (s, e) = (self.start[first as usize] as usize, self.start[end as usize] as usize);
                 for &b in &self.sorted[s..e] {
