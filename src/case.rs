@@ -160,7 +160,9 @@ pub struct Numerics {
     pub cell_reach: u32,
     /// The same along y alone, 1 to 4, where it differs from cell_reach: cells R / cell_reach
     /// wide and R / cell_reach_y tall, 2 cell_reach_y + 1 rows of 2 cell_reach + 1 cells visited.
-    #[serde(default)]
+    /// (Left out of a serialised case when unset, so that validation records of cases without it
+    /// keep their fingerprints.)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cell_reach_y: Option<u32>,
 }
 

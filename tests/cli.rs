@@ -68,6 +68,8 @@ fn run_writes_every_output() {
     assert_eq!(json["backend"], "cpu");
     assert_eq!(json["status"], "completed");
     assert!(json["steps"].as_u64().unwrap() > 0);
+    // the grid sets the order of every sum: the case's default, 2 x 2
+    assert_eq!((json["cell_reach"].as_u64(), json["cell_reach_y"].as_u64()), (Some(2), Some(2)));
     assert!(json["dt_min"].as_f64().unwrap() > 0.0 && json["dt_min"].as_f64() <= json["dt_max"].as_f64());
     // the .pvd lists every .vtu, in time order
     let pvd = std::fs::read_to_string(out.join("particles.pvd")).unwrap();
