@@ -77,6 +77,9 @@ fi
   echo "== the same with cells of 2h (--cell-reach 1, as GPU codes bin)"
   "$remous" bench cases/janosi_d38.toml --dr $drbig --kernel wendland-c2 --integrator symplectic-euler \
     --cell-reach 1 --backend gpu --steps $steps --json "$json/bench-gpu-wendland-reach1-$drbig.json"
+  echo "== the same with cells of R/4 x R (--cell-reach 4 --cell-reach-y 1, the faster grid on lavapipe)"
+  "$remous" bench cases/janosi_d38.toml --dr $drbig --kernel wendland-c2 --integrator symplectic-euler \
+    --cell-reach 4 --cell-reach-y 1 --backend gpu --steps $steps --json "$json/bench-gpu-wendland-4x1-$drbig.json"
   echo "== closures on the GPU, dr = $dr1"
   "$remous" bench cases/janosi_d38.toml --dr $dr1 --backend gpu --closures all --steps $((steps / 2)) --json "$json/bench-gpu-closures.json"
   echo "== bench janosi_d38 dr = $cpu_dr (cpu, every core)"
