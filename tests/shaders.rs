@@ -78,8 +78,10 @@ fn every_shader_file_is_listed_and_has_a_cpu_twin() {
         assert!(
             cpu.contains(&format!("pub fn {name}("))
                 || cpu.contains(&format!("pub fn {name}<"))
+                // a pass whose sums are another's (a subgroup form): `pub use other as name;`
+                || cpu.contains(&format!(" as {name};"))
                 || generated.contains(&name.as_str()),
-            "shader {name} has no CPU twin `pub fn {name}` in src/cpu/"
+            "shader {name} has no CPU twin `pub fn {name}` (or `pub use ... as {name}`) in src/cpu/"
         );
     }
 }

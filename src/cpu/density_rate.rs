@@ -53,17 +53,4 @@ pub fn density_rate(
 
 /// Twin of shaders/density_rate_subgroup.wgsl: density_rate's sums in density_rate's order (the
 /// shader shares neighbour loads across a subgroup; what it sums is the same).
-#[allow(clippy::too_many_arguments)]
-pub fn density_rate_subgroup(
-    prm: &SimParams,
-    grid: &Grid,
-    pos: &[[f32; 2]],
-    vel: &[[f32; 2]],
-    rho: &[f32],
-    mass: &[f32],
-    kind: &[u32],
-    rho_h: &[f32],
-    drho: &mut [f32],
-) {
-    density_rate(prm, grid, pos, vel, rho, mass, kind, rho_h, drho)
-}
+pub use density_rate as density_rate_subgroup;

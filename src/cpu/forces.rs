@@ -344,22 +344,4 @@ fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
 
 /// Twin of shaders/forces_subgroup.wgsl and its variants: forces' sums in forces' order (the
 /// shader shares neighbour loads across a subgroup; what it sums is the same).
-#[allow(clippy::too_many_arguments)]
-pub fn forces_subgroup(
-    prm: &SimParams,
-    grid: &Grid,
-    pos: &[[f32; 2]],
-    uw: &[[f32; 2]],
-    rho: &[f32],
-    p: &[f32],
-    mass: &[f32],
-    kind: &[u32],
-    two_sided: &[u32],
-    right: &[[f32; 4]],
-    turb: Option<Turbulence>,
-    also: Also,
-    acc: &mut [[f32; 2]],
-    ratio: &mut [f32],
-) {
-    forces(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, also, acc, ratio)
-}
+pub use forces as forces_subgroup;

@@ -67,17 +67,4 @@ pub fn gradient_term(m: f32, ua: [f32; 2], ub: [f32; 2], gx: f32, gy: f32) -> [f
 
 /// Twin of shaders/velocity_gradient_subgroup.wgsl: velocity_gradient's sums in its order (the
 /// shader shares neighbour loads across a subgroup; what it sums is the same).
-#[allow(clippy::too_many_arguments)]
-pub fn velocity_gradient_subgroup(
-    prm: &SimParams,
-    grid: &Grid,
-    pos: &[[f32; 2]],
-    uw: &[[f32; 2]],
-    rho: &[f32],
-    mass: &[f32],
-    kind: &[u32],
-    slip: Option<&[[f32; 2]]>,
-    grad: &mut [[f32; 4]],
-) {
-    velocity_gradient(prm, grid, pos, uw, rho, mass, kind, slip, grad)
-}
+pub use velocity_gradient as velocity_gradient_subgroup;

@@ -105,22 +105,4 @@ pub fn wall_extrapolation(
 
 /// Twin of shaders/wall_extrapolation_subgroup.wgsl: wall_extrapolation's sums in its order (the
 /// shader shares neighbour loads across a subgroup; what it sums is the same).
-#[allow(clippy::too_many_arguments)]
-pub fn wall_extrapolation_subgroup(
-    prm: &SimParams,
-    grid: &Grid,
-    motions: &[GpuMotion],
-    t: f32,
-    pos: &[[f32; 2]],
-    vel: &[[f32; 2]],
-    kind: &[u32],
-    body: &[u32],
-    two_sided: &[u32],
-    p: &mut [f32],
-    rho: &mut [f32],
-    uw: &mut [[f32; 2]],
-    right: &mut [[f32; 4]],
-    rho_h: &mut [f32],
-) {
-    wall_extrapolation(prm, grid, motions, t, pos, vel, kind, body, two_sided, p, rho, uw, right, rho_h)
-}
+pub use wall_extrapolation as wall_extrapolation_subgroup;
