@@ -71,15 +71,15 @@ fi
     "$remous" bench cases/janosi_d38.toml --dr $dr --kernel wendland-c2 --integrator symplectic-euler \
       --backend gpu --steps $steps --json "$json/bench-gpu-wendland-$dr.json"
   done
-  echo "== bench janosi_d38 dr = $drbig (about 1.1 million particles at 0.0003: the H100 goal's size), wendland-c2, symplectic-euler (gpu; the default cells, R/4 x R)"
+  echo "== bench janosi_d38 dr = $drbig (about 1.1 million particles at 0.0003: the H100 goal's size), wendland-c2, symplectic-euler (gpu)"
   "$remous" bench cases/janosi_d38.toml --dr $drbig --kernel wendland-c2 --integrator symplectic-euler \
     --backend gpu --steps $steps --json "$json/bench-gpu-wendland-$drbig.json"
   echo "== the same with cells of 2h (--cell-reach 1, as GPU codes bin)"
   "$remous" bench cases/janosi_d38.toml --dr $drbig --kernel wendland-c2 --integrator symplectic-euler \
     --cell-reach 1 --backend gpu --steps $steps --json "$json/bench-gpu-wendland-reach1-$drbig.json"
-  echo "== the same with cells of R/2 x R/2 (--cell-reach 2 --cell-reach-y 2, the default before the fourteenth session)"
+  echo "== the same with cells of R/4 x R (--cell-reach 4 --cell-reach-y 1, the faster grid on lavapipe)"
   "$remous" bench cases/janosi_d38.toml --dr $drbig --kernel wendland-c2 --integrator symplectic-euler \
-    --cell-reach 2 --cell-reach-y 2 --backend gpu --steps $steps --json "$json/bench-gpu-wendland-2x2-$drbig.json"
+    --cell-reach 4 --cell-reach-y 1 --backend gpu --steps $steps --json "$json/bench-gpu-wendland-4x1-$drbig.json"
   echo "== closures on the GPU, dr = $dr1"
   "$remous" bench cases/janosi_d38.toml --dr $dr1 --backend gpu --closures all --steps $((steps / 2)) --json "$json/bench-gpu-closures.json"
   echo "== bench janosi_d38 dr = $cpu_dr (cpu, every core)"

@@ -14,7 +14,7 @@ pub struct BenchRow {
     pub integrator: String,
     /// numerics.cell_reach: cells of R / cell_reach.
     pub cell_reach: u32,
-    /// numerics.cell_reach_y: cells of R / cell_reach_y tall.
+    /// Cells per support along y (numerics.cell_reach_y, else cell_reach).
     pub cell_reach_y: u32,
     pub particles: usize,
     pub steps: u64,
@@ -85,7 +85,7 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
         kernel: case.numerics.kernel.name().into(),
         integrator: case.numerics.integrator.name().into(),
         cell_reach: case.numerics.cell_reach,
-        cell_reach_y: case.numerics.cell_reach_y,
+        cell_reach_y: case.numerics.reach_y(),
         particles: n,
         steps,
         ms_per_step: ms,

@@ -153,25 +153,31 @@ pub struct Numerics {
     /// Largest allowed time step (s); the adaptive limit applies below it.
     #[serde(default = "d_dt_max")]
     pub dt_max_s: f64,
-    /// Cells of the neighbour grid per kernel support radius along x, 1 to 4: cells are
-    /// R / cell_reach wide, and a neighbour pass visits rows of 2 cell_reach + 1 of them.
-    /// 4 (the default) with cell_reach_y 1: the cells the GPU path's shared loads on a CPU adapter
-    /// run fastest with (README, "Neighbour search").
+    /// Cells of the neighbour grid per kernel support radius, 1 to 4: the neighbour passes visit
+    /// (2 reach + 1)^2 cells of size R / reach. 2 (the default) tests about 30 % fewer
+    /// candidates than 1 for four times as many cells.
     #[serde(default = "d_cell_reach")]
     pub cell_reach: u32,
-    /// The same along y, 1 to 4 (default 1): cells R / cell_reach_y tall, 2 cell_reach_y + 1 rows
-    /// visited.
-    #[serde(default = "d_cell_reach_y")]
-    pub cell_reach_y: u32,
+    /// The same along y alone, 1 to 4, where it differs from cell_reach: cells R / cell_reach
+    /// wide and R / cell_reach_y tall, 2 cell_reach_y + 1 rows of 2 cell_reach + 1 cells visited.
+    /// (Left out of a serialised case when unset, so that validation records of cases without it
+    /// keep their fingerprints.)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell_reach_y: Option<u32>,
 }
 
 /// The largest cell reach along either axis.
 pub const MAX_CELL_REACH: u32 = 4;
 
 impl Numerics {
-    /// "2", or "4 x 1" where the reaches along x and y differ.
+    /// Cells per support radius along y: cell_reach_y, else cell_reach.
+    pub fn reach_y(&self) -> u32 {
+        self.cell_reach_y.unwrap_or(self.cell_reach)
+    }
+
+    /// "2", or "4 x 1" where the reach along y differs.
     pub fn reach_label(&self) -> String {
-        match self.cell_reach_y {
+        match self.reach_y() {
             ry if ry == self.cell_reach => format!("{ry}"),
             ry => format!("{} x {ry}", self.cell_reach),
         }
@@ -179,11 +185,7 @@ impl Numerics {
 }
 
 fn d_cell_reach() -> u32 {
-    4
-}
-
-fn d_cell_reach_y() -> u32 {
-    1
+    2
 }
 
 fn d_h_over_dr() -> f64 {
@@ -629,7 +631,7 @@ impl Case {
             case.numerics.cell_reach = r;
         }
         if let Some(r) = ov.cell_reach_y {
-            case.numerics.cell_reach_y = r;
+            case.numerics.cell_reach_y = Some(r);
         }
         if let Some(i) = ov.integrator {
             case.numerics.integrator = i;
@@ -712,8 +714,10 @@ impl Case {
         if !(1..=MAX_CELL_REACH).contains(&n.cell_reach) {
             return err("numerics.cell_reach", format!("must be 1 to {MAX_CELL_REACH}, got {}", n.cell_reach));
         }
-        if !(1..=MAX_CELL_REACH).contains(&n.cell_reach_y) {
-            return err("numerics.cell_reach_y", format!("must be 1 to {MAX_CELL_REACH}, got {}", n.cell_reach_y));
+        if let Some(ry) = n.cell_reach_y {
+            if !(1..=MAX_CELL_REACH).contains(&ry) {
+                return err("numerics.cell_reach_y", format!("must be 1 to {MAX_CELL_REACH}, got {ry}"));
+            }
         }
         if !(1.0..=1.8).contains(&n.h_over_dr) {
             return err("numerics.h_over_dr", format!("must lie in 1.0..=1.8, got {}", n.h_over_dr));
@@ -752,7 +756,7 @@ impl Case {
             );
         }
         let rc = r / self.numerics.cell_reach.clamp(1, MAX_CELL_REACH) as f64;
-        let rcy = r / self.numerics.cell_reach_y.clamp(1, MAX_CELL_REACH) as f64;
+        let rcy = r / self.numerics.reach_y().clamp(1, MAX_CELL_REACH) as f64;
         let cells = ((d.max_m[0] - d.min_m[0]) / rc).ceil() * ((d.max_m[1] - d.min_m[1]) / rcy).ceil();
         if cells > 5e7 {
             return err("numerics.dr_m", format!("the domain would need {cells:.0} cells; use a larger dr"));

@@ -313,7 +313,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
         density_diffusion: case.numerics.density_diffusion.name().into(),
         dr_m: case.numerics.dr_m,
         cell_reach: case.numerics.cell_reach,
-        cell_reach_y: case.numerics.cell_reach_y,
+        cell_reach_y: case.numerics.reach_y(),
         particles: engine.particles(),
         fluid_particles: ps0.count(geometry::FLUID),
         wall_particles: ps0.count(geometry::WALL),

@@ -50,11 +50,11 @@ struct CaseArgs {
     /// End time in seconds, overriding `case.t_end_s`.
     #[arg(long, value_name = "SECONDS")]
     t_end: Option<f64>,
-    /// Cells per kernel support along x (1 to 4; default 4), overriding `numerics.cell_reach`:
-    /// cells R / N wide, neighbours sought in rows of 2 N + 1 cells.
+    /// Cells per kernel support each way (1 to 4), overriding `numerics.cell_reach`:
+    /// cells of R / N, neighbours sought in 2 N + 1 rows of 2 N + 1 cells.
     #[arg(long, value_name = "N")]
     cell_reach: Option<u32>,
-    /// Cells per kernel support along y (1 to 4; default 1), overriding `numerics.cell_reach_y`:
+    /// Cells per kernel support along y alone (1 to 4), overriding `numerics.cell_reach_y`:
     /// cells R / N tall, neighbours sought in 2 N + 1 rows.
     #[arg(long, value_name = "N")]
     cell_reach_y: Option<u32>,

@@ -62,7 +62,7 @@ pub struct SimParams {
     pub sigma: f32,
     /// Wendland C2's gradient constant (Kernel::grad_c; 0 for the other kernels).
     pub grad_c: f32,
-    /// Cells per support radius along y (numerics.cell_reach_y): neighbour
+    /// Cells per support radius along y (numerics.cell_reach_y, else cell_reach): neighbour
     /// passes visit rows -reach_y..=reach_y.
     pub reach_y: u32,
 }
@@ -73,7 +73,7 @@ impl SimParams {
         let kernel = Kernel::new(case.numerics.kernel, h as f32);
         let d = &case.domain;
         let reach = case.numerics.cell_reach.clamp(1, MAX_CELL_REACH);
-        let reach_y = case.numerics.cell_reach_y.clamp(1, MAX_CELL_REACH);
+        let reach_y = case.numerics.reach_y().clamp(1, MAX_CELL_REACH);
         // cells of at least R / reach wide and R / reach_y tall: `reach` cells each way along x
         // and `reach_y` along y cover the support
         let r = kernel.radius as f64 / reach as f64;

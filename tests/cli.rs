@@ -68,8 +68,8 @@ fn run_writes_every_output() {
     assert_eq!(json["backend"], "cpu");
     assert_eq!(json["status"], "completed");
     assert!(json["steps"].as_u64().unwrap() > 0);
-    // the grid sets the order of every sum: the case's default, 4 x 1
-    assert_eq!((json["cell_reach"].as_u64(), json["cell_reach_y"].as_u64()), (Some(4), Some(1)));
+    // the grid sets the order of every sum: the case's default, 2 x 2
+    assert_eq!((json["cell_reach"].as_u64(), json["cell_reach_y"].as_u64()), (Some(2), Some(2)));
     assert!(json["dt_min"].as_f64().unwrap() > 0.0 && json["dt_min"].as_f64() <= json["dt_max"].as_f64());
     // the .pvd lists every .vtu, in time order
     let pvd = std::fs::read_to_string(out.join("particles.pvd")).unwrap();
@@ -246,13 +246,13 @@ fn cell_reach_is_overridden_and_checked_from_the_command_line() {
     assert_eq!(rows[0]["cell_reach"], 1);
     remous()
         .args(["bench", case.to_str().unwrap(), "--backend", "cpu", "--dr", "0.01", "--steps", "2", "--warmup", "0"])
-        .args(["--cell-reach", "2", "--cell-reach-y", "3", "--json"])
+        .args(["--cell-reach", "4", "--cell-reach-y", "1", "--json"])
         .arg(&json)
         .assert()
         .success()
-        .stdout(predicates::str::contains("cell reach 2 x 3"));
+        .stdout(predicates::str::contains("cell reach 4 x 1"));
     let rows: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    assert_eq!((rows[0]["cell_reach"].as_u64(), rows[0]["cell_reach_y"].as_u64()), (Some(2), Some(3)));
+    assert_eq!((rows[0]["cell_reach"].as_u64(), rows[0]["cell_reach_y"].as_u64()), (Some(4), Some(1)));
     remous()
         .args(["run", case.to_str().unwrap(), "--backend", "cpu", "--cell-reach", "5"])
         .assert()
@@ -305,7 +305,7 @@ fn bench_writes_its_table_as_json_with_repeats() {
         assert!((pss - n / (s[1] * 1e-3)).abs() <= 1e-9 * pss);
     }
     assert_eq!(rows[0]["closure"], "laminar");
-    assert_eq!((rows[0]["cell_reach"].as_u64(), rows[0]["cell_reach_y"].as_u64()), (Some(4), Some(1)), "the default");
+    assert_eq!(rows[0]["cell_reach"], 2, "the case's default");
     assert_eq!(rows[0]["cost_vs_laminar"].as_f64(), Some(1.0));
     assert_eq!(rows[1]["closure"], "k-epsilon");
     assert!(rows[1]["cost_vs_laminar"].as_f64().unwrap() > 0.0);

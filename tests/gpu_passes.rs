@@ -356,12 +356,12 @@ fn wall_density_force_and_dt_passes_match_in_a_tank_with_a_gate() {
 }
 
 /// The kernel is a pipeline constant (common/kernel.wgsl KERNEL) and the cell reach sets the
-/// runs: the other two kernels, at square cells of reach 1 and 3, square cells of reach 2 (the
-/// default before 4 x 1), and 1 and 3 (the rows' loop bound differs from the runs' width; a loop
-/// over too few rows misses neighbours at 1 x 3).
+/// runs: the other two kernels, at the other two reaches, and cells 4 to a support along x and 1
+/// along y, and 1 and 3 (the rows' loop bound differs from the runs' width; a loop over too few
+/// rows misses neighbours at 1 x 3).
 #[test]
 fn neighbour_passes_match_with_the_wendland_and_cubic_kernels_at_reach_1_and_3() {
-    let reaches = [("wendland-c2", 1, 1, 13), ("cubic", 3, 3, 17), ("wendland-c2", 2, 2, 19), ("quartic", 1, 3, 29)];
+    let reaches = [("wendland-c2", 1, 1, 13), ("cubic", 3, 3, 17), ("wendland-c2", 4, 1, 19), ("quartic", 1, 3, 29)];
     for (kernel, reach, reach_y, seed) in reaches {
         let case = TANK.replace(
             "[numerics]\n",

@@ -9,30 +9,13 @@ fn gpu_available() -> bool {
     common::gpu_context().is_some()
 }
 
-/// janosi_d38 at dr = 5 mm to t = 0.3 s: fronts within one dr at 0.1 and 0.2 s and within two
-/// at 0.3 s, energies within 1 %.
-///
-/// The issue asks for one dr at 0.3 s too. Widened there (fourteenth session, stated in its
-/// closing note) because the front at 0.3 s, a toe reading on a plunging jet, moves by more than
-/// one dr with nothing but the order of the sums: measured at 5 mm to 0.3 s with each grid of
-/// cells (`cell_reach` x `cell_reach_y`), fronts in m,
-///
-/// | grid | CPU | lavapipe |
-/// |---|---|---|
-/// | 2 x 2 | 0.6911 | 0.6959 |
-/// | 4 x 1 (the default) | 0.6922 | 0.6871 |
-/// | 3 x 1 | 0.6930 | 0.6937 |
-/// | 1 x 1 | 0.6887 | 0.6870 |
-///
-/// (equal to 0.1 mm at 0.1 and 0.2 s). One path's fronts spread over 4.3 mm (CPU) and 8.9 mm
-/// (lavapipe) by the grid alone, and the paths differ by 0.7 to 5.1 mm on one grid, so one dr
-/// (5 mm) at 0.3 s would pass or fail by the grid's rounding, not by an error.
+/// janosi_d38 at dr = 5 mm to t = 0.3 s: fronts within one dr, energies within 1 %.
 #[test]
 fn janosi_d38_gpu_follows_the_cpu_path() {
     if !gpu_available() {
         return;
     }
-    compare_paths(Overrides { dr_m: Some(0.005), ..Default::default() }, [1.0, 1.0, 2.0], 0.01);
+    compare_paths(Overrides { dr_m: Some(0.005), ..Default::default() }, 1.0, 0.01);
 }
 
 /// The same with the non-linear closure (k, eps, the tensor eddy viscosity, the wall function),
@@ -57,14 +40,14 @@ fn janosi_d38_nonlinear_closure_gpu_follows_the_cpu_path() {
     }
     compare_paths(
         Overrides { dr_m: Some(0.008), closure: Some(remous::case::ClosureKind::Nonlinear), ..Default::default() },
-        [1.0, 3.0, 3.0],
+        3.0,
         0.03,
     );
 }
 
-/// Fronts within `fronts` dr at 0.1, 0.2 and 0.3 s; energies within 1 % up to 0.2 s and within
-/// `late_energy` (relative) at 0.3 s.
-fn compare_paths(ov: Overrides, fronts: [f64; 3], late_energy: f64) {
+/// Fronts within one dr at 0.1 s and `late_fronts` dr after; energies within 1 % up to 0.2 s
+/// and within `late_energy` (relative) at 0.3 s.
+fn compare_paths(ov: Overrides, late_fronts: f64, late_energy: f64) {
     let case = common::load("janosi_d38", ov);
     let dr = case.numerics.dr_m;
     let mut runs = vec![];
@@ -85,13 +68,13 @@ fn compare_paths(ov: Overrides, fronts: [f64; 3], late_energy: f64) {
         }
         runs.push(rows);
     }
-    for ((c, g), fronts) in runs[0].iter().zip(&runs[1]).zip(fronts) {
+    for (c, g) in runs[0].iter().zip(&runs[1]) {
         println!(
             "t = {:.3}: front cpu {:.4} gpu {:.4}; kinetic cpu {:.4} gpu {:.4}; potential cpu {:.4} gpu {:.4}",
             c.0, c.1, g.1, c.2, g.2, c.3, g.3
         );
         assert!((c.0 - g.0).abs() < 1e-6, "times {} {}", c.0, g.0);
-        let tol = fronts * dr;
+        let tol = if c.0 < 0.15 { dr } else { late_fronts * dr };
         assert!((c.1 - g.1).abs() <= tol, "front differs by more than {tol} m at t = {}", c.0);
         let etol = if c.0 < 0.25 { 0.01 } else { late_energy };
         assert!(
