@@ -9,7 +9,22 @@ fn gpu_available() -> bool {
     common::gpu_context().is_some()
 }
 
-/// janosi_d38 at dr = 5 mm to t = 0.3 s: fronts within one dr, energies within 1 %.
+/// janosi_d38 at dr = 5 mm to t = 0.3 s: fronts within one dr, energies within 1 % (the
+/// issue's check).
+///
+/// At 0.3 s the front, a toe reading on a plunging jet, is near the edge of one dr by rounding
+/// alone. Measured in the fourteenth session, this case on each grid of cells (`cell_reach` x
+/// `cell_reach_y`), fronts at 0.3 s in m (0.4498 m at 0.1 s and 0.5744 m at 0.2 s in all eight):
+///
+/// | grid | CPU | lavapipe | apart |
+/// |---|---|---|---|
+/// | 2 x 2 (the default) | 0.6911 | 0.6959 | 4.8 mm |
+/// | 4 x 1 | 0.6922 | 0.6871 | 5.1 mm |
+/// | 3 x 1 | 0.6930 | 0.6937 | 0.7 mm |
+/// | 1 x 1 | 0.6887 | 0.6870 | 1.7 mm |
+///
+/// So a change that only reorders sums can fail this test at 0.3 s; compare the fronts on the
+/// other grids before reading such a failure as an error.
 #[test]
 fn janosi_d38_gpu_follows_the_cpu_path() {
     if !gpu_available() {
