@@ -175,6 +175,12 @@ impl Numerics {
         self.cell_reach_y.unwrap_or(self.cell_reach)
     }
 
+    /// Cell width and height of the neighbour grid for support radius `r` (before a periodic
+    /// domain rounds the width to fit its period): R / cell_reach by R / cell_reach_y.
+    pub fn cell_sizes(&self, r: f64) -> (f64, f64) {
+        (r / self.cell_reach.clamp(1, MAX_CELL_REACH) as f64, r / self.reach_y().clamp(1, MAX_CELL_REACH) as f64)
+    }
+
     /// "2", or "4 x 1" where the reach along y differs.
     pub fn reach_label(&self) -> String {
         match self.reach_y() {
@@ -755,8 +761,7 @@ impl Case {
                 format!("a periodic domain must be at least 3 kernel supports ({:.4} m) wide", 3.0 * r),
             );
         }
-        let rc = r / self.numerics.cell_reach.clamp(1, MAX_CELL_REACH) as f64;
-        let rcy = r / self.numerics.reach_y().clamp(1, MAX_CELL_REACH) as f64;
+        let (rc, rcy) = self.numerics.cell_sizes(r);
         let cells = ((d.max_m[0] - d.min_m[0]) / rc).ceil() * ((d.max_m[1] - d.min_m[1]) / rcy).ceil();
         if cells > 5e7 {
             return err("numerics.dr_m", format!("the domain would need {cells:.0} cells; use a larger dr"));

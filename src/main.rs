@@ -50,8 +50,8 @@ struct CaseArgs {
     /// End time in seconds, overriding `case.t_end_s`.
     #[arg(long, value_name = "SECONDS")]
     t_end: Option<f64>,
-    /// Cells per kernel support each way (1 to 4), overriding `numerics.cell_reach`:
-    /// cells of R / N, neighbours sought in 2 N + 1 rows of 2 N + 1 cells.
+    /// Cells per kernel support each way (1 to 4; along x alone with --cell-reach-y), overriding
+    /// `numerics.cell_reach`: cells of R / N, neighbours sought in 2 N + 1 rows of 2 N + 1 cells.
     #[arg(long, value_name = "N")]
     cell_reach: Option<u32>,
     /// Cells per kernel support along y alone (1 to 4), overriding `numerics.cell_reach_y`:

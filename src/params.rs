@@ -76,8 +76,7 @@ impl SimParams {
         let reach_y = case.numerics.reach_y().clamp(1, MAX_CELL_REACH);
         // cells of at least R / reach wide and R / reach_y tall: `reach` cells each way along x
         // and `reach_y` along y cover the support
-        let r = kernel.radius as f64 / reach as f64;
-        let ry = kernel.radius as f64 / reach_y as f64;
+        let (r, ry) = case.numerics.cell_sizes(kernel.radius as f64);
         let lx = d.max_m[0] - d.min_m[0];
         let ly = d.max_m[1] - d.min_m[1];
         // periodic: an integer number of cells spans the period exactly, and the 2 reach + 1
