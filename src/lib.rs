@@ -30,10 +30,63 @@ use std::time::Instant;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Backend {
+    /// The GPU path on a real GPU, else the CPU path (faster than any software adapter).
+    Auto,
     /// The Rust reference path on all CPU cores.
     Cpu,
     /// WGSL compute shaders through wgpu: a real GPU if there is one, else a software adapter.
     Gpu,
+}
+
+/// The path a run takes and why: what [`Backend::resolve`] makes of a requested backend.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct BackendChoice {
+    /// [`Backend::Cpu`] or [`Backend::Gpu`], never `Auto`.
+    pub backend: Backend,
+    pub requested: Backend,
+    pub reason: String,
+}
+
+impl Backend {
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Auto => "auto",
+            Backend::Cpu => "cpu",
+            Backend::Gpu => "gpu",
+        }
+    }
+
+    /// Settle `auto` on a concrete path by looking at the adapter `--backend gpu` would use;
+    /// `cpu` and `gpu` stay as asked.
+    pub fn resolve(self) -> BackendChoice {
+        match self {
+            Backend::Auto => {
+                let best = gpu::context::best_adapter().map(|a| {
+                    let info = a.get_info();
+                    (info.device_type, gpu::context::describe(&info))
+                });
+                choose_auto(best.as_ref().map(|(t, d)| (*t, d.as_str())))
+            }
+            b => BackendChoice { backend: b, requested: b, reason: "asked for".into() },
+        }
+    }
+}
+
+/// What `auto` picks given the best adapter (its type and description), if any: the GPU path on
+/// a real GPU (discrete, integrated or virtual), else the CPU path. On a machine with only
+/// software adapters the CPU path is the faster (docs/performance.md measures lavapipe and GL
+/// llvmpipe against it), so `auto` never runs the shaders on one; `--backend gpu` still does.
+pub fn choose_auto(best: Option<(wgpu::DeviceType, &str)>) -> BackendChoice {
+    use wgpu::DeviceType as T;
+    let (backend, reason) = match best {
+        None => (Backend::Cpu, "no GPU adapter found".to_string()),
+        Some((T::DiscreteGpu | T::IntegratedGpu | T::VirtualGpu, name)) => (Backend::Gpu, format!("GPU found: {name}")),
+        Some((_, name)) => (
+            Backend::Cpu,
+            format!("only a software adapter found ({name}); the CPU path is faster than the shaders on it"),
+        ),
+    };
+    BackendChoice { backend, requested: Backend::Auto, reason }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -72,7 +125,11 @@ pub struct RunSummary {
     pub case_file: Option<String>,
     pub version: String,
     pub case_version: u32,
+    /// The path the run took (cpu or gpu).
     pub backend: Backend,
+    /// The backend asked for (auto, cpu or gpu) and why `backend` was taken.
+    pub backend_requested: Backend,
+    pub backend_reason: String,
     pub adapter: String,
     pub closure: String,
     pub kernel: String,
@@ -193,6 +250,7 @@ impl Engine {
         Ok(match backend {
             Backend::Cpu => Engine::Cpu(Box::new(CpuSolver::new(case))),
             Backend::Gpu => Engine::Gpu(Box::new(GpuSolver::new(case)?)),
+            Backend::Auto => return Engine::new(case, backend.resolve().backend),
         })
     }
 
@@ -290,7 +348,11 @@ impl Engine {
 /// Run a checked case to its end time, writing every output into `opts.out_dir`.
 pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
     // open the backend before touching the output folder: a run that cannot start writes nothing
-    let mut engine = Engine::new(case, opts.backend)?;
+    let choice = opts.backend.resolve();
+    if choice.requested == Backend::Auto && opts.progress {
+        eprintln!("backend auto: {} ({})", choice.backend.name(), choice.reason);
+    }
+    let mut engine = Engine::new(case, choice.backend)?;
     if let Engine::Gpu(g) = &engine {
         if gpu::context::is_software(&g.ctx.info) {
             eprintln!("note: running on the software adapter {} (no GPU found)", g.ctx.adapter_name());
@@ -305,7 +367,9 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
         case_file: opts.case_file.as_ref().map(|p| p.display().to_string()),
         version: env!("CARGO_PKG_VERSION").to_string(),
         case_version: case.case.version,
-        backend: opts.backend,
+        backend: choice.backend,
+        backend_requested: choice.requested,
+        backend_reason: choice.reason,
         adapter: engine.adapter(),
         closure: case.closure.kind.name().into(),
         kernel: case.numerics.kernel.name().into(),
@@ -393,7 +457,8 @@ fn run_loop(
                     let snap =
                         Snapshot { index, t: h.t, prm: &h.prm, ps: &h.ps, surface: &surface, front, fields: vec![] };
                     let name = "particles_last_good.vtu".to_string();
-                    match output::vtu::write_vtu(&dir.join(&name), &snap) {
+                    match output::vtu::write_vtu(&dir.join(&name), &snap)
+                    {
                         Ok(()) => format!("{name} (t = {:.6} s)", h.t),
                         Err(_) => "nothing (write failed)".into(),
                     }

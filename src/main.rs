@@ -64,8 +64,8 @@ struct CaseArgs {
 struct RunArgs {
     #[command(flatten)]
     case: CaseArgs,
-    /// Compute backend.
-    #[arg(long, value_enum, default_value = "gpu")]
+    /// Compute backend: auto takes a real GPU when there is one, else the CPU path.
+    #[arg(long, value_enum, default_value = "auto")]
     backend: Backend,
     /// Output folder (default runs/<case>-<closure>/).
     #[arg(long, value_name = "DIR")]
@@ -82,8 +82,8 @@ struct RunArgs {
 struct BenchArgs {
     #[command(flatten)]
     case: CaseArgs,
-    /// Backends to time (repeat or comma-separate).
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "gpu")]
+    /// Backends to time (repeat or comma-separate); auto takes a real GPU, else the CPU path.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "auto")]
     backend: Vec<Backend>,
     /// Timed steps (at least 1).
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..))]
@@ -107,8 +107,8 @@ struct ValidateArgs {
     /// Which suite: quick (coarse, minutes on a laptop), standard (gate case at 2 mm), full (1 mm).
     #[arg(long, value_enum, default_value = "quick")]
     suite: remous::validate::Suite,
-    /// Compute backend.
-    #[arg(long, value_enum, default_value = "gpu")]
+    /// Compute backend: auto takes a real GPU when there is one, else the CPU path.
+    #[arg(long, value_enum, default_value = "auto")]
     backend: Backend,
     /// Closures of the gate cases: names comma-separated, or `all`.
     #[arg(long, value_name = "LIST", default_value = "all")]
@@ -183,6 +183,17 @@ fn main() -> ExitCode {
                     }
                 },
             };
+            // `auto` settles once, before any row is timed
+            let mut backends: Vec<Backend> = vec![];
+            for b in &a.backend {
+                let choice = b.resolve();
+                if choice.requested == Backend::Auto {
+                    eprintln!("backend auto: {} ({})", choice.backend.name(), choice.reason);
+                }
+                if !backends.contains(&choice.backend) {
+                    backends.push(choice.backend);
+                }
+            }
             let mut rounds = vec![];
             for round in 0..a.repeat {
                 if a.repeat > 1 {
@@ -198,7 +209,7 @@ fn main() -> ExitCode {
                 for &c in &closures {
                     let mut cc = case.clone();
                     cc.closure.kind = c;
-                    for b in &a.backend {
+                    for b in &backends {
                         let reference = if paired && c != ClosureKind::Laminar {
                             match remous::bench::bench(&lam, *b, a.steps, a.warmup) {
                                 Ok(r) => Some(r.ms_per_step),
@@ -349,6 +360,8 @@ fn info() {
     println!("backends:");
     println!("  cpu  Rust reference path, {} threads (rayon)", rayon::current_num_threads());
     print!("{}", remous::gpu::context::report());
+    let auto = Backend::Auto.resolve();
+    println!("--backend auto (the default) takes: {} ({})", auto.backend.name(), auto.reason);
     let names = |v: Vec<&str>| v.join(", ");
     println!("kernels: {}", names(KernelKind::ALL.iter().map(|k| k.name()).collect()));
     println!("integrators: symplectic (default), symplectic-euler");

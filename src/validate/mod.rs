@@ -471,7 +471,13 @@ impl Outcome {
 }
 
 /// Run a suite, write report.md and the figures, return the checks.
-pub fn validate(opts: Options) -> Result<Outcome, RunError> {
+pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
+    // `auto` settles on one path for the whole suite, so records name the path they ran on
+    let choice = opts.backend.resolve();
+    if choice.requested == crate::Backend::Auto {
+        eprintln!("backend auto: {} ({})", choice.backend.name(), choice.reason);
+    }
+    opts.backend = choice.backend;
     let plan = Plan::of(opts.suite);
     let mut r = Runner::new(opts)?;
     let mut sections = vec![];
