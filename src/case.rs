@@ -434,6 +434,10 @@ pub struct Output {
     /// Speed at the top of the PNG colour scale (m/s).
     #[serde(default = "d_png_speed")]
     pub png_speed_max_m_s: f64,
+    /// How the .vtu snapshots store their arrays: raw (appended binary, the default), zlib or
+    /// ascii. Left out of a serialised case when unset (validation records keep their keys).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vtu_encoding: Option<crate::output::vtu::VtuEncoding>,
 }
 
 fn d_formats() -> Vec<Format> {
@@ -457,6 +461,7 @@ impl Default for Output {
             front_x_min_m: None,
             png_width_px: d_png_width(),
             png_speed_max_m_s: d_png_speed(),
+            vtu_encoding: None,
         }
     }
 }

@@ -421,7 +421,7 @@ fn run_loop(
     let mut writers: Vec<Box<dyn SnapshotWriter>> = vec![];
     for f in &case.output.formats {
         match f {
-            case::Format::Vtu => writers.push(Box::new(VtuWriter::default())),
+            case::Format::Vtu => writers.push(Box::new(VtuWriter::new(case.output.vtu_encoding.unwrap_or_default()))),
             case::Format::Png => writers.push(Box::new(PngWriter {
                 width: case.output.png_width_px,
                 speed_max: case.output.png_speed_max_m_s as f32,
@@ -457,7 +457,7 @@ fn run_loop(
                     let snap =
                         Snapshot { index, t: h.t, prm: &h.prm, ps: &h.ps, surface: &surface, front, fields: vec![] };
                     let name = "particles_last_good.vtu".to_string();
-                    match output::vtu::write_vtu(&dir.join(&name), &snap)
+                    match output::vtu::write_vtu(&dir.join(&name), &snap, case.output.vtu_encoding.unwrap_or_default())
                     {
                         Ok(()) => format!("{name} (t = {:.6} s)", h.t),
                         Err(_) => "nothing (write failed)".into(),

@@ -186,8 +186,9 @@ fn a_run_that_blows_up_names_step_time_and_field_and_keeps_the_last_good_state()
         assert_eq!(o.status.code(), Some(1), "{b}: {err}");
         assert!(err.contains("non-finite") && err.contains("at step") && err.contains("t = "), "{b}: {err}");
         assert!(err.contains("particles_last_good.vtu"), "{b}: {err}");
-        let vtu = std::fs::read_to_string(out.join("particles_last_good.vtu")).unwrap();
-        assert!(vtu.contains("TimeValue") && !vtu.contains("NaN") && !vtu.contains("inf"), "{b}");
+        let vtu = remous::output::vtu::read_vtu(&out.join("particles_last_good.vtu")).unwrap();
+        assert!(vtu.time >= 0.0 && vtu.points > 0, "{b}");
+        assert!(vtu.arrays.iter().all(|a| a.2.iter().all(|v| v.is_finite())), "{b}");
         let summary: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
         assert!(summary["status"].as_str().unwrap().starts_with("failed: non-finite"), "{b}");
