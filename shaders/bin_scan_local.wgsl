@@ -3,7 +3,7 @@
 // sums its 64 values serially, the workgroup scans the 64 sums, and each invocation writes its
 // values back: the barriers of the workgroup scan are paid once per 4096 values, and a narrow
 // workgroup pays few of them (llvmpipe, as far as we know, switches through every SIMD batch of
-// the workgroup at each barrier; measured: notes/2026-12-12-session-7.md).
+// the workgroup at each barrier: measured, a scan in workgroups of 256 took longer there).
 // Twin: src/cpu/bin.rs bin_scan_local
 #include "common/scan.wgsl"
 

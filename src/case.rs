@@ -1,4 +1,4 @@
-//! TOML case schema (`[case] version = 1`), defaults from PHYSICS.md, and checks.
+//! TOML case schema (`[case] version = 1`), defaults from docs/physics.md, and checks.
 //!
 //! Every bad file gets a [`CaseError`] naming the key and its line. Lengths are metres, times
 //! seconds, and the unit is part of each key's name.
@@ -216,7 +216,7 @@ fn d_dt_max() -> f64 {
     1.0
 }
 
-/// Turbulence closure selector (PHYSICS.md section 4).
+/// Turbulence closure selector (docs/physics.md section 4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum ClosureKind {
@@ -279,7 +279,7 @@ impl ClosureKind {
     }
 }
 
-/// `[closure]`: the model and its constants; defaults from PHYSICS.md section 4.
+/// `[closure]`: the model and its constants; defaults from docs/physics.md section 4.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Closure {
@@ -319,7 +319,7 @@ pub struct Closure {
     /// Initial eps (m^2/s^3); default from nu_T0 = C_mu k0^2/eps0 = 10 nu0 (k-epsilon, nonlinear).
     #[serde(default)]
     pub eps0_m2_s3: Option<f64>,
-    /// Log-law wall function for k and eps (PHYSICS.md 4.1): "smooth" (default), "rough", "none".
+    /// Log-law wall function for k and eps (docs/physics.md 4.1): "smooth" (default), "rough", "none".
     #[serde(default = "d_wall_function")]
     pub wall_function: WallFunction,
     /// Roughness height k_s (m) of the `rough` wall function.
@@ -327,7 +327,7 @@ pub struct Closure {
     pub k_s_m: Option<f64>,
 }
 
-/// Wall functions of PHYSICS.md 4.1.
+/// Wall functions of docs/physics.md 4.1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WallFunction {

@@ -1,4 +1,4 @@
-//! SPH kernels in 2D (PHYSICS.md section 1). Twin of `shaders/common/kernel.wgsl` (to come with
+//! SPH kernels in 2D (docs/physics.md section 1). Twin of `shaders/common/kernel.wgsl` (to come with
 //! the GPU path): keep the formulas in sync, in f32.
 
 use serde::{Deserialize, Serialize};

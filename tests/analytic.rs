@@ -1,4 +1,4 @@
-//! Analytic checks of the laminar CPU path (PHYSICS.md section 6) on the shipped cases.
+//! Analytic checks of the laminar CPU path (docs/physics.md section 6) on the shipped cases.
 
 mod common;
 use remous::case::Overrides;

@@ -229,7 +229,7 @@ fn bench_refuses_zero_steps() {
         .stdout(predicates::str::is_empty());
 }
 
-/// `remous bench --json` writes one object per row with the keys; with `--repeat` the
+/// `remous bench --json` writes one object per row with the keys docs/performance.md lists; with `--repeat` the
 /// median of the rounds and every round's figure; laminar's cost relative to itself is 1.
 #[test]
 fn cell_reach_is_overridden_and_checked_from_the_command_line() {

@@ -1,7 +1,7 @@
 //! Every closure on the gate case (CPU path), coarse: janosi_d38 at dr = 8 mm to t = 0.6 s with
-//! k, eps > 0 and finite, no particle lost, and a bore that keeps moving. The 4 mm figures of
-//! the closures issue (front speed 1.0 to 1.4 m/s on both paths) come from `remous run`; see the
-//! README.
+//! k, eps > 0 and finite, no particle lost, and a bore that keeps moving. The 4 mm check (front
+//! speed 1.0 to 1.4 m/s on both paths) is `remous validate --suite closures`; see
+//! docs/validation.md.
 
 mod common;
 use remous::case::{ClosureKind, Overrides};

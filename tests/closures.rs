@@ -1,4 +1,4 @@
-//! The closures' own behaviour (PHYSICS.md section 4), from their formulas: equilibria,
+//! The closures' own behaviour (docs/physics.md section 4), from their formulas: equilibria,
 //! decay, and the non-linear model's simple-shear constants.
 
 use remous::closure::nonlinear::{coefficients, production_ratio, Constants};

@@ -9,11 +9,10 @@ fn gpu_available() -> bool {
     common::gpu_context().is_some()
 }
 
-/// janosi_d38 at dr = 5 mm to t = 0.3 s: fronts within one dr, energies within 1 % (the
-/// issue's check).
+/// janosi_d38 at dr = 5 mm to t = 0.3 s: fronts within one dr, energies within 1 %.
 ///
 /// At 0.3 s the front, a toe reading on a plunging jet, is near the edge of one dr by rounding
-/// alone. Measured in the fourteenth session, this case on each grid of cells (`cell_reach` x
+/// alone. Measured at 70ea6b1, this case on each grid of cells (`cell_reach` x
 /// `cell_reach_y`), fronts at 0.3 s in m (0.4498 m at 0.1 s and 0.5744 m at 0.2 s in all eight):
 ///
 /// | grid | CPU | lavapipe | apart |
@@ -41,7 +40,7 @@ fn janosi_d38_gpu_follows_the_cpu_path() {
 /// dr after.
 ///
 /// The energies are held to 1 % at 0.1 and 0.2 s (measured: 0.02 %), and to 3 % at 0.3 s, after
-/// the jet has plunged. Widened from 1 % in the sixth session, because this case's kinetic
+/// the jet has plunged. Widened from 1 %, because this case's kinetic
 /// energy at 0.3 s moves by more than 1 % with nothing but the time steps that output times
 /// clip. Measured on the CPU path (`remous run --dr 0.008 --closure nonlinear --t-end 0.3` with
 /// `times_s` of the case edited): 9.46 to 9.93 J/m over five output schedules. For the same

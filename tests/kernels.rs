@@ -1,4 +1,4 @@
-//! PHYSICS.md section 1: normalisation, zero gradient sum and first-moment consistency on a
+//! docs/physics.md section 1: normalisation, zero gradient sum and first-moment consistency on a
 //! full lattice, for every kernel.
 
 use remous::kernel::{Kernel, KernelKind};
@@ -43,7 +43,7 @@ fn check(kind: KernelKind, h: f32, off: [f32; 2], tol_sum: f64, tol_grad: f64, t
 }
 
 /// The kernels themselves: on a lattice fine against h (h = 4 dr) the sums converge to their
-/// continuous values, which PHYSICS.md asks to 1e-3.
+/// continuous values, which docs/physics.md asks to 1e-3.
 #[test]
 fn every_kernel_is_normalised_and_first_order_consistent() {
     for kind in KernelKind::ALL {
@@ -55,7 +55,7 @@ fn every_kernel_is_normalised_and_first_order_consistent() {
 
 /// At the working h = 1.3 dr the lattice is a coarse quadrature: measured here, sum V w is
 /// off by up to 1.05e-2 (Wendland C2) and the first moment by up to 2.6e-2 (Wendland C2),
-/// 3.3e-3 for the quartic. The 1e-3 of PHYSICS.md cannot hold at this spacing for any of the
+/// 3.3e-3 for the quartic. The 1e-3 of docs/physics.md cannot hold at this spacing for any of the
 /// three kernels, so this test pins the measured errors with a small margin instead: it fails
 /// if a kernel formula drifts, not because of the quadrature.
 #[test]

@@ -1,6 +1,6 @@
 //! `remous validate --suite quick` end to end (CPU path): every tolerance check of the suite
 //! holds, the report and its figures are written, a second run reuses the records, and bad
-//! arguments are refused. The quick suite's tolerances are in src/validate/mod.rs and README.
+//! arguments are refused. The quick suite's tolerances are in src/validate/mod.rs and docs/validation.md.
 
 use assert_cmd::Command;
 

@@ -56,7 +56,7 @@ fn production_of(cp: ClosureP, nu_t: f32, k: f32, eps: f32, s: f32) -> f32 {
     return min(sqrt(cp.c_mu), cp.c_mu * k * s / max(eps, 1e-30)) * k * s;
 }
 
-// The log law of the wall function (PHYSICS.md 4.1). Twin: cpu::wall_function.
+// The log law of the wall function (docs/physics.md 4.1). Twin: cpu::wall_function.
 const KAPPA: f32 = 0.41;
 
 fn friction_velocity_smooth(u_t: f32, y: f32, nu: f32) -> f32 {

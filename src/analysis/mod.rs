@@ -9,8 +9,8 @@ use crate::params::SimParams;
 use rayon::prelude::*;
 
 /// Position divergence div r_a = -sum_b V_b r_ab . grad_a w_ab over fluid and wall neighbours
-/// (about 2 inside the fluid in 2D). PHYSICS.md counts fluid neighbours only; counting the wall
-/// particles too keeps fluid next to a wall from reading as free surface (see README).
+/// (about 2 inside the fluid in 2D). docs/physics.md counts fluid neighbours only; counting the wall
+/// particles too keeps fluid next to a wall from reading as free surface.
 pub fn position_divergence(prm: &SimParams, grid: &Grid, ps: &Particles) -> Vec<f32> {
     let k = prm.kernel();
     (0..ps.len())
@@ -76,7 +76,7 @@ pub fn bulk_cluster(prm: &SimParams, grid: &Grid, ps: &Particles) -> Vec<bool> {
     (0..n).map(|i| ps.kind[i] == FLUID && find(&mut parent, i) == root).collect()
 }
 
-/// Front position (PHYSICS.md section 5, the bore's toe).
+/// Front position (docs/physics.md section 5, the bore's toe).
 ///
 /// On a wet bed of depth d: the fluid at x >= x_min is cut into columns of width `column`
 /// (2 dr in the runs); a column is raised where a fluid particle in it stands more than 1 cm

@@ -1,5 +1,5 @@
 //! Stoker's (1957) shallow-water solution of an instant dam break onto a wet bed
-//! (PHYSICS.md section 5): depth h2 and speed S of the bore.
+//! (docs/physics.md section 5): depth h2 and speed S of the bore.
 
 /// (h2, u2, bore speed S) for reservoir depth h0 and downstream depth h1 > 0.
 pub fn wet_dam_break(h0: f64, h1: f64, g: f64) -> (f64, f64, f64) {

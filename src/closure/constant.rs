@@ -1,4 +1,4 @@
-//! `constant` (PHYSICS.md 4a): nu_T the same everywhere and always.
+//! `constant` (docs/physics.md 4a): nu_T the same everywhere and always.
 
 use super::ClosureOut;
 

@@ -1,4 +1,4 @@
-//! `k-epsilon` (PHYSICS.md 4d, Launder & Spalding 1972): nu_T = C_mu k^2 / eps, k and eps
+//! `k-epsilon` (docs/physics.md 4d, Launder & Spalding 1972): nu_T = C_mu k^2 / eps, k and eps
 //! transported.
 
 use super::{production, ClosureOut, Invariants, Production};

@@ -1,4 +1,4 @@
-//! `mixing-length` (PHYSICS.md 4b, the paper's eq. 4): nu_T = L_m^2 S.
+//! `mixing-length` (docs/physics.md 4b, the paper's eq. 4): nu_T = L_m^2 S.
 
 use super::{ClosureOut, Invariants};
 

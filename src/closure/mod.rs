@@ -1,4 +1,4 @@
-//! Turbulence closures (PHYSICS.md section 4): one module per published model, one contract.
+//! Turbulence closures (docs/physics.md section 4): one module per published model, one contract.
 //!
 //! Contract: from the velocity gradient G (G_ij = du_i/dx_j), k and eps of a particle, a closure
 //! gives the eddy viscosity as nu_T = nu_iso I + nu_anti J (J = [[0, 1], [-1, 0]]; only the
@@ -43,7 +43,7 @@ pub struct ClosureOut {
     pub eps: f32,
 }
 
-/// Production forms of PHYSICS.md 4c (SPARTACUS KPROD).
+/// Production forms of docs/physics.md 4c (SPARTACUS KPROD).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Production {
@@ -61,11 +61,11 @@ pub fn production(form: Production, c_mu: f32, nu_t: f32, k: f32, eps: f32, s: f
     }
 }
 
-/// Floors of k and eps (PHYSICS.md 4f).
+/// Floors of k and eps (docs/physics.md 4f).
 pub const K_FLOOR: f32 = 1e-10;
 pub const EPS_FLOOR: f32 = 1e-10;
 
-/// Positivity-preserving update of k (semi-implicit sink, PHYSICS.md 4f):
+/// Positivity-preserving update of k (semi-implicit sink, docs/physics.md 4f):
 /// k' = (k + dt (P + D_k)) / (1 + dt eps / k), floored.
 pub fn update_k(k: f32, eps: f32, p: f32, d_k: f32, dt: f32) -> f32 {
     ((k + dt * (p + d_k)) / (1.0 + dt * eps / k)).max(K_FLOOR)

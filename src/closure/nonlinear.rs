@@ -1,4 +1,4 @@
-//! `nonlinear` (PHYSICS.md 4e; RECONSTRUCTED: the 2D Wallin & Johansson (2000) explicit
+//! `nonlinear` (docs/physics.md 4e; RECONSTRUCTED: the 2D Wallin & Johansson (2000) explicit
 //! algebraic model with A2 = 0, in the paper's constants B0, B1, B3). With tau = k/eps,
 //! P' = P/eps, D = B0 + P':
 //!   C_mu = (B3/2) D / (D^2 + B1^2 tau^2 Omega^2),  C_SO = B1 C_mu / D,

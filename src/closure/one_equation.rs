@@ -1,4 +1,4 @@
-//! `one-equation` k-L model (PHYSICS.md 4c, eqs. 6-9): nu_T = C_mu^(1/4) sqrt(k) L_m,
+//! `one-equation` k-L model (docs/physics.md 4c, eqs. 6-9): nu_T = C_mu^(1/4) sqrt(k) L_m,
 //! eps = C_mu^(3/4) k^(3/2) / L_m, k transported.
 
 use super::{production, ClosureOut, Invariants, Production};

@@ -1,5 +1,5 @@
 //! Twin of shaders/density_rate.wgsl: continuity with optional density diffusion.
-//! d rho_a/dt = sum_b m_b u_ab . grad_a w_ab + D_a (PHYSICS.md sections 2 and 2.3).
+//! d rho_a/dt = sum_b m_b u_ab . grad_a w_ab + D_a (docs/physics.md sections 2 and 2.3).
 
 use super::Grid;
 use crate::geometry::FLUID;

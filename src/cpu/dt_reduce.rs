@@ -1,5 +1,5 @@
 //! Twin of the time-step reduction: its first stage, which the forces pass writes per workgroup
-//! (shaders/common/dt_partial.wgsl), and dt_final.wgsl: the adaptive time step of PHYSICS.md
+//! (shaders/common/dt_partial.wgsl), and dt_final.wgsl: the adaptive time step of docs/physics.md
 //! section 2.2, dt = min(C h/(c0 + max|u|), 0.25 sqrt(h/max|a|), 0.125 h^2/max nu, dt_max).
 
 use crate::geometry::FLUID;

@@ -1,4 +1,4 @@
-//! Twin of shaders/forces.wgsl: momentum (PHYSICS.md section 2), pressure and Morris viscous
+//! Twin of shaders/forces.wgsl: momentum (docs/physics.md section 2), pressure and Morris viscous
 //! terms, gravity. du_a/dt = g - sum_b m_b (p_a/rho_a^2 + p_b/rho_b^2) grad_a w_ab
 //!                        - sum_b m_b (2/3)(k_a/rho_a + k_b/rho_b) grad_a w_ab   (k-models)
 //!                        + sum_b m_b [(mu_E,a + mu_E,b) . u_ab]/(rho_a rho_b) F_ab,
@@ -6,7 +6,7 @@
 //! With a closure it also gives, per particle, the ratio |F_turbulent| / |F_pressure| of the
 //! Reynolds-stress force (eddy-viscous part plus the k term) to the pressure force.
 //!
-//! Wall function, momentum side (k-models with a wall law, PHYSICS.md 4.1): fluid particles keep
+//! Wall function, momentum side (k-models with a wall law, docs/physics.md 4.1): fluid particles keep
 //! only the wall-normal part (along n) of the viscous (laminar and eddy) terms of their wall
 //! neighbours; along the wall, the wall acts on them through the log-law wall stress, spread over the particles within the kernel support of the
 //! wall by the gradient of the wall's volume fraction, n = -sum_w V_w grad_a w_aw (on a flat

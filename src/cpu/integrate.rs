@@ -1,4 +1,4 @@
-//! Twin of shaders/integrate_*.wgsl: the two time integrators of PHYSICS.md section 2.1, with
+//! Twin of shaders/integrate_*.wgsl: the two time integrators of docs/physics.md section 2.1, with
 //! the equation of state applied to the new densities. Fluid particles only: the shaders also
 //! move the walls (gate_motion's twin, src/cpu/gate_motion.rs, after these).
 

@@ -1,5 +1,5 @@
 //! k and eps beyond the closure formula: dummy walls carry the Shepard average of the fluid's
-//! (nu_iso, nu_anti, k, eps) (PHYSICS.md 4.1; the wall function itself is in wall_function.rs),
+//! (nu_iso, nu_anti, k, eps) (docs/physics.md 4.1; the wall function itself is in wall_function.rs),
 //! and k and eps are updated from production, dissipation and diffusion. The diffusion terms
 //! D_k, D_eps are summed in the forces loop (src/cpu/forces.rs, `Diffusion`). The free surface
 //! gets no condition (the paper's choice).

@@ -1,4 +1,4 @@
-//! Velocity gradient (PHYSICS.md section 4, the paper's eq. 5, SPARTACUS gradvit.f), over fluid
+//! Velocity gradient (docs/physics.md section 4, the paper's eq. 5, SPARTACUS gradvit.f), over fluid
 //! and wall neighbours (walls with their no-slip velocity u_w):
 //! (G_a)_ij = du_i/dx_j = -(1/rho_a) sum_b m_b (u_a - u_b)_i (grad_a w_ab)_j.
 //! With the momentum wall function (k-models with a wall law, see src/cpu/forces.rs) the walls

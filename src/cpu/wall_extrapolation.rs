@@ -1,5 +1,5 @@
 //! Twin of shaders/wall_extrapolation.wgsl: Adami et al. (2012) dummy-wall pressure and
-//! density, and the no-slip velocity used by the viscous term (PHYSICS.md section 3).
+//! density, and the no-slip velocity used by the viscous term (docs/physics.md section 3).
 //!
 //! p_w = [sum_f p_f w_wf + (g - a_w) . sum_f rho_f r_wf w_wf] / sum_f w_wf, rho_w = EOS^-1(p_w),
 //! u_w = 2 u_wall - sum_f u_f w_wf / sum_f w_wf. A gate particle (two-sided) sums the fluid on

@@ -1,4 +1,4 @@
-//! The log-law wall function of PHYSICS.md 4.1 for the k-models, taken in the step's first
+//! The log-law wall function of docs/physics.md 4.1 for the k-models, taken in the step's first
 //! forces loop (src/cpu/forces.rs `Diffusion`; its loop over neighbours meets the wall particles
 //! it needs, and its wall stress needs the same friction velocity; twin of the part of
 //! shaders/common/forces_pair.wgsl under `first_layer`). For a fluid particle in the first

@@ -117,7 +117,7 @@ pub const LOCAL_INDEX: &str = "@builtin(local_invocation_index) lid: u32) {";
 /// subgroups, as every workgroup of shaders/ is on lavapipe's 8 lanes and GPUs' 32 or 64).
 /// Through lavapipe the local index costs each SIMD batch two integer divisions per lane and
 /// more: a pass over 100 000 particles took 2.4-3.8 ms with it and 0.16-0.27 ms without, both
-/// cores busy (notes/experiments/per_lane_probe.rs).
+/// cores busy (a probe shader that did nothing else).
 pub const SUBGROUP_INDEX: &str = "@builtin(subgroup_id) sg_index: u32, @builtin(subgroup_invocation_id) sg_lane: u32,
         @builtin(subgroup_size) sg_width: u32) {
     let lid = sg_index * sg_width + sg_lane;";

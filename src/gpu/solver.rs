@@ -356,8 +356,7 @@ impl GpuSolver {
             // shaders/ ends (counted loops over cell runs, scan levels and cells, whose bounds
             // come from the binning). Bounds checks stay. REMOUS_LOOP_BOUNDING=1 puts the guard
             // back (a hang to debug). Through lavapipe a step then takes 3.7 % fewer
-            // instructions (callgrind); in wall time the gain is within this machine's noise
-            // (notes/2026-12-12-session-7.md).
+            // instructions (callgrind); in wall time the gain is within a shared machine's noise.
             let module = unsafe { dev.create_shader_module_trusted(desc, runtime_checks) };
             let pipeline = dev.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some(name),

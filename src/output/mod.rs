@@ -17,7 +17,7 @@ pub struct Snapshot<'a> {
     pub ps: &'a Particles,
     /// Free-surface flag per particle (fluid only).
     pub surface: &'a [bool],
-    /// Front position (m), PHYSICS.md section 5.
+    /// Front position (m), docs/physics.md section 5.
     pub front: Option<f64>,
     /// Extra per-particle scalar fields (closure fields when present).
     pub fields: Vec<(&'static str, Vec<f32>)>,

@@ -1,4 +1,4 @@
-//! Analytic references of PHYSICS.md section 6 and the errors of a state against them. The test
+//! Analytic references of docs/physics.md section 6 and the errors of a state against them. The test
 //! suite (tests/analytic.rs, tests/closures.rs) and `remous validate` share these.
 
 use crate::closure::{invariants, k_epsilon::k_epsilon, update_eps, update_k, Production};

@@ -1,5 +1,5 @@
 //! The Janosi et al. (2004) free-surface profiles (data/janosi2004-d38, compiled into the binary
-//! so that `remous validate` needs no file beside it) and the measures of PHYSICS.md section 5:
+//! so that `remous validate` needs no file beside it) and the measures of docs/physics.md section 5:
 //! the free-surface error E(t) and the bore's toe.
 
 /// One digitised profile: time and polyline (metres), in the order of the file.
@@ -62,7 +62,7 @@ pub fn polyline_distance(p: [f64; 2], line: &[[f64; 2]]) -> f64 {
     line.windows(2).map(|w| segment_distance(p, w[0], w[1])).fold(f64::INFINITY, f64::min)
 }
 
-/// The x window of d2 in PHYSICS.md section 5 (metres).
+/// The x window of d2 in docs/physics.md section 5 (metres).
 pub const WINDOW_M: [f64; 2] = [0.38, 1.03];
 
 /// Free-surface error E = (d1 + d2)/2 in metres: d1 the mean distance from each experimental
@@ -85,7 +85,7 @@ pub fn surface_error(profile: &Profile, surface: &[[f64; 2]]) -> Option<f64> {
 }
 
 /// The experiment's toe: the largest x at which the profile stands more than 1 cm above the
-/// layer depth (PHYSICS.md section 5), interpolated along the polyline.
+/// layer depth (docs/physics.md section 5), interpolated along the polyline.
 pub fn toe(profile: &Profile, layer_depth: f64) -> Option<f64> {
     let lim = layer_depth + 0.01;
     let mut best: Option<f64> = None;
@@ -140,7 +140,7 @@ mod tests {
 
     #[test]
     fn toe_advances_at_about_1_2_m_s() {
-        // PHYSICS.md: the d38 toe advances at about 1.21 m/s over 0.28-0.59 s
+        // docs/physics.md: the d38 toe advances at about 1.21 m/s over 0.28-0.59 s
         let pts: Vec<(f64, f64)> =
             janosi_d38().iter().filter(|p| p.t > 0.27).map(|p| (p.t, toe(p, 0.038).unwrap())).collect();
         let s = slope(&pts).unwrap();

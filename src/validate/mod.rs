@@ -28,7 +28,7 @@ pub enum Suite {
     Standard,
     /// The paper's 1 mm (for a GPU).
     Full,
-    /// Issue #4's run check: every closure on the gate case at 4 mm, to 0.6 s; fails unless
+    /// The closures' run check: every closure on the gate case at 4 mm, to 0.6 s; fails unless
     /// each run completes with k, eps > 0 and its front advances at 1.0 to 1.4 m/s.
     Closures,
 }
@@ -56,9 +56,9 @@ pub struct Plan {
     pub grid_drs: Vec<f64>,
     /// Spacing of the open-channel case.
     pub channel_dr: f64,
-    /// Gate-case limits: Tolerance (quick, from measured runs) or Target (the issue's goals).
+    /// Gate-case limits: Tolerance (quick, from measured runs) or Target (the study's goals).
     pub gate_limits: GateLimits,
-    /// How the front-speed range 1.0-1.4 m/s (issue #4) is held.
+    /// How the front-speed range 1.0-1.4 m/s is held.
     pub speed_kind: Kind,
     /// Only the d38 gate case (no lag, d18, grid or analytic sections).
     pub gate_only: bool,
@@ -80,7 +80,7 @@ impl Plan {
     pub fn of(suite: Suite) -> Plan {
         match suite {
             // Tolerances measured on this suite's own runs (CPU path, 2-core machine,
-            // 2026-12-12) with a margin; see the README's validation section.
+            // 2026-12-12) with a margin; see docs/validation.md.
             Suite::Quick => Plan {
                 gate_dr: 0.008,
                 d18_dr: 0.008,
@@ -121,12 +121,12 @@ impl Plan {
     }
 }
 
-/// The gate-case goals of the validation issue, reported as targets: E(t) <= 1 cm (up to
+/// The gate-case goals, reported as targets: E(t) <= 1 cm (up to
 /// 0.343 s for every closure, at every time for the best), the front within 3 cm of the toe.
 pub const GOALS: GateLimits =
     GateLimits { kind: Kind::Target, e_early_m: 0.01, early_t_s: 0.343, e_best_m: 0.01, front_m: 0.03 };
 
-/// Quick-suite gate tolerances (m), set from the measured 8 mm runs (see README).
+/// Quick-suite gate tolerances (m), set from the measured 8 mm runs (docs/validation.md).
 /// Measured at 8 mm (CPU path, 2026-12-12): max E up to 0.343 s 2.00 cm (mixing-length), best
 /// closure's max E 1.44 cm (one-equation), worst |front - toe| 16.0 cm (laminar).
 pub const QUICK_E_EARLY_M: f64 = 0.025;

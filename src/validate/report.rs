@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 pub const D18_TIMES: [f64; 9] = [0.062, 0.124, 0.186, 0.248, 0.31, 0.372, 0.434, 0.496, 0.558];
 /// Times of the d18 profile figures.
 const D18_FIGURE_TIMES: [f64; 4] = [0.186, 0.31, 0.434, 0.558];
-/// Window of the front-speed fit (s), as PHYSICS.md quotes the experiment's toe speed.
+/// Window of the front-speed fit (s), as docs/physics.md quotes the experiment's toe speed.
 const SPEED_WINDOW: [f64; 2] = [0.28, 0.6];
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
@@ -111,9 +111,9 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
     );
     let _ = writeln!(
         md,
-        "Free-surface error E(t) = (d1 + d2)/2 (PHYSICS.md section 5) in cm, against the digitised \
+        "Free-surface error E(t) = (d1 + d2)/2 (docs/physics.md section 5) in cm, against the digitised \
          profiles of Janosi et al. (2004), which carry about +-0.5 cm of digitising error. Surface \
-         particles: div r < 1.5 (wall particles counted, see README). Gate lifted at 1.5 m/s.\n"
+         particles: div r < 1.5 (wall particles counted, docs/physics.md section 5). Gate lifted at 1.5 m/s.\n"
     );
     let mut head = "| closure |".to_string();
     let mut rule = "|---|".to_string();
@@ -219,7 +219,7 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
         ));
         checks.push(Check::new(
             &item,
-            "|front speed - 1.2| (issue #4: 1.0-1.4 m/s)",
+            "|front speed - 1.2| (target 1.0-1.4 m/s)",
             speed.map_or(f64::NAN, |s| (s - 1.2).abs()),
             "m/s",
             Some(0.2),
@@ -290,7 +290,7 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
         let _ = writeln!(
             md,
             "Ratio of the Reynolds-stress force to the pressure force per particle, k-epsilon \
-             (the paper's Fig. 5 quantity; `stress_ratio` in the README), colour scale 0 to 1:\n"
+             (the paper's Fig. 5 quantity; `stress_ratio`, docs/physics.md 4.2), colour scale 0 to 1:\n"
         );
         for f in ratio {
             let _ = writeln!(md, "![{f}](figures/{f})\n");
