@@ -57,7 +57,7 @@ pub struct Domain {
     pub min_m: [f64; 2],
     /// Upper-right corner of the domain box (m).
     pub max_m: [f64; 2],
-    /// Periodic in x with period max_m[0] - min_m[0].
+    /// Periodic in x with period `max_m[0] - min_m[0]`.
     #[serde(default)]
     pub periodic_x: bool,
 }
@@ -478,7 +478,7 @@ pub struct FluidBlock {
     pub velocity_m_s: [f64; 2],
     /// Start u_x from the smooth-wall log law over the block's bottom with this friction
     /// velocity (m/s): u+ = ln(y+)/0.41 + 5.2, u+ = y+ in the viscous sublayer (y+ < 11.06),
-    /// y+ = y u*/nu0 from min_m[1]; velocity_m_s is added to it.
+    /// y+ = y u*/nu0 from `min_m[1]`; velocity_m_s is added to it.
     #[serde(default)]
     pub log_law_u_star_m_s: Option<f64>,
     /// Start from hydrostatic pressure below this block's top (true) or at rest pressure 0.

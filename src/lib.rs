@@ -1,7 +1,53 @@
-//! remous: 2D weakly-compressible SPH for turbulent free-surface flows.
+//! remous: 2D weakly-compressible SPH for turbulent free-surface flows, with five RANS
+//! closures, on the GPU (WGSL compute shaders through wgpu) or on the CPU (their Rust twins).
 //!
-//! Public API: a [`case::Case`] (TOML) -> a solver ([`cpu::CpuSolver`], the reference path) ->
-//! snapshots written by [`run`] into a run folder.
+//! The library's path is a [`case::Case`] (a TOML case file, checked) -> [`run`] -> the run
+//! folder (VTU snapshots with their .pvd index, PNG frames, CSV series and run.json), whose
+//! [`RunSummary`] comes back. [`Engine`] steps either path by hand, [`output::vtu::read_vtu`]
+//! reads a snapshot back, and [`validate::validate`] runs a validation suite.
+//!
+//! ```
+//! use remous::case::{Case, Overrides};
+//! use remous::{run, Backend, RunOptions};
+//!
+//! // still water in a small tank, 10 cm deep, to t = 0.05 s
+//! let src = r#"
+//! [case]
+//! version = 1
+//! name = "tank"
+//! t_end_s = 0.05
+//! [domain]
+//! min_m = [-0.05, -0.05]
+//! max_m = [0.25, 0.2]
+//! [fluid]
+//! c0_m_s = 10.0
+//! [numerics]
+//! dr_m = 0.01
+//! [output]
+//! interval_s = 0.025
+//! formats = ["vtu", "csv"]
+//! [[fluid_block]]
+//! min_m = [0.0, 0.0]
+//! max_m = [0.2, 0.1]
+//! hydrostatic = true
+//! [[wall]]
+//! type = "box"
+//! min_m = [0.0, 0.0]
+//! max_m = [0.2, 0.15]
+//! faces = ["left", "right", "bottom"]
+//! "#;
+//! let case = Case::parse(src, "tank.toml", &Overrides::default())?;
+//! let out = std::env::temp_dir().join("remous-doc-example");
+//! let opts = RunOptions { out_dir: out.clone(), backend: Backend::Cpu, force: true, progress: false, case_file: None };
+//! let summary = run(&case, &opts)?;
+//! assert_eq!(summary.status, "completed");
+//! assert_eq!(summary.snapshots, 3); // t = 0, 0.025, 0.05 s
+//! let last = remous::output::vtu::read_vtu(&out.join("particles_0002.vtu"))?;
+//! assert_eq!(last.points, summary.particles);
+//! let pressure = last.array("pressure").expect("every snapshot has the pressure");
+//! assert!(pressure.iter().all(|p| p.is_finite()));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod analysis;
 pub mod bench;
@@ -73,18 +119,18 @@ impl Backend {
 }
 
 /// What `auto` picks given the best adapter (its type and description), if any: the GPU path on
-/// a real GPU (discrete, integrated or virtual), else the CPU path. On a machine with only
-/// software adapters the CPU path is the faster (docs/performance.md measures lavapipe and GL
-/// llvmpipe against it), so `auto` never runs the shaders on one; `--backend gpu` still does.
+/// a real GPU (discrete, integrated or virtual), else the CPU path. On the reference machine the
+/// CPU path beat GL llvmpipe and bookworm's lavapipe at every size measured and Mesa 25's
+/// lavapipe at 7 250 particles, but not at 25 685 or more (docs/performance.md): so `auto`
+/// never runs the shaders on a software adapter, and `--backend gpu` does.
 pub fn choose_auto(best: Option<(wgpu::DeviceType, &str)>) -> BackendChoice {
     use wgpu::DeviceType as T;
     let (backend, reason) = match best {
         None => (Backend::Cpu, "no GPU adapter found".to_string()),
         Some((T::DiscreteGpu | T::IntegratedGpu | T::VirtualGpu, name)) => (Backend::Gpu, format!("GPU found: {name}")),
-        Some((_, name)) => (
-            Backend::Cpu,
-            format!("only a software adapter found ({name}); the CPU path is faster than the shaders on it"),
-        ),
+        Some((_, name)) => {
+            (Backend::Cpu, format!("only a software adapter found ({name}); --backend gpu runs the shaders on it"))
+        }
     };
     BackendChoice { backend, requested: Backend::Auto, reason }
 }

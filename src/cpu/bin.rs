@@ -169,7 +169,7 @@ pub fn bin_sort_cells(start: &[u32], id: &[u32], sorted: &mut [u32]) {
 }
 
 /// bin_reorder: one per-particle field into the cell order of the binning just done,
-/// v[i] <- v[sorted[i]] (through `scratch`, as the shader writes into scratch the host copies
+/// `v[i] <- v[sorted[i]]` (through `scratch`, as the shader writes into scratch the host copies
 /// back).
 pub fn bin_reorder<T: Copy + Send + Sync>(sorted: &[u32], v: &mut [T], scratch: &mut Vec<T>) {
     use rayon::prelude::*;
@@ -178,7 +178,7 @@ pub fn bin_reorder<T: Copy + Send + Sync>(sorted: &[u32], v: &mut [T], scratch: 
     v.copy_from_slice(scratch);
 }
 
-/// bin_reorder of every field of a particle set through `perm` (ps[i] <- ps[perm[i]]).
+/// bin_reorder of every field of a particle set through `perm` (`ps[i] <- ps[perm[i]]`).
 pub fn bin_reorder_particles(perm: &[u32], ps: &mut crate::geometry::Particles) {
     let (mut f2, mut f1, mut u1) = (vec![], vec![], vec![]);
     for v in [&mut ps.pos, &mut ps.vel, &mut ps.pos0] {

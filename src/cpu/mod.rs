@@ -28,8 +28,8 @@ use crate::params::SimParams;
 pub struct Grid {
     /// Cell of each particle; u32::MAX for particles not binned (out of the domain or flagged).
     pub cell: Vec<u32>,
-    /// Exclusive scan of the counts: particles of cell c are sorted[start[c]..start[c + 1]];
-    /// the particles outside every cell follow from start[n_cells] on.
+    /// Exclusive scan of the counts: particles of cell c are `sorted[start[c]..start[c + 1]]`;
+    /// the particles outside every cell follow from `start[n_cells]` on.
     pub start: Vec<u32>,
     pub sorted: Vec<u32>,
 }

@@ -136,7 +136,7 @@ impl CpuSolver {
     }
 
     /// The preparation of a step's start (the GPU's first of a step): as [`Self::prepare`], and
-    /// every [`REORDER_EVERY`] steps the reorder of the particle arrays into cell order after the
+    /// every `REORDER_EVERY` steps the reorder of the particle arrays into cell order after the
     /// binning (sums take neighbours by input index: results do not depend on when it happens).
     pub fn prepare_step(&mut self, t: f64) {
         self.prepare_with(t, self.step.is_multiple_of(REORDER_EVERY))

@@ -23,7 +23,7 @@ pub mod bind {
     pub const PV: u32 = 3;
     /// (rho, p, mass, flags)
     pub const RPM: u32 = 4;
-    /// 2n entries: at [a] (u_w, v_w, 0, 0), the viscous-term velocity of a wall particle, or
+    /// 2n entries: at `[a]` (u_w, v_w, 0, 0), the viscous-term velocity of a wall particle, or
     /// (-, -, rho_h, -), the hydrostatic density of a fluid particle (whose u_w is its velocity,
     /// in pv); at [n + a] the right side (p, rho, u_w, v_w) of a two-sided wall particle a. The
     /// reorder's scratch between steps: wall_extrapolation writes what the step reads

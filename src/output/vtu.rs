@@ -4,9 +4,10 @@
 //!
 //! Three encodings ([`VtuEncoding`], `output.vtu_encoding`): `raw` (the default), the arrays as
 //! little-endian bytes in one appended block after the XML header; `zlib`, the same blocks
-//! compressed (zlib at its fastest level, in blocks of 64 KiB) as VTK's `vtkZLibDataCompressor` reads them; `ascii`, every value as text (about
-//! three times the size of `raw` and slower to write and read). Every array block of `raw` and
-//! `zlib` starts with a UInt64 header (`header_type="UInt64"`), so files above 4 GiB stay valid.
+//! compressed (zlib at its fastest level, in blocks of 64 KiB) as VTK's `vtkZLibDataCompressor`
+//! reads them; `ascii`, every value as text (2.4 times the size of `raw`, and 20 times its write
+//! time: `cargo bench --bench snapshot`). Every array block of `raw` and `zlib` starts with a
+//! UInt64 header (`header_type="UInt64"`), so files above 4 GiB stay valid.
 //! [`read_vtu`] reads all three back.
 
 use super::{Snapshot, SnapshotWriter};
