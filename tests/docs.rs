@@ -1,0 +1,149 @@
+//! The numbers and tables of docs/ stay true to the code: the constants and defaults of
+//! docs/physics.md, the pass table of docs/architecture.md, and the repository's own rules (a
+//! user's README, no record of how it was made).
+
+mod common;
+use remous::case::{Case, Overrides};
+use std::path::Path;
+
+fn doc(name: &str) -> String {
+    std::fs::read_to_string(common::root().join("docs").join(name)).unwrap_or_else(|e| panic!("docs/{name}: {e}"))
+}
+
+/// The rows `| `key` | value | ... |` of the table under `heading`.
+fn table_rows(text: &str, heading: &str) -> Vec<Vec<String>> {
+    let start = text.find(heading).unwrap_or_else(|| panic!("no heading {heading}"));
+    text[start..]
+        .lines()
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .skip(2)
+        .map(|l| l.trim_matches('|').split('|').map(|c| c.trim().to_string()).collect())
+        .collect()
+}
+
+/// A case with every default left to the code.
+fn defaults() -> serde_json::Value {
+    let src = r#"
+[case]
+version = 1
+name = "defaults"
+t_end_s = 0.1
+[domain]
+min_m = [-0.1, -0.1]
+max_m = [0.5, 0.5]
+[fluid]
+c0_m_s = 20.0
+[numerics]
+dr_m = 0.01
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.1, 0.1]
+"#;
+    let case = Case::parse(src, "defaults.toml", &Overrides::default()).unwrap();
+    serde_json::to_value(&case).unwrap()
+}
+
+#[test]
+fn physics_constants_and_defaults_are_the_code_s() {
+    let text = doc("physics.md");
+    let rows = table_rows(&text, "## Constants and defaults");
+    assert!(rows.len() >= 15, "{} rows", rows.len());
+    let case = defaults();
+    for row in rows {
+        let key = row[0].trim_matches('`');
+        let doc_value: f64 = row[1].parse().unwrap_or_else(|_| panic!("{key}: `{}` is not a number", row[1]));
+        let code = if let Some(name) = key.strip_prefix("const ") {
+            match name {
+                "KAPPA" => remous::cpu::wall_function::KAPPA as f64,
+                "K_FLOOR" => remous::closure::K_FLOOR as f64,
+                "EPS_FLOOR" => remous::closure::EPS_FLOOR as f64,
+                "SURFACE_DIV" => remous::analysis::SURFACE_DIV as f64,
+                other => panic!("docs/physics.md names a constant the test does not know: {other}"),
+            }
+        } else {
+            let mut v = &case;
+            for part in key.split('.') {
+                v = v.get(part).unwrap_or_else(|| panic!("docs/physics.md: no case key {key}"));
+            }
+            v.as_f64().unwrap_or_else(|| panic!("{key} is not a number: {v}"))
+        };
+        // constants are f32 in the code: equal to f32 precision
+        assert!(
+            (doc_value - code).abs() <= 1e-6 * code.abs(),
+            "docs/physics.md says {key} = {doc_value}, the code has {code}"
+        );
+    }
+}
+
+#[test]
+fn every_shader_is_in_the_architecture_pass_table_with_its_twin_and_test() {
+    let text = doc("architecture.md");
+    let rows = table_rows(&text, "## The passes");
+    let root = common::root();
+    for (shader, _) in remous::gpu::shaders::SHADERS {
+        let row = rows
+            .iter()
+            .find(|r| r[0].trim_matches('`') == *shader)
+            .unwrap_or_else(|| panic!("docs/architecture.md has no row for shader {shader}"));
+        assert!(root.join("shaders").join(format!("{shader}.wgsl")).is_file(), "{shader}");
+        let twin_file = row[1].split('`').nth(1).unwrap_or_else(|| panic!("{shader}: no twin file in `{}`", row[1]));
+        let twin =
+            std::fs::read_to_string(root.join(twin_file)).unwrap_or_else(|e| panic!("{shader}: {twin_file}: {e}"));
+        assert!(
+            twin.contains(&format!("fn {shader}("))
+                || twin.contains(&format!("fn {shader}<"))
+                || twin.contains(&format!("as {shader}"))
+                || twin.contains(&format!("{shader},"))
+                || twin.contains(&format!("{shader})")),
+            "{shader}: its twin is not in {twin_file}"
+        );
+        let test = row[2].split('`').nth(1).unwrap_or_else(|| panic!("{shader}: no test in `{}`", row[2]));
+        let (file, func) =
+            test.split_once("::").unwrap_or_else(|| panic!("{shader}: test `{test}` is not file::function"));
+        let src = std::fs::read_to_string(root.join(file)).unwrap_or_else(|e| panic!("{shader}: {file}: {e}"));
+        assert!(src.contains(&format!("fn {func}(")), "{shader}: no test {func} in {file}");
+    }
+    assert_eq!(rows.len(), remous::gpu::shaders::SHADERS.len(), "a row in docs/architecture.md names no shader");
+}
+
+/// Tracked text of the product: the README, docs, code, shaders, tests, cases, scripts.
+fn product_files(root: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = vec![root.join("README.md"), root.join("Cargo.toml")];
+    let mut stack: Vec<_> = ["src", "shaders", "tests", "benches", "docs", "cases", "scripts", ".ci", "validation"]
+        .iter()
+        .map(|d| root.join(d))
+        .collect();
+    while let Some(d) = stack.pop() {
+        let Ok(rd) = std::fs::read_dir(&d) else { continue };
+        for e in rd.flatten() {
+            let p = e.path();
+            let name = p.file_name().unwrap().to_string_lossy().to_string();
+            if p.is_dir() {
+                if name != "runs" {
+                    stack.push(p);
+                }
+            } else if [".rs", ".wgsl", ".md", ".toml", ".sh", ".json", ".csv", ""].iter().any(|x| name.ends_with(x)) {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_repository_is_a_product_not_a_notebook() {
+    let root = common::root();
+    assert!(!root.join("notes").exists(), "notes/ is back: working notes go on the issue");
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    assert!(readme.lines().count() <= 200, "README.md is {} lines: depth goes into docs/", readme.lines().count());
+    for p in product_files(&root) {
+        let Ok(text) = std::fs::read_to_string(&p) else { continue };
+        let lower = text.to_lowercase();
+        // spelt in halves, so that this file does not trip its own check
+        for word in [concat!("ses", "sion"), concat!("sit", "ting")] {
+            assert!(!lower.contains(word), "{} speaks of a {word}", p.display());
+        }
+        assert!(!text.contains(concat!("issue", " #")), "{} cites an issue number", p.display());
+    }
+}
