@@ -290,9 +290,18 @@ pub struct Closure {
     /// k-epsilon run gives there (janosi_d38, dr = 4 mm, t = 0.281 s: median 1.4e-5, p90 6.4e-5).
     #[serde(default = "d_nu_t")]
     pub nu_t_m2_s: f64,
-    /// Mixing length (m); default the particle spacing dr.
+    /// Mixing length L_m (m) of `mixing-length` and `one-equation`: a physical length, by
+    /// default the paper's 1 mm, which `--dr` does not rescale.
     #[serde(default)]
     pub l_m_m: Option<f64>,
+    /// `l_m = "dr"`: L_m is the particle spacing instead, rescaled with `--dr` (the behaviour of
+    /// earlier versions). Excludes `l_m_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l_m: Option<MixingLengthRule>,
+    /// k and eps at the free surface (k-models): "transport" (the default: no condition, the
+    /// paper's choice) or "zero" (held at their floors on free-surface particles, div r < 1.5).
+    #[serde(default)]
+    pub free_surface_turbulence: FreeSurfaceTurbulence,
     /// Production form of the k-models: "limited" (KPROD 2, default) or "plain" (nu_T S^2).
     #[serde(default = "d_production")]
     pub production: crate::closure::Production,
@@ -325,6 +334,28 @@ pub struct Closure {
     /// Roughness height k_s (m) of the `rough` wall function.
     #[serde(default)]
     pub k_s_m: Option<f64>,
+}
+
+/// The mixing length's rule (`closure.l_m`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MixingLengthRule {
+    /// L_m = dr.
+    Dr,
+}
+
+/// The paper's mixing length, its initial particle spacing (docs/physics.md 4b).
+pub const PAPER_MIXING_LENGTH_M: f64 = 0.001;
+
+/// k and eps at the free surface (docs/physics.md 4.1).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FreeSurfaceTurbulence {
+    /// No condition: k and eps transported there as anywhere.
+    #[default]
+    Transport,
+    /// k and eps held at their floors on free-surface particles.
+    Zero,
 }
 
 /// Wall functions of docs/physics.md 4.1.
@@ -381,8 +412,77 @@ impl Default for Closure {
 }
 
 impl Closure {
+    /// L_m (m): `l_m_m`, else the paper's 1 mm; dr with `l_m = "dr"`.
     pub fn l_m(&self, dr: f64) -> f64 {
-        self.l_m_m.unwrap_or(dr)
+        match self.l_m {
+            Some(MixingLengthRule::Dr) => dr,
+            None => self.l_m_m.unwrap_or(PAPER_MIXING_LENGTH_M),
+        }
+    }
+
+    /// The C_mu of the initial eps: the non-linear model's own at rest, else `c_mu`.
+    pub fn c_mu_initial(&self) -> f64 {
+        match self.kind {
+            ClosureKind::Nonlinear => crate::closure::nonlinear::c_mu_at_rest(self.b0, self.b3),
+            _ => self.c_mu,
+        }
+    }
+
+    /// The C_mu of the wall function's k = u*^2/sqrt(C_mu): the non-linear model's own in
+    /// equilibrium shear, else `c_mu`.
+    pub fn c_mu_wall(&self) -> f64 {
+        match self.kind {
+            ClosureKind::Nonlinear => crate::closure::nonlinear::c_mu_equilibrium(self.b0, self.b1, self.b3),
+            _ => self.c_mu,
+        }
+    }
+
+    /// Every constant of the closure in force in a run of `case`, as run.json records them.
+    pub fn in_force(&self, case: &Case) -> serde_json::Map<String, serde_json::Value> {
+        let (dr, c0, nu0) = (case.numerics.dr_m, case.fluid.c0_m_s, case.fluid.nu0_m2_s);
+        let mut m = serde_json::Map::new();
+        let mut put = |k: &str, v: serde_json::Value| {
+            m.insert(k.to_string(), v);
+        };
+        let kind = self.kind;
+        if kind == ClosureKind::Constant {
+            put("nu_t_m2_s", self.nu_t_m2_s.into());
+        }
+        if matches!(kind, ClosureKind::MixingLength | ClosureKind::OneEquation) {
+            put("l_m_m", self.l_m(dr).into());
+            put("l_m_rule", (if self.l_m.is_some() { "dr" } else { "physical" }).into());
+        }
+        if kind.has_k() {
+            put("c_mu", self.c_mu.into());
+            put("sigma_k", self.sigma_k.into());
+            put(
+                "production",
+                (if self.production == crate::closure::Production::Plain { "plain" } else { "limited" }).into(),
+            );
+            put("k0_m2_s2", self.k0(c0).into());
+            put("eps0_m2_s3", self.eps0(c0, nu0, dr).into());
+            put("c_mu_initial", self.c_mu_initial().into());
+            put("wall_function", serde_json::to_value(self.wall_function).expect("an enum"));
+            if let Some(k_s) = self.k_s_m {
+                put("k_s_m", k_s.into());
+            }
+            put("c_mu_wall", self.c_mu_wall().into());
+            put("kappa", (crate::cpu::wall_function::KAPPA as f64).into());
+            put("free_surface_turbulence", serde_json::to_value(self.free_surface_turbulence).expect("an enum"));
+            put("k_floor", (crate::closure::K_FLOOR as f64).into());
+            put("eps_floor", (crate::closure::EPS_FLOOR as f64).into());
+        }
+        if kind.has_eps() {
+            put("sigma_eps", self.sigma_eps.into());
+            put("c_eps1", self.c_eps1.into());
+            put("c_eps2", self.c_eps2.into());
+        }
+        if kind == ClosureKind::Nonlinear {
+            put("b0", self.b0.into());
+            put("b1", self.b1.into());
+            put("b3", self.b3.into());
+        }
+        m
     }
 
     pub fn k0(&self, c0: f64) -> f64 {
@@ -394,7 +494,7 @@ impl Closure {
         let k0 = self.k0(c0);
         self.eps0_m2_s3.unwrap_or(match self.kind {
             ClosureKind::OneEquation => self.c_mu.powf(0.75) * k0.powf(1.5) / self.l_m(dr),
-            _ => self.c_mu * k0 * k0 / (10.0 * nu0.max(1e-12)),
+            _ => self.c_mu_initial() * k0 * k0 / (10.0 * nu0.max(1e-12)),
         })
     }
 }
@@ -906,6 +1006,9 @@ impl Case {
                     return err(key, format!("must be a finite number > 0, got {v}"));
                 }
             }
+        }
+        if c.l_m.is_some() && c.l_m_m.is_some() {
+            return err("closure.l_m", "give either `l_m_m` (metres) or `l_m = \"dr\"`, not both".into());
         }
         if c.wall_function == WallFunction::Rough && c.k_s_m.is_none() {
             return err("closure.wall_function", "a `rough` wall function needs `k_s_m`, the roughness height".into());

@@ -178,6 +178,9 @@ pub struct RunSummary {
     pub backend_reason: String,
     pub adapter: String,
     pub closure: String,
+    /// Every constant of the closure in force (L_m, C_mu, sigmas, k0, eps0, the wall
+    /// function's, ...): case::Closure::in_force.
+    pub closure_constants: serde_json::Map<String, serde_json::Value>,
     pub kernel: String,
     pub integrator: String,
     pub density_diffusion: String,
@@ -418,6 +421,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
         backend_reason: choice.reason,
         adapter: engine.adapter(),
         closure: case.closure.kind.name().into(),
+        closure_constants: case.closure.in_force(case),
         kernel: case.numerics.kernel.name().into(),
         integrator: case.numerics.integrator.name().into(),
         density_diffusion: case.numerics.density_diffusion.name().into(),

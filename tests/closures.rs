@@ -1,6 +1,8 @@
 //! The closures' own behaviour (docs/physics.md section 4), from their formulas: equilibria,
 //! decay, and the non-linear model's simple-shear constants.
 
+mod common;
+use remous::case::ClosureKind;
 use remous::closure::nonlinear::{coefficients, production_ratio, Constants};
 use remous::closure::one_equation::{equilibrium_k, one_equation};
 use remous::closure::{invariants, update_k, Production};
@@ -272,4 +274,57 @@ fn gradient(s: &mut remous::cpu::CpuSolver, wall_law: bool) {
     let ps = &s.ps;
     let wall = wall_law.then_some(ps.vel.as_slice());
     velocity_gradient(&s.prm, &s.grid, &ps.pos, &s.uw, &ps.rho, &ps.mass, &ps.kind, wall, &mut s.grad);
+}
+
+/// The mixing length is a physical length, by default the paper's 1 mm, which `--dr` does not
+/// rescale; `l_m = "dr"` keeps the spacing; run.json records it with every constant in force.
+#[test]
+fn the_mixing_length_does_not_change_with_dr() {
+    use remous::case::Overrides;
+    use remous::cpu::closure::ClosureParams;
+    for kind in [ClosureKind::MixingLength, ClosureKind::OneEquation] {
+        for dr in [0.008, 0.004, 0.002] {
+            let ov = Overrides { dr_m: Some(dr), closure: Some(kind), ..Default::default() };
+            let case = common::load("janosi_d38", ov.clone());
+            assert_eq!(ClosureParams::new(&case).l_m, 0.001, "{kind:?} at dr = {dr}");
+            assert_eq!(case.closure.in_force(&case)["l_m_m"], 0.001);
+            let src = std::fs::read_to_string(common::case_path("janosi_d38"))
+                .unwrap()
+                .replace("[closure]\n", "[closure]\nl_m = \"dr\"\n");
+            let by_dr = remous::case::Case::parse(&src, "dr.toml", &ov).unwrap();
+            assert_eq!(ClosureParams::new(&by_dr).l_m, dr as f32, "{kind:?} with l_m = \"dr\"");
+            assert_eq!(by_dr.closure.in_force(&by_dr)["l_m_rule"], "dr");
+        }
+    }
+    // both ways at once is refused
+    let src = std::fs::read_to_string(common::case_path("janosi_d38"))
+        .unwrap()
+        .replace("[closure]\n", "[closure]\nl_m = \"dr\"\nl_m_m = 0.002\n");
+    let e = remous::case::Case::parse(&src, "both.toml", &Default::default()).unwrap_err().to_string();
+    assert!(e.contains("closure.l_m") && e.contains("not both"), "{e}");
+}
+
+/// The non-linear model's initial eps and its wall function use its own C_mu: 1/3 at rest
+/// (so that its initial nu_T is 10 nu0, as for k-epsilon), 0.0872 in equilibrium shear.
+#[test]
+fn the_nonlinear_model_uses_its_own_c_mu() {
+    use remous::case::Overrides;
+    use remous::closure::nonlinear::{c_mu_at_rest, c_mu_equilibrium};
+    let c = Constants::default();
+    assert!((c_mu_at_rest(0.8, 8.0 / 15.0) - 1.0 / 3.0).abs() < 1e-12);
+    let eq = c_mu_equilibrium(0.8, 4.0 / 9.0, 8.0 / 15.0);
+    // the model itself in equilibrium simple shear: tau^2 S^2 = 1 / C_mu, Omega = S
+    let x = (1.0 / eq) as f32;
+    let (c_mu, _, pp) = coefficients(c, 1.0, x.sqrt(), x.sqrt());
+    assert!((c_mu as f64 - eq).abs() < 1e-5 && (pp - 1.0).abs() < 1e-4, "{c_mu} {pp} against {eq}");
+    assert!((eq - 0.0872).abs() < 1e-4, "{eq}");
+    let case = common::load("janosi_d38", Overrides { closure: Some(ClosureKind::Nonlinear), ..Default::default() });
+    let (k0, eps0) =
+        (case.closure.k0(case.fluid.c0_m_s), case.closure.eps0(case.fluid.c0_m_s, case.fluid.nu0_m2_s, 0.001));
+    let nu_t0 = c_mu_at_rest(0.8, 8.0 / 15.0) * k0 * k0 / eps0;
+    assert!((nu_t0 / case.fluid.nu0_m2_s - 10.0).abs() < 1e-9, "initial nu_T = {nu_t0}");
+    let cp = remous::cpu::closure::ClosureParams::new(&case);
+    assert_eq!(cp.c_mu_wall, eq as f32);
+    let ke = common::load("janosi_d38", Overrides { closure: Some(ClosureKind::KEpsilon), ..Default::default() });
+    assert_eq!(remous::cpu::closure::ClosureParams::new(&ke).c_mu_wall, 0.09);
 }

@@ -48,9 +48,16 @@ fn every_closure_pass_matches_its_cpu_twin() {
     if common::gpu_context().is_none() {
         return;
     }
-    for kind in ClosureKind::ALL.into_iter().filter(|k| *k != ClosureKind::Laminar) {
-        println!("== {}", kind.name());
-        let src = format!("{TANK}\n[closure]\ntype = \"{}\"\nl_m_m = 0.01\n", kind.name());
+    // every closure, and the k-models again with k and eps held at their floors on the free
+    // surface (the top of the tank's water)
+    let k_models = ClosureKind::ALL.into_iter().filter(|k| k.has_k());
+    let runs = ClosureKind::ALL.into_iter().filter(|k| *k != ClosureKind::Laminar).map(|k| (k, "transport"));
+    for (kind, surface) in runs.chain(k_models.map(|k| (k, "zero"))) {
+        println!("== {} (free_surface_turbulence = {surface})", kind.name());
+        let src = format!(
+            "{TANK}\n[closure]\ntype = \"{}\"\nl_m_m = 0.01\nfree_surface_turbulence = \"{surface}\"\n",
+            kind.name()
+        );
         let (case, prm, mut ps, motions) = common::random_state(&src, 42 + kind.code() as u64);
         let n = ps.len();
         let cp = ClosureParams::new(&case);
@@ -187,7 +194,16 @@ fn every_closure_pass_matches_its_cpu_twin() {
             assert!(d.iter().any(|x| x[0] != 0.0 && x[1] != 0.0), "{kind:?}: no diffusion to compare");
             let n_first = first_layer.iter().filter(|&&f| f).count();
             assert!(n_first > 0, "{kind:?}: the wall function is not under test");
-            println!("{kind:?}: {n_first} first-layer particles");
+            // with "zero", the free surface's particles are imposed too: their floors
+            let floors =
+                (0..n).filter(|&i| first_layer[i] && d[i] == [remous::closure::K_FLOOR, remous::closure::EPS_FLOOR]);
+            let n_surface = floors.count();
+            if surface == "zero" {
+                assert!(n_surface > 20, "{kind:?}: {n_surface} free-surface particles held at the floors");
+            } else {
+                assert_eq!(n_surface, 0, "{kind:?}: floors imposed without free_surface_turbulence = \"zero\"");
+            }
+            println!("{kind:?}: {n_first} particles with k and eps imposed, {n_surface} of them on the free surface");
             for pipeline in ["forces_diffusion", "forces_density_diffusion"] {
                 // the production: the closure's, or NaN where the forces loop gives it
                 let p_in = |p: f32| if kind.production_in_forces() { f32::NAN } else { p };

@@ -23,12 +23,16 @@ struct ClosureP {
     // 1 / sigma_k and 1 / sigma_eps, taken once on the host (both paths multiply by them)
     inv_sigma_k: f32,
     inv_sigma_eps: f32,
-    pad0: u32,
-    pad1: u32,
+    // C_mu of the wall function's k (the non-linear model's own in equilibrium shear)
+    c_mu_wall: f32,
+    // 0 transport, 1 zero: k and eps held at their floors on free-surface particles
+    free_surface: u32,
 }
 
 const EPS_FLOOR: f32 = 1e-10;
 const K_FLOOR: f32 = 1e-10;
+// The free-surface criterion div r < SURFACE_DIV (Lee et al. 2008). Twin: analysis::SURFACE_DIV.
+const SURFACE_DIV: f32 = 1.5;
 
 // (S, Omega, omega12) of G = (G11, G12, G21, G22). Twin: closure::invariants.
 fn invariants(g: vec4<f32>) -> vec3<f32> {

@@ -11,7 +11,9 @@
 // k-epsilon: production_in_forces), the velocity gradient (velocity_gradient's sum, walls with
 // the wall law's slip velocity) and from it the production. prod of a fluid particle is then
 // (P, D_k, D_eps, 0), or (P, k_w, eps_w, 1) for a first-layer particle, whose k and eps
-// turbulence_update sets to the wall function's.
+// turbulence_update sets to the wall function's. With free_surface_turbulence = "zero" the loop
+// also sums div r, and a free-surface particle (div r < SURFACE_DIV) outside the first layer
+// gets (P, K_FLOOR, EPS_FLOOR, 1): k and eps held at their floors.
 
 // the velocity gradient and the production in the forces loop (see above)
 fn production_in_forces() -> bool {
@@ -35,6 +37,8 @@ struct FOwn {
     turb: bool,
     k_term: bool,
     law: bool,
+    // k and eps held at their floors on the free surface (the sum of div r)
+    fs: bool,
 }
 
 // the loop's sums
@@ -57,6 +61,8 @@ struct FAcc {
     n: vec2<f32>,
     wl: vec2<f32>,
     we: vec2<f32>,
+    // div r = -sum_b V_b r_ab . grad_a w_ab (fs)
+    divr: f32,
 }
 
 // b's data that the pair may read beyond pv: rpm[b] (an argument of its own), uw[b], uw[n + b]
@@ -89,12 +95,12 @@ fn forces_own(a: u32, ra4: vec4<f32>) -> FOwn {
     // a fluid particle's u_w is its velocity (wall_extrapolation)
     let pa = pv[a];
     return FOwn(a, pa, vec4<f32>(pa.zw, uw[a].z, 0.0), ra4, ta, mk_a, me_a, ka, ra4.y / (ra * ra), ra * prm.nu0, turb, k_term,
-                k_term && cp.wall_function != 2u);
+                k_term && cp.wall_function != 2u, WITH_TURB_DIFFUSION && k_term && cp.free_surface == 1u);
 }
 
 fn forces_acc() -> FAcc {
     return FAcc(vec2<f32>(prm.gx, prm.gy), vec2<f32>(0.0), vec2<f32>(0.0), 0.0, 0.0, 0.0, 0.0, vec4<f32>(0.0), 3.4e38,
-                vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0));
+                vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0), 0.0);
 }
 
 fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, loaded: bool, acc: ptr<function, FAcc>) {
@@ -118,6 +124,14 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
     let gx = gf * d.x;
     let gy = gf * d.y;
     let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
+    if (o.fs) {
+        // m_b / rho_b (FNb: loaded with the division done), b's own density
+        var vb = nb.uwb.w;
+        if (!loaded) {
+            vb = rb4.z / rb4.x;
+        }
+        (*acc).divr -= vb * gf * r2;
+    }
     if (WITH_DENSITY) {
         // b's own velocity and density, as in density_rate
         (*acc).s += rb4.z * ((o.pa.z - pb4.z) * gx + (o.pa.w - pb4.w) * gy);
@@ -281,13 +295,19 @@ fn forces_finish(o: FOwn, acc_in: FAcc) -> vec3<f32> {
             }
             if (WITH_TURB_DIFFUSION && y < prm.dr) {
                 first_layer = true;
-                kw = max(u_star * u_star / sqrt(cp.c_mu), K_FLOOR);
+                kw = max(u_star * u_star / sqrt(cp.c_mu_wall), K_FLOOR);
                 ew = o.ta.w;
                 if (cp.kind == 4u || cp.kind == 5u) {
                     ew = max(u_star * u_star * u_star / (KAPPA * y), EPS_FLOOR);
                 }
             }
         }
+    }
+    // a free-surface particle outside the first layer: k and eps held at their floors
+    if (o.fs && !first_layer && acc.divr < SURFACE_DIV) {
+        first_layer = true;
+        kw = K_FLOOR;
+        ew = EPS_FLOOR;
     }
     var ratio = 0.0;
     if (o.turb) {

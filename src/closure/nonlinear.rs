@@ -22,6 +22,20 @@ impl Default for Constants {
     }
 }
 
+/// The model's C_mu at rest (S, Omega -> 0, P' -> 0): B3 / (2 B0), 1/3 in the paper's constants.
+/// It sets the initial eps from nu_T0 = C_mu k0^2/eps0 (docs/physics.md 4e).
+pub fn c_mu_at_rest(b0: f64, b3: f64) -> f64 {
+    0.5 * b3 / b0
+}
+
+/// The model's C_mu in equilibrium simple shear (P = eps, Omega = S): with D = B0 + 1 and
+/// tau^2 S^2 = 1/C_mu, C_mu = ((B3/2) D - B1^2) / D^2, 0.0872 in the paper's constants. The
+/// wall function's k = u*^2/sqrt(C_mu) takes it (a log layer is such a shear flow).
+pub fn c_mu_equilibrium(b0: f64, b1: f64, b3: f64) -> f64 {
+    let d = b0 + 1.0;
+    (0.5 * b3 * d - b1 * b1) / (d * d)
+}
+
 /// The positive root P' of the cubic for x = tau^2 S^2 and y = tau^2 Omega^2: bracketing
 /// by doubling, then Newton from the right, which converges monotonically there (the cubic is
 /// convex and increasing right of its positive root).

@@ -3,7 +3,7 @@
 //! k-epsilon leave the production to the step's first forces loop, which sums their gradient
 //! (src/cpu/forces.rs `Diffusion`).
 
-use crate::case::{Case, ClosureKind, WallFunction};
+use crate::case::{Case, ClosureKind, FreeSurfaceTurbulence, WallFunction};
 use crate::closure::{self, invariants, nonlinear::Constants, ClosureOut, Production};
 use crate::geometry::FLUID;
 use rayon::prelude::*;
@@ -33,7 +33,10 @@ pub struct GpuClosure {
     /// per-pair diffusivities multiply by the same numbers
     pub inv_sigma_k: f32,
     pub inv_sigma_eps: f32,
-    pub pad: [u32; 2],
+    /// C_mu of the wall function's k (Closure::c_mu_wall)
+    pub c_mu_wall: f32,
+    /// 0 transport, 1 zero: k and eps held at their floors on free-surface particles
+    pub free_surface: u32,
 }
 
 /// A closure with its constants, in f32.
@@ -53,6 +56,8 @@ pub struct ClosureParams {
     pub eps0: f32,
     pub wall_function: WallFunction,
     pub k_s: f32,
+    pub c_mu_wall: f32,
+    pub free_surface: FreeSurfaceTurbulence,
 }
 
 impl ClosureParams {
@@ -80,6 +85,8 @@ impl ClosureParams {
             eps0: c.eps0(case.fluid.c0_m_s, case.fluid.nu0_m2_s, dr) as f32,
             wall_function: c.wall_function,
             k_s: c.k_s_m.unwrap_or(0.0) as f32,
+            c_mu_wall: c.c_mu_wall() as f32,
+            free_surface: c.free_surface_turbulence,
         }
     }
 
@@ -110,8 +117,14 @@ impl ClosureParams {
             k_s: self.k_s,
             inv_sigma_k: self.inv_sigma_k(),
             inv_sigma_eps: self.inv_sigma_eps(),
-            pad: [0; 2],
+            c_mu_wall: self.c_mu_wall,
+            free_surface: self.surface_zero() as u32,
         }
+    }
+
+    /// Whether k and eps are held at their floors on free-surface particles (k-models).
+    pub fn surface_zero(&self) -> bool {
+        self.kind.has_k() && self.free_surface == FreeSurfaceTurbulence::Zero
     }
 
     /// 1 / sigma_k (f32), the factor of nu_T in mu_k (GpuClosure::inv_sigma_k).

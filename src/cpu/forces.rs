@@ -64,13 +64,19 @@ pub struct Continuity<'a> {
 ///   one-equation, k-epsilon), the velocity gradient, summed as velocity_gradient sums it (walls
 ///   with the wall law's slip velocity), and from it the production.
 ///
-/// Twin of the shaders' prod = (P, D_k, D_eps, 0), or (P, k_w, eps_w, 1) for a first-layer
-/// particle (turbulence_update then sets its k and eps to the wall function's).
+/// - with `free_surface_turbulence = "zero"`, div r (as analysis::position_divergence sums it),
+///   and on a free-surface particle (div r < 1.5) outside the first layer the floors of k and
+///   eps in place of the diffusion.
+///
+/// Twin of the shaders' prod = (P, D_k, D_eps, 0), or (P, k_w, eps_w, 1) where k and eps are
+/// imposed (the wall function of a first-layer particle, or the floors on the free surface;
+/// turbulence_update then sets k and eps to them).
 pub struct Diffusion<'a> {
     pub cp: &'a ClosureParams,
-    /// out: (D_k, D_eps), or (k_w, eps_w) where `first_layer`; 0 for non-fluid particles
+    /// out: (D_k, D_eps), or the imposed (k, eps) where `first_layer`; 0 for non-fluid particles
     pub d: &'a mut [[f32; 2]],
-    /// out: whether the wall function applies (false for non-fluid particles)
+    /// out: whether k and eps are imposed, by the wall function or at the free surface (false
+    /// for non-fluid particles)
     pub first_layer: &'a mut [bool],
     /// out (production_in_forces only, else untouched): the production, 0 for non-fluid particles
     pub production: &'a mut [f32],
@@ -148,6 +154,9 @@ fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
     assert!(also.diffusion.is_none() || turb.is_some(), "k and eps diffusion needs the closure state");
     let cont = also.continuity.as_ref().map(|c| (c.vel, c.rho_h));
     let dcp = also.diffusion.as_ref().map(|d| d.cp);
+    // with diffusion and `free_surface_turbulence = "zero"`: div r, to hold k and eps at their
+    // floors on free-surface particles
+    let surface_zero = dcp.is_some_and(|cp| cp.surface_zero());
     // the velocity gradient and the production in this loop
     let in_forces = IN_FORCES;
     // outputs not asked for go to scratch columns, so that the loop keeps one shape
@@ -207,6 +216,8 @@ fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
         let (mut wl, mut we) = ([0f32; 2], [0f32; 2]);
         // the velocity gradient sum (in_forces)
         let mut g = [0f32; 4];
+        // div r = -sum_b V_b r_ab . grad_a w_ab (surface_zero), as analysis::position_divergence
+        let mut divr = 0f32;
         grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
             if b == a || kind[b] == OUT {
                 return;
@@ -214,6 +225,9 @@ fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
             let gf = k.grad_factor(r2.sqrt());
             let (gx, gy) = (gf * dx, gf * dy);
             let fab = (dx * gx + dy * gy) / (r2 + prm.eta2);
+            if surface_zero {
+                divr -= mass[b] / rho[b] * gf * r2;
+            }
             if let Some((vel, rho_h)) = cont {
                 let va = vel[a];
                 s += mass[b] * ((va[0] - vel[b][0]) * gx + (va[1] - vel[b][1]) * gy);
@@ -324,6 +338,10 @@ fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
                     wall_fn = Some(wall_function(cp, u_star, y, ta[3]));
                 }
             }
+        }
+        // a free-surface particle (not in the first layer): k and eps held at their floors
+        if surface_zero && wall_fn.is_none() && divr < crate::analysis::SURFACE_DIV {
+            wall_fn = Some([crate::closure::K_FLOOR, crate::closure::EPS_FLOOR]);
         }
         if turb.is_some() {
             ax += tx;

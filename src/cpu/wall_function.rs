@@ -63,11 +63,12 @@ pub fn friction_velocity(code: u32, k_s: f32, u_t: f32, y: f32, nu: f32) -> f32 
 }
 
 /// The wall function of a first-layer fluid particle (y < dr), from the friction velocity u*
-/// of the wall stress at y (src/cpu/forces.rs): (k_w, eps_w), k_w = u*^2/sqrt(C_mu) and for the
+/// of the wall stress at y (src/cpu/forces.rs): (k_w, eps_w), k_w = u*^2/sqrt(C_mu) (the wall's
+/// C_mu, ClosureParams::c_mu_wall) and for the
 /// two-equation models eps_w = u*^3/(kappa y), both floored; the one-equation model keeps `eps`
 /// (its eps is algebraic in k). turbulence_update sets k and eps to them.
 pub fn wall_function(cp: &ClosureParams, u_star: f32, y: f32, eps: f32) -> [f32; 2] {
-    let k = (u_star * u_star / cp.c_mu.sqrt()).max(crate::closure::K_FLOOR);
+    let k = (u_star * u_star / cp.c_mu_wall.sqrt()).max(crate::closure::K_FLOOR);
     let e =
         if cp.kind.has_eps() { (u_star * u_star * u_star / (KAPPA * y)).max(crate::closure::EPS_FLOOR) } else { eps };
     [k, e]
