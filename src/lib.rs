@@ -73,10 +73,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Compute backend.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Backend {
-    /// The GPU path on a real GPU, else the CPU path (faster than any software adapter).
+    /// The GPU path on a real GPU, else the CPU path.
+    #[default]
     Auto,
     /// The Rust reference path on all CPU cores.
     Cpu,

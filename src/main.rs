@@ -110,9 +110,10 @@ struct ValidateArgs {
     /// Compute backend: auto takes a real GPU when there is one, else the CPU path.
     #[arg(long, value_enum, default_value = "auto")]
     backend: Backend,
-    /// Closures of the gate cases: names comma-separated, or `all`.
-    #[arg(long, value_name = "LIST", default_value = "all")]
-    closures: String,
+    /// Closures of the gate cases: names comma-separated, or `all` (the default; the
+    /// sensitivity suite's default is laminar,k-epsilon).
+    #[arg(long, value_name = "LIST")]
+    closures: Option<String>,
     /// Output folder (default validation/<suite>/). Records of an earlier run of the same suite
     /// there are reused.
     #[arg(long, value_name = "DIR")]
@@ -303,7 +304,14 @@ fn main() -> ExitCode {
 }
 
 fn validate(a: ValidateArgs) -> ExitCode {
-    let closures = match parse_closures(&a.closures) {
+    let list = a.closures.clone().unwrap_or_else(|| {
+        if a.suite == remous::validate::Suite::Sensitivity {
+            "laminar,k-epsilon".into()
+        } else {
+            "all".into()
+        }
+    });
+    let closures = match parse_closures(&list) {
         Ok(v) if !v.is_empty() => v,
         Ok(_) => {
             eprintln!("error: --closures is empty");

@@ -76,6 +76,92 @@ pub fn bulk_cluster(prm: &SimParams, grid: &Grid, ps: &Particles) -> Vec<bool> {
     (0..n).map(|i| ps.kind[i] == FLUID && find(&mut parent, i) == root).collect()
 }
 
+/// Which free-surface particles lie on the outer outline of the water, the curve a photograph
+/// of the flow shows: surface particles of the bulk cluster ([`bulk_cluster`]) next to the air
+/// that is connected to the sky. Airborne drops (not in the bulk) and the walls of air enclosed in
+/// the bulk (a bubble trapped under a plunging jet) are not on it.
+///
+/// The air is found on a raster of cells of one spacing over the particles' bounding box (with a
+/// margin): a cell holding a fluid or wall particle is water, grown by one cell so that the gaps
+/// of the particle lattice close; the air connected to the raster's top row is the sky. A surface
+/// particle is on the outer outline when a sky cell lies within two cells of its own.
+pub fn outer_outline(prm: &SimParams, grid: &Grid, ps: &Particles, surface: &[bool]) -> Vec<bool> {
+    let bulk = bulk_cluster(prm, grid, ps);
+    let dr = prm.dr as f64;
+    let solid = |i: usize| ps.kind[i] == FLUID || ps.kind[i] == WALL;
+    let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+    for i in (0..ps.len()).filter(|&i| solid(i)) {
+        for c in 0..2 {
+            lo[c] = lo[c].min(ps.pos[i][c] as f64);
+            hi[c] = hi[c].max(ps.pos[i][c] as f64);
+        }
+    }
+    if lo[0] > hi[0] {
+        return vec![false; ps.len()];
+    }
+    let margin = 3.0 * dr;
+    let (x0, y0) = (lo[0] - margin, lo[1] - margin);
+    let nx = ((hi[0] + margin - x0) / dr).ceil() as usize + 1;
+    let ny = ((hi[1] + margin - y0) / dr).ceil() as usize + 1;
+    let cell = |p: [f32; 2]| {
+        let i = (((p[0] as f64 - x0) / dr).floor() as usize).min(nx - 1);
+        let j = (((p[1] as f64 - y0) / dr).floor() as usize).min(ny - 1);
+        (i, j)
+    };
+    let mut water = vec![false; nx * ny];
+    for i in (0..ps.len()).filter(|&i| solid(i)) {
+        let (ci, cj) = cell(ps.pos[i]);
+        for j in cj.saturating_sub(1)..=(cj + 1).min(ny - 1) {
+            for k in ci.saturating_sub(1)..=(ci + 1).min(nx - 1) {
+                water[j * nx + k] = true;
+            }
+        }
+    }
+    // flood the sky from the top row
+    let mut sky = vec![false; nx * ny];
+    let mut stack: Vec<usize> = (0..nx).map(|k| (ny - 1) * nx + k).filter(|&c| !water[c]).collect();
+    for &c in &stack {
+        sky[c] = true;
+    }
+    while let Some(c) = stack.pop() {
+        let (k, j) = (c % nx, c / nx);
+        let mut visit = |c2: usize| {
+            if !water[c2] && !sky[c2] {
+                sky[c2] = true;
+                stack.push(c2);
+            }
+        };
+        if k > 0 {
+            visit(c - 1);
+        }
+        if k + 1 < nx {
+            visit(c + 1);
+        }
+        if j > 0 {
+            visit(c - nx);
+        }
+        if j + 1 < ny {
+            visit(c + nx);
+        }
+    }
+    (0..ps.len())
+        .map(|i| {
+            if !(surface[i] && bulk[i]) {
+                return false;
+            }
+            let (ci, cj) = cell(ps.pos[i]);
+            (cj.saturating_sub(2)..=(cj + 2).min(ny - 1))
+                .any(|j| (ci.saturating_sub(2)..=(ci + 2).min(nx - 1)).any(|k| sky[j * nx + k]))
+        })
+        .collect()
+}
+
+/// The highest point (m) of the surface particles past `x_from` (m): the splash-up's height
+/// where `x_from` is past the breaking point.
+pub fn highest_past(points: &[[f32; 2]], x_from: f64) -> Option<f64> {
+    points.iter().filter(|p| p[0] as f64 >= x_from).map(|p| p[1] as f64).reduce(f64::max)
+}
+
 /// Front position (docs/physics.md section 5, the bore's toe).
 ///
 /// On a wet bed of depth d: the fluid at x >= x_min is cut into columns of width `column`

@@ -69,9 +69,15 @@ pub const WINDOW_M: [f64; 2] = [0.38, 1.03];
 /// point to the nearest surface particle, d2 the mean distance from each surface particle with
 /// x in [`WINDOW_M`] to the polyline. None without surface particles in the window.
 pub fn surface_error(profile: &Profile, surface: &[[f64; 2]]) -> Option<f64> {
+    surface_error_split(profile, surface, surface)
+}
+
+/// [`surface_error`] with d1 over `surface` and d2 over `d2_points` (a subset of it: the outer
+/// outline's particles, say). None without d2 points in the window.
+pub fn surface_error_split(profile: &Profile, surface: &[[f64; 2]], d2_points: &[[f64; 2]]) -> Option<f64> {
     let inside: Vec<[f64; 2]> =
-        surface.iter().copied().filter(|p| p[0] >= WINDOW_M[0] && p[0] <= WINDOW_M[1]).collect();
-    if inside.is_empty() {
+        d2_points.iter().copied().filter(|p| p[0] >= WINDOW_M[0] && p[0] <= WINDOW_M[1]).collect();
+    if inside.is_empty() || surface.is_empty() {
         return None;
     }
     let d1 = profile

@@ -6,6 +6,7 @@
 //! the same suite into the same folder again reuses every record whose case, backend and
 //! version match (so a suite stopped halfway loses only the run in progress), unless `--fresh`.
 
+pub mod align;
 pub mod analytic;
 pub mod experiment;
 pub mod plot;
@@ -31,6 +32,10 @@ pub enum Suite {
     /// The closures' run check: every closure on the gate case at 4 mm, to 0.6 s; fails unless
     /// each run completes with k, eps > 0 and its front advances at 1.0 to 1.4 m/s.
     Closures,
+    /// What the numerics do to the front: laminar and k-epsilon at 4 mm with one choice changed
+    /// at a time (kernel, h/dr, c0, density diffusion, integrator, gate, wall treatment), and at
+    /// 2 mm the choices that moved the front beyond the round-off spread.
+    Sensitivity,
 }
 
 impl Suite {
@@ -40,6 +45,7 @@ impl Suite {
             Suite::Standard => "standard",
             Suite::Full => "full",
             Suite::Closures => "closures",
+            Suite::Sensitivity => "sensitivity",
         }
     }
 }
@@ -62,6 +68,10 @@ pub struct Plan {
     pub speed_kind: Kind,
     /// Only the d38 gate case (no lag, d18, grid or analytic sections).
     pub gate_only: bool,
+    /// The ranking's spreads: every closure's gate run again with cells of 4 x 1 (the round-off)
+    /// and at these other spacings (the grid).
+    pub roundoff: bool,
+    pub rank_drs: Vec<f64>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -96,6 +106,8 @@ impl Plan {
                 },
                 speed_kind: Kind::Target,
                 gate_only: false,
+                roundoff: true,
+                rank_drs: vec![],
             },
             Suite::Closures => Plan {
                 gate_dr: 0.004,
@@ -106,6 +118,20 @@ impl Plan {
                 gate_limits: GOALS,
                 speed_kind: Kind::Tolerance,
                 gate_only: true,
+                roundoff: false,
+                rank_drs: vec![],
+            },
+            Suite::Sensitivity => Plan {
+                gate_dr: 0.004,
+                d18_dr: 0.004,
+                instant_dr: 0.004,
+                grid_drs: vec![],
+                channel_dr: 0.0025,
+                gate_limits: GOALS,
+                speed_kind: Kind::Target,
+                gate_only: true,
+                roundoff: false,
+                rank_drs: vec![],
             },
             Suite::Standard | Suite::Full => Plan {
                 gate_dr: if suite == Suite::Standard { 0.002 } else { 0.001 },
@@ -116,6 +142,8 @@ impl Plan {
                 gate_limits: GOALS,
                 speed_kind: Kind::Target,
                 gate_only: false,
+                roundoff: true,
+                rank_drs: if suite == Suite::Standard { vec![0.004] } else { vec![0.004, 0.002] },
             },
         }
     }
@@ -215,14 +243,17 @@ impl Check {
 }
 
 /// A surface at one time (m).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct SurfaceAt {
     pub t: f64,
     pub points: Vec<[f32; 2]>,
+    /// Per point: on the outer outline (analysis::outer_outline); empty in records without it.
+    #[serde(default)]
+    pub outer: Vec<bool>,
 }
 
 /// What one simulation left: run facts, fronts, surfaces at the profile times, extra figures.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Record {
     pub key: String,
     pub label: String,
@@ -274,7 +305,8 @@ impl Record {
 /// What a record's figures mean; a record of another format is run again. 3: `fronts` is the
 /// bore's toe (the unbroken run of raised columns, any fluid), `fronts_any` the largest raised x
 /// of the bulk.
-const RECORD_FORMAT: u32 = 3;
+/// 4: surfaces carry their outer-outline flags.
+const RECORD_FORMAT: u32 = 4;
 
 /// A simple, stable fingerprint (FNV-1a) of a record's inputs.
 fn fingerprint(s: &str) -> String {
@@ -412,8 +444,11 @@ impl Runner {
             rec.fronts.push(front);
             rec.fronts_any.push(front_any);
             if keep.iter().any(|&k| (k - t_out).abs() < 1e-9) {
-                let points = (0..h.ps.len()).filter(|&i| surface[i]).map(|i| h.ps.pos[i]).collect();
-                rec.surfaces.push(SurfaceAt { t: t_out, points });
+                let outer_all = crate::analysis::outer_outline(&h.prm, &h.grid, &h.ps, &surface);
+                let on: Vec<usize> = (0..h.ps.len()).filter(|&i| surface[i]).collect();
+                let points = on.iter().map(|&i| h.ps.pos[i]).collect();
+                let outer = on.iter().map(|&i| outer_all[i]).collect();
+                rec.surfaces.push(SurfaceAt { t: t_out, points, outer });
             }
             for (name, v) in &h.fields {
                 let fluid_min = (0..h.ps.len())
@@ -492,10 +527,11 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
     for &c in &closures {
         let case =
             shipped("janosi_d38", &Overrides { dr_m: Some(plan.gate_dr), closure: Some(c), ..Default::default() });
-        let times = gate_times(&exp_times, case.case.t_end_s);
+        let keep = align::window_times(&exp_times);
+        let times = gate_times(&keep, case.case.t_end_s);
         let fig_dir = r.figures_dir.clone();
         let label = format!("d38-{}-{}mm", c.name(), plan.gate_dr * 1e3);
-        let rec = r.simulate(&label, case, &times, &exp_times, |v| {
+        let rec = r.simulate(&label, case, &times, &keep, |v| {
             if c == ClosureKind::KEpsilon && RATIO_TIMES.iter().any(|&t| (t - v.h.t).abs() < 1e-6) {
                 if let Err(e) = report::ratio_figure(&fig_dir, v.h) {
                     eprintln!("warning: ratio figure at t = {}: {e}", v.h.t);
@@ -504,9 +540,49 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
         })?;
         gate.push(rec);
     }
+    if r.opts.suite == Suite::Sensitivity {
+        let (s, c) = sensitivity(&mut r, &plan, &profiles, &gate)?;
+        sections.push(s);
+        checks.extend(c);
+        return finish(&r, &plan, &sections, checks);
+    }
     let (s, c) = report::gate_section(&r, &plan, &profiles, &gate);
     sections.push(s);
     checks.extend(c);
+    let (s, c) = report::alignment_section(&r, &plan, &profiles, &gate);
+    sections.push(s);
+    checks.extend(c);
+    // the ranking's spreads: the same runs on cells of 4 x 1, and at other spacings
+    if plan.roundoff || !plan.rank_drs.is_empty() {
+        let mut roundoff = vec![];
+        let mut grids: Vec<Record> = vec![];
+        for &c in &closures {
+            if plan.roundoff {
+                let ov = Overrides {
+                    dr_m: Some(plan.gate_dr),
+                    closure: Some(c),
+                    cell_reach: Some(4),
+                    cell_reach_y: Some(1),
+                    ..Default::default()
+                };
+                let case = shipped("janosi_d38", &ov);
+                let keep = align::window_times(&exp_times);
+                let times = gate_times(&keep, case.case.t_end_s);
+                let label = format!("d38-{}-{}mm-cells4x1", c.name(), plan.gate_dr * 1e3);
+                roundoff.push(r.simulate(&label, case, &times, &keep, |_| {})?);
+            }
+            for &dr in &plan.rank_drs {
+                let case = shipped("janosi_d38", &Overrides { dr_m: Some(dr), closure: Some(c), ..Default::default() });
+                let keep = align::window_times(&exp_times);
+                let times = gate_times(&keep, case.case.t_end_s);
+                let label = format!("d38-{}-{}mm", c.name(), dr * 1e3);
+                grids.push(r.simulate(&label, case, &times, &keep, |_| {})?);
+            }
+        }
+        let (s, c) = report::ranking_section(&plan, &profiles, &gate, &roundoff, &grids);
+        sections.insert(0, s);
+        checks.extend(c);
+    }
     if plan.gate_only {
         return finish(&r, &plan, &sections, checks);
     }
@@ -566,6 +642,118 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
     sections.push(s);
     checks.extend(c);
     finish(&r, &plan, &sections, checks)
+}
+
+/// One choice of the sensitivity study: its label and what it changes in the gate case.
+pub struct Choice {
+    pub label: &'static str,
+    /// The closures it applies to (None: every closure of the suite).
+    pub only: Option<&'static [ClosureKind]>,
+    pub apply: fn(&mut Case),
+}
+
+/// The sensitivity study's choices, each one change from the shipped gate case (quartic kernel,
+/// h = 1.3 dr, c0 = 24 m/s, Fourtakas diffusion with delta = 0.1, the predictor-corrector, the
+/// gate lifted at 1.5 m/s, the smooth wall function).
+pub fn sensitivity_choices() -> Vec<Choice> {
+    use crate::case::{DensityDiffusion, FreeSurfaceTurbulence, Integrator, WallFunction};
+    use crate::kernel::KernelKind;
+    const K: &[ClosureKind] = &[ClosureKind::OneEquation, ClosureKind::KEpsilon, ClosureKind::Nonlinear];
+    vec![
+        Choice { label: "baseline", only: None, apply: |_| {} },
+        Choice { label: "kernel wendland-c2", only: None, apply: |c| c.numerics.kernel = KernelKind::WendlandC2 },
+        Choice { label: "kernel cubic", only: None, apply: |c| c.numerics.kernel = KernelKind::Cubic },
+        Choice { label: "h/dr 1.5", only: None, apply: |c| c.numerics.h_over_dr = 1.5 },
+        Choice { label: "c0 40 m/s", only: None, apply: |c| c.fluid.c0_m_s = 40.0 },
+        Choice {
+            label: "diffusion none",
+            only: None,
+            apply: |c| c.numerics.density_diffusion = DensityDiffusion::None,
+        },
+        Choice {
+            label: "diffusion molteni",
+            only: None,
+            apply: |c| c.numerics.density_diffusion = DensityDiffusion::Molteni,
+        },
+        Choice { label: "fourtakas delta 0.05", only: None, apply: |c| c.numerics.delta = 0.05 },
+        Choice { label: "fourtakas delta 0.2", only: None, apply: |c| c.numerics.delta = 0.2 },
+        Choice {
+            label: "integrator symplectic-euler",
+            only: None,
+            apply: |c| c.numerics.integrator = Integrator::SymplecticEuler,
+        },
+        Choice { label: "gate removed at once", only: None, apply: |c| c.wall.retain(|w| w.kind != WallType::Gate) },
+        Choice { label: "wall function none", only: Some(K), apply: |c| c.closure.wall_function = WallFunction::None },
+        Choice {
+            label: "k, eps zero at the surface",
+            only: Some(K),
+            apply: |c| c.closure.free_surface_turbulence = FreeSurfaceTurbulence::Zero,
+        },
+    ]
+}
+
+/// How far the validation figures moved when only the order of the sums changed (cells of 4 x 1
+/// against 2 x 2, the standard suite: docs/validation.md): a choice that moves a figure by less
+/// is not resolved by one run each.
+pub const ROUNDOFF_TOE_M: f64 = 0.05;
+pub const ROUNDOFF_E_M: f64 = 0.0026;
+
+/// The sensitivity study: every choice at the plan's spacing for the suite's closures (the
+/// baselines are the gate runs already made), then at half the spacing the choices that moved
+/// the toe or the aligned E beyond the round-off spread.
+fn sensitivity(
+    r: &mut Runner,
+    plan: &Plan,
+    profiles: &[experiment::Profile],
+    baselines: &[Record],
+) -> Result<(String, Vec<Check>), RunError> {
+    let exp_times: Vec<f64> = profiles.iter().map(|p| p.t).collect();
+    let keep = align::window_times(&exp_times);
+    let closures = r.opts.closures.clone();
+    let mut rows: Vec<report::SensitivityRow> = vec![];
+    let run_at = |r: &mut Runner, c: ClosureKind, ch: &Choice, dr: f64| -> Result<Record, RunError> {
+        if ch.label == "baseline" && (dr - plan.gate_dr).abs() < 1e-12 {
+            if let Some(b) = baselines.iter().find(|b| b.closure == c.name()) {
+                return Ok(b.clone());
+            }
+        }
+        let mut case = shipped("janosi_d38", &Overrides { dr_m: Some(dr), closure: Some(c), ..Default::default() });
+        (ch.apply)(&mut case);
+        let times = gate_times(&keep, case.case.t_end_s);
+        let label = format!("sens-{}-{}-{}mm", c.name(), ch.label.replace([' ', '/', ','], "_"), dr * 1e3);
+        r.simulate(&label, case, &times, &keep, |_| {})
+    };
+    let choices = sensitivity_choices();
+    for &c in &closures {
+        for ch in choices.iter().filter(|ch| ch.only.is_none_or(|o| o.contains(&c))) {
+            let rec = run_at(r, c, ch, plan.gate_dr)?;
+            rows.push(report::SensitivityRow::new(c, ch.label, plan.gate_dr, rec, profiles));
+        }
+    }
+    // at half the spacing, the choices that moved the front or the aligned E beyond round-off
+    let fine = plan.gate_dr / 2.0;
+    let moved: Vec<(ClosureKind, &Choice)> = closures
+        .iter()
+        .flat_map(|&c| choices.iter().map(move |ch| (c, ch)))
+        .filter(|(c, ch)| {
+            let base = rows.iter().find(|x| x.closure == *c && x.choice == "baseline" && x.dr == plan.gate_dr);
+            let row = rows.iter().find(|x| x.closure == *c && x.choice == ch.label && x.dr == plan.gate_dr);
+            match (base, row) {
+                (Some(b), Some(x)) if ch.label != "baseline" => x.moved_beyond_roundoff(b),
+                _ => false,
+            }
+        })
+        .collect();
+    for c in closures.iter().filter(|c| moved.iter().any(|m| m.0 == **c)) {
+        let base = &choices[0];
+        let rec = run_at(r, *c, base, fine)?;
+        rows.push(report::SensitivityRow::new(*c, base.label, fine, rec, profiles));
+    }
+    for (c, ch) in moved {
+        let rec = run_at(r, c, ch, fine)?;
+        rows.push(report::SensitivityRow::new(c, ch.label, fine, rec, profiles));
+    }
+    Ok(report::sensitivity_section(plan, &rows))
 }
 
 /// Write report.md and checks.json of a suite's sections and checks.

@@ -806,3 +806,580 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
     std::fs::write(&cj, serde_json::to_string_pretty(checks).expect("checks serialise") + "\n").map_err(io(&cj))?;
     Ok(path)
 }
+
+/// One run of the sensitivity study, measured.
+pub struct SensitivityRow {
+    pub closure: crate::case::ClosureKind,
+    pub choice: &'static str,
+    pub dr: f64,
+    pub rec: Record,
+    pub align: super::align::Alignment,
+    /// The toe speed (m/s) fitted over the fine sampling (0.02 s) of the window.
+    pub speed: Option<f64>,
+}
+
+impl SensitivityRow {
+    pub fn new(
+        closure: crate::case::ClosureKind,
+        choice: &'static str,
+        dr: f64,
+        rec: Record,
+        profiles: &[Profile],
+    ) -> SensitivityRow {
+        let align = super::align::align(&rec, profiles);
+        let speed = front_speed(&rec);
+        SensitivityRow { closure, choice, dr, rec, align, speed }
+    }
+
+    /// The toe at the paper's alignment at the experimental times after 0.281 s (the late toe).
+    fn late_toes(&self) -> Vec<Option<f64>> {
+        let exp = super::experiment::janosi_d38();
+        exp.iter().zip(&self.align.paper.toe).filter(|(p, _)| p.t > 0.281 + 1e-9).map(|(_, t)| *t).collect()
+    }
+
+    /// Whether this run's aligned E or late toe differs from `base`'s by more than the round-off.
+    pub fn moved_beyond_roundoff(&self, base: &SensitivityRow) -> bool {
+        let de = match (self.align.paper.mean_e(), base.align.paper.mean_e()) {
+            (Some(a), Some(b)) => (a - b).abs() > super::ROUNDOFF_E_M,
+            _ => true,
+        };
+        let dt = self.late_toes().iter().zip(base.late_toes()).any(|(a, b)| match (a, b) {
+            (Some(a), Some(b)) => (a - b).abs() > super::ROUNDOFF_TOE_M,
+            _ => true,
+        });
+        de || dt || !self.rec.ok()
+    }
+}
+
+/// The sensitivity table: every run's toe speed, aligned E and best shift against its baseline.
+pub fn sensitivity_section(plan: &Plan, rows: &[SensitivityRow]) -> (String, Vec<Check>) {
+    let mut md = String::new();
+    let mut checks = vec![];
+    let _ = writeln!(
+        md,
+        "## What the numerics do to the front (janosi_d38 at dr = {}, one choice changed at a time)\n",
+        mm(plan.gate_dr)
+    );
+    let _ = writeln!(
+        md,
+        "Each run changes one choice of the shipped gate case (quartic kernel, h = 1.3 dr, c0 = 24 m/s, \
+         Fourtakas density diffusion with delta = 0.1, the predictor-corrector, the gate lifted at \
+         1.5 m/s, the smooth wall function). Toe speed: the fit over 0.28-0.6 s of the toe sampled \
+         every 0.02 s (the experiment's toe: 1.204 m/s). Mean E over the eight experimental times, in \
+         cm: at equal times, at the paper's alignment (the simulation {} ms earlier) and at the run's \
+         best single shift. Late toe: the toe minus the experiment's at the paper's alignment, the \
+         largest over the times after 0.281 s. A change is marked **moved** where it moves the \
+         aligned E by more than {:.2} cm or the late toe by more than {:.0} cm against the baseline of \
+         the same closure and spacing: the spreads that reordering the sums alone gives \
+         (docs/validation.md, round-off); smaller changes are not resolved by one run each.\n",
+        (super::align::PAPER_SHIFT_S * 1e3).round(),
+        super::ROUNDOFF_E_M * 100.0,
+        super::ROUNDOFF_TOE_M * 100.0
+    );
+    let _ = writeln!(
+        md,
+        "| closure | dr | choice | toe speed (m/s) | mean E, equal times | mean E, aligned | best shift (ms) | mean E, best shift | late toe - experiment (cm) | | wall time (s) |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    let exp = super::experiment::janosi_d38();
+    let exp_toes: Vec<Option<f64>> = exp.iter().map(|p| experiment::toe(p, 0.038)).collect();
+    for x in rows {
+        let base = rows.iter().find(|b| b.closure == x.closure && b.dr == x.dr && b.choice == "baseline");
+        let late = exp
+            .iter()
+            .zip(&exp_toes)
+            .zip(&x.align.paper.toe)
+            .filter(|((p, _), _)| p.t > 0.281 + 1e-9)
+            .filter_map(|((_, e), s)| match (e, s) {
+                (Some(e), Some(s)) => Some(s - e),
+                _ => None,
+            })
+            .max_by(|a, b| a.abs().total_cmp(&b.abs()));
+        let moved = match base {
+            Some(b) if x.choice != "baseline" => {
+                if x.moved_beyond_roundoff(b) {
+                    "**moved**"
+                } else {
+                    ""
+                }
+            }
+            _ => "",
+        };
+        let status = if x.rec.ok() { String::new() } else { format!(" ({})", cell(&x.rec.status)) };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {}{} | {} | {} | {} | {} | {} | {} | {} | {:.0} |",
+            x.closure.name(),
+            mm(x.dr),
+            x.choice,
+            status,
+            fmt(x.speed, 1.0, 3),
+            fmt(x.align.equal.mean_e(), 100.0, 2),
+            fmt(x.align.paper.mean_e(), 100.0, 2),
+            fmt(x.align.best.shift, 1000.0, 0),
+            fmt(x.align.best.mean_e(), 100.0, 2),
+            fmt(late, 100.0, 1),
+            moved,
+            x.rec.wall_time_s
+        );
+        let item = format!("sensitivity {} {} {}", x.closure.name(), mm(x.dr), x.choice);
+        checks.push(Check::new(
+            &item,
+            "run completed (0 = yes)",
+            if x.rec.ok() { 0.0 } else { 1.0 },
+            "",
+            Some(0.0),
+            Kind::Tolerance,
+        ));
+        for (q, v, unit, scale) in [
+            ("toe speed", x.speed, "m/s", 1.0),
+            ("mean E, equal times", x.align.equal.mean_e(), "cm", 100.0),
+            ("mean E, aligned (-43 ms)", x.align.paper.mean_e(), "cm", 100.0),
+            ("best shift", x.align.best.shift, "ms", 1000.0),
+            ("mean E, best shift", x.align.best.mean_e(), "cm", 100.0),
+            ("late toe - experiment, aligned", late, "cm", 100.0),
+        ] {
+            checks.push(Check::new(&item, q, v.map_or(f64::NAN, |v| v * scale), unit, None, Kind::Info));
+        }
+    }
+    (md, checks)
+}
+
+/// The times of the splash-up comparison (s): after the jet has plunged.
+pub const SPLASH_TIMES: [f64; 3] = [0.468, 0.531, 0.593];
+/// The breaking point (m): the splash-up is the highest surface point past it (about where the
+/// experiment's jet lands, its toe at 0.343 s).
+pub const BREAKING_X_M: f64 = 0.68;
+
+/// The splash-up's height (m) at each of SPLASH_TIMES: the experiment's highest point past the
+/// breaking point, and a run's highest outer-outline surface particle past it at the paper's
+/// alignment (drops in the air and the walls of enclosed air left out).
+pub fn splash_heights(rec: Option<&Record>, profiles: &[Profile]) -> Vec<Option<f64>> {
+    SPLASH_TIMES
+        .iter()
+        .map(|&t| match rec {
+            None => profiles
+                .iter()
+                .find(|p| (p.t - t).abs() < 1e-9)
+                .and_then(|p| p.points.iter().filter(|q| q[0] >= BREAKING_X_M).map(|q| q[1]).reduce(f64::max)),
+            Some(r) => r.surface_at(super::align::shifted(t, super::align::PAPER_SHIFT_S)).and_then(|s| {
+                let outer: Vec<[f32; 2]> =
+                    s.points.iter().zip(&s.outer).filter(|(_, o)| **o).map(|(q, _)| *q).collect();
+                crate::analysis::highest_past(&outer, BREAKING_X_M)
+            }),
+        })
+        .collect()
+}
+
+/// Timing told apart from shape: each closure's E and toe at equal times, at the paper's
+/// alignment and at its best single shift; E with d2 over the outer outline; the splash-up;
+/// the profiles overlaid at the paper's alignment.
+pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Record]) -> (String, Vec<Check>) {
+    use super::align::{align, mean, PAPER_SHIFT_S};
+    let lim = plan.gate_limits;
+    // the quick suite's coarse runs report these figures without holding them
+    let kind = if lim.kind == Kind::Tolerance { Kind::Info } else { Kind::Target };
+    let mut md = String::new();
+    let mut checks = vec![];
+    let paper_ms = (PAPER_SHIFT_S * 1e3).round();
+    let aligned: Vec<super::align::Alignment> = gate.iter().map(|g| align(g, profiles)).collect();
+    let _ = writeln!(
+        md,
+        "### Timing and shape\n\nE at equal times mixes the bore's timing with its shape. Each run keeps its \
+         surface every 4 ms over the 100 ms before each experimental time, so that it is also compared \
+         at the paper's alignment (the simulation {paper_ms} ms earlier than the experiment: the paper \
+         shows its t = 0.176 s against the experiment's 0.219 s) and at its best single shift Delta*, \
+         the shift that minimises its mean E over the eight times. \"Outer\" takes d2 over the surface \
+         particles of the outer outline only (the bulk's surface next to the air connected to the sky: \
+         no drops in the air, no walls of air enclosed in the bulk). Mean E in cm:\n"
+    );
+    let _ = writeln!(
+        md,
+        "| closure | equal times | aligned (-{paper_ms} ms) | Delta* (ms) | at Delta* | outer, equal | outer, aligned | outer, at Delta* |\n|---|---|---|---|---|---|---|---|"
+    );
+    for (g, a) in gate.iter().zip(&aligned) {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            g.closure,
+            fmt(a.equal.mean_e(), 100.0, 2),
+            fmt(a.paper.mean_e(), 100.0, 2),
+            fmt(a.best.shift, 1000.0, 0),
+            fmt(a.best.mean_e(), 100.0, 2),
+            fmt(a.equal.mean_e_outer(), 100.0, 2),
+            fmt(a.paper.mean_e_outer(), 100.0, 2),
+            fmt(a.best.mean_e_outer(), 100.0, 2)
+        );
+    }
+    let mut head = "| closure |".to_string();
+    let mut rule = "|---|".to_string();
+    for p in profiles {
+        let _ = write!(head, " {:.3} s |", p.t);
+        rule.push_str("---|");
+    }
+    let _ = writeln!(md, "\nE(t) in cm at the paper's alignment, and at each closure's Delta*:\n\n{head} max t <= {} s | max |\n{rule}---|---|", lim.early_t_s);
+    let early = |e: &[Option<f64>]| {
+        let v: Vec<Option<f64>> =
+            profiles.iter().zip(e).filter(|(p, _)| p.t <= lim.early_t_s + 1e-9).map(|(_, x)| *x).collect();
+        max_of(v.into_iter())
+    };
+    for (g, a) in gate.iter().zip(&aligned) {
+        for (label, b) in [("aligned", &a.paper), ("Delta*", &a.best)] {
+            let cells: Vec<String> = b.e.iter().map(|x| fmt(*x, 100.0, 2)).collect();
+            let _ = writeln!(
+                md,
+                "| {} {label} | {} | {} | {} |",
+                g.closure,
+                cells.join(" | "),
+                fmt(early(&b.e), 100.0, 2),
+                fmt(max_of(b.e.iter().copied()), 100.0, 2)
+            );
+        }
+    }
+    // the toe on the three bases
+    let toes: Vec<Option<f64>> = profiles.iter().map(|p| experiment::toe(p, 0.038)).collect();
+    let speed_on = |toe: &[Option<f64>]| {
+        let pts: Vec<(f64, f64)> = profiles
+            .iter()
+            .zip(toe)
+            .filter(|(p, _)| p.t >= SPEED_WINDOW[0])
+            .filter_map(|(p, x)| x.map(|x| (p.t, x)))
+            .collect();
+        experiment::slope(&pts)
+    };
+    let exp_speed = speed_on(&toes);
+    let _ = writeln!(
+        md,
+        "\nThe toe minus the experiment's, in cm, at the paper's alignment; the toe speed (m/s) fitted to \
+         the toe at the experimental times from {} s on, on each basis (the experiment's: {}):\n\n{head} max abs | speed, equal | aligned | at Delta* |\n{rule}---|---|---|---|",
+        SPEED_WINDOW[0],
+        fmt(exp_speed, 1.0, 3)
+    );
+    for (g, a) in gate.iter().zip(&aligned) {
+        let d: Vec<Option<f64>> = a
+            .paper
+            .toe
+            .iter()
+            .zip(&toes)
+            .map(|(s, e)| match (s, e) {
+                (Some(s), Some(e)) => Some(s - e),
+                _ => None,
+            })
+            .collect();
+        let worst = max_of(d.iter().map(|x| x.map(f64::abs)));
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            g.closure,
+            d.iter().map(|x| fmt(*x, 100.0, 1)).collect::<Vec<_>>().join(" | "),
+            fmt(worst, 100.0, 1),
+            fmt(speed_on(&a.equal.toe), 1.0, 3),
+            fmt(speed_on(&a.paper.toe), 1.0, 3),
+            fmt(speed_on(&a.best.toe), 1.0, 3)
+        );
+        let item = format!("d38 {} {}", g.closure, mm(g.dr_m));
+        checks.push(Check::new(
+            &item,
+            "max |toe - experiment's|, aligned",
+            worst.map_or(f64::NAN, |x| x * 100.0),
+            "cm",
+            Some(3.0),
+            kind,
+        ));
+        checks.push(Check::new(
+            &item,
+            &format!("max aligned E(t), t <= {} s", lim.early_t_s),
+            early(&a.paper.e).map_or(f64::NAN, |x| x * 100.0),
+            "cm",
+            Some(1.0),
+            kind,
+        ));
+        for (q, v, unit, scale) in [
+            ("mean E, equal times", a.equal.mean_e(), "cm", 100.0),
+            ("mean E, aligned (-43 ms)", a.paper.mean_e(), "cm", 100.0),
+            ("best shift Delta*", a.best.shift, "ms", 1000.0),
+            ("mean E at Delta*", a.best.mean_e(), "cm", 100.0),
+            ("mean E outer outline, equal times", a.equal.mean_e_outer(), "cm", 100.0),
+            ("mean E outer outline, aligned", a.paper.mean_e_outer(), "cm", 100.0),
+            ("mean E outer outline, at Delta*", a.best.mean_e_outer(), "cm", 100.0),
+            ("toe speed, equal times", speed_on(&a.equal.toe), "m/s", 1.0),
+            ("toe speed, aligned", speed_on(&a.paper.toe), "m/s", 1.0),
+            ("toe speed, at Delta*", speed_on(&a.best.toe), "m/s", 1.0),
+        ] {
+            checks.push(Check::new(&item, q, v.map_or(f64::NAN, |v| v * scale), unit, None, Kind::Info));
+        }
+    }
+    // the best closure by its aligned E, held at every time to the data's own error
+    if let Some((i, a)) = aligned
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| a.paper.mean_e().is_some())
+        .min_by(|x, y| x.1.paper.mean_e().unwrap_or(f64::MAX).total_cmp(&y.1.paper.mean_e().unwrap_or(f64::MAX)))
+    {
+        checks.push(Check::new(
+            &format!("d38 best closure by aligned E ({}) {}", gate[i].closure, mm(gate[i].dr_m)),
+            "max aligned E(t), every time",
+            max_of(a.paper.e.iter().copied()).map_or(f64::NAN, |x| x * 100.0),
+            "cm",
+            Some(0.5),
+            kind,
+        ));
+    }
+    // the splash-up
+    let exp_splash = splash_heights(None, profiles);
+    let _ = writeln!(
+        md,
+        "\nThe splash-up: the highest point of the surface past x = {BREAKING_X_M} m (about where the \
+         experiment's jet lands), in cm above the bed, the runs at the paper's alignment (outer outline \
+         only: drops in the air left out):\n\n| | {} | max abs difference |\n|---|---|---|---|---|",
+        SPLASH_TIMES.iter().map(|t| format!("{t:.3} s")).collect::<Vec<_>>().join(" | ")
+    );
+    let _ = writeln!(
+        md,
+        "| experiment | {} | |",
+        exp_splash.iter().map(|x| fmt(*x, 100.0, 1)).collect::<Vec<_>>().join(" | ")
+    );
+    for g in gate {
+        let h = splash_heights(Some(g), profiles);
+        let d: Vec<Option<f64>> = h.iter().zip(&exp_splash).map(|(s, e)| s.zip(*e).map(|(s, e)| s - e)).collect();
+        let worst = max_of(d.iter().map(|x| x.map(f64::abs)));
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} |",
+            g.closure,
+            h.iter()
+                .zip(&d)
+                .map(|(x, dd)| format!("{} ({})", fmt(*x, 100.0, 1), fmt(*dd, 100.0, 1)))
+                .collect::<Vec<_>>()
+                .join(" | "),
+            fmt(worst, 100.0, 1)
+        );
+        let item = format!("d38 {} {}", g.closure, mm(g.dr_m));
+        checks.push(Check::new(
+            &item,
+            "max |splash-up height - experiment's|, aligned",
+            worst.map_or(f64::NAN, |x| x * 100.0),
+            "cm",
+            Some(1.0),
+            kind,
+        ));
+        if let Some(m) = mean(&d) {
+            checks.push(Check::new(
+                &item,
+                "mean splash-up height - experiment's, aligned",
+                m * 100.0,
+                "cm",
+                None,
+                Kind::Info,
+            ));
+        }
+    }
+    // figures: the profiles at the paper's alignment, E against the shift
+    let dir = &r.figures_dir;
+    let _ = writeln!(md);
+    for (k, p) in profiles.iter().enumerate() {
+        let ts = super::align::shifted(p.t, PAPER_SHIFT_S);
+        let mut plot = Plot::new(
+            &format!(
+                "d38 free surface, experiment at t = {:.3} s, runs at t = {ts:.3} s (aligned), dr = {}",
+                p.t,
+                mm(plan.gate_dr)
+            ),
+            "x (m)",
+            "y (m)",
+            [0.3, 1.1],
+            [0.0, 0.16],
+        );
+        for (i, g) in gate.iter().enumerate() {
+            if let Some(s) = g.surface_at(ts) {
+                plot.dots(Some(&g.closure), pts64(&s.points), colour(i), 3);
+            }
+        }
+        plot.line(Some("experiment"), p.points.clone(), BLACK, 2);
+        let name = format!("d38_aligned_{}.png", k + 1);
+        if plot.save(&dir.join(&name)).is_ok() {
+            let _ = writeln!(md, "![{name}](figures/{name})\n");
+        }
+    }
+    let mut sp = Plot::new(
+        "d38 mean E against the shift (the simulation earlier)",
+        "shift (ms)",
+        "mean E (cm)",
+        [0.0, 100.0],
+        [0.0, 4.0],
+    );
+    for (i, (g, a)) in gate.iter().zip(&aligned).enumerate() {
+        let pts: Vec<[f64; 2]> =
+            a.curve.iter().filter_map(|(s, e)| e.map(|e| [s * 1e3, (e * 100.0).min(4.0)])).collect();
+        sp.line(Some(&g.closure), pts, colour(i), 2);
+    }
+    if sp.save(&dir.join("d38_shift.png")).is_ok() {
+        let _ = writeln!(md, "![d38_shift.png](figures/d38_shift.png)\n");
+    }
+    (md, checks)
+}
+
+/// Which closure, stated with its uncertainty: each closure's mean E at the paper's alignment
+/// with its spread over the round-off (the same run on cells of 4 x 1) and over the grids (the
+/// other spacings run), the pairs that differ beyond the larger spread of the two, and whether
+/// each of the paper's conclusions holds here.
+pub fn ranking_section(
+    plan: &Plan,
+    profiles: &[Profile],
+    gate: &[Record],
+    roundoff: &[Record],
+    grids: &[Record],
+) -> (String, Vec<Check>) {
+    use super::align::{align, PAPER_SHIFT_S};
+    let mut md = String::new();
+    let mut checks = vec![];
+    let e_of = |r: &Record| align(r, profiles).paper.mean_e();
+    struct Row {
+        closure: String,
+        e: Option<f64>,
+        roundoff: Option<f64>,
+        grid: Option<f64>,
+    }
+    let rows: Vec<Row> = gate
+        .iter()
+        .map(|g| {
+            let e = e_of(g);
+            let ro = roundoff.iter().find(|x| x.closure == g.closure).and_then(e_of);
+            let gr: Vec<f64> = grids.iter().filter(|x| x.closure == g.closure).filter_map(e_of).collect();
+            let spread = |other: Option<f64>| e.zip(other).map(|(a, b)| (a - b).abs());
+            let grid = gr.iter().map(|&x| spread(Some(x))).fold(None, |m: Option<f64>, x| match (m, x) {
+                (Some(a), Some(b)) => Some(a.max(b)),
+                (None, x) => x,
+                (m, None) => m,
+            });
+            Row { closure: g.closure.clone(), e, roundoff: spread(ro), grid }
+        })
+        .collect();
+    let spread = |r: &Row| r.roundoff.into_iter().chain(r.grid).fold(0.0f64, f64::max);
+    let mut order: Vec<&Row> = rows.iter().filter(|r| r.e.is_some()).collect();
+    order.sort_by(|a, b| a.e.unwrap().total_cmp(&b.e.unwrap()));
+    let other_drs: Vec<String> = {
+        let mut v: Vec<f64> = grids.iter().map(|g| g.dr_m).collect();
+        v.sort_by(|a, b| a.total_cmp(b));
+        v.dedup();
+        v.iter().map(|d| mm(*d)).collect()
+    };
+    let _ = writeln!(
+        md,
+        "## Which closure\n\nMean free-surface error over the eight experimental times at the paper's alignment \
+         (the simulation {} ms earlier; section \"Timing and shape\"), gate case at dr = {}, best first, in cm, \
+         with its spread over the round-off (the same run on cells of 4 x 1 against 2 x 2: every sum in \
+         another order){}:\n",
+        (PAPER_SHIFT_S * 1e3).round(),
+        mm(plan.gate_dr),
+        if other_drs.is_empty() {
+            String::new()
+        } else {
+            format!(" and over the grids (the same closure at {})", other_drs.join(", "))
+        }
+    );
+    let _ = writeln!(md, "| closure | mean aligned E | round-off spread | grid spread |\n|---|---|---|---|");
+    for r in &order {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            r.closure,
+            fmt(r.e, 100.0, 2),
+            fmt(r.roundoff, 100.0, 2),
+            fmt(r.grid, 100.0, 2)
+        );
+        let item = format!("ranking {} {}", r.closure, mm(plan.gate_dr));
+        for (q, v) in [
+            ("mean aligned E", r.e),
+            ("round-off spread of the mean aligned E", r.roundoff),
+            ("grid spread of the mean aligned E", r.grid),
+        ] {
+            checks.push(Check::new(&item, q, v.map_or(f64::NAN, |v| v * 100.0), "cm", None, Kind::Info));
+        }
+    }
+    // pairs that differ beyond the larger spread of the two
+    let mut apart = vec![];
+    for (i, a) in order.iter().enumerate() {
+        for b in &order[i + 1..] {
+            let d = b.e.unwrap() - a.e.unwrap();
+            if d > spread(a).max(spread(b)) {
+                apart.push(format!("{} < {} (by {:.2})", a.closure, b.closure, d * 100.0));
+            }
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\nClosures apart beyond the larger spread of the two: {}.\n",
+        if apart.is_empty() { "none".to_string() } else { apart.join("; ") }
+    );
+    // the paper's conclusions
+    let find = |name: &str| order.iter().find(|r| r.closure == name).copied();
+    let k_models: Vec<&Row> = ["one-equation", "k-epsilon", "nonlinear"].iter().filter_map(|n| find(n)).collect();
+    let simple: Vec<&Row> = ["constant", "mixing-length"].iter().filter_map(|n| find(n)).collect();
+    let better = !k_models.is_empty()
+        && !simple.is_empty()
+        && k_models.iter().all(|k| simple.iter().all(|s| s.e.unwrap() - k.e.unwrap() > spread(k).max(spread(s))));
+    // breaking too early: the aligned toe at 0.343 s ahead of the experiment's
+    let t_break = 0.343;
+    let exp_toe = profiles.iter().find(|p| (p.t - t_break).abs() < 1e-9).and_then(|p| experiment::toe(p, 0.038));
+    let ahead = |name: &str| {
+        gate.iter()
+            .find(|g| g.closure == name)
+            .and_then(|g| g.front_at(super::align::shifted(t_break, PAPER_SHIFT_S)).zip(exp_toe).map(|(s, e)| s - e))
+    };
+    let early: Vec<String> = ["constant", "mixing-length"]
+        .iter()
+        .filter(|n| find(n).is_some())
+        .map(|n| format!("{n} {} cm", fmt(ahead(n), 100.0, 1)))
+        .collect();
+    let k_ahead: Vec<String> = ["one-equation", "k-epsilon", "nonlinear"]
+        .iter()
+        .filter(|n| find(n).is_some())
+        .map(|n| format!("{n} {} cm", fmt(ahead(n), 100.0, 1)))
+        .collect();
+    let early_holds = ["constant", "mixing-length"].iter().all(|n| ahead(n).is_some_and(|x| x > 0.0))
+        && ["constant", "mixing-length"].iter().all(|s| {
+            ["one-equation", "k-epsilon", "nonlinear"].iter().all(|k| match (ahead(s), ahead(k)) {
+                (Some(a), Some(b)) => a > b,
+                _ => false,
+            })
+        });
+    let exp_splash = splash_heights(None, profiles);
+    let over: Vec<(String, Option<f64>)> = gate
+        .iter()
+        .map(|g| {
+            let d: Vec<Option<f64>> = splash_heights(Some(g), profiles)
+                .iter()
+                .zip(&exp_splash)
+                .map(|(s, e)| s.zip(*e).map(|(s, e)| s - e))
+                .collect();
+            (g.closure.clone(), super::align::mean(&d))
+        })
+        .collect();
+    let over_holds = over.iter().all(|(_, d)| d.is_some_and(|d| d > 0.0));
+    let verdict = |b: bool| if b { "holds" } else { "does not hold" };
+    let _ = writeln!(
+        md,
+        "The paper's conclusions, measured here:\n\
+         - *Constant viscosity and mixing length break too early at 0.343 s* (their aligned toe at 0.343 s ahead \
+         of the experiment's and of every k-model's): {}. Aligned toe minus the experiment's: {}; the k-models: {}.\n\
+         - *The k-models predict the breaking better* (every k-model's mean aligned E below constant's and \
+         mixing length's by more than the larger spread): {}.\n\
+         - *Every closure overestimates the splash-up* (its mean aligned height past x = {BREAKING_X_M} m at {} \
+         above the experiment's): {}. Mean difference in cm: {}.\n",
+        verdict(early_holds),
+        if early.is_empty() { "-".into() } else { early.join(", ") },
+        if k_ahead.is_empty() { "-".into() } else { k_ahead.join(", ") },
+        verdict(better),
+        SPLASH_TIMES.iter().map(|t| format!("{t:.3}")).collect::<Vec<_>>().join(", "),
+        verdict(over_holds),
+        over.iter().map(|(c, d)| format!("{c} {}", fmt(*d, 100.0, 1))).collect::<Vec<_>>().join(", ")
+    );
+    for (q, b) in [
+        ("paper: constant and mixing length break too early at 0.343 s (1 = holds)", early_holds),
+        ("paper: the k-models predict the breaking better (1 = holds)", better),
+        ("paper: every closure overestimates the splash-up (1 = holds)", over_holds),
+    ] {
+        checks.push(Check::new(&format!("ranking {}", mm(plan.gate_dr)), q, b as u8 as f64, "", None, Kind::Info));
+    }
+    (md, checks)
+}
