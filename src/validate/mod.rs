@@ -62,15 +62,19 @@ pub struct Plan {
     pub grid_drs: Vec<f64>,
     /// Spacing of the open-channel case.
     pub channel_dr: f64,
+    /// Other spacings of the open channel, for the table of its departure from the log law by
+    /// layer (what the departure is due to).
+    pub channel_study_drs: Vec<f64>,
     /// Gate-case limits: Tolerance (quick, from measured runs) or Target (the study's goals).
     pub gate_limits: GateLimits,
     /// How the front-speed range 1.0-1.4 m/s is held.
     pub speed_kind: Kind,
     /// Only the d38 gate case (no lag, d18, grid or analytic sections).
     pub gate_only: bool,
-    /// The ranking's spreads: every closure's gate run again with cells of 4 x 1 (the round-off)
-    /// and at these other spacings (the grid).
-    pub roundoff: bool,
+    /// The ranking's spreads: every closure's gate run again with cells of 4 x 1 at this spacing
+    /// (the round-off; gate_dr or one of rank_drs, whose 2 x 2 run it is set against), and at
+    /// these other spacings (the grid).
+    pub roundoff_dr: Option<f64>,
     pub rank_drs: Vec<f64>,
 }
 
@@ -97,6 +101,7 @@ impl Plan {
                 instant_dr: 0.008,
                 grid_drs: vec![0.012, 0.008],
                 channel_dr: 0.005,
+                channel_study_drs: vec![],
                 gate_limits: GateLimits {
                     kind: Kind::Tolerance,
                     e_early_m: QUICK_E_EARLY_M,
@@ -106,7 +111,7 @@ impl Plan {
                 },
                 speed_kind: Kind::Target,
                 gate_only: false,
-                roundoff: true,
+                roundoff_dr: Some(0.008),
                 rank_drs: vec![],
             },
             Suite::Closures => Plan {
@@ -115,10 +120,11 @@ impl Plan {
                 instant_dr: 0.004,
                 grid_drs: vec![],
                 channel_dr: 0.0025,
+                channel_study_drs: vec![],
                 gate_limits: GOALS,
                 speed_kind: Kind::Tolerance,
                 gate_only: true,
-                roundoff: false,
+                roundoff_dr: None,
                 rank_drs: vec![],
             },
             Suite::Sensitivity => Plan {
@@ -127,10 +133,11 @@ impl Plan {
                 instant_dr: 0.004,
                 grid_drs: vec![],
                 channel_dr: 0.0025,
+                channel_study_drs: vec![],
                 gate_limits: GOALS,
                 speed_kind: Kind::Target,
                 gate_only: true,
-                roundoff: false,
+                roundoff_dr: None,
                 rank_drs: vec![],
             },
             Suite::Standard | Suite::Full => Plan {
@@ -139,10 +146,12 @@ impl Plan {
                 instant_dr: if suite == Suite::Standard { 0.002 } else { 0.001 },
                 grid_drs: if suite == Suite::Standard { vec![0.004, 0.002] } else { vec![0.004, 0.002, 0.001] },
                 channel_dr: 0.0025,
+                channel_study_drs: vec![0.005, 0.00125],
                 gate_limits: GOALS,
                 speed_kind: Kind::Target,
                 gate_only: false,
-                roundoff: true,
+                // the round-off at 4 mm (at 2 mm it would double the suite's time)
+                roundoff_dr: Some(if suite == Suite::Standard { 0.004 } else { 0.002 }),
                 rank_drs: if suite == Suite::Standard { vec![0.004] } else { vec![0.004, 0.002] },
             },
         }
@@ -553,13 +562,13 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
     sections.push(s);
     checks.extend(c);
     // the ranking's spreads: the same runs on cells of 4 x 1, and at other spacings
-    if plan.roundoff || !plan.rank_drs.is_empty() {
+    if plan.roundoff_dr.is_some() || !plan.rank_drs.is_empty() {
         let mut roundoff = vec![];
         let mut grids: Vec<Record> = vec![];
         for &c in &closures {
-            if plan.roundoff {
+            if let Some(rdr) = plan.roundoff_dr {
                 let ov = Overrides {
-                    dr_m: Some(plan.gate_dr),
+                    dr_m: Some(rdr),
                     closure: Some(c),
                     cell_reach: Some(4),
                     cell_reach_y: Some(1),
@@ -568,7 +577,7 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
                 let case = shipped("janosi_d38", &ov);
                 let keep = align::window_times(&exp_times);
                 let times = gate_times(&keep, case.case.t_end_s);
-                let label = format!("d38-{}-{}mm-cells4x1", c.name(), plan.gate_dr * 1e3);
+                let label = format!("d38-{}-{}mm-cells4x1", c.name(), rdr * 1e3);
                 roundoff.push(r.simulate(&label, case, &times, &keep, |_| {})?);
             }
             for &dr in &plan.rank_drs {

@@ -723,6 +723,84 @@ pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Chec
         7,
     );
     let _ = plot.save(&r.figures_dir.join("open_channel_profile.png"));
+    // the departure by layer at every spacing run: where it sits, and how it goes with dr
+    let mut study = vec![(dr, prof.clone())];
+    for &d in &plan.channel_study_drs {
+        let case = shipped("open_channel", &Overrides { dr_m: Some(d), ..Default::default() });
+        let mut acc: Vec<(f64, f64, usize)> = vec![];
+        let mut samples = 0usize;
+        let rec = r.simulate(&format!("open-channel-{}mm", d * 1e3), case, &times, &[], |v: Visit| {
+            if v.h.t < t_avg - 1e-9 {
+                return;
+            }
+            let prof = u_profile(v.h, d, depth);
+            if acc.is_empty() {
+                acc = prof.iter().map(|p| (p.0, 0.0, 0)).collect();
+            }
+            for (a, p) in acc.iter_mut().zip(&prof) {
+                a.1 += p.1;
+                a.2 += p.2;
+            }
+            samples += 1;
+            v.rec.curves = vec![("u".into(), acc.iter().map(|a| [a.0, a.1 / samples as f64]).collect())];
+        })?;
+        checks.extend(integrity(&rec, &format!("open channel {}", mm(d))));
+        let p: Vec<(f64, f64)> =
+            rec.curves.first().map_or(vec![], |c| c.1.iter().map(|p| (p[0] * u_star / nu, p[1] / u_star)).collect());
+        study.push((d, p));
+    }
+    study.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut channel_md = String::new();
+    if study.len() > 1 {
+        let _ = writeln!(
+            channel_md,
+            "\nThe open channel's departure from the log law, (u+ - law) / law, by particle layer from the bed \
+             (layer n holds y between (n - 1) dr and n dr), over 30 < y+ < {:.0}, at every spacing run:\n\n\
+             | dr | layers in range: y+ and departure | largest | its layer |\n|---|---|---|---|",
+            0.2 * h_plus
+        );
+        for (d, p) in &study {
+            let rows: Vec<(usize, f64, f64)> = p
+                .iter()
+                .enumerate()
+                .filter(|(_, q)| q.0 > 30.0 && q.0 < 0.2 * h_plus)
+                .map(|(i, q)| {
+                    let l = crate::geometry::log_law_u_plus(q.0);
+                    (i + 1, q.0, (q.1 - l) / l)
+                })
+                .collect();
+            let worst = rows.iter().max_by(|a, b| a.2.abs().total_cmp(&b.2.abs()));
+            let _ = writeln!(
+                channel_md,
+                "| {} | {} | {} | {} |",
+                mm(*d),
+                rows.iter()
+                    .map(|(n, yp, e)| format!("{n}: y+ {yp:.0} {:+.1} %", e * 100.0))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                worst.map_or("-".into(), |w| format!("{:+.1} %", w.2 * 100.0)),
+                worst.map_or("-".into(), |w| w.0.to_string())
+            );
+            if let Some(w) = worst {
+                checks.push(Check::new(
+                    &format!("open channel {}", mm(*d)),
+                    "largest |u+ - log law| / log law, 30 < y+ < 0.2 h+",
+                    w.2.abs() * 100.0,
+                    "%",
+                    None,
+                    Kind::Info,
+                ));
+                checks.push(Check::new(
+                    &format!("open channel {}", mm(*d)),
+                    "layer of the largest departure",
+                    w.0 as f64,
+                    "",
+                    None,
+                    Kind::Info,
+                ));
+            }
+        }
+    }
     for c in &checks {
         let _ =
             writeln!(md, "| {} | {} | {} | {} | {} |", c.item, c.quantity, c.value_text(), c.limit_text(), c.verdict());
@@ -732,6 +810,7 @@ pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Chec
         "\nOpen channel: periodic, H = {depth} m, u* = sqrt(g S0 H) = {u_star} m/s (h+ = {h_plus:.0}), \
          started on the log law and averaged over its last 2 s; bins of one dr from the bed.\n"
     );
+    md.push_str(&channel_md);
     for f in ["open_channel_profile.png", "k_epsilon_decay.png"] {
         if r.figures_dir.join(f).exists() {
             let _ = writeln!(md, "![{f}](figures/{f})\n");
@@ -1243,7 +1322,14 @@ pub fn ranking_section(
         .iter()
         .map(|g| {
             let e = e_of(g);
-            let ro = roundoff.iter().find(|x| x.closure == g.closure).and_then(e_of);
+            let spread = |a: Option<f64>, b: Option<f64>| a.zip(b).map(|(a, b)| (a - b).abs());
+            // the 4 x 1 run against the 2 x 2 run of its own spacing
+            let ro = roundoff.iter().find(|x| x.closure == g.closure).and_then(|x| {
+                let same = std::iter::once(g)
+                    .chain(grids.iter())
+                    .find(|y| y.closure == x.closure && (y.dr_m - x.dr_m).abs() < 1e-12);
+                spread(e_of(x), same.and_then(e_of))
+            });
             let gr: Vec<f64> = grids.iter().filter(|x| x.closure == g.closure).filter_map(e_of).collect();
             let spread = |other: Option<f64>| e.zip(other).map(|(a, b)| (a - b).abs());
             let grid = gr.iter().map(|&x| spread(Some(x))).fold(None, |m: Option<f64>, x| match (m, x) {
@@ -1251,7 +1337,7 @@ pub fn ranking_section(
                 (None, x) => x,
                 (m, None) => m,
             });
-            Row { closure: g.closure.clone(), e, roundoff: spread(ro), grid }
+            Row { closure: g.closure.clone(), e, roundoff: ro, grid }
         })
         .collect();
     let spread = |r: &Row| r.roundoff.into_iter().chain(r.grid).fold(0.0f64, f64::max);
@@ -1267,10 +1353,11 @@ pub fn ranking_section(
         md,
         "## Which closure\n\nMean free-surface error over the eight experimental times at the paper's alignment \
          (the simulation {} ms earlier; section \"Timing and shape\"), gate case at dr = {}, best first, in cm, \
-         with its spread over the round-off (the same run on cells of 4 x 1 against 2 x 2: every sum in \
+         with its spread over the round-off (the same run on cells of 4 x 1 against 2 x 2 at {}: every sum in \
          another order){}:\n",
         (PAPER_SHIFT_S * 1e3).round(),
         mm(plan.gate_dr),
+        roundoff.first().map_or("-".to_string(), |x| mm(x.dr_m)),
         if other_drs.is_empty() {
             String::new()
         } else {
