@@ -1,6 +1,7 @@
 // The small status block every step reads and a few passes write. Keep in sync with
-// src/gpu/layout.rs (GpuState). `escaped` and `nan` are atomics in the passes that add to them
-// (bin_count, nan_check); the others bind the same bytes through this plain view.
+// src/params.rs (GpuState; tests/layout.rs compares the two). `escaped` and `nan` are atomics
+// in the passes that add to them (bin_count, nan_check); the others bind the same bytes through
+// this plain view.
 
 struct State {
     // simulated time as a compensated pair t = t_hi + t_lo
