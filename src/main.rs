@@ -119,8 +119,12 @@ struct ValidateArgs {
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Rerun everything, ignoring the records of an earlier run in the output folder.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "report_only")]
     fresh: bool,
+    /// Run nothing: render the report from the records in the output folder (a run without a
+    /// record is reported as not run).
+    #[arg(long)]
+    report_only: bool,
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
@@ -333,6 +337,7 @@ fn validate(a: ValidateArgs) -> ExitCode {
         closures,
         out_dir: out.clone(),
         fresh: a.fresh,
+        report_only: a.report_only,
         progress: !a.quiet,
     };
     eprintln!("remous validate --suite {} into {}", a.suite.name(), out.display());

@@ -195,6 +195,9 @@ pub struct Options {
     pub out_dir: PathBuf,
     /// Ignore the records of an earlier run in `out_dir`.
     pub fresh: bool,
+    /// Run nothing: render the report from the records in `out_dir`; a run without a record is
+    /// reported as not run.
+    pub report_only: bool,
     pub progress: bool,
 }
 
@@ -383,6 +386,21 @@ impl Runner {
                     }
                 }
             }
+        }
+        if self.opts.report_only {
+            eprintln!("  {label}: no record, not run (--report-only)");
+            let rec = Record {
+                key,
+                label: label.into(),
+                case: case.case.name.clone(),
+                closure: case.closure.kind.name().into(),
+                dr_m: case.numerics.dr_m,
+                backend: self.opts.backend,
+                status: "not run (no record; --report-only)".into(),
+                ..Record::default()
+            };
+            self.records.push(rec.clone());
+            return Ok(rec);
         }
         eprintln!(
             "  {label}: {} dr = {} mm, {} to t = {} s ...",
