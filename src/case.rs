@@ -344,6 +344,19 @@ pub enum MixingLengthRule {
     Dr,
 }
 
+/// Host memory a run needs per particle (bytes): the solver's arrays on the CPU path (about 175),
+/// the particles as built and as snapshots, the analysis of an output, with a margin.
+pub const HOST_BYTES_PER_PARTICLE: f64 = 600.0;
+
+/// Memory available to a new process (bytes): MemAvailable of /proc/meminfo; None where it is
+/// not known.
+pub fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
 /// The paper's mixing length, its initial particle spacing (docs/physics.md 4b).
 pub const PAPER_MIXING_LENGTH_M: f64 = 0.001;
 
@@ -750,13 +763,62 @@ impl Case {
         if let Some(c) = ov.closure {
             case.closure.kind = c;
         }
-        case.check().map_err(|(key, message)| CaseError::Invalid {
-            file: file.to_string(),
-            line: locate_or_parent(src, &key),
-            key,
-            message,
+        case.check().and_then(|_| case.check_memory(available_memory())).map_err(|(key, message)| {
+            CaseError::Invalid { file: file.to_string(), line: locate_or_parent(src, &key), key, message }
         })?;
         Ok(case)
+    }
+
+    /// The particles the case would have (the fluid lattice and the dummy layers, an upper bound
+    /// for the walls), counted without building them.
+    pub fn particle_estimate(&self) -> f64 {
+        let dr = self.numerics.dr_m;
+        let n = |len: f64| (len / dr).abs().round().max(1.0);
+        let fluid: f64 = self.fluid_block.iter().map(|b| n(b.max_m[0] - b.min_m[0]) * n(b.max_m[1] - b.min_m[1])).sum();
+        let layers = self.wall_layers() as f64;
+        let walls: f64 = self
+            .wall
+            .iter()
+            .map(|w| {
+                let (a, b) = w.rect(self);
+                let (lx, ly) = (n(b[0] - a[0]), n(b[1] - a[1]));
+                match w.kind {
+                    WallType::Box => {
+                        let faces = w.faces.clone().unwrap_or(vec![Face::Left, Face::Right, Face::Bottom, Face::Top]);
+                        faces
+                            .iter()
+                            .map(|f| match f {
+                                Face::Left | Face::Right => (ly + 2.0 * layers) * layers,
+                                Face::Bottom | Face::Top => (lx + 2.0 * layers) * layers,
+                            })
+                            .sum::<f64>()
+                    }
+                    _ => (lx + 2.0 * layers) * (ly + 2.0 * layers),
+                }
+            })
+            .sum();
+        fluid + walls
+    }
+
+    /// Refuse, before anything is allocated, a case whose particles would not fit the memory
+    /// available (`available`, bytes; None: not known, no check): (key, message) as `check`.
+    pub fn check_memory(&self, available: Option<u64>) -> Result<(), (String, String)> {
+        let Some(avail) = available else { return Ok(()) };
+        let n = self.particle_estimate();
+        let budget = 0.8 * avail as f64;
+        if n * HOST_BYTES_PER_PARTICLE > budget {
+            let fit = budget / HOST_BYTES_PER_PARTICLE;
+            return Err((
+                "numerics.dr_m".into(),
+                format!(
+                    "the case would have about {n:.3e} particles, {:.1} GiB of host memory at {HOST_BYTES_PER_PARTICLE} bytes each; \
+                     {:.1} GiB are available, so at most about {fit:.3e} particles fit: use a larger dr_m",
+                    n * HOST_BYTES_PER_PARTICLE / (1u64 << 30) as f64,
+                    avail as f64 / (1u64 << 30) as f64
+                ),
+            ));
+        }
+        Ok(())
     }
 
     pub fn h(&self) -> f64 {
