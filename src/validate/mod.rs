@@ -558,8 +558,10 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
         let times = gate_times(&keep, case.case.t_end_s);
         let fig_dir = r.figures_dir.clone();
         let label = format!("d38-{}-{}mm", c.name(), plan.gate_dr * 1e3);
+        // the stress-ratio figures (not in the sensitivity report)
+        let ratios = c == ClosureKind::KEpsilon && r.opts.suite != Suite::Sensitivity;
         let rec = r.simulate(&label, case, &times, &keep, |v| {
-            if c == ClosureKind::KEpsilon && RATIO_TIMES.iter().any(|&t| (t - v.h.t).abs() < 1e-6) {
+            if ratios && RATIO_TIMES.iter().any(|&t| (t - v.h.t).abs() < 1e-6) {
                 if let Err(e) = report::ratio_figure(&fig_dir, v.h) {
                     eprintln!("warning: ratio figure at t = {}: {e}", v.h.t);
                 }
