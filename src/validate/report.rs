@@ -571,6 +571,39 @@ fn u_profile(h: &HostState, dr: f64, depth: f64) -> Vec<(f64, f64, usize)> {
     s.iter().enumerate().map(|(b, (u, n))| ((b as f64 + 0.5) * dr, u / (*n).max(1) as f64, *n)).collect()
 }
 
+/// The open channel at spacing `dr` to its end: its record, and (y+, u+) by layers of one dr,
+/// the mean over the outputs from `t_avg` on.
+fn channel_run(
+    r: &mut Runner,
+    dr: f64,
+    times: &[f64],
+    t_avg: f64,
+    depth: f64,
+    u_star: f64,
+    nu: f64,
+) -> Result<(Record, Vec<(f64, f64)>), RunError> {
+    let case = shipped("open_channel", &Overrides { dr_m: Some(dr), ..Default::default() });
+    let mut acc: Vec<(f64, f64, usize)> = vec![];
+    let mut samples = 0usize;
+    let rec = r.simulate(&format!("open-channel-{}mm", dr * 1e3), case, times, &[], |v: Visit| {
+        if v.h.t < t_avg - 1e-9 {
+            return;
+        }
+        let prof = u_profile(v.h, dr, depth);
+        if acc.is_empty() {
+            acc = prof.iter().map(|p| (p.0, 0.0, 0)).collect();
+        }
+        for (a, p) in acc.iter_mut().zip(&prof) {
+            a.1 += p.1;
+            a.2 += p.2;
+        }
+        samples += 1;
+        v.rec.curves = vec![("u".into(), acc.iter().map(|a| [a.0, a.1 / samples as f64]).collect())];
+    })?;
+    let prof = rec.curves.first().map_or(vec![], |c| c.1.iter().map(|p| (p[0] * u_star / nu, p[1] / u_star)).collect());
+    Ok((rec, prof))
+}
+
 /// Hydrostatic, Poiseuille, Couette, k-epsilon decay, open channel.
 pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Check>), RunError> {
     let mut md =
@@ -662,27 +695,9 @@ pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Chec
     let t_avg = t_end - 2.0;
     let times: Vec<f64> = (1..=((t_end / 0.25).round() as usize)).map(|i| i as f64 * 0.25).collect();
     let dr = plan.channel_dr;
-    let mut acc: Vec<(f64, f64, usize)> = vec![];
-    let mut samples = 0usize;
-    let rec = r.simulate(&format!("open-channel-{}mm", dr * 1e3), case, &times, &[], |v: Visit| {
-        if v.h.t < t_avg - 1e-9 {
-            return;
-        }
-        let prof = u_profile(v.h, dr, depth);
-        if acc.is_empty() {
-            acc = prof.iter().map(|p| (p.0, 0.0, 0)).collect();
-        }
-        for (a, p) in acc.iter_mut().zip(&prof) {
-            a.1 += p.1;
-            a.2 += p.2;
-        }
-        samples += 1;
-        v.rec.curves = vec![("u".into(), acc.iter().map(|a| [a.0, a.1 / samples as f64]).collect())];
-    })?;
+    let (rec, prof) = channel_run(r, dr, &times, t_avg, depth, u_star, nu)?;
     checks.extend(integrity(&rec, "open channel"));
     let h_plus = u_star * depth / nu;
-    let prof: Vec<(f64, f64)> =
-        rec.curves.first().map_or(vec![], |c| c.1.iter().map(|p| (p[0] * u_star / nu, p[1] / u_star)).collect());
     let in_range: Vec<&(f64, f64)> = prof.iter().filter(|p| p.0 > 30.0 && p.0 < 0.2 * h_plus).collect();
     let worst = in_range
         .iter()
@@ -726,27 +741,8 @@ pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Chec
     // the departure by layer at every spacing run: where it sits, and how it goes with dr
     let mut study = vec![(dr, prof.clone())];
     for &d in &plan.channel_study_drs {
-        let case = shipped("open_channel", &Overrides { dr_m: Some(d), ..Default::default() });
-        let mut acc: Vec<(f64, f64, usize)> = vec![];
-        let mut samples = 0usize;
-        let rec = r.simulate(&format!("open-channel-{}mm", d * 1e3), case, &times, &[], |v: Visit| {
-            if v.h.t < t_avg - 1e-9 {
-                return;
-            }
-            let prof = u_profile(v.h, d, depth);
-            if acc.is_empty() {
-                acc = prof.iter().map(|p| (p.0, 0.0, 0)).collect();
-            }
-            for (a, p) in acc.iter_mut().zip(&prof) {
-                a.1 += p.1;
-                a.2 += p.2;
-            }
-            samples += 1;
-            v.rec.curves = vec![("u".into(), acc.iter().map(|a| [a.0, a.1 / samples as f64]).collect())];
-        })?;
+        let (rec, p) = channel_run(r, d, &times, t_avg, depth, u_star, nu)?;
         checks.extend(integrity(&rec, &format!("open channel {}", mm(d))));
-        let p: Vec<(f64, f64)> =
-            rec.curves.first().map_or(vec![], |c| c.1.iter().map(|p| (p[0] * u_star / nu, p[1] / u_star)).collect());
         study.push((d, p));
     }
     study.sort_by(|a, b| b.0.total_cmp(&a.0));
