@@ -240,18 +240,18 @@ pub fn surface_and_front(
     grid: &Grid,
     ps: &geometry::Particles,
 ) -> (Vec<bool>, Option<f64>) {
-    let (surface, front, _) = surface_and_fronts(case, prm, grid, ps);
+    let (surface, front, ..) = surface_and_fronts(case, prm, grid, ps);
     (surface, front)
 }
 
 /// [`surface_and_front`] with the front that also counts splashes landed ahead of the bore
-/// ([`analysis::front_position_any`]).
+/// ([`analysis::front_position_any`]), and the bulk cluster both fronts were read on.
 pub fn surface_and_fronts(
     case: &Case,
     prm: &SimParams,
     grid: &Grid,
     ps: &geometry::Particles,
-) -> (Vec<bool>, Option<f64>, Option<f64>) {
+) -> (Vec<bool>, Option<f64>, Option<f64>, Vec<bool>) {
     let div = analysis::position_divergence(prm, grid, ps);
     let surface: Vec<bool> =
         (0..ps.len()).map(|i| ps.kind[i] == geometry::FLUID && div[i] < analysis::SURFACE_DIV).collect();
@@ -259,7 +259,7 @@ pub fn surface_and_fronts(
     let (depth, x_min) = (case.output.front_layer_depth_m, case.output.front_x_min_m);
     let front = analysis::front_position(ps, &bulk, depth, x_min, 2.0 * prm.dr as f64);
     let any = analysis::front_position_any(ps, &bulk, depth, x_min);
-    (surface, front, any)
+    (surface, front, any, bulk)
 }
 
 /// A state at an output time, on the host: particles and their cell list.

@@ -77,7 +77,7 @@ pub fn bulk_cluster(prm: &SimParams, grid: &Grid, ps: &Particles) -> Vec<bool> {
 }
 
 /// Which free-surface particles lie on the outer outline of the water, the curve a photograph
-/// of the flow shows: surface particles of the bulk cluster ([`bulk_cluster`]) next to the air
+/// of the flow shows: surface particles of the bulk cluster (`bulk`, [`bulk_cluster`]) next to the air
 /// that is connected to the sky. Airborne drops (not in the bulk) and the walls of air enclosed in
 /// the bulk (a bubble trapped under a plunging jet) are not on it.
 ///
@@ -85,8 +85,7 @@ pub fn bulk_cluster(prm: &SimParams, grid: &Grid, ps: &Particles) -> Vec<bool> {
 /// margin): a cell holding a fluid or wall particle is water, grown by one cell so that the gaps
 /// of the particle lattice close; the air connected to the raster's top row is the sky. A surface
 /// particle is on the outer outline when a sky cell lies within two cells of its own.
-pub fn outer_outline(prm: &SimParams, grid: &Grid, ps: &Particles, surface: &[bool]) -> Vec<bool> {
-    let bulk = bulk_cluster(prm, grid, ps);
+pub fn outer_outline(prm: &SimParams, ps: &Particles, surface: &[bool], bulk: &[bool]) -> Vec<bool> {
     let dr = prm.dr as f64;
     let solid = |i: usize| ps.kind[i] == FLUID || ps.kind[i] == WALL;
     let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);

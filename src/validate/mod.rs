@@ -466,12 +466,12 @@ impl Runner {
                 engine.start_towards(next);
             }
             let h = engine.finish_output(pending);
-            let (surface, front, front_any) = crate::surface_and_fronts(&case, &h.prm, &h.grid, &h.ps);
+            let (surface, front, front_any, bulk) = crate::surface_and_fronts(&case, &h.prm, &h.grid, &h.ps);
             rec.times.push(t_out);
             rec.fronts.push(front);
             rec.fronts_any.push(front_any);
             if keep.iter().any(|&k| (k - t_out).abs() < 1e-9) {
-                let outer_all = crate::analysis::outer_outline(&h.prm, &h.grid, &h.ps, &surface);
+                let outer_all = crate::analysis::outer_outline(&h.prm, &h.ps, &surface, &bulk);
                 let on: Vec<usize> = (0..h.ps.len()).filter(|&i| surface[i]).collect();
                 let points = on.iter().map(|&i| h.ps.pos[i]).collect();
                 let outer = on.iter().map(|&i| outer_all[i]).collect();
