@@ -718,7 +718,7 @@ impl Motion {
 }
 
 /// Overrides from the command line, applied before the checks.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct Overrides {
     pub dr_m: Option<f64>,
     pub t_end_s: Option<f64>,

@@ -38,7 +38,7 @@
 //! "#;
 //! let case = Case::parse(src, "tank.toml", &Overrides::default())?;
 //! let out = std::env::temp_dir().join("remous-doc-example");
-//! let opts = RunOptions { out_dir: out.clone(), backend: Backend::Cpu, force: true, progress: false, case_file: None };
+//! let opts = RunOptions { force: true, ..RunOptions::new(&out, Backend::Cpu) };
 //! let summary = run(&case, &opts)?;
 //! assert_eq!(summary.status, "completed");
 //! assert_eq!(summary.snapshots, 3); // t = 0, 0.025, 0.05 s
@@ -52,6 +52,7 @@
 pub mod analysis;
 pub mod bench;
 pub mod case;
+pub mod checkpoint;
 pub mod closure;
 pub mod cpu;
 pub mod geometry;
@@ -59,6 +60,7 @@ pub mod gpu;
 pub mod kernel;
 pub mod output;
 pub mod params;
+pub mod signals;
 pub mod validate;
 
 use case::Case;
@@ -151,6 +153,24 @@ pub enum RunError {
     // `err` rather than `source`, so that a printed error chain names the cause once
     #[error("i/o error in {path}: {err}")]
     Io { path: PathBuf, err: std::io::Error },
+    #[error("interrupted by {} at step {step}, t = {t:.6} s; checkpoint written, go on with: remous run --resume {}", signals::name(*signal), dir.display())]
+    Interrupted { signal: i32, step: u64, t: f64, dir: PathBuf },
+    #[error(transparent)]
+    Checkpoint(#[from] checkpoint::CheckpointError),
+    #[error("cannot resume {dir}: {message}")]
+    Resume { dir: PathBuf, message: String },
+}
+
+impl RunError {
+    /// The exit status the command line gives this error: 2 for input refused (an existing
+    /// folder, a bad or mismatched checkpoint), 128 + the signal for an interruption, 1 else.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            RunError::OutputExists(_) | RunError::NotAReport(_) | RunError::Checkpoint(_) | RunError::Resume { .. } => 2,
+            RunError::Interrupted { signal, .. } => (128 + signal) as u8,
+            _ => 1,
+        }
+    }
 }
 
 /// How a run is carried out.
@@ -163,6 +183,27 @@ pub struct RunOptions {
     pub progress: bool,
     /// Case file path, recorded in run.json.
     pub case_file: Option<PathBuf>,
+    /// The command-line overrides the case was read with (recorded in the checkpoint, so that
+    /// a resume can tell whether the case file changed).
+    pub overrides: case::Overrides,
+    /// Also write a checkpoint every so many seconds of wall time (one is written at every
+    /// output time).
+    pub checkpoint_every_s: Option<f64>,
+}
+
+impl RunOptions {
+    /// Options for a run into `out_dir` on `backend`, with no progress bar.
+    pub fn new(out_dir: impl Into<PathBuf>, backend: Backend) -> RunOptions {
+        RunOptions {
+            out_dir: out_dir.into(),
+            backend,
+            force: false,
+            progress: false,
+            case_file: None,
+            overrides: case::Overrides::default(),
+            checkpoint_every_s: None,
+        }
+    }
 }
 
 /// What run.json holds.
@@ -202,7 +243,11 @@ pub struct RunSummary {
     pub particle_steps_per_second: f64,
     pub escaped_particles: usize,
     pub snapshots: usize,
+    /// "running" while it runs, then "completed", "interrupted" or "failed: <why>".
     pub status: String,
+    /// The signals that stopped the run before, each resumed since (and the last, when the
+    /// status is "interrupted").
+    pub interruptions: Vec<checkpoint::Interruption>,
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
@@ -221,6 +266,8 @@ pub fn prepare_out_dir(dir: &Path, force: bool) -> Result<(), RunError> {
                 let p = e.map_err(io_err(dir))?.path();
                 let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
                 let ours = name == "run.json"
+                    || name == checkpoint::FILE_NAME
+                    || (name.starts_with('.') && name.ends_with(".tmp"))
                     || name == "particles.pvd"
                     || ["particles_", "frame_", "surface_"].iter().any(|s| name.starts_with(s))
                     || ["front.csv", "energy.csv", "probes.csv"].contains(&name);
@@ -332,6 +379,18 @@ impl Engine {
 
     /// Advance to `t_out`. On a non-finite field: Err((field, particle)).
     pub fn advance_to(&mut self, t_out: f64, progress: Progress) -> Result<(), (&'static str, usize)> {
+        self.advance_until(t_out, progress, &mut |_| false).map(|_| ())
+    }
+
+    /// [`Self::advance_to`], asking `stop` at the end of each batch (the CPU path: each step;
+    /// the GPU path: each submission) with the steps taken whether to stop there. Ok(true) when
+    /// `t_out` was reached, Ok(false) when stopped before it.
+    pub fn advance_until(
+        &mut self,
+        t_out: f64,
+        progress: Progress,
+        stop: &mut dyn FnMut(u64) -> bool,
+    ) -> Result<bool, (&'static str, usize)> {
         match self {
             Engine::Cpu(c) => {
                 let eps = 1e-9 * t_out.max(1.0);
@@ -343,14 +402,49 @@ impl Engine {
                         }
                         progress(c.t, c.step);
                     }
+                    if c.t < t_out - eps && stop(c.step) {
+                        return match c.find_nan() {
+                            Some(bad) => Err(bad),
+                            None => Ok(false),
+                        };
+                    }
                 }
                 match c.find_nan() {
                     Some(bad) => Err(bad),
-                    None => Ok(()),
+                    None => Ok(true),
                 }
             }
-            Engine::Gpu(g) => g.run_to(t_out, &mut |st| progress(st.t(), st.step as u64)).map(|_| ()),
+            Engine::Gpu(g) => g.run_until(t_out, &mut |st| progress(st.t(), st.step as u64), stop).map(|r| r.1),
         }
+    }
+
+    /// The solver's whole state for a checkpoint (see [`checkpoint`]): on the GPU, read back
+    /// after the work submitted so far.
+    pub fn checkpoint_fields(&self) -> Vec<(String, Vec<u8>)> {
+        match self {
+            Engine::Cpu(c) => c.checkpoint_fields(),
+            Engine::Gpu(g) => g.checkpoint_fields(),
+        }
+    }
+
+    /// The engine of a case at a checkpoint, on the checkpoint's backend.
+    pub fn restore(case: &Case, ck: &checkpoint::Checkpoint) -> Result<Engine, RunError> {
+        Ok(match ck.header.backend {
+            Backend::Gpu => {
+                let mut g = GpuSolver::new(case)?;
+                if g.n != ck.header.particles {
+                    return Err(RunError::Resume {
+                        dir: PathBuf::new(),
+                        message: format!("the checkpoint holds {} particles, the case builds {}", ck.header.particles, g.n),
+                    });
+                }
+                g.restore_fields(ck).map_err(|message| RunError::Resume { dir: PathBuf::new(), message })?;
+                Engine::Gpu(Box::new(g))
+            }
+            _ => Engine::Cpu(Box::new(
+                CpuSolver::restore(case, ck).map_err(|message| RunError::Resume { dir: PathBuf::new(), message })?,
+            )),
+        })
     }
 
     /// The current state on the host.
@@ -395,31 +489,31 @@ impl Engine {
     }
 }
 
-/// Run a checked case to its end time, writing every output into `opts.out_dir`.
-pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
-    // open the backend before touching the output folder: a run that cannot start writes nothing
-    let choice = opts.backend.resolve();
-    if choice.requested == Backend::Auto && opts.progress {
-        eprintln!("backend auto: {} ({})", choice.backend.name(), choice.reason);
-    }
-    let mut engine = Engine::new(case, choice.backend)?;
-    if let Engine::Gpu(g) = &engine {
-        if gpu::context::is_software(&g.ctx.info) {
-            eprintln!("note: running on the software adapter {} (no GPU found)", g.ctx.adapter_name());
-        }
-    }
-    prepare_out_dir(&opts.out_dir, opts.force)?;
-    let dir = opts.out_dir.as_path();
-    let start = Instant::now();
+
+/// What a run's checkpoints carry for its driver ([`run`]): the writers' states, and the
+/// snapshots written.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct RunDriver {
+    writers: Vec<serde_json::Value>,
+    snapshots: usize,
+}
+
+fn write_summary(dir: &Path, summary: &RunSummary) -> Result<(), RunError> {
+    let json = serde_json::to_string_pretty(summary).expect("summary serialises");
+    let path = dir.join("run.json");
+    checkpoint::write_atomic(&path, (json + "\n").as_bytes()).map_err(io_err(&path))
+}
+
+fn new_summary(case: &Case, opts: &RunOptions, choice: &BackendChoice, engine: &Engine) -> RunSummary {
     let ps0 = geometry::build(case);
-    let mut summary = RunSummary {
+    RunSummary {
         case: case.case.name.clone(),
         case_file: opts.case_file.as_ref().map(|p| p.display().to_string()),
         version: env!("CARGO_PKG_VERSION").to_string(),
         case_version: case.case.version,
         backend: choice.backend,
         backend_requested: choice.requested,
-        backend_reason: choice.reason,
+        backend_reason: choice.reason.clone(),
         adapter: engine.adapter(),
         closure: case.closure.kind.name().into(),
         closure_constants: case.closure.in_force(case),
@@ -442,33 +536,153 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
         escaped_particles: 0,
         snapshots: 0,
         status: "running".into(),
-    };
-    let result = run_loop(case, opts, &mut engine, &mut summary, dir);
-    let (t, steps, escaped, dt_min, dt_max) = engine.status();
-    summary.t_reached_s = t;
-    summary.steps = steps;
-    summary.escaped_particles = escaped;
-    summary.dt_min = dt_min;
-    summary.dt_max = dt_max;
-    summary.wall_time_s = start.elapsed().as_secs_f64();
-    summary.particle_steps_per_second = summary.particles as f64 * steps as f64 / summary.wall_time_s.max(1e-9);
-    summary.status = match &result {
-        Ok(()) => "completed".into(),
-        Err(e) => format!("failed: {e}"),
-    };
-    let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
-    let path = dir.join("run.json");
-    std::fs::write(&path, json + "\n").map_err(io_err(&path))?;
-    result.map(|_| summary)
+        interruptions: vec![],
+    }
 }
 
-fn run_loop(
+/// Run a checked case to its end time, writing every output into `opts.out_dir`: run.json
+/// first (status "running"), a checkpoint at every output time (and every
+/// `opts.checkpoint_every_s` of wall time), run.json again at the end. A first SIGINT or SIGTERM
+/// (with [`signals::install`]) stops it at the end of the batch in flight with a checkpoint:
+/// [`RunError::Interrupted`], and [`resume`] goes on from there.
+pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
+    // open the backend before touching the output folder: a run that cannot start writes nothing
+    let choice = opts.backend.resolve();
+    if choice.requested == Backend::Auto && opts.progress {
+        eprintln!("backend auto: {} ({})", choice.backend.name(), choice.reason);
+    }
+    let mut engine = Engine::new(case, choice.backend)?;
+    if let Engine::Gpu(g) = &engine {
+        if gpu::context::is_software(&g.ctx.info) {
+            eprintln!("note: running on the software adapter {} (no GPU found)", g.ctx.adapter_name());
+        }
+    }
+    prepare_out_dir(&opts.out_dir, opts.force)?;
+    let dir = opts.out_dir.as_path();
+    let mut summary = new_summary(case, opts, &choice, &engine);
+    write_summary(dir, &summary)?;
+    let mut writers = make_writers(case, dir, None)?;
+    let part = Part { index: 0, wall_before: 0.0, overrides: opts.overrides.clone() };
+    drive(case, opts, &mut engine, &mut summary, dir, &mut writers, part)
+}
+
+/// Go on with the interrupted (or killed) run in `dir` from its checkpoint, with the case
+/// recorded there: the outputs come out as an uninterrupted run's, byte for byte, on the same
+/// backend and adapter. A case file changed since is refused (naming what changed) unless
+/// `opts.force`; the checkpoint's backend is taken (`opts.backend` must be it or auto).
+pub fn resume(dir: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
+    let ck_path = dir.join(checkpoint::FILE_NAME);
+    let refuse = |message: String| RunError::Resume { dir: dir.to_path_buf(), message };
+    if !ck_path.exists() {
+        let status = std::fs::read_to_string(dir.join("run.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| v.get("status").and_then(|s| s.as_str()).map(str::to_string));
+        return Err(refuse(match status {
+            Some(s) if s == "completed" => "the run is complete (run.json: completed); nothing to resume".into(),
+            Some(s) => format!("no {} there (run.json: {s})", checkpoint::FILE_NAME),
+            None => format!("no {} there: not a remous run folder", checkpoint::FILE_NAME),
+        }));
+    }
+    let ck = checkpoint::Checkpoint::read(&ck_path)?;
+    let h = &ck.header;
+    // what a killed run was writing (`.name.tmp`): never an output, rewritten from here on
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') && name.ends_with(".tmp") {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+    let case = h.case.clone();
+    if checkpoint::case_hash(&case) != h.case_hash {
+        return Err(refuse("the checkpoint's case does not match its own fingerprint".into()));
+    }
+    if h.version != env!("CARGO_PKG_VERSION") {
+        return Err(refuse(format!(
+            "the checkpoint was written by remous {}, this is {}",
+            h.version,
+            env!("CARGO_PKG_VERSION")
+        )));
+    }
+    // the case file as it is now, read with the same overrides
+    let overrides: case::Overrides = serde_json::from_value(h.driver["overrides"].clone()).unwrap_or_default();
+    if let Some(file) = &h.case_file {
+        match Case::load(Path::new(file), &overrides) {
+            Ok(now) => {
+                let changed = checkpoint::differing_keys(
+                    &serde_json::to_value(&case).expect("case"),
+                    &serde_json::to_value(&now).expect("case"),
+                );
+                if !changed.is_empty() && !opts.force {
+                    return Err(refuse(format!(
+                        "{file} changed since the run started ({}); pass --force to go on with the recorded case",
+                        changed.join(", ")
+                    )));
+                }
+                if !changed.is_empty() {
+                    eprintln!("note: {file} changed ({}); going on with the recorded case", changed.join(", "));
+                }
+            }
+            Err(e) if !opts.force => {
+                return Err(refuse(format!(
+                    "{file} no longer reads as the case ({e}); pass --force to go on with the recorded case"
+                )))
+            }
+            Err(_) => {}
+        }
+    }
+    if opts.backend != Backend::Auto && opts.backend != h.backend {
+        return Err(refuse(format!(
+            "the checkpoint is of the {} path; it resumes on that path only",
+            h.backend.name()
+        )));
+    }
+    let choice = BackendChoice {
+        backend: h.backend,
+        requested: opts.backend,
+        reason: format!("resumed on the checkpoint's path ({})", h.backend.name()),
+    };
+    let mut engine = Engine::restore(&case, &ck).map_err(|e| match e {
+        RunError::Resume { message, .. } => refuse(message),
+        e => e,
+    })?;
+    if engine.adapter() != h.adapter {
+        eprintln!(
+            "note: the checkpoint was written on {}, this is {}: the outputs will not match an uninterrupted run's bit for bit",
+            h.adapter,
+            engine.adapter()
+        );
+    }
+    let driver: RunDriver = serde_json::from_value(h.driver["run"].clone())
+        .map_err(|e| refuse(format!("the checkpoint's run state does not parse: {e}")))?;
+    let mut ropts = opts.clone();
+    ropts.case_file = h.case_file.as_ref().map(PathBuf::from);
+    let mut summary = new_summary(&case, &ropts, &choice, &engine);
+    summary.interruptions = h.interruptions.clone();
+    summary.snapshots = driver.snapshots;
+    write_summary(dir, &summary)?;
+    let mut writers = make_writers(&case, dir, Some(&driver.writers))?;
+    if opts.progress {
+        eprintln!("resuming {} at step {}, t = {:.6} s", dir.display(), h.step, h.t);
+    }
+    let part = Part { index: h.next_output, wall_before: h.wall_time_s, overrides };
+    drive(&case, &ropts, &mut engine, &mut summary, dir, &mut writers, part)
+}
+
+/// Where a part of a run starts: the next output's index, the wall time spent before.
+struct Part {
+    index: usize,
+    wall_before: f64,
+    overrides: case::Overrides,
+}
+
+fn make_writers(
     case: &Case,
-    opts: &RunOptions,
-    engine: &mut Engine,
-    sum: &mut RunSummary,
     dir: &Path,
-) -> Result<(), RunError> {
+    states: Option<&[serde_json::Value]>,
+) -> Result<Vec<Box<dyn SnapshotWriter>>, RunError> {
     let mut writers: Vec<Box<dyn SnapshotWriter>> = vec![];
     for f in &case.output.formats {
         match f {
@@ -480,7 +694,76 @@ fn run_loop(
             case::Format::Csv => writers.push(Box::new(SurfaceWriter)),
         }
     }
-    writers.push(Box::new(SeriesWriter::create(dir, case.output.probes_m.clone()).map_err(io_err(dir))?));
+    let probes = case.output.probes_m.clone();
+    match states {
+        None => writers.push(Box::new(SeriesWriter::create(dir, probes).map_err(io_err(dir))?)),
+        Some(states) => {
+            if states.len() != writers.len() + 1 {
+                return Err(RunError::Resume {
+                    dir: dir.to_path_buf(),
+                    message: "the checkpoint's writers do not match the case's outputs".into(),
+                });
+            }
+            for (w, s) in writers.iter_mut().zip(states) {
+                w.restore(dir, s).map_err(io_err(dir))?;
+            }
+            // the series exist: opened where the checkpoint left them, not created afresh
+            let last = &states[states.len() - 1];
+            writers.push(Box::new(SeriesWriter::reopen(dir, probes, last).map_err(io_err(dir))?));
+        }
+    }
+    Ok(writers)
+}
+
+/// The run's loop from `part.index` on, and its end: run.json rewritten with the status, the
+/// checkpoint removed once the run is complete.
+fn drive(
+    case: &Case,
+    opts: &RunOptions,
+    engine: &mut Engine,
+    summary: &mut RunSummary,
+    dir: &Path,
+    writers: &mut [Box<dyn SnapshotWriter>],
+    part: Part,
+) -> Result<RunSummary, RunError> {
+    let start = Instant::now();
+    let wall_before = part.wall_before;
+    let result = run_loop(case, opts, engine, summary, dir, writers, part, start);
+    let (t, steps, escaped, dt_min, dt_max) = engine.status();
+    summary.t_reached_s = t;
+    summary.steps = steps;
+    summary.escaped_particles = escaped;
+    summary.dt_min = dt_min;
+    summary.dt_max = dt_max;
+    summary.wall_time_s = wall_before + start.elapsed().as_secs_f64();
+    summary.particle_steps_per_second = summary.particles as f64 * steps as f64 / summary.wall_time_s.max(1e-9);
+    summary.status = match &result {
+        Ok(()) => "completed".into(),
+        Err(RunError::Interrupted { .. }) => "interrupted".into(),
+        Err(e) => format!("failed: {e}"),
+    };
+    // a failure to record the end must not hide the failure that ended the run
+    let wrote = write_summary(dir, summary);
+    result?;
+    wrote?;
+    let ck = dir.join(checkpoint::FILE_NAME);
+    if ck.exists() {
+        std::fs::remove_file(&ck).map_err(io_err(&ck))?;
+    }
+    Ok(summary.clone())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_loop(
+    case: &Case,
+    opts: &RunOptions,
+    engine: &mut Engine,
+    sum: &mut RunSummary,
+    dir: &Path,
+    writers: &mut [Box<dyn SnapshotWriter>],
+    part: Part,
+    start: Instant,
+) -> Result<(), RunError> {
     let t_end = case.case.t_end_s;
     let pb = if opts.progress {
         indicatif::ProgressBar::with_draw_target(Some((t_end * 1e6) as u64), indicatif::ProgressDrawTarget::stderr())
@@ -490,42 +773,108 @@ fn run_loop(
     pb.set_style(
         indicatif::ProgressStyle::with_template("{bar:30} {percent:>3}% {msg} ETA {eta}").expect("valid template"),
     );
-    let wall = Instant::now();
+    let (_, step0, ..) = engine.status();
     let mut progress = |t: f64, step: u64| {
         pb.set_position((t * 1e6) as u64);
-        let rate = step as f64 / wall.elapsed().as_secs_f64().max(1e-9);
+        let rate = (step - step0) as f64 / start.elapsed().as_secs_f64().max(1e-9);
         pb.set_message(format!("t = {t:.4} s, step {step}, {rate:.0} steps/s"));
     };
+    let ck_path = dir.join(checkpoint::FILE_NAME);
+    let case_hash = checkpoint::case_hash(case);
+    // a checkpoint of the engine's state now (fields read beforehand), `next` the next output
+    type Status = (f64, u64, usize, f64, f64);
+    let header = |st: Status, sum: &RunSummary, next: usize, writers: &[Box<dyn SnapshotWriter>]| {
+        let (t, step, escaped, dt_min, dt_max) = st;
+        let run = RunDriver { writers: writers.iter().map(|w| w.state()).collect(), snapshots: sum.snapshots };
+        checkpoint::Header {
+            version: env!("CARGO_PKG_VERSION").into(),
+            case: case.clone(),
+            case_hash: case_hash.clone(),
+            case_file: opts.case_file.as_ref().map(|p| p.display().to_string()),
+            backend: sum.backend,
+            adapter: sum.adapter.clone(),
+            particles: sum.particles,
+            t,
+            step,
+            escaped,
+            dt_min,
+            dt_max,
+            next_output: next,
+            wall_time_s: part.wall_before + start.elapsed().as_secs_f64(),
+            interruptions: sum.interruptions.clone(),
+            driver: serde_json::json!({ "run": run, "overrides": part.overrides }),
+        }
+    };
+    let write_ck = |ck: checkpoint::Checkpoint| ck.write(&ck_path).map_err(io_err(&ck_path));
+    let every = opts.checkpoint_every_s.filter(|s| *s > 0.0);
+    let mut last_ck = Instant::now();
     let mut last_good: Option<HostState> = None;
-    let mut result = Ok(());
     let times = case.output_times();
-    for (index, &t_out) in times.iter().enumerate() {
-        if let Err((field, particle)) = engine.advance_to(t_out, &mut progress) {
-            let (t, step, ..) = engine.status();
-            let snapshot = match &last_good {
-                Some(h) => {
-                    let (surface, front) = surface_and_front(case, &h.prm, &h.grid, &h.ps);
-                    let snap =
-                        Snapshot { index, t: h.t, prm: &h.prm, ps: &h.ps, surface: &surface, front, fields: vec![] };
-                    let name = "particles_last_good.vtu".to_string();
-                    match output::vtu::write_vtu(&dir.join(&name), &snap, case.output.vtu_encoding.unwrap_or_default())
-                    {
-                        Ok(()) => format!("{name} (t = {:.6} s)", h.t),
-                        Err(_) => "nothing (write failed)".into(),
+    let interrupted = |sum: &mut RunSummary, st: Status, sig: i32| {
+        let (t, step, ..) = st;
+        sum.interruptions.push(checkpoint::Interruption { signal: signals::name(sig).into(), step, t_s: t });
+        RunError::Interrupted { signal: sig, step, t, dir: dir.to_path_buf() }
+    };
+    for index in part.index..times.len() {
+        let t_out = times[index];
+        loop {
+            let mut stop = |step: u64| {
+                signals::fault_step(step);
+                signals::requested().is_some() || every.is_some_and(|s| last_ck.elapsed().as_secs_f64() >= s)
+            };
+            match engine.advance_until(t_out, &mut progress, &mut stop) {
+                Ok(true) => break,
+                Ok(false) => {
+                    // a signal, or a checkpoint due by wall time, between two output times
+                    let st = engine.status();
+                    let fields = engine.checkpoint_fields();
+                    let sig = signals::requested();
+                    let err = sig.map(|sig| interrupted(sum, st, sig));
+                    write_ck(checkpoint::Checkpoint { header: header(st, sum, index, writers), fields })?;
+                    last_ck = Instant::now();
+                    if let Some(err) = err {
+                        pb.finish_and_clear();
+                        return Err(err);
                     }
                 }
-                None => "nothing (no good state yet)".into(),
-            };
-            result = Err(RunError::NonFinite { field, step, t, particle, snapshot });
-            break;
+                Err((field, particle)) => {
+                    pb.finish_and_clear();
+                    let (t, step, ..) = engine.status();
+                    let snapshot = match &last_good {
+                        Some(h) => {
+                            let (surface, front) = surface_and_front(case, &h.prm, &h.grid, &h.ps);
+                            let snap = Snapshot {
+                                index,
+                                t: h.t,
+                                prm: &h.prm,
+                                ps: &h.ps,
+                                surface: &surface,
+                                front,
+                                fields: vec![],
+                            };
+                            let name = "particles_last_good.vtu".to_string();
+                            let enc = case.output.vtu_encoding.unwrap_or_default();
+                            match output::vtu::write_vtu(&dir.join(&name), &snap, enc) {
+                                Ok(()) => format!("{name} (t = {:.6} s)", h.t),
+                                Err(_) => "nothing (write failed)".into(),
+                            }
+                        }
+                        None => "nothing (no good state yet)".into(),
+                    };
+                    return Err(RunError::NonFinite { field, step, t, particle, snapshot });
+                }
+            }
         }
-        let (t, step, ..) = engine.status();
+        let st = engine.status();
+        let (t, step, ..) = st;
         if t < t_out - 1e-6 * t_out.max(1.0) {
-            result = Err(RunError::Stalled { t, step, t_out });
-            break;
+            pb.finish_and_clear();
+            return Err(RunError::Stalled { t, step, t_out });
         }
-        // the next steps run on the GPU while this snapshot is analysed and written
+        // the state of this output time for its checkpoint, read before the GPU sets off
+        // towards the next one; the next steps then run while the snapshot is written
         let pending = engine.begin_output();
+        let fields = engine.checkpoint_fields();
         if let Some(&next) = times.get(index + 1) {
             engine.start_towards(next);
         }
@@ -533,18 +882,34 @@ fn run_loop(
         let (surface, front) = surface_and_front(case, &h.prm, &h.grid, &h.ps);
         let snap =
             Snapshot { index, t: h.t, prm: &h.prm, ps: &h.ps, surface: &surface, front, fields: h.fields.clone() };
-        let written: Result<(), RunError> =
-            writers.iter_mut().try_for_each(|w| w.write(dir, &snap).map_err(io_err(dir)));
-        if let Err(e) = written {
-            result = Err(e);
-            break;
+        for w in writers.iter_mut() {
+            if let Err(e) = w.write(dir, &snap) {
+                pb.finish_and_clear();
+                return Err(RunError::Io { path: dir.to_path_buf(), err: e });
+            }
         }
         sum.snapshots += 1;
+        // a signal during the snapshot's writing stops the run here, its checkpoint saying so
+        let mut err = signals::requested().map(|sig| interrupted(sum, st, sig));
+        let ck = checkpoint::Checkpoint { header: header(st, sum, index + 1, writers), fields };
+        write_ck(ck.clone())?;
+        if err.is_none() {
+            // or during the checkpoint's
+            if let Some(sig) = signals::requested() {
+                err = Some(interrupted(sum, st, sig));
+                write_ck(checkpoint::Checkpoint { header: header(st, sum, index + 1, writers), ..ck })?;
+            }
+        }
+        last_ck = Instant::now();
         last_good = Some(h);
+        if let Some(err) = err {
+            pb.finish_and_clear();
+            return Err(err);
+        }
     }
     pb.finish_and_clear();
     for w in writers.iter_mut() {
         w.finish(dir).map_err(io_err(dir))?;
     }
-    result
+    Ok(())
 }

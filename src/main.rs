@@ -30,11 +30,18 @@ enum Cmd {
     Info,
 }
 
-/// Options that change the case (shared by run and, later, bench).
+/// A case file and the options that change it (bench).
 #[derive(Args, Clone)]
 struct CaseArgs {
     /// The case file (TOML, `[case] version = 1`).
     case: PathBuf,
+    #[command(flatten)]
+    over: OverrideArgs,
+}
+
+/// Options that change the case (run and bench).
+#[derive(Args, Clone)]
+struct OverrideArgs {
     /// Turbulence closure, overriding `[closure] type`.
     #[arg(long, value_enum)]
     closure: Option<ClosureKind>,
@@ -62,8 +69,19 @@ struct CaseArgs {
 
 #[derive(Args)]
 struct RunArgs {
+    /// The case file (TOML, `[case] version = 1`).
+    #[arg(required_unless_present = "resume")]
+    case: Option<PathBuf>,
     #[command(flatten)]
-    case: CaseArgs,
+    over: OverrideArgs,
+    /// Go on with the interrupted run in DIR from its checkpoint, with the case recorded there
+    /// (a case file changed since is refused unless --force).
+    #[arg(long, value_name = "DIR", conflicts_with = "case")]
+    resume: Option<PathBuf>,
+    /// Also write a checkpoint every so many seconds of wall time (one is written at every
+    /// output time; the run folder keeps the latest).
+    #[arg(long, value_name = "SECONDS")]
+    checkpoint_every: Option<f64>,
     /// Compute backend: auto takes a real GPU when there is one, else the CPU path.
     #[arg(long, value_enum, default_value = "auto")]
     backend: Backend,
@@ -150,7 +168,13 @@ fn parse_closures(list: &str) -> Result<Vec<ClosureKind>, String> {
 
 impl CaseArgs {
     fn load(&self) -> Result<Case, CaseError> {
-        let ov = Overrides {
+        Case::load(&self.case, &self.over.overrides())
+    }
+}
+
+impl OverrideArgs {
+    fn overrides(&self) -> Overrides {
+        Overrides {
             dr_m: self.dr,
             t_end_s: self.t_end,
             kernel: self.kernel,
@@ -158,8 +182,7 @@ impl CaseArgs {
             closure: self.closure,
             cell_reach: self.cell_reach,
             cell_reach_y: self.cell_reach_y,
-        };
-        Case::load(&self.case, &ov)
+        }
     }
 }
 
@@ -260,49 +283,91 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Cmd::Validate(a) => validate(a),
-        Cmd::Run(a) => {
-            // a bad case: message, exit status 2, nothing written
-            let case = match a.case.load() {
-                Ok(c) => c,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
-            };
-            let out = a.out.clone().unwrap_or_else(|| {
-                PathBuf::from("runs").join(format!("{}-{}", case.case.name, case.closure.kind.name()))
-            });
-            let opts = RunOptions {
-                out_dir: out.clone(),
-                backend: a.backend,
-                force: a.force,
-                progress: !a.quiet,
-                case_file: Some(a.case.case.clone()),
-            };
-            match remous::run(&case, &opts).with_context(|| format!("run of {}", a.case.case.display())) {
-                Ok(s) => {
+        Cmd::Run(a) => run(a),
+    }
+}
+
+fn run(a: RunArgs) -> ExitCode {
+    remous::signals::install();
+    if let Some(t) = a.checkpoint_every {
+        if !(t.is_finite() && t > 0.0) {
+            eprintln!("error: --checkpoint-every takes a positive number of seconds, not {t}");
+            return ExitCode::from(2);
+        }
+    }
+    let overrides = a.over.overrides();
+    let mut out_dir: Option<PathBuf> = a.resume.clone();
+    let result = if let Some(dir) = &a.resume {
+        if overrides != Overrides::default() {
+            eprintln!("error: --resume goes on with the case recorded in {}; it takes no case options", dir.display());
+            return ExitCode::from(2);
+        }
+        let opts = RunOptions {
+            out_dir: dir.clone(),
+            backend: a.backend,
+            force: a.force,
+            progress: !a.quiet,
+            case_file: None,
+            overrides,
+            checkpoint_every_s: a.checkpoint_every,
+        };
+        remous::resume(dir, &opts).with_context(|| format!("resume of {}", dir.display())).map(|s| (s, dir.clone()))
+    } else {
+        let file = a.case.clone().expect("clap requires a case without --resume");
+        // a bad case: message, exit status 2, nothing written
+        let case = match Case::load(&file, &overrides) {
+            Ok(c) => c,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        let out = a.out.clone().unwrap_or_else(|| {
+            PathBuf::from("runs").join(format!("{}-{}", case.case.name, case.closure.kind.name()))
+        });
+        out_dir = Some(out.clone());
+        let opts = RunOptions {
+            out_dir: out.clone(),
+            backend: a.backend,
+            force: a.force,
+            progress: !a.quiet,
+            case_file: Some(file.clone()),
+            overrides,
+            checkpoint_every_s: a.checkpoint_every,
+        };
+        remous::run(&case, &opts).with_context(|| format!("run of {}", file.display())).map(|s| (s, out))
+    };
+    match result {
+        Ok((s, out)) => {
+            eprintln!(
+                "{}: {} particles, {} steps to t = {:.4} s in {:.1} s ({:.3e} particle-steps/s), {} escaped; outputs in {}",
+                s.case,
+                s.particles,
+                s.steps,
+                s.t_reached_s,
+                s.wall_time_s,
+                s.particle_steps_per_second,
+                s.escaped_particles,
+                out.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            let code = e.downcast_ref::<remous::RunError>().map_or(1, |r| r.exit_code());
+            match e.downcast_ref::<remous::RunError>() {
+                // not a failure: what happened, and how to go on
+                Some(r @ remous::RunError::Interrupted { .. }) => eprintln!("{r}"),
+                _ => eprintln!("error: {e:#}"),
+            }
+            if let (Some(remous::RunError::Io { .. }), Some(dir)) = (e.downcast_ref::<remous::RunError>(), &out_dir) {
+                if dir.join(remous::checkpoint::FILE_NAME).exists() {
                     eprintln!(
-                        "{}: {} particles, {} steps to t = {:.4} s in {:.1} s ({:.3e} particle-steps/s), {} escaped; outputs in {}",
-                        s.case,
-                        s.particles,
-                        s.steps,
-                        s.t_reached_s,
-                        s.wall_time_s,
-                        s.particle_steps_per_second,
-                        s.escaped_particles,
-                        out.display()
+                        "the outputs written so far and their checkpoint are intact: `remous run --resume {}` goes on from there",
+                        dir.display()
                     );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    let code = match e.downcast_ref::<remous::RunError>() {
-                        Some(remous::RunError::OutputExists(_)) => 2,
-                        _ => 1,
-                    };
-                    eprintln!("error: {e:#}");
-                    ExitCode::from(code)
                 }
             }
+            ExitCode::from(code)
         }
     }
 }

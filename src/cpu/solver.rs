@@ -423,6 +423,61 @@ impl CpuSolver {
         (ps, fields)
     }
 
+    /// What lives from step to step, in the input order (checkpoints): the particles, the
+    /// closure's (nu_iso, nu_anti, k, eps), production and stress ratio. Everything else is
+    /// recomputed from them at a step's start (wall values, cell list) or within the step.
+    pub fn checkpoint_fields(&self) -> Vec<(String, Vec<u8>)> {
+        let (ps, _) = self.snapshot();
+        let gather = |v: &[[f32; 4]]| -> Vec<[f32; 4]> { self.slot.iter().map(|&s| v[s as usize]).collect() };
+        let gather1 = |v: &[f32]| -> Vec<f32> { self.slot.iter().map(|&s| v[s as usize]).collect() };
+        let b = |x: &[u8]| x.to_vec();
+        vec![
+            ("pos".into(), b(bytemuck::cast_slice(&ps.pos))),
+            ("vel".into(), b(bytemuck::cast_slice(&ps.vel))),
+            ("rho".into(), b(bytemuck::cast_slice(&ps.rho))),
+            ("p".into(), b(bytemuck::cast_slice(&ps.p))),
+            ("mass".into(), b(bytemuck::cast_slice(&ps.mass))),
+            ("kind".into(), b(bytemuck::cast_slice(&ps.kind))),
+            ("body".into(), b(bytemuck::cast_slice(&ps.body))),
+            ("pos0".into(), b(bytemuck::cast_slice(&ps.pos0))),
+            ("two_sided".into(), b(bytemuck::cast_slice(&ps.two_sided))),
+            ("nu_k".into(), b(bytemuck::cast_slice(&gather(&self.nu_k)))),
+            ("production".into(), b(bytemuck::cast_slice(&gather1(&self.production)))),
+            ("stress_ratio".into(), b(bytemuck::cast_slice(&gather1(&self.ratio)))),
+        ]
+    }
+
+    /// The solver of a case at a checkpoint's state ([`Self::checkpoint_fields`] and the
+    /// header's time, step and counters), prepared for its next step.
+    pub fn restore(case: &Case, ck: &crate::checkpoint::Checkpoint) -> Result<CpuSolver, String> {
+        let mut s = CpuSolver::new(case);
+        let n = s.ps.len();
+        if ck.header.particles != n {
+            return Err(format!("the checkpoint holds {} particles, the case builds {n}", ck.header.particles));
+        }
+        let ps = &mut s.ps;
+        ps.pos = ck.values("pos", n)?;
+        ps.vel = ck.values("vel", n)?;
+        ps.rho = ck.values("rho", n)?;
+        ps.p = ck.values("p", n)?;
+        ps.mass = ck.values("mass", n)?;
+        ps.kind = ck.values("kind", n)?;
+        ps.body = ck.values("body", n)?;
+        ps.pos0 = ck.values("pos0", n)?;
+        ps.two_sided = ck.values("two_sided", n)?;
+        s.nu_k = ck.values("nu_k", n)?;
+        s.production = ck.values("production", n)?;
+        s.ratio = ck.values("stress_ratio", n)?;
+        s.id = (0..n as u32).collect();
+        s.slot = (0..n as u32).collect();
+        let h = &ck.header;
+        (s.t, s.step, s.dt_min, s.dt_max) = (h.t, h.step, h.dt_min, h.dt_max);
+        s.move_walls(h.t);
+        s.prepare_step(h.t);
+        s.escaped = h.escaped;
+        Ok(s)
+    }
+
     /// Per-particle closure fields for the outputs (empty for laminar).
     pub fn closure_fields(&self) -> Vec<(&'static str, Vec<f32>)> {
         if self.cp.kind == ClosureKind::Laminar {

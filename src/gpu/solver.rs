@@ -804,6 +804,17 @@ impl GpuSolver {
         t_out: f64,
         progress: &mut dyn FnMut(&GpuState),
     ) -> Result<GpuState, (&'static str, usize)> {
+        self.run_until(t_out, progress, &mut |_| false).map(|r| r.0)
+    }
+
+    /// [`Self::run_to`], asking `stop` after each batch (with the steps taken) whether to stop
+    /// there: Ok((state, true)) when `t_out` was reached, Ok((state, false)) when stopped.
+    pub fn run_until(
+        &mut self,
+        t_out: f64,
+        progress: &mut dyn FnMut(&GpuState),
+        stop: &mut dyn FnMut(u64) -> bool,
+    ) -> Result<(GpuState, bool), (&'static str, usize)> {
         self.set_t_out(t_out);
         let mut st = self.state();
         if st.nan != u32::MAX {
@@ -819,6 +830,9 @@ impl GpuSolver {
                 return Err(self.non_finite(st.nan));
             }
             progress(&st);
+            if stop(st.step as u64) && st.t() < t_out - eps {
+                return Ok((st, false));
+            }
             let done = st.step - before;
             if done == batch && st.dt > 0.0 {
                 // aim the next batch at the output time, so few idle steps follow it
@@ -828,7 +842,42 @@ impl GpuSolver {
                 break; // dt collapsed to 0 before t_out: reported by the caller
             }
         }
-        Ok(st)
+        Ok((st, true))
+    }
+
+    /// Every buffer the step reads or writes, as it is on the device (name, bytes): with the
+    /// parameters the solver was built with, the whole state of a run (checkpoints).
+    pub fn checkpoint_fields(&self) -> Vec<(String, Vec<u8>)> {
+        let mut keys: Vec<u32> = self
+            .buffers
+            .iter()
+            .filter(|(_, b)| b.usage().contains(wgpu::BufferUsages::COPY_SRC))
+            .map(|(k, _)| *k)
+            .collect();
+        keys.sort();
+        keys.iter().map(|k| (format!("gpu.binding.{k}"), self.read_raw::<u8>(&self.buffers[k]))).collect()
+    }
+
+    /// Put back the buffers of [`Self::checkpoint_fields`] (each must be there, of its size).
+    pub fn restore_fields(&mut self, ck: &crate::checkpoint::Checkpoint) -> Result<(), String> {
+        let mut keys: Vec<u32> = self
+            .buffers
+            .iter()
+            .filter(|(_, b)| b.usage().contains(wgpu::BufferUsages::COPY_SRC))
+            .map(|(k, _)| *k)
+            .collect();
+        keys.sort();
+        for k in keys {
+            let name = format!("gpu.binding.{k}");
+            let b = ck.field(&name).ok_or_else(|| format!("the checkpoint has no field `{name}`"))?;
+            let buf = &self.buffers[&k];
+            if b.len() as u64 != buf.size() {
+                return Err(format!("the checkpoint's `{name}` holds {} bytes, the solver's {}", b.len(), buf.size()));
+            }
+            self.ctx.queue.write_buffer(buf, 0, b);
+        }
+        self.ctx.queue.submit([]);
+        Ok(())
     }
 
     /// The field and the particle (by its input index) of a NaN flag of nan_check.

@@ -1,44 +1,64 @@
 //! `surface_NNNN.csv` per snapshot; `front.csv`, `energy.csv` and `probes.csv` as time series.
 //! Comma-separated with one header line; units in the column names.
 
-use super::{Snapshot, SnapshotWriter};
+use super::{named, Snapshot, SnapshotWriter};
 use crate::analysis;
-use std::io::Write;
-use std::path::Path;
+use std::fmt::Write as _;
+use std::io::{Seek, Write};
+use std::path::{Path, PathBuf};
 
 /// Free-surface particles of each snapshot.
 pub struct SurfaceWriter;
 
 impl SnapshotWriter for SurfaceWriter {
     fn write(&mut self, dir: &Path, s: &Snapshot) -> std::io::Result<()> {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(dir.join(format!("surface_{:04}.csv", s.index)))?);
-        writeln!(f, "x_m,y_m")?;
+        let mut f = String::from("x_m,y_m\n");
         for i in 0..s.ps.len() {
             if s.surface[i] {
-                writeln!(f, "{:.6},{:.6}", s.ps.pos[i][0], s.ps.pos[i][1])?;
+                let _ = writeln!(f, "{:.6},{:.6}", s.ps.pos[i][0], s.ps.pos[i][1]);
             }
         }
-        f.flush()
+        crate::checkpoint::write_atomic(&dir.join(format!("surface_{:04}.csv", s.index)), f.as_bytes())
     }
 }
 
 /// Append-only time series: the header is written when the file is created, one row per call,
-/// flushed at once so that nothing is lost if the run stops.
+/// written at once so that nothing is lost if the run stops. Its length is kept, so that a
+/// resumed run cuts it back to the rows of its checkpoint.
 pub struct Series {
-    file: std::io::BufWriter<std::fs::File>,
+    path: PathBuf,
+    file: std::fs::File,
+    len: u64,
 }
 
 impl Series {
     pub fn create(path: &Path, header: &str) -> std::io::Result<Series> {
-        let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
-        writeln!(file, "{header}")?;
-        file.flush()?;
-        Ok(Series { file })
+        let file = std::fs::File::create(path).map_err(named(path))?;
+        let mut s = Series { path: path.to_path_buf(), file, len: 0 };
+        s.line(header)?;
+        Ok(s)
+    }
+
+    fn line(&mut self, text: &str) -> std::io::Result<()> {
+        let line = format!("{text}\n");
+        self.file.write_all(line.as_bytes()).map_err(named(&self.path))?;
+        self.len += line.len() as u64;
+        Ok(())
     }
 
     pub fn row(&mut self, cells: &[String]) -> std::io::Result<()> {
-        writeln!(self.file, "{}", cells.join(","))?;
-        self.file.flush()
+        self.line(&cells.join(","))
+    }
+
+    /// Open an existing series cut back to `len` bytes, to go on appending there.
+    pub fn reopen(path: &Path, len: u64) -> std::io::Result<Series> {
+        let mut file = std::fs::OpenOptions::new().write(true).open(path).map_err(named(path))?;
+        if file.metadata().map_err(named(path))?.len() < len {
+            return Err(std::io::Error::other(format!("{}: shorter than its checkpoint says ({len} bytes)", path.display())));
+        }
+        file.set_len(len).map_err(named(path))?;
+        file.seek(std::io::SeekFrom::Start(len)).map_err(named(path))?;
+        Ok(Series { path: path.to_path_buf(), file, len })
     }
 }
 
@@ -63,9 +83,33 @@ impl SeriesWriter {
             probe_points,
         })
     }
+
+    /// The series of an interrupted run, cut back to the lengths of its checkpoint
+    /// ([`SnapshotWriter::state`]) to go on from there.
+    pub fn reopen(dir: &Path, probe_points: Vec<[f64; 2]>, state: &serde_json::Value) -> std::io::Result<Self> {
+        let lens: Vec<u64> = serde_json::from_value(state.clone()).map_err(std::io::Error::other)?;
+        let want = if probe_points.is_empty() { 2 } else { 3 };
+        if lens.len() != want {
+            return Err(std::io::Error::other("the checkpoint's series do not match the case's"));
+        }
+        Ok(SeriesWriter {
+            front: Series::reopen(&dir.join("front.csv"), lens[0])?,
+            energy: Series::reopen(&dir.join("energy.csv"), lens[1])?,
+            probes: if want == 3 { Some(Series::reopen(&dir.join("probes.csv"), lens[2])?) } else { None },
+            probe_points,
+        })
+    }
+
+    fn series(&self) -> Vec<&Series> {
+        [Some(&self.front), Some(&self.energy), self.probes.as_ref()].into_iter().flatten().collect()
+    }
 }
 
 impl SnapshotWriter for SeriesWriter {
+    fn state(&self) -> serde_json::Value {
+        serde_json::json!(self.series().iter().map(|s| s.len).collect::<Vec<u64>>())
+    }
+
     fn write(&mut self, _dir: &Path, s: &Snapshot) -> std::io::Result<()> {
         let t = format!("{:.6}", s.t);
         let front = s.front.map_or("nan".to_string(), |x| format!("{x:.6}"));

@@ -23,12 +23,27 @@ pub struct Snapshot<'a> {
     pub fields: Vec<(&'static str, Vec<f32>)>,
 }
 
+/// A writer of each snapshot's files. Errors name the file. Files are written whole or not at
+/// all ([`crate::checkpoint::write_atomic`]), except the series, which grow a row at a time.
 pub trait SnapshotWriter {
     fn write(&mut self, dir: &Path, snap: &Snapshot) -> std::io::Result<()>;
     /// Called once after the last snapshot (and after a failure).
     fn finish(&mut self, _dir: &Path) -> std::io::Result<()> {
         Ok(())
     }
+    /// What the writer must remember across an interruption (kept in the checkpoint).
+    fn state(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
+    /// Take up a [`Self::state`] after a resume, with the folder as the checkpoint left it.
+    fn restore(&mut self, _dir: &Path, _state: &serde_json::Value) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// An i/o error that names its file.
+pub fn named(path: &Path) -> impl FnOnce(std::io::Error) -> std::io::Error + '_ {
+    move |e| std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
 }
 
 /// Speed of a particle.

@@ -72,13 +72,16 @@ impl SnapshotWriter for PngWriter {
         draw_text("|u|", (bx0 + bx1) / 2 - text_width("|u|", 2) / 2, text_y, 2, |x, y| put(&mut img, x, y, black));
         let tl = format!("t = {:.3} s", s.t);
         draw_text(&tl, w - text_width(&tl, 2) - 10, plot_h + 10, 2, |x, y| put(&mut img, x, y, black));
-        let file = std::fs::File::create(dir.join(format!("frame_{:04}.png", s.index)))?;
-        let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
-        enc.set_color(png::ColorType::Rgb);
-        enc.set_depth(png::BitDepth::Eight);
-        let mut wr = enc.write_header().map_err(std::io::Error::other)?;
-        wr.write_image_data(&img).map_err(std::io::Error::other)?;
-        wr.finish().map_err(std::io::Error::other)
+        let mut bytes = vec![];
+        {
+            let mut enc = png::Encoder::new(&mut bytes, w as u32, h as u32);
+            enc.set_color(png::ColorType::Rgb);
+            enc.set_depth(png::BitDepth::Eight);
+            let mut wr = enc.write_header().map_err(std::io::Error::other)?;
+            wr.write_image_data(&img).map_err(std::io::Error::other)?;
+            wr.finish().map_err(std::io::Error::other)?;
+        }
+        crate::checkpoint::write_atomic(&dir.join(format!("frame_{:04}.png", s.index)), &bytes)
     }
 }
 

@@ -68,6 +68,15 @@ impl SnapshotWriter for VtuWriter {
     fn finish(&mut self, dir: &Path) -> std::io::Result<()> {
         self.write_pvd(dir)
     }
+
+    fn state(&self) -> serde_json::Value {
+        serde_json::json!(self.entries)
+    }
+
+    fn restore(&mut self, _dir: &Path, state: &serde_json::Value) -> std::io::Result<()> {
+        self.entries = serde_json::from_value(state.clone()).map_err(std::io::Error::other)?;
+        Ok(())
+    }
 }
 
 /// The values of one array, in the type the file declares.
@@ -157,7 +166,7 @@ fn encode(bytes: &[u8], encoding: VtuEncoding) -> Vec<u8> {
 
 /// One snapshot as a VTK XML unstructured grid of vertices (flagged-out particles left out).
 pub fn write_vtu(path: &Path, s: &Snapshot, encoding: VtuEncoding) -> std::io::Result<()> {
-    std::fs::write(path, vtu_bytes(s, encoding))
+    crate::checkpoint::write_atomic(path, &vtu_bytes(s, encoding))
 }
 
 /// The file [`write_vtu`] writes.
@@ -249,7 +258,7 @@ impl VtuWriter {
             let _ = writeln!(o, "<DataSet timestep=\"{t:.9e}\" group=\"\" part=\"0\" file=\"{name}\"/>");
         }
         o.push_str("</Collection>\n</VTKFile>\n");
-        std::fs::write(dir.join("particles.pvd"), o)
+        crate::checkpoint::write_atomic(&dir.join("particles.pvd"), o.as_bytes())
     }
 }
 
