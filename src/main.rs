@@ -405,6 +405,7 @@ fn validate(a: ValidateArgs) -> ExitCode {
         report_only: a.report_only,
         progress: !a.quiet,
     };
+    remous::signals::install();
     eprintln!("remous validate --suite {} into {}", a.suite.name(), out.display());
     match remous::validate::validate(opts) {
         Ok(o) => {
@@ -426,9 +427,18 @@ fn validate(a: ValidateArgs) -> ExitCode {
                 ExitCode::SUCCESS
             }
         }
+        Err(e @ remous::RunError::Interrupted { .. }) => {
+            // the run in flight left its checkpoint; the same command goes on from there
+            let remous::RunError::Interrupted { signal, step, t, .. } = &e else { unreachable!() };
+            eprintln!(
+                "interrupted by {} at step {step}, t = {t:.6} s; checkpoint written: the same command goes on from there",
+                remous::signals::name(*signal)
+            );
+            ExitCode::from(e.exit_code())
+        }
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::from(1)
+            ExitCode::from(e.exit_code().max(1))
         }
     }
 }

@@ -259,7 +259,7 @@ fn a_full_disk_stops_the_run_with_the_file_named_and_the_folder_resumable() {
     let size = format!("size={}k", total * 13 / 10 / 1024);
     let m = Command::new("mount").args(["-t", "tmpfs", "-o", &size, "tmpfs"]).arg(&mnt).output();
     if !m.as_ref().is_ok_and(|m| m.status.success()) {
-        assert!(unsafe { libc_geteuid() } != 0, "root, and mount -t tmpfs failed: {m:?}");
+        assert!(unsafe { libc::geteuid() } != 0, "root, and mount -t tmpfs failed: {m:?}");
         eprintln!("skipping the full-disk test: mounting a tmpfs needs root");
         return;
     }
@@ -301,9 +301,4 @@ fn a_full_disk_stops_the_run_with_the_file_named_and_the_folder_resumable() {
     let o = resume(&room, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     same_as_reference(&room, "cpu", "after a full disk");
-}
-
-extern "C" {
-    #[link_name = "geteuid"]
-    fn libc_geteuid() -> u32;
 }

@@ -12,6 +12,7 @@ pub mod experiment;
 pub mod plot;
 mod report;
 
+use crate::checkpoint::{Checkpoint, Header};
 use crate::analysis::stoker;
 use crate::case::{Case, ClosureKind, Overrides, WallType};
 use crate::{Backend, Engine, HostState, RunError};
@@ -330,6 +331,10 @@ fn fingerprint(s: &str) -> String {
     format!("{h:016x}")
 }
 
+/// Wall time between the checkpoints of a validation run (`runs/<label>.checkpoint`, from which
+/// a rerun of an interrupted suite goes on).
+pub const CHECKPOINT_EVERY_S: f64 = 60.0;
+
 /// Runs cases and keeps their records.
 pub struct Runner {
     pub opts: Options,
@@ -339,6 +344,8 @@ pub struct Runner {
     started: Instant,
     /// How many records came from an earlier run.
     pub reused: usize,
+    /// How many runs went on from the checkpoint of an interrupted one.
+    pub resumed: usize,
 }
 
 /// What a visitor of each output state sees.
@@ -350,13 +357,13 @@ pub struct Visit<'a> {
 }
 
 impl Runner {
-    fn new(opts: Options) -> Result<Runner, RunError> {
+    pub fn new(opts: Options) -> Result<Runner, RunError> {
         let runs_dir = opts.out_dir.join("runs");
         let figures_dir = opts.out_dir.join("figures");
         for d in [&runs_dir, &figures_dir] {
             std::fs::create_dir_all(d).map_err(|e| RunError::Io { path: d.clone(), err: e })?;
         }
-        Ok(Runner { opts, records: vec![], runs_dir, figures_dir, started: Instant::now(), reused: 0 })
+        Ok(Runner { opts, records: vec![], runs_dir, figures_dir, started: Instant::now(), reused: 0, resumed: 0 })
     }
 
     /// Run `case` to its end with outputs at `times` (front at each), keeping the surface at
@@ -410,28 +417,47 @@ impl Runner {
             case.case.t_end_s
         );
         let start = Instant::now();
-        let mut engine = Engine::new(&case, self.opts.backend)?;
-        let mut rec = Record {
-            key,
-            label: label.into(),
-            case: case.case.name.clone(),
-            closure: case.closure.kind.name().into(),
-            dr_m: case.numerics.dr_m,
-            backend: self.opts.backend,
-            adapter: engine.adapter(),
-            particles: engine.particles(),
-            steps: 0,
-            escaped: None,
-            wall_time_s: 0.0,
-            status: "completed".into(),
-            times: vec![],
-            fronts: vec![],
-            fronts_any: vec![],
-            surfaces: vec![],
-            k_min: None,
-            eps_min: None,
-            measures: vec![],
-            curves: vec![],
+        // an interrupted run of the same inputs goes on from its checkpoint
+        let ck_path = self.runs_dir.join(format!("{label}.checkpoint"));
+        let case_hash = crate::checkpoint::case_hash(&case);
+        let backend = self.opts.backend.resolve().backend;
+        let mut resumed = None;
+        if ck_path.exists() && !self.opts.fresh {
+            match Checkpoint::read(&ck_path) {
+                Ok(ck)
+                    if ck.header.driver["key"] == key.as_str()
+                        && ck.header.case_hash == case_hash
+                        && ck.header.backend == backend
+                        && ck.header.version == env!("CARGO_PKG_VERSION") =>
+                {
+                    resumed = Some(ck)
+                }
+                Ok(_) => eprintln!("  {label}: the checkpoint there is of other inputs; starting afresh"),
+                Err(e) => eprintln!("  {label}: {e}; starting afresh"),
+            }
+        }
+        let restored = match &resumed {
+            Some(ck) => match serde_json::from_value::<Record>(ck.header.driver["record"].clone()) {
+                Ok(rec) => Some((Engine::restore(&case, ck)?, rec, ck.header.next_output, ck.header.wall_time_s)),
+                Err(e) => {
+                    eprintln!("  {label}: the checkpoint's record does not parse ({e}); starting afresh");
+                    None
+                }
+            },
+            None => None,
+        };
+        let (mut engine, mut rec, first, wall_before) = match restored {
+            Some((engine, rec, first, wall)) => {
+                let (t, step, ..) = engine.status();
+                eprintln!("  {label}: resumed from its checkpoint at step {step}, t = {t:.6} s");
+                self.resumed += 1;
+                (engine, rec, first, wall)
+            }
+            None => {
+                let engine = Engine::new(&case, self.opts.backend)?;
+                let rec = self.fresh_record(&key, label, &case, &engine);
+                (engine, rec, 0, 0.0)
+            }
         };
         let t_end = case.case.t_end_s;
         let pb = if self.opts.progress {
@@ -450,18 +476,63 @@ impl Runner {
             pb.set_message(format!("t = {t:.4} s, step {step}"));
         };
         let out_times = case.output_times();
-        for (index, &t_out) in out_times.iter().enumerate() {
-            if let Err((field, particle)) = engine.advance_to(t_out, &mut progress) {
-                let (t, step, ..) = engine.status();
-                rec.status = format!("non-finite {field} at step {step}, t = {t:.6} s (particle {particle})");
-                break;
+        let mut last_ck = Instant::now();
+        let header = |engine: &Engine, st: (f64, u64, usize, f64, f64), rec: &Record, next: usize| Header {
+            version: env!("CARGO_PKG_VERSION").into(),
+            case: case.clone(),
+            case_hash: case_hash.clone(),
+            case_file: None,
+            backend,
+            adapter: engine.adapter(),
+            particles: engine.particles(),
+            t: st.0,
+            step: st.1,
+            escaped: st.2,
+            dt_min: st.3,
+            dt_max: st.4,
+            next_output: next,
+            wall_time_s: wall_before + start.elapsed().as_secs_f64(),
+            interruptions: vec![],
+            driver: serde_json::json!({ "key": key, "record": rec }),
+        };
+        let write_ck = |ck: Checkpoint| ck.write(&ck_path).map_err(|e| RunError::Io { path: ck_path.clone(), err: e });
+        let interrupted = |sig: i32, st: (f64, u64, usize, f64, f64)| RunError::Interrupted {
+            signal: sig,
+            step: st.1,
+            t: st.0,
+            dir: self.opts.out_dir.clone(),
+        };
+        'outputs: for (index, &t_out) in out_times.iter().enumerate().skip(first) {
+            match engine.advance_until(t_out, &mut progress, &mut |step| {
+                crate::signals::fault_step(step);
+                crate::signals::requested().is_some()
+            }) {
+                Ok(true) => {}
+                Ok(false) => {
+                    let sig = crate::signals::requested().expect("stopped by a signal");
+                    let st = engine.status();
+                    let fields = engine.checkpoint_fields();
+                    write_ck(Checkpoint { header: header(&engine, st, &rec, index), fields })?;
+                    pb.finish_and_clear();
+                    return Err(interrupted(sig, st));
+                }
+                Err((field, particle)) => {
+                    let (t, step, ..) = engine.status();
+                    rec.status = format!("non-finite {field} at step {step}, t = {t:.6} s (particle {particle})");
+                    break 'outputs;
+                }
             }
-            let (t, step, ..) = engine.status();
+            let st = engine.status();
+            let (t, step, ..) = st;
             if t < t_out - 1e-6 * t_out.max(1.0) {
                 rec.status = format!("the time step collapsed at t = {t:.6} s (step {step})");
                 break;
             }
             let pending = engine.begin_output();
+            // a checkpoint every CHECKPOINT_EVERY_S of wall time: its state read before the GPU
+            // sets off towards the next output
+            let due = last_ck.elapsed().as_secs_f64() >= CHECKPOINT_EVERY_S || crate::signals::requested().is_some();
+            let fields = due.then(|| engine.checkpoint_fields());
             if let Some(&next) = out_times.get(index + 1) {
                 engine.start_towards(next);
             }
@@ -490,19 +561,54 @@ impl Runner {
                 *slot = Some(slot.map_or(fluid_min, |m: f64| m.min(fluid_min)));
             }
             visit(Visit { h: &h, surface: &surface, front, rec: &mut rec });
+            if let Some(fields) = fields {
+                write_ck(Checkpoint { header: header(&engine, st, &rec, index + 1), fields })?;
+                last_ck = Instant::now();
+            }
+            if let Some(sig) = crate::signals::requested() {
+                if !due {
+                    // it came after this output's state was let go: the state now (the GPU has
+                    // set off towards the next output), still before the next output
+                    let now = engine.status();
+                    let fields = engine.checkpoint_fields();
+                    write_ck(Checkpoint { header: header(&engine, now, &rec, index + 1), fields })?;
+                }
+                pb.finish_and_clear();
+                return Err(interrupted(sig, st));
+            }
         }
         pb.finish_and_clear();
         rec.steps = engine.status().1;
         rec.escaped = Some(engine.status().2);
-        rec.wall_time_s = start.elapsed().as_secs_f64();
+        rec.wall_time_s = wall_before + start.elapsed().as_secs_f64();
         eprintln!(
             "  {label}: {} in {:.1} s ({} particles, {} steps)",
             rec.status, rec.wall_time_s, rec.particles, rec.steps
         );
         let json = serde_json::to_string(&rec).expect("record serialises");
-        std::fs::write(&path, json).map_err(|e| RunError::Io { path: path.clone(), err: e })?;
+        crate::checkpoint::write_atomic(&path, json.as_bytes())
+            .map_err(|e| RunError::Io { path: path.clone(), err: e })?;
+        if ck_path.exists() {
+            std::fs::remove_file(&ck_path).map_err(|e| RunError::Io { path: ck_path.clone(), err: e })?;
+        }
         self.records.push(rec.clone());
         Ok(rec)
+    }
+
+    /// The record of a run about to start.
+    fn fresh_record(&self, key: &str, label: &str, case: &Case, engine: &Engine) -> Record {
+        Record {
+            key: key.into(),
+            label: label.into(),
+            case: case.case.name.clone(),
+            closure: case.closure.kind.name().into(),
+            dr_m: case.numerics.dr_m,
+            backend: self.opts.backend,
+            adapter: engine.adapter(),
+            particles: engine.particles(),
+            status: "completed".into(),
+            ..Record::default()
+        }
     }
 }
 

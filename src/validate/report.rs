@@ -583,22 +583,24 @@ fn channel_run(
     nu: f64,
 ) -> Result<(Record, Vec<(f64, f64)>), RunError> {
     let case = shipped("open_channel", &Overrides { dr_m: Some(dr), ..Default::default() });
-    let mut acc: Vec<(f64, f64, usize)> = vec![];
-    let mut samples = 0usize;
+    // the running sums live in the record (curve u_sum, measure u_samples), so that a resumed
+    // run goes on with them; "u" is their mean so far
     let rec = r.simulate(&format!("open-channel-{}mm", dr * 1e3), case, times, &[], |v: Visit| {
         if v.h.t < t_avg - 1e-9 {
             return;
         }
         let prof = u_profile(v.h, dr, depth);
-        if acc.is_empty() {
-            acc = prof.iter().map(|p| (p.0, 0.0, 0)).collect();
+        if v.rec.curves.len() < 2 {
+            let zero = prof.iter().map(|p| [p.0, 0.0]).collect::<Vec<_>>();
+            v.rec.curves = vec![("u".into(), vec![]), ("u_sum".into(), zero)];
         }
-        for (a, p) in acc.iter_mut().zip(&prof) {
-            a.1 += p.1;
-            a.2 += p.2;
+        for (k, p) in prof.iter().enumerate() {
+            v.rec.curves[1].1[k][1] += p.1;
         }
-        samples += 1;
-        v.rec.curves = vec![("u".into(), acc.iter().map(|a| [a.0, a.1 / samples as f64]).collect())];
+        let samples = v.rec.measure("u_samples").unwrap_or(0.0) + 1.0;
+        v.rec.measures.retain(|m| m.0 != "u_samples");
+        v.rec.measures.push(("u_samples".into(), samples));
+        v.rec.curves[0].1 = v.rec.curves[1].1.iter().map(|a| [a[0], a[1] / samples]).collect();
     })?;
     let prof = rec.curves.first().map_or(vec![], |c| c.1.iter().map(|p| (p[0] * u_star / nu, p[1] / u_star)).collect());
     Ok((rec, prof))
@@ -876,9 +878,9 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
         let _ = writeln!(md, "| {} | {} | {} | {:.1} | {} |", x.label, x.particles, x.steps, x.wall_time_s, x.status);
     }
     let path = o.out_dir.join("report.md");
-    std::fs::write(&path, md).map_err(io(&path))?;
+    crate::checkpoint::write_atomic(&path, md.as_bytes()).map_err(io(&path))?;
     let cj = o.out_dir.join("checks.json");
-    std::fs::write(&cj, serde_json::to_string_pretty(checks).expect("checks serialise") + "\n").map_err(io(&cj))?;
+    crate::checkpoint::write_atomic(&cj, (serde_json::to_string_pretty(checks).expect("checks serialise") + "\n").as_bytes()).map_err(io(&cj))?;
     Ok(path)
 }
 
