@@ -61,6 +61,7 @@ pub mod kernel;
 pub mod output;
 pub mod params;
 pub mod signals;
+pub mod sweep;
 pub mod validate;
 
 use case::Case;
@@ -248,6 +249,12 @@ pub struct RunSummary {
     /// The signals that stopped the run before, each resumed since (and the last, when the
     /// status is "interrupted").
     pub interruptions: Vec<checkpoint::Interruption>,
+    /// The fingerprint of the case in force (checkpoint::case_hash).
+    pub case_hash: String,
+    /// The machine and process of the run's last part (a run.json still "running" whose
+    /// process is gone was killed).
+    pub host: String,
+    pub pid: u32,
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
@@ -537,6 +544,9 @@ fn new_summary(case: &Case, opts: &RunOptions, choice: &BackendChoice, engine: &
         snapshots: 0,
         status: "running".into(),
         interruptions: vec![],
+        case_hash: checkpoint::case_hash(case),
+        host: sweep::hostname(),
+        pid: std::process::id(),
     }
 }
 

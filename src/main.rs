@@ -28,6 +28,62 @@ enum Cmd {
     Bench(BenchArgs),
     /// Print what this build can run on: backends, adapters and limits, kernels, closures.
     Info,
+    /// Run a sweep file's runs here (--jobs N) or as a Slurm job array (--slurm); `sweep status
+    /// DIR` tells where each run stands.
+    Sweep(SweepArgs),
+}
+
+#[derive(Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+struct SweepArgs {
+    #[command(subcommand)]
+    cmd: Option<SweepCmd>,
+    /// The sweep file (TOML, `[sweep] version = 1`).
+    #[arg(required = true)]
+    file: Option<PathBuf>,
+    /// Print the runs and their cost (particles x steps); run nothing.
+    #[arg(long)]
+    plan: bool,
+    /// The sweep's folder (default sweeps/<name>/).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Runs at a time on this machine.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    jobs: u64,
+    /// Compute backend of every run (default: the sweep file's, else auto).
+    #[arg(long, value_enum)]
+    backend: Option<Backend>,
+    /// Write a Slurm job-array script (sweep.sbatch in the sweep's folder) instead of running.
+    #[arg(long)]
+    slurm: bool,
+    /// Slurm partition.
+    #[arg(long, requires = "slurm")]
+    partition: Option<String>,
+    /// Slurm time limit of each task (HH:MM:SS).
+    #[arg(long, requires = "slurm", value_name = "HH:MM:SS")]
+    time: Option<String>,
+    /// GPUs per task.
+    #[arg(long, requires = "slurm", value_name = "N")]
+    gpus_per_task: Option<u32>,
+    /// CPUs per task (default 1; each run's threads).
+    #[arg(long, requires = "slurm", value_name = "N")]
+    cpus_per_task: Option<u32>,
+    /// Submit the script with sbatch and print the job id.
+    #[arg(long, requires = "slurm")]
+    submit: bool,
+    /// One line per run only at its end.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+#[derive(Subcommand)]
+enum SweepCmd {
+    /// The runs of a sweep's folder: pending, running, interrupted, completed or failed, with
+    /// the time reached and the wall time. Exit status 0 only when all completed.
+    Status {
+        /// The sweep's folder.
+        dir: PathBuf,
+    },
 }
 
 /// A case file and the options that change it (bench).
@@ -82,6 +138,10 @@ struct RunArgs {
     /// output time; the run folder keeps the latest).
     #[arg(long, value_name = "SECONDS")]
     checkpoint_every: Option<f64>,
+    /// Whatever the output folder holds: resume from its checkpoint, or do nothing when it
+    /// holds this case's completed run, or start afresh (what each run of a sweep does).
+    #[arg(long = "continue", conflicts_with_all = ["resume", "force"])]
+    continue_: bool,
     /// Compute backend: auto takes a real GPU when there is one, else the CPU path.
     #[arg(long, value_enum, default_value = "auto")]
     backend: Backend,
@@ -284,6 +344,102 @@ fn main() -> ExitCode {
         }
         Cmd::Validate(a) => validate(a),
         Cmd::Run(a) => run(a),
+        Cmd::Sweep(a) => sweep(a),
+    }
+}
+
+fn sweep(a: SweepArgs) -> ExitCode {
+    use remous::sweep;
+    if let Some(SweepCmd::Status { dir }) = &a.cmd {
+        return match sweep::status(dir) {
+            Ok(states) => {
+                print!("{}", sweep::status_table(&states));
+                if states.iter().all(|s| s.status == "completed") {
+                    ExitCode::SUCCESS
+                } else {
+                    ExitCode::from(1)
+                }
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        };
+    }
+    let file = a.file.clone().expect("clap requires the sweep file");
+    let plan = match sweep::plan(&file) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if a.plan {
+        print!("{}", sweep::plan_table(&plan));
+        return ExitCode::SUCCESS;
+    }
+    let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("sweeps").join(&plan.name));
+    let backend = a.backend.unwrap_or(plan.backend);
+    let fail = |e: &dyn std::fmt::Display| {
+        eprintln!("error: {e}");
+        ExitCode::from(1)
+    };
+    if let Err(e) = sweep::materialise(&plan, &dir) {
+        return fail(&e);
+    }
+    // absolute paths: the runs and the job script may start elsewhere
+    let dir = match dir.canonicalize() {
+        Ok(d) => d,
+        Err(e) => return fail(&e),
+    };
+    let exe = match std::env::current_exe() {
+        Ok(e) => e,
+        Err(e) => return fail(&e),
+    };
+    if a.slurm {
+        let o = sweep::Slurm {
+            partition: a.partition.clone(),
+            time: a.time.clone(),
+            gpus_per_task: a.gpus_per_task,
+            cpus_per_task: a.cpus_per_task,
+        };
+        let path = dir.join("sweep.sbatch");
+        let script = sweep::slurm_script(&plan, &dir, &exe, backend, &o);
+        if let Err(e) = remous::checkpoint::write_atomic(&path, script.as_bytes()) {
+            return fail(&e);
+        }
+        eprintln!("{} runs; job-array script: {}", plan.runs.len(), path.display());
+        if a.submit {
+            match std::process::Command::new("sbatch").arg("--parsable").arg(&path).output() {
+                Ok(o) if o.status.success() => {
+                    let id = String::from_utf8_lossy(&o.stdout).trim().to_string();
+                    println!("{id}");
+                    eprintln!("submitted as job {id}; `remous sweep status {}` follows it", dir.display());
+                }
+                Ok(o) => return fail(&format!("sbatch: {}", String::from_utf8_lossy(&o.stderr).trim())),
+                Err(e) => return fail(&format!("sbatch: {e}")),
+            }
+        }
+        return ExitCode::SUCCESS;
+    }
+    remous::signals::install();
+    match sweep::run_local(&plan, &dir, &exe, backend, a.jobs as usize, a.quiet) {
+        Ok(end) => {
+            print!("{}", sweep::status_table(&end.states));
+            if let Some(sig) = end.signal {
+                eprintln!(
+                    "interrupted by {}: the runs in flight wrote their checkpoints; the same command goes on from there",
+                    remous::signals::name(sig)
+                );
+                return ExitCode::from((128 + sig) as u8);
+            }
+            if end.states.iter().all(|s| s.status == "completed") {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
+        Err(e) => fail(&e),
     }
 }
 
@@ -326,10 +482,28 @@ fn run(a: RunArgs) -> ExitCode {
             PathBuf::from("runs").join(format!("{}-{}", case.case.name, case.closure.kind.name()))
         });
         out_dir = Some(out.clone());
+        if a.continue_ {
+            if out.join(remous::checkpoint::FILE_NAME).exists() {
+                let opts = RunOptions {
+                    progress: !a.quiet,
+                    checkpoint_every_s: a.checkpoint_every,
+                    ..RunOptions::new(&out, a.backend)
+                };
+                return report(remous::resume(&out, &opts).with_context(|| format!("resume of {}", out.display())).map(|s| (s, out.clone())), Some(out));
+            }
+            let done = std::fs::read_to_string(out.join("run.json"))
+                .ok()
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                .is_some_and(|v| v["status"] == "completed" && v["case_hash"] == remous::checkpoint::case_hash(&case).as_str());
+            if done {
+                eprintln!("{}: complete already (run.json); nothing to do", out.display());
+                return ExitCode::SUCCESS;
+            }
+        }
         let opts = RunOptions {
             out_dir: out.clone(),
             backend: a.backend,
-            force: a.force,
+            force: a.force || a.continue_,
             progress: !a.quiet,
             case_file: Some(file.clone()),
             overrides,
@@ -337,6 +511,11 @@ fn run(a: RunArgs) -> ExitCode {
         };
         remous::run(&case, &opts).with_context(|| format!("run of {}", file.display())).map(|s| (s, out))
     };
+    report(result, out_dir)
+}
+
+/// A run's end on the terminal, and its exit status.
+fn report(result: anyhow::Result<(remous::RunSummary, PathBuf)>, out_dir: Option<PathBuf>) -> ExitCode {
     match result {
         Ok((s, out)) => {
             eprintln!(
