@@ -674,9 +674,7 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
     summary.snapshots = driver.snapshots;
     write_summary(dir, &summary)?;
     let mut writers = make_writers(&case, dir, Some(&driver.writers))?;
-    if opts.progress {
-        eprintln!("resuming {} at step {}, t = {:.6} s", dir.display(), h.step, h.t);
-    }
+    eprintln!("resuming {} at step {}, t = {:.6} s", dir.display(), h.step, h.t);
     let part = Part { index: h.next_output, wall_before: h.wall_time_s, overrides };
     drive(&case, &ropts, &mut engine, &mut summary, dir, &mut writers, part)
 }
