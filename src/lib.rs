@@ -160,6 +160,8 @@ pub enum RunError {
     Checkpoint(#[from] checkpoint::CheckpointError),
     #[error("cannot resume {dir}: {message}")]
     Resume { dir: PathBuf, message: String },
+    #[error("{dir}: {message}")]
+    FromSweep { dir: PathBuf, message: String },
 }
 
 impl RunError {
@@ -167,7 +169,11 @@ impl RunError {
     /// folder, a bad or mismatched checkpoint), 128 + the signal for an interruption, 1 else.
     pub fn exit_code(&self) -> u8 {
         match self {
-            RunError::OutputExists(_) | RunError::NotAReport(_) | RunError::Checkpoint(_) | RunError::Resume { .. } => 2,
+            RunError::OutputExists(_)
+            | RunError::NotAReport(_)
+            | RunError::Checkpoint(_)
+            | RunError::Resume { .. }
+            | RunError::FromSweep { .. } => 2,
             RunError::Interrupted { signal, .. } => (128 + signal) as u8,
             _ => 1,
         }

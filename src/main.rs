@@ -203,6 +203,14 @@ struct ValidateArgs {
     /// record is reported as not run).
     #[arg(long)]
     report_only: bool,
+    /// Take each run from the folder of a sweep made from the suite's sweep file
+    /// (--emit-sweep) instead of running it: its snapshots are read back and analysed.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["report_only", "emit_sweep"])]
+    from: Option<PathBuf>,
+    /// Run nothing: write the sweep file of the suite's runs (`remous sweep FILE` runs them,
+    /// here or on Slurm), their cases beside it.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["report_only", "fresh"])]
+    emit_sweep: Option<PathBuf>,
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
@@ -570,7 +578,9 @@ fn validate(a: ValidateArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let out = a.out.unwrap_or_else(|| PathBuf::from("validation").join(a.suite.name()));
+    // emitting a sweep file renders no report: its scratch folder is a temporary one
+    let scratch = a.emit_sweep.as_ref().map(|_| std::env::temp_dir().join(format!("remous-emit-{}", std::process::id())));
+    let out = scratch.clone().or(a.out).unwrap_or_else(|| PathBuf::from("validation").join(a.suite.name()));
     if let Err(e) = remous::validate::prepare(&out) {
         eprintln!("error: {e}");
         return ExitCode::from(2);
@@ -583,7 +593,25 @@ fn validate(a: ValidateArgs) -> ExitCode {
         fresh: a.fresh,
         report_only: a.report_only,
         progress: !a.quiet,
+        from: a.from.clone(),
+        emit_sweep: a.emit_sweep.clone(),
     };
+    if let Some(file) = &a.emit_sweep {
+        let r = remous::validate::validate(opts);
+        if let Some(d) = &scratch {
+            let _ = std::fs::remove_dir_all(d);
+        }
+        return match r {
+            Ok(_) => {
+                eprintln!("sweep file of the {} suite: {}", a.suite.name(), file.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(e.exit_code().max(1))
+            }
+        };
+    }
     remous::signals::install();
     eprintln!("remous validate --suite {} into {}", a.suite.name(), out.display());
     match remous::validate::validate(opts) {

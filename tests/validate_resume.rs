@@ -17,6 +17,8 @@ fn opts(dir: &Path) -> Options {
         fresh: false,
         report_only: false,
         progress: false,
+        from: None,
+        emit_sweep: None,
     }
 }
 

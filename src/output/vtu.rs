@@ -11,7 +11,7 @@
 //! [`read_vtu`] reads all three back.
 
 use super::{Snapshot, SnapshotWriter};
-use crate::geometry::OUT;
+use crate::geometry::{Particles, OUT};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -211,7 +211,7 @@ pub fn vtu_bytes(s: &Snapshot, encoding: VtuEncoding) -> Vec<u8> {
         VtuEncoding::Zlib => xml.push_str("<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\">\n"),
     }
     xml.push_str("<UnstructuredGrid>\n");
-    let _ = writeln!(xml, "<FieldData><DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{:.9e}</DataArray></FieldData>", s.t);
+    let _ = writeln!(xml, "<FieldData><DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{:e}</DataArray></FieldData>", s.t);
     let _ = writeln!(xml, "<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">");
     let mut put = |xml: &mut String, a: &Array| {
         let _ = write!(xml, "<DataArray type=\"{}\"", a.values.type_name());
@@ -260,6 +260,43 @@ impl VtuWriter {
         o.push_str("</Collection>\n</VTKFile>\n");
         crate::checkpoint::write_atomic(&dir.join("particles.pvd"), o.as_bytes())
     }
+}
+
+/// A snapshot read back as a state: the time, the particles (those absent from the file,
+/// flagged out, as OUT; what a snapshot does not hold, masses, bodies, initial positions, from
+/// `template`, the case's particles as built) and the closure fields in the file's order.
+#[allow(clippy::type_complexity)]
+pub fn read_state(path: &Path, template: &Particles) -> Result<(f64, Particles, Vec<(&'static str, Vec<f32>)>), String> {
+    let d = read_vtu(path).map_err(|e| e.to_string())?;
+    let n = template.len();
+    let get = |name: &str| d.array(name).ok_or_else(|| format!("no `{name}` array"));
+    let (pts, vel, p, rho, kind, id) =
+        (get("Points")?, get("velocity")?, get("pressure")?, get("density")?, get("kind")?, get("id")?);
+    let mut ps = template.clone();
+    ps.kind.iter_mut().for_each(|k| *k = OUT);
+    for (r, &i) in id.iter().enumerate() {
+        let i = i as usize;
+        if i >= n {
+            return Err(format!("particle id {i} past the case's {n} particles"));
+        }
+        ps.pos[i] = [pts[3 * r] as f32, pts[3 * r + 1] as f32];
+        ps.vel[i] = [vel[3 * r] as f32, vel[3 * r + 1] as f32];
+        ps.p[i] = p[r] as f32;
+        ps.rho[i] = rho[r] as f32;
+        ps.kind[i] = kind[r] as u32;
+    }
+    const FIELDS: [&str; 6] = ["nu_t", "nu_t_anti", "k", "eps", "production", "stress_ratio"];
+    let mut fields = vec![];
+    for (name, _, v) in &d.arrays {
+        if let Some(&f) = FIELDS.iter().find(|f| *f == name) {
+            let mut col = vec![0f32; n];
+            for (r, &i) in id.iter().enumerate() {
+                col[i as usize] = v[r] as f32;
+            }
+            fields.push((f, col));
+        }
+    }
+    Ok((d.time, ps, fields))
 }
 
 /// What [`read_vtu`] gives back: the time and every array, as f64, with its component count.

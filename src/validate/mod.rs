@@ -200,6 +200,11 @@ pub struct Options {
     /// reported as not run.
     pub report_only: bool,
     pub progress: bool,
+    /// Take each run from the folder of a sweep (its run folders named by the runs' labels)
+    /// instead of running it: the snapshots are read back and analysed as a run's states.
+    pub from: Option<PathBuf>,
+    /// Run nothing: write the sweep file of the suite's runs here (and their cases beside it).
+    pub emit_sweep: Option<PathBuf>,
 }
 
 /// How a check's limit is meant.
@@ -346,6 +351,8 @@ pub struct Runner {
     pub reused: usize,
     /// How many runs went on from the checkpoint of an interrupted one.
     pub resumed: usize,
+    /// The runs of the suite, (label, case as a sweep runs it), when emitting its sweep file.
+    pub planned: Vec<(String, Case)>,
 }
 
 /// What a visitor of each output state sees.
@@ -363,7 +370,7 @@ impl Runner {
         for d in [&runs_dir, &figures_dir] {
             std::fs::create_dir_all(d).map_err(|e| RunError::Io { path: d.clone(), err: e })?;
         }
-        Ok(Runner { opts, records: vec![], runs_dir, figures_dir, started: Instant::now(), reused: 0, resumed: 0 })
+        Ok(Runner { opts, records: vec![], runs_dir, figures_dir, started: Instant::now(), reused: 0, resumed: 0, planned: vec![] })
     }
 
     /// Run `case` to its end with outputs at `times` (front at each), keeping the surface at
@@ -394,8 +401,23 @@ impl Runner {
                 }
             }
         }
-        if self.opts.report_only {
-            eprintln!("  {label}: no record, not run (--report-only)");
+        if self.opts.emit_sweep.is_some() {
+            self.planned.push((label.to_string(), sweep_case(&case)));
+        }
+        if let Some(from) = self.opts.from.clone() {
+            let rec = self.record_of_sweep_run(&from, key, label, &case, keep, visit)?;
+            let json = serde_json::to_string(&rec).expect("record serialises");
+            crate::checkpoint::write_atomic(&path, json.as_bytes())
+                .map_err(|e| RunError::Io { path: path.clone(), err: e })?;
+            self.records.push(rec.clone());
+            return Ok(rec);
+        }
+        if self.opts.report_only || self.opts.emit_sweep.is_some() {
+            if self.opts.emit_sweep.is_some() {
+                eprintln!("  {label}: into the sweep file");
+            } else {
+                eprintln!("  {label}: no record, not run (--report-only)");
+            }
             let rec = Record {
                 key,
                 label: label.into(),
@@ -537,29 +559,7 @@ impl Runner {
                 engine.start_towards(next);
             }
             let h = engine.finish_output(pending);
-            let (surface, front, front_any, bulk) = crate::surface_and_fronts(&case, &h.prm, &h.grid, &h.ps);
-            rec.times.push(t_out);
-            rec.fronts.push(front);
-            rec.fronts_any.push(front_any);
-            if keep.iter().any(|&k| (k - t_out).abs() < 1e-9) {
-                let outer_all = crate::analysis::outer_outline(&h.prm, &h.ps, &surface, &bulk);
-                let on: Vec<usize> = (0..h.ps.len()).filter(|&i| surface[i]).collect();
-                let points = on.iter().map(|&i| h.ps.pos[i]).collect();
-                let outer = on.iter().map(|&i| outer_all[i]).collect();
-                rec.surfaces.push(SurfaceAt { t: t_out, points, outer });
-            }
-            for (name, v) in &h.fields {
-                let fluid_min = (0..h.ps.len())
-                    .filter(|&i| h.ps.kind[i] == crate::geometry::FLUID)
-                    .map(|i| v[i] as f64)
-                    .fold(f64::INFINITY, f64::min);
-                let slot = match *name {
-                    "k" => &mut rec.k_min,
-                    "eps" => &mut rec.eps_min,
-                    _ => continue,
-                };
-                *slot = Some(slot.map_or(fluid_min, |m: f64| m.min(fluid_min)));
-            }
+            let (surface, front) = analyse(&case, keep, t_out, &h, &mut rec);
             visit(Visit { h: &h, surface: &surface, front, rec: &mut rec });
             if let Some(fields) = fields {
                 write_ck(Checkpoint { header: header(&engine, st, &rec, index + 1), fields })?;
@@ -595,6 +595,62 @@ impl Runner {
         Ok(rec)
     }
 
+    /// The record of a run made by a sweep (`from`/<label>/): its snapshots read back in the
+    /// order of the output times and analysed as the run's states would have been.
+    fn record_of_sweep_run(
+        &self,
+        from: &Path,
+        key: String,
+        label: &str,
+        case: &Case,
+        keep: &[f64],
+        mut visit: impl FnMut(Visit),
+    ) -> Result<Record, RunError> {
+        let dir = from.join(label);
+        let refuse = |message: String| RunError::FromSweep { dir: dir.clone(), message };
+        let js: serde_json::Value = std::fs::read_to_string(dir.join("run.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .ok_or_else(|| refuse("no run.json: the sweep has not made this run".into()))?;
+        if js["status"] != "completed" {
+            return Err(refuse(format!("the run is not complete (status {})", js["status"])));
+        }
+        let want = crate::checkpoint::case_hash(&sweep_case(case));
+        if js["case_hash"] != want.as_str() {
+            return Err(refuse(
+                "the run was made from another case than this suite's (case_hash differs); write the sweep file again with --emit-sweep".into(),
+            ));
+        }
+        eprintln!("  {label}: from {}", dir.display());
+        let template = crate::geometry::build(case);
+        let y_ref = case.fluid_block.iter().map(|b| b.max_m[1]).fold(f64::MIN, f64::max);
+        let prm = crate::params::SimParams::new(case, template.len(), y_ref);
+        let mut rec = Record {
+            key,
+            label: label.into(),
+            case: case.case.name.clone(),
+            closure: case.closure.kind.name().into(),
+            dr_m: case.numerics.dr_m,
+            backend: serde_json::from_value(js["backend"].clone()).unwrap_or(self.opts.backend),
+            adapter: js["adapter"].as_str().unwrap_or("").into(),
+            particles: template.len(),
+            steps: js["steps"].as_u64().unwrap_or(0),
+            escaped: js["escaped_particles"].as_u64().map(|e| e as usize),
+            wall_time_s: js["wall_time_s"].as_f64().unwrap_or(0.0),
+            status: "completed".into(),
+            ..Record::default()
+        };
+        for (index, &t_out) in case.output_times().iter().enumerate() {
+            let path = dir.join(crate::output::vtu::vtu_name(index));
+            let (t, ps, fields) = crate::output::vtu::read_state(&path, &template)
+                .map_err(|e| refuse(format!("{}: {e}", path.display())))?;
+            let h = HostState { fields, ..HostState::new(t, prm, ps) };
+            let (surface, front) = analyse(case, keep, t_out, &h, &mut rec);
+            visit(Visit { h: &h, surface: &surface, front, rec: &mut rec });
+        }
+        Ok(rec)
+    }
+
     /// The record of a run about to start.
     fn fresh_record(&self, key: &str, label: &str, case: &Case, engine: &Engine) -> Record {
         Record {
@@ -610,6 +666,70 @@ impl Runner {
             ..Record::default()
         }
     }
+}
+
+/// The case a sweep runs for a validation run: the suite's, writing VTU snapshots only (its
+/// output times are the suite's).
+pub fn sweep_case(case: &Case) -> Case {
+    let mut c = case.clone();
+    c.output.formats = vec![crate::case::Format::Vtu];
+    c
+}
+
+/// Write the sweep file of the planned runs (`remous validate --emit-sweep FILE`): one group a
+/// run, named by its label, its whole case in `<FILE's stem>-cases/<label>.toml` beside it.
+pub fn write_sweep(planned: &[(String, Case)], suite: Suite, file: &Path) -> Result<(), RunError> {
+    let io = |p: &Path| {
+        let p = p.to_path_buf();
+        move |e| RunError::Io { path: p, err: e }
+    };
+    let stem = file.file_stem().map_or("sweep".into(), |s| s.to_string_lossy().into_owned());
+    let dir = file.parent().unwrap_or(Path::new("")).join(format!("{stem}-cases"));
+    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+    let mut out = format!(
+        "# The runs of `remous validate --suite {}`: run them with `remous sweep {}` (here, or\n# --slurm), then `remous validate --suite {} --from <the sweep's folder>`.\n[sweep]\nversion = 1\nname = \"validate-{}\"\n",
+        suite.name(),
+        file.display(),
+        suite.name(),
+        suite.name()
+    );
+    for (label, case) in planned {
+        let text = toml::to_string(case).map_err(|e| RunError::Io { path: dir.clone(), err: std::io::Error::other(e) })?;
+        let path = dir.join(format!("{label}.toml"));
+        crate::checkpoint::write_atomic(&path, text.as_bytes()).map_err(io(&path))?;
+        out.push_str(&format!("\n[[group]]\nname = \"{label}\"\ncase = \"{stem}-cases/{label}.toml\"\n"));
+    }
+    crate::checkpoint::write_atomic(file, out.as_bytes()).map_err(io(file))
+}
+
+/// What a validation run keeps of one output state: the time, the fronts, the surface at the
+/// kept times (with its outer outline), the k and eps minima; returns the free-surface flags
+/// and the front for the visitor.
+fn analyse(case: &Case, keep: &[f64], t_out: f64, h: &HostState, rec: &mut Record) -> (Vec<bool>, Option<f64>) {
+    let (surface, front, front_any, bulk) = crate::surface_and_fronts(case, &h.prm, &h.grid, &h.ps);
+    rec.times.push(t_out);
+    rec.fronts.push(front);
+    rec.fronts_any.push(front_any);
+    if keep.iter().any(|&k| (k - t_out).abs() < 1e-9) {
+        let outer_all = crate::analysis::outer_outline(&h.prm, &h.ps, &surface, &bulk);
+        let on: Vec<usize> = (0..h.ps.len()).filter(|&i| surface[i]).collect();
+        let points = on.iter().map(|&i| h.ps.pos[i]).collect();
+        let outer = on.iter().map(|&i| outer_all[i]).collect();
+        rec.surfaces.push(SurfaceAt { t: t_out, points, outer });
+    }
+    for (name, v) in &h.fields {
+        let fluid_min = (0..h.ps.len())
+            .filter(|&i| h.ps.kind[i] == crate::geometry::FLUID)
+            .map(|i| v[i] as f64)
+            .fold(f64::INFINITY, f64::min);
+        let slot = match *name {
+            "k" => &mut rec.k_min,
+            "eps" => &mut rec.eps_min,
+            _ => continue,
+        };
+        *slot = Some(slot.map_or(fluid_min, |m: f64| m.min(fluid_min)));
+    }
+    (surface, front)
 }
 
 /// Output times of the gate runs: every 0.02 s, the experimental times and t_end.
@@ -723,7 +843,8 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
     }
 
     // 2. gate removed at once: the time lag
-    let lifted = gate.iter().find(|g| g.ok()).cloned();
+    // (a sweep file being written: the run the first gate record would ask for)
+    let lifted = gate.iter().find(|g| g.ok() || r.opts.emit_sweep.is_some()).cloned();
     if let Some(lifted) = lifted {
         let kind = closures.iter().copied().find(|c| c.name() == lifted.closure).unwrap_or(ClosureKind::Laminar);
         let mut case = shipped(
@@ -894,6 +1015,10 @@ fn sensitivity(
 /// Write report.md and checks.json of a suite's sections and checks.
 fn finish(r: &Runner, plan: &Plan, sections: &[String], checks: Vec<Check>) -> Result<Outcome, RunError> {
     let wall = r.started.elapsed().as_secs_f64();
+    if let Some(file) = &r.opts.emit_sweep {
+        write_sweep(&r.planned, r.opts.suite, file)?;
+        return Ok(Outcome { checks: vec![], report: file.clone(), wall_time_s: wall });
+    }
     let report = report::write(r, plan, sections, &checks, wall)?;
     Ok(Outcome { checks, report, wall_time_s: wall })
 }
