@@ -302,3 +302,16 @@ fn a_full_disk_stops_the_run_with_the_file_named_and_the_folder_resumable() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     same_as_reference(&room, "cpu", "after a full disk");
 }
+
+#[test]
+fn an_unwritable_output_folder_is_named_with_exit_1() {
+    let d = tempfile::tempdir().expect("tempdir");
+    let file = d.path().join("a-file");
+    std::fs::write(&file, b"not a folder").unwrap();
+    let out = file.join("run");
+    let o = run(&case_file(), "cpu", &out, None);
+    let msg = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(status(&o), "exit 1", "{msg}");
+    assert!(msg.contains(&out.display().to_string()), "names the folder: {msg}");
+    assert_eq!(std::fs::read(&file).unwrap(), b"not a folder");
+}
