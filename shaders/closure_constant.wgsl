@@ -19,11 +19,7 @@ fn one_particle(a: u32) {
     let t = nu_k[a];
     let inv = invariants(grad[a]);
     let o = vec4<f32>(cp.nu_t, 0.0, 0.0, 0.0);
-    var eps_out = t.w;
-    if (false) {
-        eps_out = max(o.w, EPS_FLOOR);
-    }
-    nu_k[a] = vec4<f32>(o.x, o.y, t.z, eps_out);
+    nu_k[a] = vec4<f32>(o.x, o.y, t.z, t.w);
     prod[a].x = o.z;
 }
 

@@ -20,11 +20,7 @@ fn one_particle(a: u32) {
     let inv = invariants(grad[a]);
     let nu = cp.l_m * cp.l_m * inv.x;
     let o = vec4<f32>(nu, 0.0, nu * inv.x * inv.x, 0.0);
-    var eps_out = t.w;
-    if (false) {
-        eps_out = max(o.w, EPS_FLOOR);
-    }
-    nu_k[a] = vec4<f32>(o.x, o.y, t.z, eps_out);
+    nu_k[a] = vec4<f32>(o.x, o.y, t.z, t.w);
     prod[a].x = o.z;
 }
 

@@ -236,46 +236,42 @@ pub enum ClosureKind {
 }
 
 impl ClosureKind {
-    pub const ALL: [ClosureKind; 6] = [
-        ClosureKind::Laminar,
-        ClosureKind::Constant,
-        ClosureKind::MixingLength,
-        ClosureKind::OneEquation,
-        ClosureKind::KEpsilon,
-        ClosureKind::Nonlinear,
-    ];
+    /// Every closure, in the registry's order (crate::closure::REGISTRY).
+    pub const ALL: [ClosureKind; crate::closure::REGISTRY.len()] = {
+        let mut a = [ClosureKind::Laminar; crate::closure::REGISTRY.len()];
+        let mut i = 0;
+        while i < a.len() {
+            a[i] = crate::closure::REGISTRY[i].kind;
+            i += 1;
+        }
+        a
+    };
 
     pub fn name(self) -> &'static str {
-        match self {
-            ClosureKind::Laminar => "laminar",
-            ClosureKind::Constant => "constant",
-            ClosureKind::MixingLength => "mixing-length",
-            ClosureKind::OneEquation => "one-equation",
-            ClosureKind::KEpsilon => "k-epsilon",
-            ClosureKind::Nonlinear => "nonlinear",
-        }
+        crate::closure::registry(self).name
     }
 
     /// Closures that transport k (and add the (2/3) rho k pressure).
     pub fn has_k(self) -> bool {
-        matches!(self, ClosureKind::OneEquation | ClosureKind::KEpsilon | ClosureKind::Nonlinear)
+        crate::closure::registry(self).has_k
     }
 
     /// Closures that transport eps.
     pub fn has_eps(self) -> bool {
-        matches!(self, ClosureKind::KEpsilon | ClosureKind::Nonlinear)
+        crate::closure::registry(self).has_eps
     }
 
-    /// Closures whose eddy viscosity needs no velocity gradient (one-equation, k-epsilon): no
-    /// velocity-gradient pass; the step's first forces loop sums the gradient and gives the
-    /// production (shaders/common/forces_pair.wgsl `production_in_forces`, src/cpu/forces.rs).
+    /// Closures whose eddy viscosity needs no velocity-gradient pass (one-equation, k-epsilon):
+    /// the step's first forces loop sums the gradient and gives the production
+    /// (shaders/common/forces_pair.wgsl `closure_production_in_forces`, src/cpu/forces.rs).
     pub fn production_in_forces(self) -> bool {
-        matches!(self, ClosureKind::OneEquation | ClosureKind::KEpsilon)
+        crate::closure::registry(self).production_in_forces
     }
 
-    /// GPU code (keep in sync with shaders/common/params.wgsl).
+    /// The code the shaders see (`CLOSURE`): the closure's index in the registry, named there
+    /// by the generated WGSL constants (crate::closure::wgsl).
     pub fn code(self) -> u32 {
-        self as u32
+        crate::closure::REGISTRY.iter().position(|e| e.kind == self).expect("registered") as u32
     }
 }
 

@@ -17,7 +17,7 @@
 
 // the velocity gradient and the production in the forces loop (see above)
 fn production_in_forces() -> bool {
-    return CLOSURE == 3u || CLOSURE == 4u;
+    return closure_production_in_forces();
 }
 
 // particle a, as the loop sees it
@@ -78,7 +78,7 @@ struct FNb {
 }
 
 fn forces_own(a: u32, ra4: vec4<f32>) -> FOwn {
-    let turb = CLOSURE != 0u;
+    let turb = closure_turbulent();
     var ta = vec4<f32>(0.0);
     if (turb) {
         ta = nu_k[a];
@@ -91,7 +91,7 @@ fn forces_own(a: u32, ra4: vec4<f32>) -> FOwn {
     }
     let ka = ta.z / ra4.x;
     let ra = ra4.x;
-    let k_term = CLOSURE >= 3u;
+    let k_term = closure_has_k();
     // a fluid particle's u_w is its velocity (wall_extrapolation)
     let pa = pv[a];
     return FOwn(a, pa, vec4<f32>(pa.zw, uw[a].z, 0.0), ra4, ta, mk_a, me_a, ka, ra4.y / (ra * ra), ra * prm.nu0, turb, k_term,
@@ -229,7 +229,7 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
         var fx = iso * ux;
         var fy = iso * uy;
         // the antisymmetric part: the non-linear model's only (nu_anti = 0 in the others)
-        if (CLOSURE == 5u) {
+        if (CLOSURE == CLOSURE_NONLINEAR) {
             let anti = cc * (ra * ta.y + rb * tb.y);
             fx = iso * ux + anti * uy;
             fy = iso * uy - anti * ux;

@@ -52,6 +52,9 @@ struct Params {
 override PERIODIC: u32 = 0u;
 override DIFFUSION: u32 = 0u;
 override CLOSURE: u32 = 0u;
+// CLOSURE_<NAME> and closure_has_k(), closure_has_eps(), closure_production_in_forces(),
+// closure_turbulent(): generated from the closure registry (src/closure/mod.rs)
+#include "generated/closure.wgsl"
 
 // Prescribed motion of a moving wall (closed form; t_stop precomputed on the host).
 struct Motion {

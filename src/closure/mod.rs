@@ -3,7 +3,86 @@
 //! Contract: from the velocity gradient G (G_ij = du_i/dx_j), k and eps of a particle, a closure
 //! gives the eddy viscosity as nu_T = nu_iso I + nu_anti J (J = [[0, 1], [-1, 0]]; only the
 //! non-linear model has nu_anti), the production P, and for the k-models the sink of k and the
-//! source terms of eps. A sixth closure is one more module (and its shader) behind this contract.
+//! source terms of eps. A closure is its module, its shader and its line in [`REGISTRY`].
+
+use crate::case::ClosureKind;
+
+/// One closure, one entry: its name (case files, the command line, reports), the GPU pass of
+/// its eddy viscosity, and the flags both solvers and the shaders branch on. `ClosureKind::ALL`,
+/// `name()`, the flags, the code the shaders see (the entry's index) and the WGSL constants and
+/// predicates ([`wgsl`]) all come from [`REGISTRY`].
+#[derive(Clone, Copy, Debug)]
+pub struct Entry {
+    pub kind: ClosureKind,
+    pub name: &'static str,
+    /// The WGSL constant of its code (`CLOSURE_K_EPSILON`).
+    pub wgsl: &'static str,
+    /// Its eddy-viscosity pass (shaders/<pass>.wgsl; its CPU twin in src/cpu/closure.rs);
+    /// None for laminar.
+    pub pass: Option<&'static str>,
+    /// k transported (and the (2/3) rho k pressure).
+    pub has_k: bool,
+    /// eps transported.
+    pub has_eps: bool,
+    /// No velocity-gradient pass: the first forces loop of the step sums the gradient and gives
+    /// the production (shaders/common/forces_pair.wgsl, src/cpu/forces.rs).
+    pub production_in_forces: bool,
+    /// Its eddy viscosity needs the velocity gradient.
+    pub needs_gradient: bool,
+}
+
+const fn entry(kind: ClosureKind, name: &'static str, wgsl: &'static str, pass: Option<&'static str>) -> Entry {
+    Entry { kind, name, wgsl, pass, has_k: false, has_eps: false, production_in_forces: false, needs_gradient: false }
+}
+
+pub const REGISTRY: [Entry; 6] = [
+    entry(ClosureKind::Laminar, "laminar", "CLOSURE_LAMINAR", None),
+    entry(ClosureKind::Constant, "constant", "CLOSURE_CONSTANT", Some("closure_constant")),
+    Entry { needs_gradient: true, ..entry(ClosureKind::MixingLength, "mixing-length", "CLOSURE_MIXING_LENGTH", Some("closure_mixing_length")) },
+    Entry {
+        has_k: true,
+        production_in_forces: true,
+        needs_gradient: true,
+        ..entry(ClosureKind::OneEquation, "one-equation", "CLOSURE_ONE_EQUATION", Some("closure_one_equation"))
+    },
+    Entry {
+        has_k: true,
+        has_eps: true,
+        production_in_forces: true,
+        needs_gradient: true,
+        ..entry(ClosureKind::KEpsilon, "k-epsilon", "CLOSURE_K_EPSILON", Some("closure_k_epsilon"))
+    },
+    Entry {
+        has_k: true,
+        has_eps: true,
+        needs_gradient: true,
+        ..entry(ClosureKind::Nonlinear, "nonlinear", "CLOSURE_NONLINEAR", Some("closure_nonlinear"))
+    },
+];
+
+/// The registry's entry of a closure.
+pub fn registry(kind: ClosureKind) -> &'static Entry {
+    REGISTRY.iter().find(|e| e.kind == kind).expect("every ClosureKind is registered")
+}
+
+/// The closure codes and predicates the shaders branch on, generated from [`REGISTRY`]
+/// (the include `generated/closure.wgsl`, at the end of shaders/common/params.wgsl).
+pub fn wgsl() -> String {
+    let mut s = String::from("// generated from src/closure/mod.rs REGISTRY: the closure codes and flags\n");
+    for (i, e) in REGISTRY.iter().enumerate() {
+        s.push_str(&format!("const {}: u32 = {i}u;\n", e.wgsl));
+    }
+    let pred = |name: &str, f: &dyn Fn(&Entry) -> bool| {
+        let terms: Vec<String> = REGISTRY.iter().filter(|e| f(e)).map(|e| format!("CLOSURE == {}", e.wgsl)).collect();
+        let body = if terms.is_empty() { "false".to_string() } else { terms.join(" || ") };
+        format!("fn {name}() -> bool {{\n    return {body};\n}}\n")
+    };
+    s.push_str(&pred("closure_has_k", &|e| e.has_k));
+    s.push_str(&pred("closure_has_eps", &|e| e.has_eps));
+    s.push_str(&pred("closure_production_in_forces", &|e| e.production_in_forces));
+    s.push_str(&pred("closure_turbulent", &|e| e.pass.is_some()));
+    s
+}
 
 pub mod constant;
 pub mod k_epsilon;

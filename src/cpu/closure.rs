@@ -162,13 +162,9 @@ impl ClosureParams {
 /// Per fluid particle: nu_k = (nu_iso, nu_anti, k, eps) and the production; eps is the model's
 /// (algebraic for one-equation, transported otherwise). Dispatches to the pass of the model.
 pub fn closure(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut [[f32; 4]], production: &mut [f32]) {
-    match cp.kind {
-        ClosureKind::Laminar => {}
-        ClosureKind::Constant => closure_constant(cp, grad, kind, nu_k, production),
-        ClosureKind::MixingLength => closure_mixing_length(cp, grad, kind, nu_k, production),
-        ClosureKind::OneEquation => closure_one_equation(cp, grad, kind, nu_k, production),
-        ClosureKind::KEpsilon => closure_k_epsilon(cp, grad, kind, nu_k, production),
-        ClosureKind::Nonlinear => closure_nonlinear(cp, grad, kind, nu_k, production),
+    // every registered model's pass is this loop with its formula (`cp.kind`)
+    if crate::closure::registry(cp.kind).pass.is_some() {
+        closure_pass(cp, grad, kind, nu_k, production)
     }
 }
 

@@ -203,7 +203,8 @@ impl CpuSolver {
             return;
         }
         let ps = &self.ps;
-        if self.cp.kind != ClosureKind::Constant && !self.cp.kind.production_in_forces() {
+        let entry = crate::closure::registry(self.cp.kind);
+        if entry.needs_gradient && !entry.production_in_forces {
             // with a wall law, walls enter the gradient with the fluid's extrapolated velocity
             let wall = self.cp.wall_law().map(|_| ps.vel.as_slice());
             pass!(

@@ -129,12 +129,21 @@ pub fn source_for(name: &str, subgroup_ids: bool) -> Option<String> {
     Some(if subgroup_ids { src.replace(LOCAL_INDEX, SUBGROUP_INDEX) } else { src })
 }
 
+/// The include that the closure registry writes (crate::closure::wgsl): the closure codes
+/// and the predicates the shaders branch on.
+pub const GENERATED_CLOSURE: &str = "generated/closure.wgsl";
+
 fn resolve(src: &str, seen: &mut Vec<String>) -> String {
     let mut out = String::with_capacity(src.len() * 2);
     for line in src.lines() {
         if let Some(rest) = line.trim().strip_prefix("#include") {
             let name = rest.trim().trim_matches('"').to_string();
-            if !seen.contains(&name) {
+            if name == GENERATED_CLOSURE {
+                if !seen.contains(&name) {
+                    out.push_str(&crate::closure::wgsl());
+                    seen.push(name);
+                }
+            } else if !seen.contains(&name) {
                 let inc = COMMON
                     .iter()
                     .find(|c| c.0 == name)

@@ -417,7 +417,7 @@ impl GpuSolver {
     }
 
     fn build_passes(&mut self) {
-        let sizes: [(&'static str, Size); 29] = [
+        let mut sizes: Vec<(&'static str, Size)> = vec![
             ("periodic_wrap", Size::Simple),
             ("gate_motion", Size::Simple),
             ("bin_count", Size::Simple),
@@ -440,14 +440,11 @@ impl GpuSolver {
             ("time_advance", Size::One),
             ("nan_check", Size::Simple),
             ("velocity_gradient", Size::Particles),
-            ("closure_constant", Size::Simple),
-            ("closure_mixing_length", Size::Simple),
-            ("closure_one_equation", Size::Simple),
-            ("closure_k_epsilon", Size::Simple),
-            ("closure_nonlinear", Size::Simple),
             ("wall_turbulence", Size::Particles),
             ("turbulence_update", Size::Simple),
         ];
+        // each registered closure's eddy-viscosity pass, one thread a particle
+        sizes.extend(crate::closure::REGISTRY.iter().filter_map(|e| e.pass).map(|p| (p, Size::Simple)));
         // the subgroup shaders and their variants
         let subgroup_variants =
             shaders::VARIANTS.iter().filter(|v| shaders::SUBGROUP_SHADERS.contains(&v.1)).map(|v| v.0);
@@ -459,8 +456,9 @@ impl GpuSolver {
             let plain = s.strip_suffix("_subgroup").expect("subgroup forms end in _subgroup");
             sizes.iter().find(|p| p.0 == plain).unwrap_or_else(|| panic!("no plain pass for {s}")).1
         };
-        let subgroup_passes = subgroup_passes.map(|s| (s, size(s))).filter(|_| self.ctx.shared_neighbour_loads());
-        for (name, size) in sizes.into_iter().chain(subgroup_passes) {
+        let subgroup_passes: Vec<(&'static str, Size)> =
+            subgroup_passes.map(|s| (s, size(s))).filter(|_| self.ctx.shared_neighbour_loads()).collect();
+        for (name, size) in sizes.iter().copied().chain(subgroup_passes) {
             // bin_count (and its bin_cells) sums the block totals into the scan's first level
             let bg = self.bind_group(name, &[(bind::SCAN_SUMS, &self.scan_levels[0].1)]);
             let p = Pass { name, pipeline: self.pipeline_index(name), bind_group: bg, size };
@@ -691,17 +689,11 @@ impl GpuSolver {
 
     /// The closure passes of a step's start (none for laminar); twin of CpuSolver's.
     fn closure_passes(&self) -> Vec<&'static str> {
-        let model = match self.cp.kind {
-            ClosureKind::Laminar => return vec![],
-            ClosureKind::Constant => "closure_constant",
-            ClosureKind::MixingLength => "closure_mixing_length",
-            ClosureKind::OneEquation => "closure_one_equation",
-            ClosureKind::KEpsilon => "closure_k_epsilon",
-            ClosureKind::Nonlinear => "closure_nonlinear",
-        };
+        let entry = crate::closure::registry(self.cp.kind);
+        let Some(model) = entry.pass else { return vec![] };
         let mut v = vec![];
         // one-equation and k-epsilon take the gradient in the forces loop
-        if self.cp.kind != ClosureKind::Constant && !self.cp.kind.production_in_forces() {
+        if entry.needs_gradient && !entry.production_in_forces {
             v.push(self.form("velocity_gradient", "velocity_gradient_subgroup"));
         }
         // the diffusion of k and eps follows in the forces loop (forces_pipeline)
