@@ -233,6 +233,8 @@ pub enum ClosureKind {
     KEpsilon,
     /// Explicit algebraic (tensor) eddy viscosity on k and eps (Wallin & Johansson 2000, 2D).
     Nonlinear,
+    /// Sub-particle scale (Dalrymple & Rogers 2006): nu_T = (C_s dr)^2 S, k = C_I dr^2 S^2.
+    Sps,
 }
 
 impl ClosureKind {
@@ -254,6 +256,12 @@ impl ClosureKind {
     /// Closures that transport k (and add the (2/3) rho k pressure).
     pub fn has_k(self) -> bool {
         crate::closure::registry(self).has_k
+    }
+
+    /// Closures whose k (transported, or the model's) adds the (2/3) rho k pressure.
+    pub fn k_term(self) -> bool {
+        let e = crate::closure::registry(self);
+        e.has_k || e.k_algebraic
     }
 
     /// Closures that transport eps.
@@ -330,6 +338,19 @@ pub struct Closure {
     /// Roughness height k_s (m) of the `rough` wall function.
     #[serde(default)]
     pub k_s_m: Option<f64>,
+    /// `sps`: Smagorinsky's constant C_s (nu_T = (C_s dr)^2 S) and the isotropic constant C_I
+    /// (k = C_I dr^2 S^2), Dalrymple and Rogers (2006).
+    #[serde(default = "d_c_s")]
+    pub c_s: f64,
+    #[serde(default = "d_c_i")]
+    pub c_i: f64,
+}
+
+fn d_c_s() -> f64 {
+    0.12
+}
+fn d_c_i() -> f64 {
+    0.0066
 }
 
 /// The mixing length's rule (`closure.l_m`).
@@ -485,6 +506,11 @@ impl Closure {
             put("sigma_eps", self.sigma_eps.into());
             put("c_eps1", self.c_eps1.into());
             put("c_eps2", self.c_eps2.into());
+        }
+        if kind == ClosureKind::Sps {
+            put("c_s", self.c_s.into());
+            put("c_i", self.c_i.into());
+            put("filter_width_m", dr.into());
         }
         if kind == ClosureKind::Nonlinear {
             put("b0", self.b0.into());
@@ -1051,6 +1077,8 @@ impl Case {
             ("closure.b0", c.b0),
             ("closure.b1", c.b1),
             ("closure.b3", c.b3),
+            ("closure.c_s", c.c_s),
+            ("closure.c_i", c.c_i),
         ] {
             if !v.is_finite() || v < 0.0 || (v == 0.0 && key != "closure.nu_t_m2_s") {
                 return err(key, format!("must be a finite number > 0, got {v}"));

@@ -328,3 +328,70 @@ fn the_nonlinear_model_uses_its_own_c_mu() {
     let ke = common::load("janosi_d38", Overrides { closure: Some(ClosureKind::KEpsilon), ..Default::default() });
     assert_eq!(remous::cpu::closure::ClosureParams::new(&ke).c_mu_wall, 0.09);
 }
+
+/// sps (Dalrymple & Rogers 2006): Smagorinsky's nu_T = (C_s dr)^2 S and the isotropic SPS
+/// stress as k = C_I dr^2 S^2, from the shear rate; on a linear shear field in the solver,
+/// with the gradient the lattice gives (gamma |M_yy|, as the mixing length's test above).
+#[test]
+fn sps_is_smagorinsky_with_the_isotropic_stress_as_k() {
+    use remous::case::{Case, Overrides};
+    use remous::cpu::CpuSolver;
+    use remous::geometry::FLUID;
+    let g = 3.0f32;
+    let o = remous::closure::sps::sps(invariants([0.0, g, 0.0, 0.0]), 0.12 * 0.01, 0.0066 * 1e-4);
+    assert!((o.nu_iso - 1.44e-6 * g).abs() < 1e-12 && (o.k - 0.66e-6 * g * g).abs() < 1e-12);
+    assert!((o.production - o.nu_iso * g * g).abs() < 1e-12 && o.nu_anti == 0.0);
+    let src = r#"
+[case]
+version = 1
+name = "shear"
+t_end_s = 1.0
+[domain]
+min_m = [0.0, -0.05]
+max_m = [0.4, 0.45]
+periodic_x = true
+[fluid]
+c0_m_s = 10.0
+gravity_m_s2 = [0.0, 0.0]
+[numerics]
+dr_m = 0.01
+[closure]
+type = "sps"
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.4, 0.4]
+hydrostatic = false
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [0.4, 0.4]
+faces = ["bottom", "top"]
+"#;
+    let case = Case::parse(src, "shear.toml", &Overrides::default()).unwrap();
+    assert_eq!((case.closure.c_s, case.closure.c_i), (0.12, 0.0066));
+    let gamma = 2.0f32;
+    let mut s = CpuSolver::new(&case);
+    for i in 0..s.ps.len() {
+        s.ps.vel[i] = [gamma * s.ps.pos[i][1], 0.0];
+    }
+    s.prepare(0.0);
+    gradient(&mut s, false);
+    remous::cpu::closure::closure(&s.cp, &s.grad, &s.ps.kind, &mut s.nu_k, &mut s.production);
+    let (dr, r) = (0.01f32, s.prm.radius);
+    let mut n = 0;
+    for i in 0..s.ps.len() {
+        let y = s.ps.pos[i][1];
+        if s.ps.kind[i] != FLUID || y < r || y > 0.4 - r {
+            continue;
+        }
+        let shear = invariants(s.grad[i]).s;
+        let (nu, k) = ((0.12 * dr) * (0.12 * dr) * shear, 0.0066 * dr * dr * shear * shear);
+        assert!((s.nu_k[i][0] - nu).abs() <= 1e-5 * nu && (s.nu_k[i][2] - k).abs() <= 1e-5 * k, "particle {i}");
+        assert!((shear - gamma).abs() < 0.05 * gamma, "the lattice's shear rate {shear} near {gamma}");
+        n += 1;
+    }
+    assert!(n > 500);
+    // and its constants in run.json's record of them
+    let m = case.closure.in_force(&case);
+    assert_eq!((m["c_s"].as_f64(), m["c_i"].as_f64(), m["filter_width_m"].as_f64()), (Some(0.12), Some(0.0066), Some(0.01)));
+}

@@ -118,7 +118,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
         cpu::closure::closure(&cp, &grad, &ps.kind, &mut nu_k, &mut prod);
         let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
         let gp: Vec<[f32; 4]> = g.read_buffer(bind::PROD);
-        for (c, name) in [(0, "nu_iso"), (1, "nu_anti"), (3, "eps")] {
+        for (c, name) in [(0, "nu_iso"), (1, "nu_anti"), (2, "k"), (3, "eps")] {
             check(&format!("{pass} {name}"), &col(&gk, c, n), &col(&nu_k, c, n), 1e-5);
         }
         check(&format!("{pass} production"), &col(&gp, 0, n), &prod, 1e-5);
@@ -136,7 +136,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
         let (mut acc, mut ratio) = (vec![[0f32; 2]; n], vec![0f32; n]);
         let turb = cpu::forces::Turbulence {
             nu_k: &nu_k,
-            k_term: kind.has_k(),
+            k_term: kind.k_term(),
             nonlinear: kind == ClosureKind::Nonlinear,
             wall_law: cp.wall_law(),
             vel: &ps.vel,

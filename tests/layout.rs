@@ -60,7 +60,7 @@ fn the_shared_structs_have_one_layout() {
     same(
         wgsl_layout(&m, "ClosureP"),
         rust_layout!(GpuClosure; kind, nu_t, l_m, c_mu, sigma_k, sigma_eps, c_eps1, c_eps2, production, b0, b1, b3,
-            k0, eps0, wall_function, k_s, inv_sigma_k, inv_sigma_eps, c_mu_wall, free_surface),
+            k0, eps0, wall_function, k_s, inv_sigma_k, inv_sigma_eps, c_mu_wall, free_surface, c_i_dr2),
         "ClosureP / GpuClosure",
     );
 }

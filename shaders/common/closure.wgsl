@@ -27,6 +27,8 @@ struct ClosureP {
     c_mu_wall: f32,
     // 0 transport, 1 zero: k and eps held at their floors on free-surface particles
     free_surface: u32,
+    // sps: C_I dr^2 (k = C_I dr^2 S^2)
+    c_i_dr2: f32,
 }
 
 const EPS_FLOOR: f32 = 1e-10;

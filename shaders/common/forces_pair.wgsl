@@ -91,11 +91,11 @@ fn forces_own(a: u32, ra4: vec4<f32>) -> FOwn {
     }
     let ka = ta.z / ra4.x;
     let ra = ra4.x;
-    let k_term = closure_has_k();
+    let k_term = closure_k_term();
     // a fluid particle's u_w is its velocity (wall_extrapolation)
     let pa = pv[a];
     return FOwn(a, pa, vec4<f32>(pa.zw, uw[a].z, 0.0), ra4, ta, mk_a, me_a, ka, ra4.y / (ra * ra), ra * prm.nu0, turb, k_term,
-                k_term && cp.wall_function != 2u, WITH_TURB_DIFFUSION && k_term && cp.free_surface == 1u);
+                closure_has_k() && cp.wall_function != 2u, WITH_TURB_DIFFUSION && closure_has_k() && cp.free_surface == 1u);
 }
 
 fn forces_acc() -> FAcc {

@@ -29,13 +29,26 @@ pub struct Entry {
     pub production_in_forces: bool,
     /// Its eddy viscosity needs the velocity gradient.
     pub needs_gradient: bool,
+    /// k given by the model from the gradient (not transported); with the transported k, the
+    /// isotropic stress (2/3) rho k enters the forces.
+    pub k_algebraic: bool,
 }
 
 const fn entry(kind: ClosureKind, name: &'static str, wgsl: &'static str, pass: Option<&'static str>) -> Entry {
-    Entry { kind, name, wgsl, pass, has_k: false, has_eps: false, production_in_forces: false, needs_gradient: false }
+    Entry {
+        kind,
+        name,
+        wgsl,
+        pass,
+        has_k: false,
+        has_eps: false,
+        production_in_forces: false,
+        needs_gradient: false,
+        k_algebraic: false,
+    }
 }
 
-pub const REGISTRY: [Entry; 6] = [
+pub const REGISTRY: [Entry; 7] = [
     entry(ClosureKind::Laminar, "laminar", "CLOSURE_LAMINAR", None),
     entry(ClosureKind::Constant, "constant", "CLOSURE_CONSTANT", Some("closure_constant")),
     Entry { needs_gradient: true, ..entry(ClosureKind::MixingLength, "mixing-length", "CLOSURE_MIXING_LENGTH", Some("closure_mixing_length")) },
@@ -58,6 +71,7 @@ pub const REGISTRY: [Entry; 6] = [
         needs_gradient: true,
         ..entry(ClosureKind::Nonlinear, "nonlinear", "CLOSURE_NONLINEAR", Some("closure_nonlinear"))
     },
+    Entry { needs_gradient: true, k_algebraic: true, ..entry(ClosureKind::Sps, "sps", "CLOSURE_SPS", Some("closure_sps")) },
 ];
 
 /// The registry's entry of a closure.
@@ -81,6 +95,7 @@ pub fn wgsl() -> String {
     s.push_str(&pred("closure_has_eps", &|e| e.has_eps));
     s.push_str(&pred("closure_production_in_forces", &|e| e.production_in_forces));
     s.push_str(&pred("closure_turbulent", &|e| e.pass.is_some()));
+    s.push_str(&pred("closure_k_term", &|e| e.has_k || e.k_algebraic));
     s
 }
 
@@ -89,6 +104,7 @@ pub mod k_epsilon;
 pub mod mixing_length;
 pub mod nonlinear;
 pub mod one_equation;
+pub mod sps;
 
 /// Velocity-gradient invariants: S = sqrt(2 S:S), Omega = sqrt(2 Omega:Omega), and the
 /// antisymmetric component omega12 = (G12 - G21)/2.
@@ -120,6 +136,8 @@ pub struct ClosureOut {
     pub production: f32,
     /// Dissipation eps (m^2/s^3): transported (k-epsilon, non-linear) or algebraic (one-equation).
     pub eps: f32,
+    /// k of a model that gives it from the gradient (sps), m^2/s^2.
+    pub k: f32,
 }
 
 /// Production forms of docs/physics.md 4c (SPARTACUS KPROD).

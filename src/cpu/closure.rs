@@ -37,6 +37,8 @@ pub struct GpuClosure {
     pub c_mu_wall: f32,
     /// 0 transport, 1 zero: k and eps held at their floors on free-surface particles
     pub free_surface: u32,
+    /// sps: C_I dr^2 (k = C_I dr^2 S^2)
+    pub c_i_dr2: f32,
 }
 
 /// A closure with its constants, in f32.
@@ -58,6 +60,8 @@ pub struct ClosureParams {
     pub k_s: f32,
     pub c_mu_wall: f32,
     pub free_surface: FreeSurfaceTurbulence,
+    /// sps: C_I dr^2.
+    pub c_i_dr2: f32,
 }
 
 impl ClosureParams {
@@ -73,7 +77,8 @@ impl ClosureParams {
         ClosureParams {
             kind: c.kind,
             nu_t: c.nu_t_m2_s as f32,
-            l_m: c.l_m(dr) as f32,
+            // sps: Smagorinsky's length C_s dr in the mixing length's place
+            l_m: if c.kind == ClosureKind::Sps { c.c_s * dr } else { c.l_m(dr) } as f32,
             c_mu: c.c_mu as f32,
             sigma_k: c.sigma_k as f32,
             sigma_eps: c.sigma_eps as f32,
@@ -87,6 +92,7 @@ impl ClosureParams {
             k_s: c.k_s_m.unwrap_or(0.0) as f32,
             c_mu_wall: c.c_mu_wall() as f32,
             free_surface: c.free_surface_turbulence,
+            c_i_dr2: (c.c_i * dr * dr) as f32,
         }
     }
 
@@ -119,6 +125,7 @@ impl ClosureParams {
             inv_sigma_eps: self.inv_sigma_eps(),
             c_mu_wall: self.c_mu_wall,
             free_surface: self.surface_zero() as u32,
+            c_i_dr2: self.c_i_dr2,
         }
     }
 
@@ -155,6 +162,7 @@ impl ClosureParams {
             }
             ClosureKind::KEpsilon => closure::k_epsilon::k_epsilon(inv, k, eps, self.c_mu, self.production),
             ClosureKind::Nonlinear => closure::nonlinear::nonlinear(inv, k, eps, self.nonlinear),
+            ClosureKind::Sps => closure::sps::sps(inv, self.l_m, self.c_i_dr2),
         }
     }
 }
@@ -168,10 +176,10 @@ pub fn closure(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut [
     }
 }
 
-/// The five closure passes, twins of shaders/closure_<model>.wgsl: each runs the shared loop
+/// The closure passes, twins of shaders/closure_<model>.wgsl: each runs the shared loop
 /// below with its model (`cp.kind` selects the formulas of `crate::closure`).
 macro_rules! closure_passes {
-    ($($name:ident),*) => {$(
+    ($($name:ident),* $(,)?) => {$(
         #[doc = concat!("Twin of shaders/", stringify!($name), ".wgsl.")]
         pub fn $name(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut [[f32; 4]], production: &mut [f32]) {
             closure_pass(cp, grad, kind, nu_k, production)
@@ -179,7 +187,14 @@ macro_rules! closure_passes {
     )*};
 }
 
-closure_passes!(closure_constant, closure_mixing_length, closure_one_equation, closure_k_epsilon, closure_nonlinear);
+closure_passes!(
+    closure_constant,
+    closure_mixing_length,
+    closure_one_equation,
+    closure_k_epsilon,
+    closure_nonlinear,
+    closure_sps,
+);
 
 /// The loop every closure pass shares: the model of `cp.kind` at each fluid particle; production
 /// 0 elsewhere.
@@ -192,7 +207,9 @@ fn closure_pass(cp: &ClosureParams, grad: &[[f32; 4]], kind: &[u32], nu_k: &mut 
         }
         let o = cp.eval(grad[a], t[2], t[3]);
         let eps = if cp.kind.has_k() { o.eps.max(closure::EPS_FLOOR) } else { t[3] };
-        *t = [o.nu_iso, o.nu_anti, t[2], eps];
+        // sps: the model's k (the isotropic stress), not a transported one
+        let k = if crate::closure::registry(cp.kind).k_algebraic { o.k } else { t[2] };
+        *t = [o.nu_iso, o.nu_anti, k, eps];
         // one-equation and k-epsilon: nu_T needs no gradient, and the production comes from
         // the forces loop, which sums the gradient (src/cpu/forces.rs `Diffusion`)
         if !cp.kind.production_in_forces() {

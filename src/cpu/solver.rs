@@ -254,7 +254,7 @@ impl CpuSolver {
         let ps = &self.ps;
         let turb = (self.cp.kind != ClosureKind::Laminar).then_some(Turbulence {
             nu_k: &self.nu_k,
-            k_term: self.cp.kind.has_k(),
+            k_term: self.cp.kind.k_term(),
             nonlinear: self.cp.kind == ClosureKind::Nonlinear,
             wall_law: self.cp.wall_law(),
             vel: &ps.vel,
@@ -492,6 +492,8 @@ impl CpuSolver {
         if self.cp.kind.has_k() {
             v.push(("k", col(2)));
             v.push(("eps", col(3)));
+        } else if self.cp.kind.k_term() {
+            v.push(("k", col(2)));
         }
         v.push(("production", self.production.clone()));
         v.push(("stress_ratio", self.ratio.clone()));

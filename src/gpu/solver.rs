@@ -1095,6 +1095,8 @@ impl GpuSolver {
         if self.cp.kind.has_k() {
             v.push(("k", col(nu_k, 2)));
             v.push(("eps", col(nu_k, 3)));
+        } else if self.cp.kind.k_term() {
+            v.push(("k", col(nu_k, 2)));
         }
         v.push(("production", col(prod, 0)));
         v.push(("stress_ratio", col(ad, 3)));
