@@ -128,34 +128,8 @@ fn mixing_length_on_a_linear_shear_field() {
     use remous::case::{Case, Overrides};
     use remous::cpu::CpuSolver;
     use remous::geometry::FLUID;
-    let src = r#"
-[case]
-version = 1
-name = "shear"
-t_end_s = 1.0
-[domain]
-min_m = [0.0, -0.05]
-max_m = [0.4, 0.45]
-periodic_x = true
-[fluid]
-c0_m_s = 10.0
-gravity_m_s2 = [0.0, 0.0]
-[numerics]
-dr_m = 0.01
-[closure]
-type = "mixing-length"
-l_m_m = 0.02
-[[fluid_block]]
-min_m = [0.0, 0.0]
-max_m = [0.4, 0.4]
-hydrostatic = false
-[[wall]]
-type = "box"
-min_m = [0.0, 0.0]
-max_m = [0.4, 0.4]
-faces = ["bottom", "top"]
-"#;
-    let case = Case::parse(src, "shear.toml", &Overrides::default()).unwrap();
+    let src = shear_case("type = \"mixing-length\"\nl_m_m = 0.02");
+    let case = Case::parse(&src, "shear.toml", &Overrides::default()).unwrap();
     let gamma = 2.0f32;
     let mut s = CpuSolver::new(&case);
     for i in 0..s.ps.len() {
@@ -341,33 +315,8 @@ fn sps_is_smagorinsky_with_the_isotropic_stress_as_k() {
     let o = remous::closure::sps::sps(invariants([0.0, g, 0.0, 0.0]), 0.12 * 0.01, 0.0066 * 1e-4);
     assert!((o.nu_iso - 1.44e-6 * g).abs() < 1e-12 && (o.k - 0.66e-6 * g * g).abs() < 1e-12);
     assert!((o.production - o.nu_iso * g * g).abs() < 1e-12 && o.nu_anti == 0.0);
-    let src = r#"
-[case]
-version = 1
-name = "shear"
-t_end_s = 1.0
-[domain]
-min_m = [0.0, -0.05]
-max_m = [0.4, 0.45]
-periodic_x = true
-[fluid]
-c0_m_s = 10.0
-gravity_m_s2 = [0.0, 0.0]
-[numerics]
-dr_m = 0.01
-[closure]
-type = "sps"
-[[fluid_block]]
-min_m = [0.0, 0.0]
-max_m = [0.4, 0.4]
-hydrostatic = false
-[[wall]]
-type = "box"
-min_m = [0.0, 0.0]
-max_m = [0.4, 0.4]
-faces = ["bottom", "top"]
-"#;
-    let case = Case::parse(src, "shear.toml", &Overrides::default()).unwrap();
+    let src = shear_case("type = \"sps\"");
+    let case = Case::parse(&src, "shear.toml", &Overrides::default()).unwrap();
     assert_eq!((case.closure.c_s, case.closure.c_i), (0.12, 0.0066));
     let gamma = 2.0f32;
     let mut s = CpuSolver::new(&case);
@@ -394,4 +343,37 @@ faces = ["bottom", "top"]
     // and its constants in run.json's record of them
     let m = case.closure.in_force(&case);
     assert_eq!((m["c_s"].as_f64(), m["c_i"].as_f64(), m["filter_width_m"].as_f64()), (Some(0.12), Some(0.0066), Some(0.01)));
+}
+
+/// A periodic tank of fluid between a bottom and a top wall, dr = 1 cm, no gravity, with the
+/// given `[closure]` lines: the linear shear field of the closures' solver tests.
+fn shear_case(closure: &str) -> String {
+    format!(
+        r#"
+[case]
+version = 1
+name = "shear"
+t_end_s = 1.0
+[domain]
+min_m = [0.0, -0.05]
+max_m = [0.4, 0.45]
+periodic_x = true
+[fluid]
+c0_m_s = 10.0
+gravity_m_s2 = [0.0, 0.0]
+[numerics]
+dr_m = 0.01
+[closure]
+{closure}
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.4, 0.4]
+hydrostatic = false
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [0.4, 0.4]
+faces = ["bottom", "top"]
+"#
+    )
 }

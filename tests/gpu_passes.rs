@@ -532,7 +532,7 @@ fn the_shaders_float_to_integer_conversions_are_exact() {
     xs.extend((0..4000).map(|_| (rng.f() * 16777216.0).floor().min(16777215.0)));
     let src = format!(
         "{}\n{}",
-        remous::gpu::shaders::common("common/params.wgsl").unwrap(),
+        remous::gpu::shaders::resolve_includes(remous::gpu::shaders::common("common/params.wgsl").unwrap()),
         r#"
 @group(0) @binding(0) var<storage, read> xin: array<f32>;
 @group(0) @binding(1) var<storage, read_write> out: array<vec2<u32>>;

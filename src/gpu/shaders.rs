@@ -130,6 +130,11 @@ pub fn source_for(name: &str, subgroup_ids: bool) -> Option<String> {
     Some(if subgroup_ids { src.replace(LOCAL_INDEX, SUBGROUP_INDEX) } else { src })
 }
 
+/// A WGSL text with its includes resolved (as [`source`] does for a shader of SHADERS).
+pub fn resolve_includes(src: &str) -> String {
+    resolve(src, &mut vec![])
+}
+
 /// The include that the closure registry writes (crate::closure::wgsl): the closure codes
 /// and the predicates the shaders branch on.
 pub const GENERATED_CLOSURE: &str = "generated/closure.wgsl";

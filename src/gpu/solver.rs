@@ -840,6 +840,12 @@ impl GpuSolver {
     /// Every buffer the step reads or writes, as it is on the device (name, bytes): with the
     /// parameters the solver was built with, the whole state of a run (checkpoints).
     pub fn checkpoint_fields(&self) -> Vec<(String, Vec<u8>)> {
+        self.state_bindings().iter().map(|k| (format!("gpu.binding.{k}"), self.read_raw::<u8>(&self.buffers[k]))).collect()
+    }
+
+    /// The bindings of the buffers a checkpoint holds: every storage buffer (the uniforms are
+    /// the case's, built again).
+    fn state_bindings(&self) -> Vec<u32> {
         let mut keys: Vec<u32> = self
             .buffers
             .iter()
@@ -847,19 +853,12 @@ impl GpuSolver {
             .map(|(k, _)| *k)
             .collect();
         keys.sort();
-        keys.iter().map(|k| (format!("gpu.binding.{k}"), self.read_raw::<u8>(&self.buffers[k]))).collect()
+        keys
     }
 
     /// Put back the buffers of [`Self::checkpoint_fields`] (each must be there, of its size).
     pub fn restore_fields(&mut self, ck: &crate::checkpoint::Checkpoint) -> Result<(), String> {
-        let mut keys: Vec<u32> = self
-            .buffers
-            .iter()
-            .filter(|(_, b)| b.usage().contains(wgpu::BufferUsages::COPY_SRC))
-            .map(|(k, _)| *k)
-            .collect();
-        keys.sort();
-        for k in keys {
+        for k in self.state_bindings() {
             let name = format!("gpu.binding.{k}");
             let b = ck.field(&name).ok_or_else(|| format!("the checkpoint has no field `{name}`"))?;
             let buf = &self.buffers[&k];
