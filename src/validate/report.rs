@@ -85,9 +85,16 @@ fn integrity(rec: &Record, item: &str) -> Vec<Check> {
     if let Some(n) = rec.escaped {
         v.push(Check::new(item, "particles that left the domain box", n as f64, "", None, Kind::Info));
     }
+    // a transported k and eps stay at or above their floors; a model's algebraic k (sps:
+    // C_I dr^2 S^2) is 0 where the fluid is at rest, and must not be negative
+    let algebraic = crate::case::ClosureKind::ALL
+        .iter()
+        .find(|c| c.name() == rec.closure)
+        .is_some_and(|c| crate::closure::registry(*c).k_algebraic);
     for (name, m) in [("min k", rec.k_min), ("min eps", rec.eps_min)] {
         if let Some(m) = m {
-            let mut c = Check::new(item, &format!("{name} over the run"), m, "", Some(1e-10), Kind::Tolerance);
+            let floor = if algebraic && name == "min k" { 0.0 } else { 1e-10 };
+            let mut c = Check::new(item, &format!("{name} over the run"), m, "", Some(floor), Kind::Tolerance);
             c.at_least = true;
             v.push(c);
         }
