@@ -448,7 +448,10 @@ impl Engine {
                 if g.n != ck.header.particles {
                     return Err(RunError::Resume {
                         dir: PathBuf::new(),
-                        message: format!("the checkpoint holds {} particles, the case builds {}", ck.header.particles, g.n),
+                        message: format!(
+                            "the checkpoint holds {} particles, the case builds {}",
+                            ck.header.particles, g.n
+                        ),
                     });
                 }
                 g.restore_fields(ck).map_err(|message| RunError::Resume { dir: PathBuf::new(), message })?;
@@ -501,7 +504,6 @@ impl Engine {
         }
     }
 }
-
 
 /// What a run's checkpoints carry for its driver ([`run`]): the writers' states, and the
 /// snapshots written.

@@ -486,9 +486,10 @@ fn run(a: RunArgs) -> ExitCode {
                 return ExitCode::from(2);
             }
         };
-        let out = a.out.clone().unwrap_or_else(|| {
-            PathBuf::from("runs").join(format!("{}-{}", case.case.name, case.closure.kind.name()))
-        });
+        let out = a
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-{}", case.case.name, case.closure.kind.name())));
         out_dir = Some(out.clone());
         if a.continue_ {
             if out.join(remous::checkpoint::FILE_NAME).exists() {
@@ -497,12 +498,19 @@ fn run(a: RunArgs) -> ExitCode {
                     checkpoint_every_s: a.checkpoint_every,
                     ..RunOptions::new(&out, a.backend)
                 };
-                return report(remous::resume(&out, &opts).with_context(|| format!("resume of {}", out.display())).map(|s| (s, out.clone())), Some(out));
+                return report(
+                    remous::resume(&out, &opts)
+                        .with_context(|| format!("resume of {}", out.display()))
+                        .map(|s| (s, out.clone())),
+                    Some(out),
+                );
             }
             let done = std::fs::read_to_string(out.join("run.json"))
                 .ok()
                 .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-                .is_some_and(|v| v["status"] == "completed" && v["case_hash"] == remous::checkpoint::case_hash(&case).as_str());
+                .is_some_and(|v| {
+                    v["status"] == "completed" && v["case_hash"] == remous::checkpoint::case_hash(&case).as_str()
+                });
             if done {
                 eprintln!("{}: complete already (run.json); nothing to do", out.display());
                 return ExitCode::SUCCESS;
@@ -579,7 +587,8 @@ fn validate(a: ValidateArgs) -> ExitCode {
         }
     };
     // emitting a sweep file renders no report: its scratch folder is a temporary one
-    let scratch = a.emit_sweep.as_ref().map(|_| std::env::temp_dir().join(format!("remous-emit-{}", std::process::id())));
+    let scratch =
+        a.emit_sweep.as_ref().map(|_| std::env::temp_dir().join(format!("remous-emit-{}", std::process::id())));
     let out = scratch.clone().or(a.out).unwrap_or_else(|| PathBuf::from("validation").join(a.suite.name()));
     if let Err(e) = remous::validate::prepare(&out) {
         eprintln!("error: {e}");

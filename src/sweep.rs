@@ -189,7 +189,8 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
     for (gi, g) in f.group.iter().enumerate() {
         let gname = format!("group {}", gi + 1);
         let case_path = base_dir.join(&g.case);
-        let text = std::fs::read_to_string(&case_path).map_err(|e| err(format!("{gname}: {}: {e}", case_path.display())))?;
+        let text =
+            std::fs::read_to_string(&case_path).map_err(|e| err(format!("{gname}: {}: {e}", case_path.display())))?;
         let mut base: toml::Table =
             toml::from_str(&text).map_err(|e| err(format!("{gname}: {}: {e}", case_path.display())))?;
         for (k, v) in &g.set {

@@ -342,7 +342,10 @@ fn sps_is_smagorinsky_with_the_isotropic_stress_as_k() {
     assert!(n > 500);
     // and its constants in run.json's record of them
     let m = case.closure.in_force(&case);
-    assert_eq!((m["c_s"].as_f64(), m["c_i"].as_f64(), m["filter_width_m"].as_f64()), (Some(0.12), Some(0.0066), Some(0.01)));
+    assert_eq!(
+        (m["c_s"].as_f64(), m["c_i"].as_f64(), m["filter_width_m"].as_f64()),
+        (Some(0.12), Some(0.0066), Some(0.01))
+    );
 }
 
 /// A periodic tank of fluid between a bottom and a top wall, dr = 1 cm, no gravity, with the

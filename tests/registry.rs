@@ -24,14 +24,19 @@ fn every_registered_closure_has_its_shader_twin_and_code() {
         // the generated constant of its code
         let c = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(e.wgsl));
         let (_, c) = c.unwrap_or_else(|| panic!("no WGSL constant {}", e.wgsl));
-        assert!(matches!(module.global_expressions[c.init], naga::Expression::Literal(naga::Literal::U32(v)) if v == i as u32));
+        assert!(
+            matches!(module.global_expressions[c.init], naga::Expression::Literal(naga::Literal::U32(v)) if v == i as u32)
+        );
         let Some(pass) = e.pass else { continue };
         let src = remous::gpu::shaders::source(pass).unwrap_or_else(|| panic!("{}: no shader {pass}", e.name));
         let m = naga::front::wgsl::parse_str(&src).unwrap_or_else(|err| panic!("{pass}: {}", err.emit_to_string(&src)));
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
             .validate(&m)
             .unwrap_or_else(|err| panic!("{pass}: {err:?}"));
-        assert!(arch.contains(&format!("| `{pass}` | `src/cpu/closure.rs` |")), "{pass}: its twin in docs/architecture.md");
+        assert!(
+            arch.contains(&format!("| `{pass}` | `src/cpu/closure.rs` |")),
+            "{pass}: its twin in docs/architecture.md"
+        );
     }
     // the predicates name the registry's flags
     let gen = remous::closure::wgsl();
@@ -83,7 +88,11 @@ fn bench_and_validate_take_every_registered_closure() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let d = tempfile::tempdir().unwrap();
     let file = d.path().join("closures.toml");
-    let o = remous().args(["validate", "--suite", "closures", "--backend", "cpu", "--emit-sweep"]).arg(&file).output().unwrap();
+    let o = remous()
+        .args(["validate", "--suite", "closures", "--backend", "cpu", "--emit-sweep"])
+        .arg(&file)
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let sweep = std::fs::read_to_string(&file).unwrap();
     for e in REGISTRY {

@@ -136,7 +136,8 @@ fn cpu_second_sigint_exits_at_once() {
 
 #[test]
 fn cpu_sigkill_at_every_kind_of_point() {
-    for fault in ["KILL@step:300", "KILL@particles_:2", "KILL@checkpoint.bin:2", "KILL@particles.pvd:3", "KILL@run.json:2"]
+    for fault in
+        ["KILL@step:300", "KILL@particles_:2", "KILL@checkpoint.bin:2", "KILL@particles.pvd:3", "KILL@run.json:2"]
     {
         interrupt_and_resume("cpu", fault, "signal 9", 0);
     }
@@ -182,7 +183,10 @@ fn refused(out: &Path, extra: &[&str], says: &str) {
     let msg = String::from_utf8_lossy(&o.stderr);
     assert_eq!(status(&o), "exit 2", "{says}: {msg}");
     assert!(msg.contains(says), "the message says `{says}`: {msg}");
-    assert!(files(out) == before && std::fs::read(out.join("run.json")).unwrap() == json, "{says}: nothing overwritten");
+    assert!(
+        files(out) == before && std::fs::read(out.join("run.json")).unwrap() == json,
+        "{says}: nothing overwritten"
+    );
 }
 
 #[test]

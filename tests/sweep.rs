@@ -61,7 +61,12 @@ fn a_bad_sweep_file_is_refused_with_what_is_wrong() {
     let d = tempfile::tempdir().unwrap();
     let g = gate();
     for (body, says) in [
-        (format!("[[group]]\ncase = \"{g}\"\nmode = \"zip\"\nvary = {{ closure = [\"laminar\"], dr = [0.01, 0.02] }}"), "has 2 values, not 1"),
+        (
+            format!(
+                "[[group]]\ncase = \"{g}\"\nmode = \"zip\"\nvary = {{ closure = [\"laminar\"], dr = [0.01, 0.02] }}"
+            ),
+            "has 2 values, not 1",
+        ),
         (format!("[[group]]\ncase = \"{g}\"\nvary = {{ \"numerics.spacing\" = [0.01] }}"), "spacing"),
         (format!("[[group]]\ncase = \"{g}\"\nvary = {{ dr = [-0.01] }}"), "dr_m"),
         (format!("[[group]]\ncase = \"{g}\"\nvary = {{ dr = [] }}"), "a non-empty list"),
@@ -98,7 +103,13 @@ fn a_local_sweep_matches_remous_run_and_skips_what_is_done() {
     assert!(st.status.success() && table.contains("2 runs: 2 completed"), "{table}");
     for name in ["janosi_d38_closure-laminar", "janosi_d38_closure-k-epsilon"] {
         let r = d.path().join(format!("ref-{name}"));
-        let o = remous().arg("run").arg(sw.join("cases").join(format!("{name}.toml"))).args(["--backend", "cpu", "-q", "--out"]).arg(&r).output().unwrap();
+        let o = remous()
+            .arg("run")
+            .arg(sw.join("cases").join(format!("{name}.toml")))
+            .args(["--backend", "cpu", "-q", "--out"])
+            .arg(&r)
+            .output()
+            .unwrap();
         assert!(o.status.success());
         for e in std::fs::read_dir(&r).unwrap() {
             let p = e.unwrap().path();
@@ -134,7 +145,18 @@ fn the_slurm_script_runs_one_task_per_run_that_resumes() {
     let out = remous()
         .arg("sweep")
         .arg(&s)
-        .args(["--slurm", "--partition", "gpu", "--time", "02:00:00", "--gpus-per-task", "1", "--cpus-per-task", "4", "--out"])
+        .args([
+            "--slurm",
+            "--partition",
+            "gpu",
+            "--time",
+            "02:00:00",
+            "--gpus-per-task",
+            "1",
+            "--cpus-per-task",
+            "4",
+            "--out",
+        ])
         .arg(&sw)
         .output()
         .unwrap();

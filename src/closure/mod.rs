@@ -51,7 +51,10 @@ const fn entry(kind: ClosureKind, name: &'static str, wgsl: &'static str, pass: 
 pub const REGISTRY: [Entry; 7] = [
     entry(ClosureKind::Laminar, "laminar", "CLOSURE_LAMINAR", None),
     entry(ClosureKind::Constant, "constant", "CLOSURE_CONSTANT", Some("closure_constant")),
-    Entry { needs_gradient: true, ..entry(ClosureKind::MixingLength, "mixing-length", "CLOSURE_MIXING_LENGTH", Some("closure_mixing_length")) },
+    Entry {
+        needs_gradient: true,
+        ..entry(ClosureKind::MixingLength, "mixing-length", "CLOSURE_MIXING_LENGTH", Some("closure_mixing_length"))
+    },
     Entry {
         has_k: true,
         production_in_forces: true,
@@ -71,7 +74,11 @@ pub const REGISTRY: [Entry; 7] = [
         needs_gradient: true,
         ..entry(ClosureKind::Nonlinear, "nonlinear", "CLOSURE_NONLINEAR", Some("closure_nonlinear"))
     },
-    Entry { needs_gradient: true, k_algebraic: true, ..entry(ClosureKind::Sps, "sps", "CLOSURE_SPS", Some("closure_sps")) },
+    Entry {
+        needs_gradient: true,
+        k_algebraic: true,
+        ..entry(ClosureKind::Sps, "sps", "CLOSURE_SPS", Some("closure_sps"))
+    },
 ];
 
 /// The registry's entry of a closure.

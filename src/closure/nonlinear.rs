@@ -83,5 +83,11 @@ pub fn nonlinear(inv: Invariants, k: f32, eps: f32, c: Constants) -> ClosureOut 
     let tau = k / eps;
     let (c_mu, c_so, pp) = coefficients(c, tau, inv.s, inv.omega);
     // nu_T = nu_iso I + nu_anti J, J = [[0, 1], [-1, 0]]; Omega = omega12 J
-    ClosureOut { nu_iso: c_mu * k * tau, nu_anti: -2.0 * c_so * k * tau * tau * inv.omega12, production: pp * eps, eps, k: 0.0 }
+    ClosureOut {
+        nu_iso: c_mu * k * tau,
+        nu_anti: -2.0 * c_so * k * tau * tau * inv.omega12,
+        production: pp * eps,
+        eps,
+        k: 0.0,
+    }
 }

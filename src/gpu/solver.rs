@@ -840,7 +840,10 @@ impl GpuSolver {
     /// Every buffer the step reads or writes, as it is on the device (name, bytes): with the
     /// parameters the solver was built with, the whole state of a run (checkpoints).
     pub fn checkpoint_fields(&self) -> Vec<(String, Vec<u8>)> {
-        self.state_bindings().iter().map(|k| (format!("gpu.binding.{k}"), self.read_raw::<u8>(&self.buffers[k]))).collect()
+        self.state_bindings()
+            .iter()
+            .map(|k| (format!("gpu.binding.{k}"), self.read_raw::<u8>(&self.buffers[k])))
+            .collect()
     }
 
     /// The bindings of the buffers a checkpoint holds: every storage buffer (the uniforms are

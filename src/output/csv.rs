@@ -54,7 +54,10 @@ impl Series {
     pub fn reopen(path: &Path, len: u64) -> std::io::Result<Series> {
         let mut file = std::fs::OpenOptions::new().write(true).open(path).map_err(named(path))?;
         if file.metadata().map_err(named(path))?.len() < len {
-            return Err(std::io::Error::other(format!("{}: shorter than its checkpoint says ({len} bytes)", path.display())));
+            return Err(std::io::Error::other(format!(
+                "{}: shorter than its checkpoint says ({len} bytes)",
+                path.display()
+            )));
         }
         file.set_len(len).map_err(named(path))?;
         file.seek(std::io::SeekFrom::Start(len)).map_err(named(path))?;

@@ -266,7 +266,10 @@ impl VtuWriter {
 /// flagged out, as OUT; what a snapshot does not hold, masses, bodies, initial positions, from
 /// `template`, the case's particles as built) and the closure fields in the file's order.
 #[allow(clippy::type_complexity)]
-pub fn read_state(path: &Path, template: &Particles) -> Result<(f64, Particles, Vec<(&'static str, Vec<f32>)>), String> {
+pub fn read_state(
+    path: &Path,
+    template: &Particles,
+) -> Result<(f64, Particles, Vec<(&'static str, Vec<f32>)>), String> {
     let d = read_vtu(path).map_err(|e| e.to_string())?;
     let n = template.len();
     let get = |name: &str| d.array(name).ok_or_else(|| format!("no `{name}` array"));

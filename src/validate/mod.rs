@@ -12,9 +12,9 @@ pub mod experiment;
 pub mod plot;
 mod report;
 
-use crate::checkpoint::{Checkpoint, Header};
 use crate::analysis::stoker;
 use crate::case::{Case, ClosureKind, Overrides, WallType};
+use crate::checkpoint::{Checkpoint, Header};
 use crate::{Backend, Engine, HostState, RunError};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -370,7 +370,16 @@ impl Runner {
         for d in [&runs_dir, &figures_dir] {
             std::fs::create_dir_all(d).map_err(|e| RunError::Io { path: d.clone(), err: e })?;
         }
-        Ok(Runner { opts, records: vec![], runs_dir, figures_dir, started: Instant::now(), reused: 0, resumed: 0, planned: vec![] })
+        Ok(Runner {
+            opts,
+            records: vec![],
+            runs_dir,
+            figures_dir,
+            started: Instant::now(),
+            reused: 0,
+            resumed: 0,
+            planned: vec![],
+        })
     }
 
     /// Run `case` to its end with outputs at `times` (front at each), keeping the surface at
@@ -694,7 +703,8 @@ pub fn write_sweep(planned: &[(String, Case)], suite: Suite, file: &Path) -> Res
         suite.name()
     );
     for (label, case) in planned {
-        let text = toml::to_string(case).map_err(|e| RunError::Io { path: dir.clone(), err: std::io::Error::other(e) })?;
+        let text =
+            toml::to_string(case).map_err(|e| RunError::Io { path: dir.clone(), err: std::io::Error::other(e) })?;
         let path = dir.join(format!("{label}.toml"));
         crate::checkpoint::write_atomic(&path, text.as_bytes()).map_err(io(&path))?;
         out.push_str(&format!("\n[[group]]\nname = \"{label}\"\ncase = \"{stem}-cases/{label}.toml\"\n"));

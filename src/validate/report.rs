@@ -887,7 +887,11 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
     let path = o.out_dir.join("report.md");
     crate::checkpoint::write_atomic(&path, md.as_bytes()).map_err(io(&path))?;
     let cj = o.out_dir.join("checks.json");
-    crate::checkpoint::write_atomic(&cj, (serde_json::to_string_pretty(checks).expect("checks serialise") + "\n").as_bytes()).map_err(io(&cj))?;
+    crate::checkpoint::write_atomic(
+        &cj,
+        (serde_json::to_string_pretty(checks).expect("checks serialise") + "\n").as_bytes(),
+    )
+    .map_err(io(&cj))?;
     Ok(path)
 }
 
