@@ -250,7 +250,7 @@ pub struct RunSummary {
     pub particle_steps_per_second: f64,
     pub escaped_particles: usize,
     pub snapshots: usize,
-    /// "running" while it runs, then "completed", "interrupted" or "failed: <why>".
+    /// "running" while it runs, then "completed", "interrupted" or `"failed: <why>"`.
     pub status: String,
     /// The signals that stopped the run before, each resumed since (and the last, when the
     /// status is "interrupted").

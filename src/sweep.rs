@@ -278,7 +278,7 @@ pub fn plan_table(p: &Plan) -> String {
     s
 }
 
-/// Write the sweep's folder: plan.json, runs.txt, cases/<run>.toml, logs/.
+/// Write the sweep's folder: `plan.json`, `runs.txt`, `cases/<run>.toml`, `logs/`.
 pub fn materialise(p: &Plan, dir: &Path) -> Result<(), SweepError> {
     for d in [dir.to_path_buf(), dir.join("cases"), dir.join("logs")] {
         std::fs::create_dir_all(&d).map_err(io(&d))?;
@@ -460,7 +460,7 @@ pub struct LocalEnd {
 }
 
 /// Run the materialised sweep in `dir` here, `jobs` runs at a time, each a `remous run
-/// --continue` process of its own (its stderr in logs/<run>.log; RAYON_NUM_THREADS = cores /
+/// --continue` process of its own (its stderr in `logs/<run>.log`; RAYON_NUM_THREADS = cores /
 /// jobs), a line per run as it starts and ends and one for the sweep. A SIGINT or SIGTERM
 /// (with [`crate::signals::install`]) is passed on to the runs in flight, which checkpoint, and
 /// no further run starts; the same command goes on from there.

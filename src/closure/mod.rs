@@ -17,7 +17,7 @@ pub struct Entry {
     pub name: &'static str,
     /// The WGSL constant of its code (`CLOSURE_K_EPSILON`).
     pub wgsl: &'static str,
-    /// Its eddy-viscosity pass (shaders/<pass>.wgsl; its CPU twin in src/cpu/closure.rs);
+    /// Its eddy-viscosity pass (`shaders/<pass>.wgsl`; its CPU twin in src/cpu/closure.rs);
     /// None for laminar.
     pub pass: Option<&'static str>,
     /// k transported (and the (2/3) rho k pressure).
