@@ -79,3 +79,47 @@ fn a_sweep_run_gives_the_record_of_the_suite_run() {
         assert!(msg.contains("another case") && msg.contains("gate"), "{msg}");
     }
 }
+
+#[test]
+fn a_run_the_sweep_has_not_completed_is_reported_as_not_run() {
+    let d = tempfile::tempdir().unwrap();
+    let sweep = d.path().join("sweep");
+    std::fs::create_dir_all(sweep.join("gate")).unwrap();
+    // not made yet: no folder for it
+    let mut r = Runner::new(opts(&d.path().join("a"), Some(&sweep))).unwrap();
+    let rec = r.simulate("other", case("laminar"), &TIMES, &KEEP, |_| {}).unwrap();
+    assert!(!rec.ok() && rec.status.contains("not run"), "{}", rec.status);
+    // under way (run.json "running")
+    std::fs::write(sweep.join("gate/run.json"), r#"{"status": "running"}"#).unwrap();
+    let rec = r.simulate("gate", case("laminar"), &TIMES, &KEEP, |_| {}).unwrap();
+    assert!(!rec.ok() && rec.status.contains("not run"), "{}", rec.status);
+    // a run.json that does not parse is an error, not a run to wait for
+    std::fs::write(sweep.join("gate/run.json"), "{").unwrap();
+    let mut r = Runner::new(opts(&d.path().join("b"), Some(&sweep))).unwrap();
+    let err = r.simulate("gate", case("laminar"), &TIMES, &KEEP, |_| {}).map(|r| r.status).unwrap_err();
+    assert!(err.to_string().contains("does not parse"), "{err}");
+}
+
+#[test]
+fn the_full_suite_emits_a_sweep_file_that_reads() {
+    let d = tempfile::tempdir().unwrap();
+    let file = d.path().join("full.toml");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_remous"))
+        .args(["validate", "--suite", "full", "--backend", "cpu", "--emit-sweep"])
+        .arg(&file)
+        .arg("--out")
+        .arg(d.path().join("v"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // every run once, under a name of its own (the grid study's runs are not the ranking's)
+    let plan = std::process::Command::new(env!("CARGO_BIN_EXE_remous"))
+        .args(["sweep", "--plan"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&plan.stdout);
+    assert!(plan.status.success(), "{}{}", text, String::from_utf8_lossy(&plan.stderr));
+    assert!(text.contains("d38-k-epsilon-4mm-grid") && text.contains("d38-sps-1mm"), "{text}");
+    assert!(text.contains("44 runs"), "{text}");
+}

@@ -410,14 +410,31 @@ impl Runner {
                 }
             }
         }
+        // a run that a suite's sections share (the grid study takes the gate runs it has)
+        if let Some(r) = self.records.iter().find(|r| r.label == label && r.key == key) {
+            let r = r.clone();
+            self.records.push(r.clone());
+            return Ok(r);
+        }
         if self.opts.emit_sweep.is_some() {
-            self.planned.push((label.to_string(), sweep_case(&case)));
+            let run = sweep_case(&case);
+            match self.planned.iter().find(|(l, _)| l == label) {
+                Some((_, c)) if crate::checkpoint::case_hash(c) == crate::checkpoint::case_hash(&run) => {}
+                Some(_) => panic!("two runs of the suite are labelled {label} with other inputs"),
+                None => self.planned.push((label.to_string(), run)),
+            }
         }
         if let Some(from) = self.opts.from.clone() {
-            let rec = self.record_of_sweep_run(&from, key, label, &case, keep, visit)?;
-            let json = serde_json::to_string(&rec).expect("record serialises");
-            crate::checkpoint::write_atomic(&path, json.as_bytes())
-                .map_err(|e| RunError::Io { path: path.clone(), err: e })?;
+            let rec = match self.record_of_sweep_run(&from, key.clone(), label, &case, keep, visit)? {
+                Some(rec) => {
+                    let json = serde_json::to_string(&rec).expect("record serialises");
+                    crate::checkpoint::write_atomic(&path, json.as_bytes())
+                        .map_err(|e| RunError::Io { path: path.clone(), err: e })?;
+                    rec
+                }
+                // a sweep still under way: its report so far
+                None => self.not_run(key, label, &case, "not run (the sweep has not completed it)"),
+            };
             self.records.push(rec.clone());
             return Ok(rec);
         }
@@ -427,16 +444,7 @@ impl Runner {
             } else {
                 eprintln!("  {label}: no record, not run (--report-only)");
             }
-            let rec = Record {
-                key,
-                label: label.into(),
-                case: case.case.name.clone(),
-                closure: case.closure.kind.name().into(),
-                dr_m: case.numerics.dr_m,
-                backend: self.opts.backend,
-                status: "not run (no record; --report-only)".into(),
-                ..Record::default()
-            };
+            let rec = self.not_run(key, label, &case, "not run (no record; --report-only)");
             self.records.push(rec.clone());
             return Ok(rec);
         }
@@ -606,6 +614,22 @@ impl Runner {
 
     /// The record of a run made by a sweep (`from`/<label>/): its snapshots read back in the
     /// order of the output times and analysed as the run's states would have been.
+    /// The record of a run that was not made.
+    fn not_run(&self, key: String, label: &str, case: &Case, status: &str) -> Record {
+        Record {
+            key,
+            label: label.into(),
+            case: case.case.name.clone(),
+            closure: case.closure.kind.name().into(),
+            dr_m: case.numerics.dr_m,
+            backend: self.opts.backend,
+            status: status.into(),
+            ..Record::default()
+        }
+    }
+
+    /// The record of a sweep's run of `label`, analysed from its snapshots; None (and a line on
+    /// stderr) where the sweep has not made it or has not completed it yet.
     fn record_of_sweep_run(
         &self,
         from: &Path,
@@ -614,15 +638,19 @@ impl Runner {
         case: &Case,
         keep: &[f64],
         mut visit: impl FnMut(Visit),
-    ) -> Result<Record, RunError> {
+    ) -> Result<Option<Record>, RunError> {
         let dir = from.join(label);
         let refuse = |message: String| RunError::FromSweep { dir: dir.clone(), message };
-        let js: serde_json::Value = std::fs::read_to_string(dir.join("run.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .ok_or_else(|| refuse("no run.json: the sweep has not made this run".into()))?;
+        let js: serde_json::Value = match std::fs::read_to_string(dir.join("run.json")) {
+            Ok(t) => serde_json::from_str(&t).map_err(|e| refuse(format!("run.json does not parse: {e}")))?,
+            Err(_) => {
+                eprintln!("  {label}: not in {} yet (no run.json); reported as not run", from.display());
+                return Ok(None);
+            }
+        };
         if js["status"] != "completed" {
-            return Err(refuse(format!("the run is not complete (status {})", js["status"])));
+            eprintln!("  {label}: the sweep's run is {}, not completed; reported as not run", js["status"]);
+            return Ok(None);
         }
         let want = crate::checkpoint::case_hash(&sweep_case(case));
         if js["case_hash"] != want.as_str() {
@@ -657,7 +685,7 @@ impl Runner {
             let (surface, front) = analyse(case, keep, t_out, &h, &mut rec);
             visit(Visit { h: &h, surface: &surface, front, rec: &mut rec });
         }
-        Ok(rec)
+        Ok(Some(rec))
     }
 
     /// The record of a run about to start.
@@ -897,7 +925,9 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
         let case =
             shipped("janosi_d38", &Overrides { dr_m: Some(dr), closure: Some(grid_closure), ..Default::default() });
         let times = gate_times(&exp_times, case.case.t_end_s);
-        let label = format!("d38-{}-{}mm", grid_closure.name(), dr * 1e3);
+        // outputs at the experiment's times only: not the ranking's run of that spacing (whose
+        // window of times caps other steps), so a name of its own
+        let label = format!("d38-{}-{}mm-grid", grid_closure.name(), dr * 1e3);
         grid.push(r.simulate(&label, case, &times, &exp_times, |_| {})?);
     }
     sections.push(report::grid_section(&profiles, &grid));
