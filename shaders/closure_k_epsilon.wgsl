@@ -3,26 +3,11 @@
 // eps, S) comes from the forces loop of the step's first evaluation, which sums the gradient
 // (common/forces_pair.wgsl, production_in_forces). Twin: src/cpu/closure.rs closure_k_epsilon
 // (formulas: src/closure/).
-#include "common/params.wgsl"
-#include "common/closure.wgsl"
+#include "common/closure_pass.wgsl"
 
-@group(0) @binding(0) var<uniform> prm: Params;
-@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
-@group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
-@group(0) @binding(21) var<storage, read_write> prod: array<vec4<f32>>;
-@group(0) @binding(22) var<uniform> cp: ClosureP;
-// one particle (the entry point, common/per_particle.wgsl, takes PER_INVOCATION an invocation)
-fn one_particle(a: u32) {
-    if (kind_of(rpm[a].w) != FLUID) {
-        // no production off the fluid (walls, particles out of the domain)
-        prod[a].x = 0.0;
-        return;
-    }
-    let t = nu_k[a];
+fn model(a: u32, t: vec4<f32>) -> Model {
     let k = t.z;
     let eps = t.w;
     let nu = cp.c_mu * k * k / eps;
-    nu_k[a] = vec4<f32>(nu, 0.0, t.z, max(eps, EPS_FLOOR));
+    return Model(vec4<f32>(nu, 0.0, t.z, max(eps, EPS_FLOOR)), 0.0, false);
 }
-
-#include "common/per_particle.wgsl"

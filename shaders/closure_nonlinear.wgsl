@@ -1,14 +1,8 @@
 // The `nonlinear` closure: (nu_iso, nu_anti, production, eps) of each fluid particle from its
 // velocity gradient, k and eps. Twin: src/cpu/closure.rs closure_nonlinear (formulas: src/closure/).
-#include "common/params.wgsl"
-#include "common/closure.wgsl"
+#include "common/closure_pass.wgsl"
 
-@group(0) @binding(0) var<uniform> prm: Params;
-@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
 @group(0) @binding(19) var<storage, read> grad: array<vec4<f32>>;
-@group(0) @binding(20) var<storage, read_write> nu_k: array<vec4<f32>>;
-@group(0) @binding(21) var<storage, read_write> prod: array<vec4<f32>>;
-@group(0) @binding(22) var<uniform> cp: ClosureP;
 
 // The positive root of P'^3 + 2 B0 P'^2 + (B0^2 + B1^2 y - B3 x/2) P' - B3 B0 x/2 = 0
 // (x = tau^2 S^2, y = tau^2 Omega^2): doubling, then Newton from the right.
@@ -40,14 +34,7 @@ fn production_ratio(x: f32, y: f32) -> f32 {
     }
     return max(p, 0.0);
 }
-// one particle (the entry point, common/per_particle.wgsl, takes PER_INVOCATION an invocation)
-fn one_particle(a: u32) {
-    if (kind_of(rpm[a].w) != FLUID) {
-        // no production off the fluid (walls, particles out of the domain)
-        prod[a].x = 0.0;
-        return;
-    }
-    let t = nu_k[a];
+fn model(a: u32, t: vec4<f32>) -> Model {
     let inv = invariants(grad[a]);
     let k = t.z;
     let eps = t.w;
@@ -58,13 +45,6 @@ fn one_particle(a: u32) {
     let dd = cp.b0 + pp;
     let c_mu = 0.5 * cp.b3 * dd / (dd * dd + cp.b1 * cp.b1 * y);
     let c_so = cp.b1 * c_mu / dd;
-    let o = vec4<f32>(c_mu * k * tau, -2.0 * c_so * k * tau * tau * inv.z, pp * eps, eps);
-    var eps_out = t.w;
-    if (true) {
-        eps_out = max(o.w, EPS_FLOOR);
-    }
-    nu_k[a] = vec4<f32>(o.x, o.y, t.z, eps_out);
-    prod[a].x = o.z;
+    let nu = vec2<f32>(c_mu * k * tau, -2.0 * c_so * k * tau * tau * inv.z);
+    return Model(vec4<f32>(nu.x, nu.y, t.z, max(eps, EPS_FLOOR)), pp * eps, true);
 }
-
-#include "common/per_particle.wgsl"

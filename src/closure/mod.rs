@@ -17,7 +17,8 @@ pub struct Entry {
     pub name: &'static str,
     /// The WGSL constant of its code (`CLOSURE_K_EPSILON`).
     pub wgsl: &'static str,
-    /// Its eddy-viscosity pass (`shaders/<pass>.wgsl`; its CPU twin in src/cpu/closure.rs);
+    /// Its eddy-viscosity pass (`shaders/<pass>.wgsl`: the model function of one particle on
+    /// the skeleton shaders/common/closure_pass.wgsl; its CPU twin in src/cpu/closure.rs);
     /// None for laminar.
     pub pass: Option<&'static str>,
     /// k transported (and the (2/3) rho k pressure).

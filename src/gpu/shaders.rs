@@ -85,6 +85,7 @@ const COMMON: &[(&str, &str)] = &[
     ("common/scan.wgsl", include_str!("../../shaders/common/scan.wgsl")),
     ("common/kernel.wgsl", include_str!("../../shaders/common/kernel.wgsl")),
     ("common/closure.wgsl", include_str!("../../shaders/common/closure.wgsl")),
+    ("common/closure_pass.wgsl", include_str!("../../shaders/common/closure_pass.wgsl")),
     ("common/cell_order.wgsl", include_str!("../../shaders/common/cell_order.wgsl")),
     ("common/forces_pair.wgsl", include_str!("../../shaders/common/forces_pair.wgsl")),
     ("common/dt_partial.wgsl", include_str!("../../shaders/common/dt_partial.wgsl")),
