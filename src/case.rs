@@ -751,6 +751,13 @@ pub struct Overrides {
     pub cell_reach_y: Option<u32>,
 }
 
+/// A refusal of a case: the key at fault and what is wrong with it.
+type Fault = (String, String);
+
+fn fault(key: &str, message: String) -> Result<(), Fault> {
+    Err((key.to_string(), message))
+}
+
 impl Case {
     /// Read, parse and check a case file.
     pub fn load(path: &Path, ov: &Overrides) -> Result<Case, CaseError> {
@@ -880,16 +887,45 @@ impl Case {
     }
 
     /// Semantic checks: (key path, message).
-    fn check(&self) -> Result<(), (String, String)> {
-        let err = |k: &str, m: String| Err((k.to_string(), m));
+    /// The case's checks, section by section, in this order (the first failure is the one
+    /// reported): (key, message).
+    fn check(&self) -> Result<(), Fault> {
+        self.check_floats()?;
+        self.check_case()?;
+        self.check_numerics()?;
+        self.check_fluid()?;
+        self.check_domain()?;
+        self.check_fluid_blocks()?;
+        self.check_walls()?;
+        self.check_closure()?;
+        self.check_output()?;
+        Ok(())
+    }
+
+    /// Whether a point lies in the domain box (to round-off).
+    fn in_domain(&self, p: [f64; 2]) -> bool {
+        let d = &self.domain;
+        p[0] >= d.min_m[0] - 1e-12
+            && p[0] <= d.max_m[0] + 1e-12
+            && p[1] >= d.min_m[1] - 1e-12
+            && p[1] <= d.max_m[1] + 1e-12
+    }
+
+    /// Every float of the case finite.
+    fn check_floats(&self) -> Result<(), Fault> {
         // every float finite
         for (k, v) in self.floats() {
             if !v.is_finite() {
-                return err(&k, format!("must be a finite number, got {v}"));
+                return fault(&k, format!("must be a finite number, got {v}"));
             }
         }
+        Ok(())
+    }
+
+    /// `[case]`: version, name, end time.
+    fn check_case(&self) -> Result<(), Fault> {
         if self.case.version != CASE_VERSION {
-            return err(
+            return fault(
                 "case.version",
                 format!("unsupported case version {}; this build reads version {CASE_VERSION}", self.case.version),
             );
@@ -897,55 +933,70 @@ impl Case {
         if self.case.name.trim().is_empty()
             || !self.case.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
         {
-            return err("case.name", "must be a non-empty name of letters, digits, '_' or '-'".into());
+            return fault("case.name", "must be a non-empty name of letters, digits, '_' or '-'".into());
         }
         if self.case.t_end_s <= 0.0 {
-            return err("case.t_end_s", format!("must be > 0 s, got {}", self.case.t_end_s));
+            return fault("case.t_end_s", format!("must be > 0 s, got {}", self.case.t_end_s));
         }
+        Ok(())
+    }
+
+    /// `[numerics]`: spacing, cells, smoothing length, time step.
+    fn check_numerics(&self) -> Result<(), Fault> {
         let n = &self.numerics;
         if n.dr_m <= 0.0 {
-            return err("numerics.dr_m", format!("particle spacing must be > 0 m, got {}", n.dr_m));
+            return fault("numerics.dr_m", format!("particle spacing must be > 0 m, got {}", n.dr_m));
         }
         if !(1..=MAX_CELL_REACH).contains(&n.cell_reach) {
-            return err("numerics.cell_reach", format!("must be 1 to {MAX_CELL_REACH}, got {}", n.cell_reach));
+            return fault("numerics.cell_reach", format!("must be 1 to {MAX_CELL_REACH}, got {}", n.cell_reach));
         }
         if let Some(ry) = n.cell_reach_y {
             if !(1..=MAX_CELL_REACH).contains(&ry) {
-                return err("numerics.cell_reach_y", format!("must be 1 to {MAX_CELL_REACH}, got {ry}"));
+                return fault("numerics.cell_reach_y", format!("must be 1 to {MAX_CELL_REACH}, got {ry}"));
             }
         }
         if !(1.0..=1.8).contains(&n.h_over_dr) {
-            return err("numerics.h_over_dr", format!("must lie in 1.0..=1.8, got {}", n.h_over_dr));
+            return fault("numerics.h_over_dr", format!("must lie in 1.0..=1.8, got {}", n.h_over_dr));
         }
         if !(n.cfl > 0.0 && n.cfl <= 1.0) {
-            return err("numerics.cfl", format!("must lie in (0, 1], got {}", n.cfl));
+            return fault("numerics.cfl", format!("must lie in (0, 1], got {}", n.cfl));
         }
         if !(n.delta >= 0.0 && n.delta <= 1.0) {
-            return err("numerics.delta", format!("must lie in [0, 1], got {}", n.delta));
+            return fault("numerics.delta", format!("must lie in [0, 1], got {}", n.delta));
         }
         if n.dt_max_s <= 0.0 {
-            return err("numerics.dt_max_s", format!("must be > 0 s, got {}", n.dt_max_s));
+            return fault("numerics.dt_max_s", format!("must be > 0 s, got {}", n.dt_max_s));
         }
+        Ok(())
+    }
+
+    /// `[fluid]`: density, viscosity, sound speed, exponent.
+    fn check_fluid(&self) -> Result<(), Fault> {
         let f = &self.fluid;
         if f.rho0_kg_m3 <= 0.0 {
-            return err("fluid.rho0_kg_m3", format!("must be > 0, got {}", f.rho0_kg_m3));
+            return fault("fluid.rho0_kg_m3", format!("must be > 0, got {}", f.rho0_kg_m3));
         }
         if f.nu0_m2_s < 0.0 {
-            return err("fluid.nu0_m2_s", format!("must be >= 0, got {}", f.nu0_m2_s));
+            return fault("fluid.nu0_m2_s", format!("must be >= 0, got {}", f.nu0_m2_s));
         }
         if f.c0_m_s <= 0.0 {
-            return err("fluid.c0_m_s", format!("must be > 0 m/s, got {}", f.c0_m_s));
+            return fault("fluid.c0_m_s", format!("must be > 0 m/s, got {}", f.c0_m_s));
         }
         if f.gamma < 1.0 {
-            return err("fluid.gamma", format!("must be >= 1, got {}", f.gamma));
+            return fault("fluid.gamma", format!("must be >= 1, got {}", f.gamma));
         }
+        Ok(())
+    }
+
+    /// `[domain]`: its box, wide enough when periodic, and the cells it needs.
+    fn check_domain(&self) -> Result<(), Fault> {
         let d = &self.domain;
         if !(d.max_m[0] > d.min_m[0] && d.max_m[1] > d.min_m[1]) {
-            return err("domain.max_m", "must lie above and right of domain.min_m".into());
+            return fault("domain.max_m", "must lie above and right of domain.min_m".into());
         }
         let r = self.support_radius();
         if d.periodic_x && (d.max_m[0] - d.min_m[0]) < 3.0 * r {
-            return err(
+            return fault(
                 "domain.max_m",
                 format!("a periodic domain must be at least 3 kernel supports ({:.4} m) wide", 3.0 * r),
             );
@@ -953,49 +1004,57 @@ impl Case {
         let (rc, rcy) = self.numerics.cell_sizes(r);
         let cells = ((d.max_m[0] - d.min_m[0]) / rc).ceil() * ((d.max_m[1] - d.min_m[1]) / rcy).ceil();
         if cells > 5e7 {
-            return err("numerics.dr_m", format!("the domain would need {cells:.0} cells; use a larger dr"));
+            return fault("numerics.dr_m", format!("the domain would need {cells:.0} cells; use a larger dr"));
         }
+        Ok(())
+    }
+
+    /// `[[fluid_block]]`: present, sized, inside the domain, clear of the walls.
+    fn check_fluid_blocks(&self) -> Result<(), Fault> {
         if self.fluid_block.is_empty() {
-            return err("fluid_block", "the case has no [[fluid_block]]: empty geometry".into());
+            return fault("fluid_block", "the case has no [[fluid_block]]: empty geometry".into());
         }
-        let inside = |p: [f64; 2]| {
-            p[0] >= d.min_m[0] - 1e-12
-                && p[0] <= d.max_m[0] + 1e-12
-                && p[1] >= d.min_m[1] - 1e-12
-                && p[1] <= d.max_m[1] + 1e-12
-        };
         let solids = self.wall_rects();
         for (i, b) in self.fluid_block.iter().enumerate() {
             let key = format!("fluid_block[{i}].max_m");
             if !(b.max_m[0] > b.min_m[0] && b.max_m[1] > b.min_m[1]) {
-                return err(&key, "must lie above and right of min_m".into());
+                return fault(&key, "must lie above and right of min_m".into());
             }
-            if (b.max_m[0] - b.min_m[0]) < n.dr_m || (b.max_m[1] - b.min_m[1]) < n.dr_m {
-                return err(&key, format!("the block is thinner than one particle spacing ({} m)", n.dr_m));
+            if (b.max_m[0] - b.min_m[0]) < self.numerics.dr_m || (b.max_m[1] - b.min_m[1]) < self.numerics.dr_m {
+                return fault(
+                    &key,
+                    format!("the block is thinner than one particle spacing ({} m)", self.numerics.dr_m),
+                );
             }
             if let Some(u) = b.log_law_u_star_m_s {
                 if !(u > 0.0 && u.is_finite()) {
-                    return err(
+                    return fault(
                         &format!("fluid_block[{i}].log_law_u_star_m_s"),
                         format!("the friction velocity must be positive, got {u}"),
                     );
                 }
             }
-            if !inside(b.min_m) || !inside(b.max_m) {
-                return err(
+            if !self.in_domain(b.min_m) || !self.in_domain(b.max_m) {
+                return fault(
                     &format!("fluid_block[{i}].min_m"),
                     "the block lies (partly) outside the domain box".into(),
                 );
             }
             for s in solids.iter() {
                 if overlap(b.min_m, b.max_m, s.0, s.1, 1e-9) {
-                    return err(
+                    return fault(
                         &format!("fluid_block[{i}].min_m"),
                         format!("fluid block {i} overlaps wall {} (wall[{}] with its dummy layers)", s.2, s.2),
                     );
                 }
             }
         }
+        Ok(())
+    }
+
+    /// `[[wall]]`: the keys each type takes and needs, sizes, gate layers, motion.
+    fn check_walls(&self) -> Result<(), Fault> {
+        let r = self.support_radius();
         for (i, w) in self.wall.iter().enumerate() {
             let k = |name: &str| format!("wall[{i}].{name}");
             let box_keys = [("min_m", w.min_m.is_some()), ("max_m", w.max_m.is_some()), ("faces", w.faces.is_some())];
@@ -1016,24 +1075,24 @@ impl Case {
             };
             let kind_name = format!("{:?}", w.kind).to_lowercase();
             if let Some(f) = forbid.first() {
-                return err(&k(f), format!("a `{kind_name}` wall takes no `{f}`"));
+                return fault(&k(f), format!("a `{kind_name}` wall takes no `{f}`"));
             }
             for key in need {
                 let present = box_keys.iter().chain(&gate_keys).any(|g| g.0 == *key && g.1);
                 if !present {
-                    return err(&format!("wall[{i}]"), format!("a `{kind_name}` wall needs `{key}`"));
+                    return fault(&format!("wall[{i}]"), format!("a `{kind_name}` wall needs `{key}`"));
                 }
             }
             let (a, b) = w.rect(self);
             if !(b[0] > a[0] && b[1] > a[1]) {
                 let key = if w.kind == WallType::Gate { k("y_max_m") } else { k("max_m") };
-                return err(&key, "the wall's upper bound must lie above (and right of) its lower bound".into());
+                return fault(&key, "the wall's upper bound must lie above (and right of) its lower bound".into());
             }
             match w.kind {
                 WallType::Block => {
                     let thin = (b[0] - a[0]).min(b[1] - a[1]);
                     if thin < r - 1e-9 {
-                        return err(
+                        return fault(
                             &k("max_m"),
                             format!("a block wall must be at least one kernel support thick ({r:.4} m), got {thin:.4} m; use a `gate` for a thin plate"),
                         );
@@ -1041,13 +1100,13 @@ impl Case {
                 }
                 WallType::Box => {
                     if matches!(&w.faces, Some(f) if f.is_empty()) {
-                        return err(&k("faces"), "a box needs at least one face".into());
+                        return fault(&k("faces"), "a box needs at least one face".into());
                     }
                 }
                 WallType::Gate => {
                     if let Some(l) = w.layers {
                         if (l as usize) < self.gate_layers() {
-                            return err(
+                            return fault(
                                 &k("layers"),
                                 format!(
                                     "{l} layers let the fluid see across the gate; at least {} are needed at this h",
@@ -1061,11 +1120,16 @@ impl Case {
             if let Some(m) = &w.motion {
                 if let Some(s) = m.stop_after_m {
                     if s <= 0.0 {
-                        return err(&format!("wall[{i}].motion.stop_after_m"), "must be > 0 m".into());
+                        return fault(&format!("wall[{i}].motion.stop_after_m"), "must be > 0 m".into());
                     }
                 }
             }
         }
+        Ok(())
+    }
+
+    /// `[closure]`: positive constants, one way to give L_m, a rough wall's k_s.
+    fn check_closure(&self) -> Result<(), Fault> {
         let c = &self.closure;
         for (key, v) in [
             ("closure.nu_t_m2_s", c.nu_t_m2_s),
@@ -1081,7 +1145,7 @@ impl Case {
             ("closure.c_i", c.c_i),
         ] {
             if !v.is_finite() || v < 0.0 || (v == 0.0 && key != "closure.nu_t_m2_s") {
-                return err(key, format!("must be a finite number > 0, got {v}"));
+                return fault(key, format!("must be a finite number > 0, got {v}"));
             }
         }
         for (key, v) in
@@ -1089,37 +1153,45 @@ impl Case {
         {
             if let Some(v) = v {
                 if !(v.is_finite() && v > 0.0) {
-                    return err(key, format!("must be a finite number > 0, got {v}"));
+                    return fault(key, format!("must be a finite number > 0, got {v}"));
                 }
             }
         }
         if c.l_m.is_some() && c.l_m_m.is_some() {
-            return err("closure.l_m", "give either `l_m_m` (metres) or `l_m = \"dr\"`, not both".into());
+            return fault("closure.l_m", "give either `l_m_m` (metres) or `l_m = \"dr\"`, not both".into());
         }
         if c.wall_function == WallFunction::Rough && c.k_s_m.is_none() {
-            return err("closure.wall_function", "a `rough` wall function needs `k_s_m`, the roughness height".into());
+            return fault(
+                "closure.wall_function",
+                "a `rough` wall function needs `k_s_m`, the roughness height".into(),
+            );
         }
         if c.c_eps2 <= 1.0 {
-            return err("closure.c_eps2", format!("must be > 1, got {}", c.c_eps2));
+            return fault("closure.c_eps2", format!("must be > 1, got {}", c.c_eps2));
         }
+        Ok(())
+    }
+
+    /// `[output]`: times, image size and scale, probes inside the domain.
+    fn check_output(&self) -> Result<(), Fault> {
         let o = &self.output;
         if let Some(dt) = o.interval_s {
             if dt <= 0.0 {
-                return err("output.interval_s", format!("must be > 0 s, got {dt}"));
+                return fault("output.interval_s", format!("must be > 0 s, got {dt}"));
             }
         }
         if o.times_s.iter().any(|&t| t < 0.0) {
-            return err("output.times_s", "output times must be >= 0 s".into());
+            return fault("output.times_s", "output times must be >= 0 s".into());
         }
         if !(16..=8192).contains(&o.png_width_px) {
-            return err("output.png_width_px", "must lie in 16..=8192".into());
+            return fault("output.png_width_px", "must lie in 16..=8192".into());
         }
         if o.png_speed_max_m_s <= 0.0 {
-            return err("output.png_speed_max_m_s", "must be > 0 m/s".into());
+            return fault("output.png_speed_max_m_s", "must be > 0 m/s".into());
         }
         for (i, p) in o.probes_m.iter().enumerate() {
-            if !inside(*p) {
-                return err("output.probes_m", format!("probe {i} at {p:?} lies outside the domain box"));
+            if !self.in_domain(*p) {
+                return fault("output.probes_m", format!("probe {i} at {p:?} lies outside the domain box"));
             }
         }
         Ok(())

@@ -921,7 +921,8 @@ fn run_loop(
         if err.is_none() {
             // how far the run has got, for `remous sweep status` and whoever watches the folder
             let (t, step, escaped, dt_min, dt_max) = st;
-            (sum.t_reached_s, sum.steps, sum.escaped_particles, sum.dt_min, sum.dt_max) = (t, step, escaped, dt_min, dt_max);
+            (sum.t_reached_s, sum.steps, sum.escaped_particles, sum.dt_min, sum.dt_max) =
+                (t, step, escaped, dt_min, dt_max);
             sum.wall_time_s = part.wall_before + start.elapsed().as_secs_f64();
             write_summary(dir, sum)?;
         }

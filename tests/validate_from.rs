@@ -113,11 +113,8 @@ fn the_full_suite_emits_a_sweep_file_that_reads() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     // every run once, under a name of its own (the grid study's runs are not the ranking's)
-    let plan = std::process::Command::new(env!("CARGO_BIN_EXE_remous"))
-        .args(["sweep", "--plan"])
-        .arg(&file)
-        .output()
-        .unwrap();
+    let plan =
+        std::process::Command::new(env!("CARGO_BIN_EXE_remous")).args(["sweep", "--plan"]).arg(&file).output().unwrap();
     let text = String::from_utf8_lossy(&plan.stdout);
     assert!(plan.status.success(), "{}{}", text, String::from_utf8_lossy(&plan.stderr));
     assert!(text.contains("d38-k-epsilon-4mm-grid") && text.contains("d38-sps-1mm"), "{text}");
