@@ -120,3 +120,15 @@ fn the_full_suite_emits_a_sweep_file_that_reads() {
     assert!(text.contains("d38-k-epsilon-4mm-grid") && text.contains("d38-sps-1mm"), "{text}");
     assert!(text.contains("44 runs"), "{text}");
 }
+
+#[test]
+fn numbers_read_back_from_records_hold_every_digit() {
+    // values of a quick suite's checks that serde_json's default float parser read back one
+    // unit in the last place off: a report rendered from records then differed from the run's
+    let v: Vec<f64> =
+        vec![1.2157770256408928, 0.04033123185799847, 0.0061906723924047835, 1.2220160974702001, 0.1 + 0.2];
+    let text = serde_json::to_string(&v).unwrap();
+    let back: Vec<f64> = serde_json::from_str(&text).unwrap();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&back), bits(&v), "{text}");
+}
