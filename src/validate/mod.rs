@@ -1063,9 +1063,49 @@ fn finish(r: &Runner, plan: &Plan, sections: &[String], checks: Vec<Check>) -> R
     Ok(Outcome { checks, report, wall_time_s: wall })
 }
 
-/// Stoker's bore position for the gate case (dam at x0 = 0.38 m, reservoir 0.15 m).
-pub fn stoker_front(h1: f64, t: f64) -> f64 {
-    0.38 + stoker::wet_dam_break(0.15, h1, 9.81).2 * t
+/// The dam break of a gate case, read from the case: the gate's x, the depth of the reservoir
+/// left of it and of the bed right of it (0: a dry bed), gravity. Stoker's solution (an instant
+/// dam) and the experiment's toe are taken on it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dam {
+    pub x0_m: f64,
+    pub reservoir_m: f64,
+    pub bed_m: f64,
+    pub g_m_s2: f64,
+}
+
+impl Dam {
+    /// The dam of a case with a gate (else at the right edge of the first fluid block).
+    pub fn of(case: &Case) -> Dam {
+        let gate = case.wall.iter().find(|w| w.kind == WallType::Gate).and_then(|w| w.x_m);
+        let x0 = gate.unwrap_or_else(|| case.fluid_block.first().map_or(0.0, |b| b.max_m[0]));
+        let depth = |left: bool| {
+            let side =
+                |b: &&crate::case::FluidBlock| if left { b.max_m[0] <= x0 + 1e-9 } else { b.min_m[0] >= x0 - 1e-9 };
+            case.fluid_block.iter().filter(side).map(|b| b.max_m[1]).fold(0.0, f64::max)
+        };
+        Dam { x0_m: x0, reservoir_m: depth(true), bed_m: depth(false), g_m_s2: -case.fluid.gravity_m_s2[1] }
+    }
+
+    /// The dam of a shipped case (janosi_d38, janosi_d18).
+    pub fn shipped(name: &str) -> Dam {
+        Dam::of(&shipped(name, &Overrides::default()))
+    }
+
+    /// Stoker's (h2, u2, bore speed).
+    pub fn bore(&self) -> (f64, f64, f64) {
+        stoker::wet_dam_break(self.reservoir_m, self.bed_m, self.g_m_s2)
+    }
+
+    /// Stoker's bore position at t.
+    pub fn front(&self, t: f64) -> f64 {
+        self.x0_m + self.bore().2 * t
+    }
+
+    /// Stoker's depth at (t, x).
+    pub fn depth(&self, t: f64, x: f64) -> f64 {
+        stoker::depth(self.reservoir_m, self.bed_m, self.g_m_s2, self.x0_m, t, x)
+    }
 }
 
 /// A number for tables: 4 significant decimals, or scientific below 1e-3.

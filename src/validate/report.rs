@@ -2,8 +2,7 @@
 
 use super::experiment::{self, Profile};
 use super::plot::{Plot, BLACK, PALETTE};
-use super::{analytic, mm, shipped, stoker_front, Check, Kind, Plan, Record, Runner, Visit};
-use crate::analysis::stoker;
+use super::{analytic, mm, shipped, Check, Dam, Kind, Plan, Record, Runner, Visit};
 use crate::case::Overrides;
 use crate::geometry::FLUID;
 use crate::{HostState, RunError};
@@ -106,54 +105,83 @@ fn colour(i: usize) -> [u8; 3] {
     PALETTE[i % PALETTE.len()]
 }
 
-/// The d38 gate case: E(t), fronts, figures.
-pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Record]) -> (String, Vec<Check>) {
-    let lim = plan.gate_limits;
-    let mut md = String::new();
-    let mut checks = vec![];
-    let _ = writeln!(
-        md,
-        "## Gate opening onto a 38 mm wet bed (janosi_d38, dr = {}) against the experiment\n",
-        mm(plan.gate_dr)
-    );
-    let _ = writeln!(
-        md,
-        "Free-surface error E(t) = (d1 + d2)/2 (docs/physics.md section 5) in cm, against the digitised \
-         profiles of Janosi et al. (2004), which carry about +-0.5 cm of digitising error. Surface \
-         particles: div r < 1.5 (wall particles counted, docs/physics.md section 5). Gate lifted at 1.5 m/s.\n"
-    );
-    let mut head = "| closure |".to_string();
-    let mut rule = "|---|".to_string();
-    for p in profiles {
-        let _ = write!(head, " {:.3} s |", p.t);
-        rule.push_str("---|");
+/// What the gate section measures of each closure's run: E(t) at the profile times, the front
+/// against the experiment's toe, the front speeds.
+struct GateMetrics {
+    /// E(t) (m) of each run at each profile time.
+    e: Vec<Vec<Option<f64>>>,
+    /// Max E over the early times, and over every time.
+    early: Vec<Option<f64>>,
+    all: Vec<Option<f64>>,
+    /// The experiment's toe at each profile time, the (t, x) of those found, its fitted speed.
+    toes: Vec<Option<f64>>,
+    toe_pts: Vec<(f64, f64)>,
+    toe_speed: Option<f64>,
+    /// Front - toe (m) of each run at each profile time, its max |.|, and the front speeds
+    /// (the bore's toe; with splashes).
+    front_minus_toe: Vec<Vec<Option<f64>>>,
+    worst_front: Vec<Option<f64>>,
+    speed: Vec<Option<f64>>,
+    speed_any: Vec<Option<f64>>,
+}
+
+fn gate_metrics(dam: &Dam, lim: &super::GateLimits, profiles: &[Profile], gate: &[Record]) -> GateMetrics {
+    let e: Vec<Vec<Option<f64>>> = gate.iter().map(|g| errors(g, profiles)).collect();
+    let early = e
+        .iter()
+        .map(|e| max_of(profiles.iter().zip(e).filter(|(p, _)| p.t <= lim.early_t_s + 1e-9).map(|(_, x)| *x)))
+        .collect();
+    let all = e.iter().map(|e| max_of(e.iter().copied())).collect();
+    let toes: Vec<Option<f64>> = profiles.iter().map(|p| experiment::toe(p, dam.bed_m)).collect();
+    let toe_pts: Vec<(f64, f64)> = profiles.iter().zip(&toes).filter_map(|(p, x)| x.map(|x| (p.t, x))).collect();
+    let fit: Vec<(f64, f64)> = toe_pts.iter().copied().filter(|p| p.0 >= SPEED_WINDOW[0]).collect();
+    let toe_speed = experiment::slope(&fit);
+    let front_minus_toe: Vec<Vec<Option<f64>>> = gate
+        .iter()
+        .map(|g| {
+            profiles
+                .iter()
+                .zip(&toes)
+                .map(|(p, toe)| match (g.front_at(p.t), toe) {
+                    (Some(f), Some(x)) => Some(f - x),
+                    _ => None,
+                })
+                .collect()
+        })
+        .collect();
+    let worst_front = front_minus_toe.iter().map(|d| max_of(d.iter().map(|x| x.map(f64::abs)))).collect();
+    GateMetrics {
+        e,
+        early,
+        all,
+        toes,
+        toe_pts,
+        toe_speed,
+        front_minus_toe,
+        worst_front,
+        speed: gate.iter().map(front_speed).collect(),
+        speed_any: gate.iter().map(front_speed_any).collect(),
     }
-    let _ = writeln!(md, "{head} max t <= {} s | max |\n{rule}---|---|", lim.early_t_s);
+}
+
+/// The gate section's checks: each run's integrity and early E, the best closure's E, each
+/// run's front and front speed.
+fn gate_checks(plan: &Plan, gate: &[Record], m: &GateMetrics) -> Vec<Check> {
+    let lim = plan.gate_limits;
+    let mut checks = vec![];
     let mut best: Option<(f64, usize)> = None;
-    let all_e: Vec<Vec<Option<f64>>> = gate.iter().map(|g| errors(g, profiles)).collect();
-    for (i, (g, e)) in gate.iter().zip(&all_e).enumerate() {
-        let early = max_of(profiles.iter().zip(e).filter(|(p, _)| p.t <= lim.early_t_s + 1e-9).map(|(_, x)| *x));
-        let all = max_of(e.iter().copied());
-        let cells: Vec<String> = e.iter().map(|x| fmt(*x, 100.0, 2)).collect();
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} |",
-            g.closure,
-            cells.join(" | "),
-            fmt(early, 100.0, 2),
-            fmt(all, 100.0, 2)
-        );
+    for (i, g) in gate.iter().enumerate() {
         let item = format!("d38 {} {}", g.closure, mm(g.dr_m));
         checks.extend(integrity(g, &item));
         checks.push(Check::new(
             &item,
             &format!("max E(t), t <= {} s", lim.early_t_s),
-            early.map_or(f64::NAN, |x| x * 100.0),
+            m.early[i].map_or(f64::NAN, |x| x * 100.0),
             "cm",
             Some(lim.e_early_m * 100.0),
             lim.kind,
         ));
-        if let Some(a) = all {
+        if let Some(a) = m.all[i] {
             if best.is_none_or(|b| a < b.0) {
                 best = Some((a, i));
             }
@@ -169,12 +197,65 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
             lim.kind,
         ));
     }
-    // fronts against the toe
-    let toes: Vec<Option<f64>> = profiles.iter().map(|p| experiment::toe(p, 0.038)).collect();
-    let toe_pts: Vec<(f64, f64)> = profiles.iter().zip(&toes).filter_map(|(p, x)| x.map(|x| (p.t, x))).collect();
-    let fit: Vec<(f64, f64)> = toe_pts.iter().copied().filter(|p| p.0 >= SPEED_WINDOW[0]).collect();
-    let toe_speed = experiment::slope(&fit);
-    let s38 = stoker::wet_dam_break(0.15, 0.038, 9.81).2;
+    for (i, g) in gate.iter().enumerate() {
+        let item = format!("d38 {} {}", g.closure, mm(g.dr_m));
+        checks.push(Check::new(
+            &item,
+            "max |front - toe|",
+            m.worst_front[i].map_or(f64::NAN, |x| x * 100.0),
+            "cm",
+            Some(lim.front_m * 100.0),
+            lim.kind,
+        ));
+        checks.push(Check::new(
+            &item,
+            "|front speed - 1.2| (target 1.0-1.4 m/s)",
+            m.speed[i].map_or(f64::NAN, |s| (s - 1.2).abs()),
+            "m/s",
+            Some(0.2),
+            plan.speed_kind,
+        ));
+        if let Some(v) = m.speed_any[i] {
+            checks.push(Check::new(&item, "front speed with splashes", v, "m/s", None, Kind::Info));
+        }
+    }
+    checks
+}
+
+/// The gate section's text and tables.
+fn gate_markdown(dam: &Dam, plan: &Plan, profiles: &[Profile], gate: &[Record], m: &GateMetrics) -> String {
+    let lim = plan.gate_limits;
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "## Gate opening onto a {:.0} mm wet bed (janosi_d38, dr = {}) against the experiment\n",
+        dam.bed_m * 1e3,
+        mm(plan.gate_dr)
+    );
+    let _ = writeln!(
+        md,
+        "Free-surface error E(t) = (d1 + d2)/2 (docs/physics.md section 5) in cm, against the digitised \
+         profiles of Janosi et al. (2004), which carry about +-0.5 cm of digitising error. Surface \
+         particles: div r < 1.5 (wall particles counted, docs/physics.md section 5). Gate lifted at 1.5 m/s.\n"
+    );
+    let mut head = "| closure |".to_string();
+    let mut rule = "|---|".to_string();
+    for p in profiles {
+        let _ = write!(head, " {:.3} s |", p.t);
+        rule.push_str("---|");
+    }
+    let _ = writeln!(md, "{head} max t <= {} s | max |\n{rule}---|---|", lim.early_t_s);
+    for (i, g) in gate.iter().enumerate() {
+        let cells: Vec<String> = m.e[i].iter().map(|x| fmt(*x, 100.0, 2)).collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            g.closure,
+            cells.join(" | "),
+            fmt(m.early[i], 100.0, 2),
+            fmt(m.all[i], 100.0, 2)
+        );
+    }
     let _ = writeln!(
         md,
         "\nFront (the bore's toe: the end of the unbroken run of 2 dr columns where fluid stands \
@@ -184,60 +265,40 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
          landed ahead of the bore.\n",
         SPEED_WINDOW[0],
         SPEED_WINDOW[1],
-        fmt(toe_speed, 1.0, 3),
-        s38
+        fmt(m.toe_speed, 1.0, 3),
+        dam.bore().2
     );
     let _ = writeln!(md, "{head} max abs | speed (m/s) | with splashes (m/s) |\n{rule}---|---|---|");
     let _ = writeln!(
         md,
         "| experiment's toe (m) | {} | | {} | |",
-        toes.iter().map(|x| fmt(*x, 1.0, 3)).collect::<Vec<_>>().join(" | "),
-        fmt(toe_speed, 1.0, 3)
+        m.toes.iter().map(|x| fmt(*x, 1.0, 3)).collect::<Vec<_>>().join(" | "),
+        fmt(m.toe_speed, 1.0, 3)
     );
-    for g in gate {
-        let d: Vec<Option<f64>> = profiles
-            .iter()
-            .zip(&toes)
-            .map(|(p, toe)| match (g.front_at(p.t), toe) {
-                (Some(f), Some(x)) => Some(f - x),
-                _ => None,
-            })
-            .collect();
-        let worst = max_of(d.iter().map(|x| x.map(f64::abs)));
-        let speed = front_speed(g);
-        let speed_any = front_speed_any(g);
+    for (i, g) in gate.iter().enumerate() {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} |",
             g.closure,
-            d.iter().map(|x| fmt(*x, 100.0, 1)).collect::<Vec<_>>().join(" | "),
-            fmt(worst, 100.0, 1),
-            fmt(speed, 1.0, 3),
-            fmt(speed_any, 1.0, 3)
+            m.front_minus_toe[i].iter().map(|x| fmt(*x, 100.0, 1)).collect::<Vec<_>>().join(" | "),
+            fmt(m.worst_front[i], 100.0, 1),
+            fmt(m.speed[i], 1.0, 3),
+            fmt(m.speed_any[i], 1.0, 3)
         );
-        let item = format!("d38 {} {}", g.closure, mm(g.dr_m));
-        checks.push(Check::new(
-            &item,
-            "max |front - toe|",
-            worst.map_or(f64::NAN, |x| x * 100.0),
-            "cm",
-            Some(lim.front_m * 100.0),
-            lim.kind,
-        ));
-        checks.push(Check::new(
-            &item,
-            "|front speed - 1.2| (target 1.0-1.4 m/s)",
-            speed.map_or(f64::NAN, |s| (s - 1.2).abs()),
-            "m/s",
-            Some(0.2),
-            plan.speed_kind,
-        ));
-        if let Some(v) = speed_any {
-            checks.push(Check::new(&item, "front speed with splashes", v, "m/s", None, Kind::Info));
-        }
     }
-    // figures
-    let dir = &r.figures_dir;
+    md
+}
+
+/// The gate section's figures (written to `dir`): the profiles with Stoker's and the runs'
+/// surfaces, E(t), the fronts; their file names.
+fn gate_figures(
+    dir: &Path,
+    dam: &Dam,
+    plan: &Plan,
+    profiles: &[Profile],
+    gate: &[Record],
+    m: &GateMetrics,
+) -> Vec<String> {
     let mut figs = vec![];
     for (k, p) in profiles.iter().enumerate() {
         let mut plot = Plot::new(
@@ -247,10 +308,8 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
             [0.3, 1.1],
             [0.0, 0.16],
         );
-        let st: Vec<[f64; 2]> = (0..=400)
-            .map(|i| 0.3 + 0.8 * i as f64 / 400.0)
-            .map(|x| [x, stoker::depth(0.15, 0.038, 9.81, 0.38, p.t, x)])
-            .collect();
+        let st: Vec<[f64; 2]> =
+            (0..=400).map(|i| 0.3 + 0.8 * i as f64 / 400.0).map(|x| [x, dam.depth(p.t, x)]).collect();
         plot.line(Some("Stoker (instant dam)"), st, [170, 170, 170], 1);
         for (i, g) in gate.iter().enumerate() {
             if let Some(s) = g.surface_at(p.t) {
@@ -265,7 +324,7 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
     }
     let mut ep = Plot::new("d38 free-surface error E(t)", "t (s)", "E (cm)", [0.1, 0.62], [0.0, 4.0]);
     let mut fp = Plot::new("d38 front position", "t (s)", "x (m)", [0.0, 0.62], [0.35, 1.15]);
-    for (i, (g, e)) in gate.iter().zip(&all_e).enumerate() {
+    for (i, (g, e)) in gate.iter().zip(&m.e).enumerate() {
         let pts: Vec<[f64; 2]> =
             profiles.iter().zip(e).filter_map(|(p, x)| x.map(|x| [p.t, (x * 100.0).min(4.0)])).collect();
         ep.line(Some(&g.closure), pts, colour(i), 2);
@@ -274,16 +333,27 @@ pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Recor
     }
     fp.line(
         Some("Stoker bore"),
-        (0..=62).map(|i| i as f64 * 0.01).map(|t| [t, stoker_front(0.038, t)]).collect(),
+        (0..=62).map(|i| i as f64 * 0.01).map(|t| [t, dam.front(t)]).collect(),
         [170, 170, 170],
         1,
     );
-    fp.dots(Some("experiment's toe"), toe_pts.iter().map(|(t, x)| [*t, *x]).collect(), BLACK, 7);
+    fp.dots(Some("experiment's toe"), m.toe_pts.iter().map(|(t, x)| [*t, *x]).collect(), BLACK, 7);
     for (plot, name) in [(ep, "d38_error.png"), (fp, "d38_front.png")] {
         if plot.save(&dir.join(name)).is_ok() {
             figs.push(name.into());
         }
     }
+    figs
+}
+
+/// janosi_d38 against the experiment: E(t) per closure, fronts against the toe, figures.
+pub fn gate_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Record]) -> (String, Vec<Check>) {
+    let dam = Dam::shipped("janosi_d38");
+    let m = gate_metrics(&dam, &plan.gate_limits, profiles, gate);
+    let checks = gate_checks(plan, gate, &m);
+    let mut md = gate_markdown(&dam, plan, profiles, gate, &m);
+    let dir = &r.figures_dir;
+    let figs = gate_figures(dir, &dam, plan, profiles, gate, &m);
     let _ = writeln!(md);
     for f in &figs {
         let _ = writeln!(md, "![{f}](figures/{f})\n");
@@ -395,7 +465,8 @@ pub fn lag_section(
             let f: Vec<[f64; 2]> = rec.times.iter().zip(&rec.fronts).filter_map(|(t, x)| x.map(|x| [*t, x])).collect();
             plot.line(Some(name), f, colour(i), 2);
         }
-        let toes: Vec<[f64; 2]> = profiles.iter().filter_map(|p| experiment::toe(p, 0.038).map(|x| [p.t, x])).collect();
+        let bed = Dam::shipped("janosi_d38").bed_m;
+        let toes: Vec<[f64; 2]> = profiles.iter().filter_map(|p| experiment::toe(p, bed).map(|x| [p.t, x])).collect();
         plot.dots(Some("experiment's toe"), toes, BLACK, 7);
         if plot.save(&r.figures_dir.join("d38_lag.png")).is_ok() {
             let _ = writeln!(md, "![d38_lag.png](figures/d38_lag.png)\n");
@@ -427,18 +498,18 @@ pub fn front_lag(lifted: &Record, instant: &Record, window: [f64; 2]) -> Option<
 }
 
 /// Stoker's depth profile at t, sampled as a polyline over the comparison window.
-fn stoker_profile(h1: f64, t: f64) -> Profile {
+fn stoker_profile(dam: &Dam, t: f64) -> Profile {
     let [a, b] = experiment::WINDOW_M;
     let mut points = vec![];
-    let xb = stoker_front(h1, t);
+    let xb = dam.front(t);
     for i in 0..=260 {
         let x = a + (b - a) * i as f64 / 260.0;
-        points.push([x, stoker::depth(0.15, h1, 9.81, 0.38, t, x)]);
+        points.push([x, dam.depth(t, x)]);
         if x < xb && x + (b - a) / 260.0 >= xb {
             // the bore as a vertical step
-            let (h2, ..) = stoker::wet_dam_break(0.15, h1, 9.81);
+            let (h2, ..) = dam.bore();
             points.push([xb, h2]);
-            points.push([xb, h1]);
+            points.push([xb, dam.bed_m]);
         }
     }
     Profile { t, points }
@@ -448,7 +519,8 @@ fn stoker_profile(h1: f64, t: f64) -> Profile {
 pub fn d18_section(r: &Runner, d18: &[Record]) -> (String, Vec<Check>) {
     let mut md = String::new();
     let mut checks = vec![];
-    let s18 = stoker::wet_dam_break(0.15, 0.018, 9.81).2;
+    let dam = Dam::shipped("janosi_d18");
+    let s18 = dam.bore().2;
     let dr = d18.first().map_or(0.0, |g| g.dr_m);
     let _ = writeln!(md, "## Gate opening onto an 18 mm wet bed (janosi_d18, dr = {}) against Stoker\n", mm(dr));
     let _ = writeln!(
@@ -467,12 +539,11 @@ pub fn d18_section(r: &Runner, d18: &[Record]) -> (String, Vec<Check>) {
         "---|".repeat(times.len())
     );
     for g in d18 {
-        let df: Vec<String> =
-            times.iter().map(|&t| fmt(g.front_at(t).map(|f| f - stoker_front(0.018, t)), 100.0, 1)).collect();
+        let df: Vec<String> = times.iter().map(|&t| fmt(g.front_at(t).map(|f| f - dam.front(t)), 100.0, 1)).collect();
         let es: Vec<Option<f64>> = times
             .iter()
             .map(|&t| {
-                g.surface_at(t).and_then(|s| experiment::surface_error(&stoker_profile(0.018, t), &pts64(&s.points)))
+                g.surface_at(t).and_then(|s| experiment::surface_error(&stoker_profile(&dam, t), &pts64(&s.points)))
             })
             .collect();
         let speed = front_speed(g);
@@ -499,7 +570,7 @@ pub fn d18_section(r: &Runner, d18: &[Record]) -> (String, Vec<Check>) {
             [0.3, 1.1],
             [0.0, 0.16],
         );
-        let st = stoker_profile(0.018, t);
+        let st = stoker_profile(&dam, t);
         for (i, g) in d18.iter().enumerate() {
             if let Some(s) = g.surface_at(t) {
                 plot.dots(Some(&g.closure), pts64(&s.points), colour(i), 3);
@@ -516,12 +587,7 @@ pub fn d18_section(r: &Runner, d18: &[Record]) -> (String, Vec<Check>) {
         let f: Vec<[f64; 2]> = g.times.iter().zip(&g.fronts).filter_map(|(t, x)| x.map(|x| [*t, x])).collect();
         fp.line(Some(&g.closure), f, colour(i), 2);
     }
-    fp.line(
-        Some("Stoker bore"),
-        (0..=62).map(|i| i as f64 * 0.01).map(|t| [t, stoker_front(0.018, t)]).collect(),
-        BLACK,
-        1,
-    );
+    fp.line(Some("Stoker bore"), (0..=62).map(|i| i as f64 * 0.01).map(|t| [t, dam.front(t)]).collect(), BLACK, 1);
     if fp.save(&r.figures_dir.join("d18_front.png")).is_ok() {
         figs.push("d18_front.png".into());
     }
@@ -969,7 +1035,8 @@ pub fn sensitivity_section(plan: &Plan, rows: &[SensitivityRow]) -> (String, Vec
         "| closure | dr | choice | toe speed (m/s) | mean E, equal times | mean E, aligned | best shift (ms) | mean E, best shift | late toe - experiment (cm) | | wall time (s) |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
     let exp = super::experiment::janosi_d38();
-    let exp_toes: Vec<Option<f64>> = exp.iter().map(|p| experiment::toe(p, 0.038)).collect();
+    let bed = Dam::shipped("janosi_d38").bed_m;
+    let exp_toes: Vec<Option<f64>> = exp.iter().map(|p| experiment::toe(p, bed)).collect();
     for x in rows {
         let base = rows.iter().find(|b| b.closure == x.closure && b.dr == x.dr && b.choice == "baseline");
         let late = exp
@@ -1124,7 +1191,8 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
         }
     }
     // the toe on the three bases
-    let toes: Vec<Option<f64>> = profiles.iter().map(|p| experiment::toe(p, 0.038)).collect();
+    let bed = Dam::shipped("janosi_d38").bed_m;
+    let toes: Vec<Option<f64>> = profiles.iter().map(|p| experiment::toe(p, bed)).collect();
     let speed_on = |toe: &[Option<f64>]| {
         let pts: Vec<(f64, f64)> = profiles
             .iter()
@@ -1416,7 +1484,8 @@ pub fn ranking_section(
         && k_models.iter().all(|k| simple.iter().all(|s| s.e.unwrap() - k.e.unwrap() > spread(k).max(spread(s))));
     // breaking too early: the aligned toe at 0.343 s ahead of the experiment's
     let t_break = 0.343;
-    let exp_toe = profiles.iter().find(|p| (p.t - t_break).abs() < 1e-9).and_then(|p| experiment::toe(p, 0.038));
+    let bed = Dam::shipped("janosi_d38").bed_m;
+    let exp_toe = profiles.iter().find(|p| (p.t - t_break).abs() < 1e-9).and_then(|p| experiment::toe(p, bed));
     let ahead = |name: &str| {
         gate.iter()
             .find(|g| g.closure == name)
