@@ -30,16 +30,18 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
         let forces = |also: Also<'_>, acc: &mut [[f32; 2]], ratio: &mut [f32]| {
             let (pos, rho, p, m) = (&ps.pos, &ps.rho, &ps.p, &ps.mass);
             cpu::forces::forces(
-                &prm,
-                &grid,
-                pos,
-                &uw,
-                rho,
-                p,
-                m,
-                &ps.kind,
-                &ps.two_sided,
-                &right,
+                &cpu::forces::Fields {
+                    prm: &prm,
+                    grid: &grid,
+                    pos: pos,
+                    uw: &uw,
+                    rho: rho,
+                    p: p,
+                    mass: m,
+                    kind: &ps.kind,
+                    two_sided: &ps.two_sided,
+                    right: &right,
+                },
                 turb,
                 also,
                 acc,

@@ -156,16 +156,18 @@ fn every_closure_pass_matches_its_cpu_twin() {
             ..Default::default()
         };
         cpu::forces::forces(
-            &prm,
-            &grid,
-            &ps.pos,
-            &uw,
-            &ps.rho,
-            &ps.p,
-            &ps.mass,
-            &ps.kind,
-            &ps.two_sided,
-            &right,
+            &cpu::forces::Fields {
+                prm: &prm,
+                grid: &grid,
+                pos: &ps.pos,
+                uw: &uw,
+                rho: &ps.rho,
+                p: &ps.p,
+                mass: &ps.mass,
+                kind: &ps.kind,
+                two_sided: &ps.two_sided,
+                right: &right,
+            },
             Some(turb),
             also,
             &mut acc,

@@ -289,16 +289,18 @@ fn neighbour_passes(src: &str, seed: u64) {
     cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
     let mut ratio = vec![0f32; n];
     cpu::forces::forces(
-        &prm,
-        &grid,
-        &ps.pos,
-        &uw,
-        &ps.rho,
-        &ps.p,
-        &ps.mass,
-        &ps.kind,
-        &ps.two_sided,
-        &right,
+        &cpu::forces::Fields {
+            prm: &prm,
+            grid: &grid,
+            pos: &ps.pos,
+            uw: &uw,
+            rho: &ps.rho,
+            p: &ps.p,
+            mass: &ps.mass,
+            kind: &ps.kind,
+            two_sided: &ps.two_sided,
+            right: &right,
+        },
         None,
         Default::default(),
         &mut acc,

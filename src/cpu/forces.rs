@@ -90,75 +90,260 @@ pub struct Also<'a> {
     pub diffusion: Option<Diffusion<'a>>,
 }
 
-/// Acceleration of every fluid particle (0 for the others). `uw` is the viscous-term velocity
-/// (the Adami no-slip extrapolation for walls, u for fluid); a fluid particle right of a
-/// two-sided wall particle takes that particle's `right` (p, rho, uw) instead. In the same
-/// loop over neighbours, what `also` asks for, term for term as the separate sums give it
+/// What a neighbour pass reads: the cell list and the particles' fields at the step's state.
+/// `uw` is the viscous-term velocity (the Adami no-slip extrapolation for walls, u for fluid);
+/// a fluid particle right of a two-sided wall particle takes that particle's `right`
+/// (p, rho, uw) instead.
+#[derive(Clone, Copy)]
+pub struct Fields<'a> {
+    pub prm: &'a SimParams,
+    pub grid: &'a Grid,
+    pub pos: &'a [[f32; 2]],
+    pub uw: &'a [[f32; 2]],
+    pub rho: &'a [f32],
+    pub p: &'a [f32],
+    pub mass: &'a [f32],
+    pub kind: &'a [u32],
+    pub two_sided: &'a [u32],
+    pub right: &'a [[f32; 4]],
+}
+
+/// Acceleration and stress ratio of every fluid particle (0 for the others). In the same loop
+/// over neighbours, what `also` asks for, term for term as the separate sums give it
 /// (`Also::default()`: nothing). Diffusion needs `turb`.
-#[allow(clippy::too_many_arguments)]
-pub fn forces(
-    prm: &SimParams,
-    grid: &Grid,
-    pos: &[[f32; 2]],
-    uw: &[[f32; 2]],
-    rho: &[f32],
-    p: &[f32],
-    mass: &[f32],
-    kind: &[u32],
-    two_sided: &[u32],
-    right: &[[f32; 4]],
-    turb: Option<Turbulence>,
-    also: Also,
-    acc: &mut [[f32; 2]],
-    ratio: &mut [f32],
-) {
+pub fn forces(f: &Fields, turb: Option<Turbulence>, also: Also, acc: &mut [[f32; 2]], ratio: &mut [f32]) {
     // the loop specialised (monomorphised) to what it sums: the gradient (one-equation,
     // k-epsilon) and nu_anti (nonlinear) cost the other closures nothing
     let in_forces = also.diffusion.as_ref().is_some_and(|d| d.cp.kind.production_in_forces());
     let nonlinear = turb.is_some_and(|t| t.nonlinear);
     match (in_forces, nonlinear) {
-        (false, false) => forces_with::<false, false>(
-            prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, also, acc, ratio,
-        ),
-        (true, false) => {
-            forces_with::<true, false>(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, also, acc, ratio)
+        (false, false) => forces_with::<false, false>(f, turb, also, acc, ratio),
+        (true, false) => forces_with::<true, false>(f, turb, also, acc, ratio),
+        (false, true) => forces_with::<false, true>(f, turb, also, acc, ratio),
+        (true, true) => forces_with::<true, true>(f, turb, also, acc, ratio),
+    }
+}
+
+/// Particle a's own values that its pair terms take.
+struct Own {
+    a: usize,
+    /// u_w, rho, p / rho^2, rho nu0
+    ua: [f32; 2],
+    ra: f32,
+    pa: f32,
+    mua: f32,
+    /// (nu_iso, nu_anti, k, eps); k / rho of the (2/3) rho k term
+    ta: [f32; 4],
+    ka: f32,
+    /// rho (nu0 + nu_T / sigma_k) and rho (nu0 + nu_T / sigma_eps) of the k and eps diffusion
+    mk: f32,
+    me: f32,
+}
+
+impl Own {
+    fn of(f: &Fields, turb: Option<Turbulence>, dcp: Option<&ClosureParams>, a: usize) -> Own {
+        let ta = turb.map_or([0f32; 4], |t| t.nu_k[a]);
+        let ra = f.rho[a];
+        let (mk, me) = dcp.map_or((0.0, 0.0), |cp| {
+            (ra * (f.prm.nu0 + ta[0] * cp.inv_sigma_k()), ra * (f.prm.nu0 + ta[0] * cp.inv_sigma_eps()))
+        });
+        Own { a, ua: f.uw[a], ra, pa: f.p[a] / (ra * ra), mua: ra * f.prm.nu0, ta, ka: ta[2] / ra, mk, me }
+    }
+}
+
+/// One neighbour b of a: its separation and the kernel terms, and the values the pair terms take
+/// of it (those of a two-sided wall's right side where a lies right of it).
+struct Pair {
+    b: usize,
+    r2: f32,
+    /// grad_a w_ab, and F_ab = r_ab . grad_a w_ab / (r_ab^2 + eta^2)
+    g: [f32; 2],
+    gf: f32,
+    fab: f32,
+    right_side: bool,
+    /// p, rho, u_w of b as a sees it
+    pb: f32,
+    rb: f32,
+    ub: [f32; 2],
+}
+
+impl Pair {
+    #[inline(always)]
+    fn of(f: &Fields, k: &crate::kernel::Kernel, b: usize, dx: f32, dy: f32, r2: f32) -> Pair {
+        let gf = k.grad_factor(r2.sqrt());
+        let (gx, gy) = (gf * dx, gf * dy);
+        let fab = (dx * gx + dy * gy) / (r2 + f.prm.eta2);
+        let right_side = f.two_sided[b] != 0 && dx > 0.0;
+        let (pb, rb, ub) = if right_side {
+            let r = f.right[b];
+            (r[0], r[1], [r[2], r[3]])
+        } else {
+            (f.p[b], f.rho[b], f.uw[b])
+        };
+        Pair { b, r2, g: [gx, gy], gf, fab, right_side, pb, rb, ub }
+    }
+}
+
+/// The sums of a's loop over its neighbours.
+#[derive(Default)]
+struct Sums {
+    /// acceleration; with a closure, its Reynolds-stress part and the pressure part apart
+    a: [f32; 2],
+    t: [f32; 2],
+    pr: [f32; 2],
+    /// continuity: velocity term, diffusion term
+    s: f32,
+    d: f32,
+    /// k and eps diffusion
+    dk: f32,
+    de: f32,
+    /// the velocity gradient (IN_FORCES)
+    grad: [f32; 4],
+    /// div r (free_surface_turbulence = "zero")
+    divr: f32,
+    /// wall pairs with a wall law: the nearest wall particle (r^2, its velocity), the wall normal
+    /// n = -sum_w V_w grad_a w_aw, and the viscous terms (laminar, eddy) of those pairs, of which
+    /// only the wall-normal part is kept
+    r2min: f32,
+    wall_u: [f32; 2],
+    n: [f32; 2],
+    wl: [f32; 2],
+    we: [f32; 2],
+}
+
+impl Sums {
+    /// d rho/dt's terms, as in density_rate.
+    #[inline(always)]
+    fn continuity(&mut self, f: &Fields, o: &Own, q: &Pair, vel: &[[f32; 2]], rho_h: &[f32]) {
+        let (b, [gx, gy]) = (q.b, q.g);
+        let va = vel[o.a];
+        self.s += f.mass[b] * ((va[0] - vel[b][0]) * gx + (va[1] - vel[b][1]) * gy);
+        if f.prm.diffusion != 0 && f.kind[b] == FLUID {
+            let mut drab = o.ra - f.rho[b];
+            if f.prm.diffusion == 2 {
+                drab -= rho_h[o.a] - rho_h[b];
+            }
+            self.d += f.mass[b] / f.rho[b] * drab * q.fab;
         }
-        (false, true) => {
-            forces_with::<false, true>(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, also, acc, ratio)
+    }
+
+    /// velocity_gradient's term: b's own u_w (not the right side's); with the wall law, walls
+    /// take the fluid's extrapolated velocity 2 u_wall - u_w.
+    #[inline(always)]
+    fn gradient(&mut self, f: &Fields, o: &Own, q: &Pair, turb: Option<Turbulence>, law: bool) {
+        let b = q.b;
+        let ug = match turb {
+            Some(t) if law && f.kind[b] == WALL => [2.0 * t.vel[b][0] - f.uw[b][0], 2.0 * t.vel[b][1] - f.uw[b][1]],
+            _ => f.uw[b],
+        };
+        let t = gradient_term(f.mass[b], o.ua, ug, q.g[0], q.g[1]);
+        (0..4).for_each(|c| self.grad[c] += t[c]);
+    }
+
+    /// The pressure and laminar viscous terms; the viscous one of a wall pair under a wall law
+    /// kept apart (with the wall normal and the nearest wall particle).
+    #[inline(always)]
+    fn momentum(
+        &mut self,
+        f: &Fields,
+        o: &Own,
+        q: &Pair,
+        turb: Option<Turbulence>,
+        wall_pair: bool,
+    ) -> (f32, [f32; 2]) {
+        let b = q.b;
+        let [gx, gy] = q.g;
+        let pt = f.mass[b] * (o.pa + q.pb / (q.rb * q.rb));
+        let vis = f.mass[b] * (o.mua + q.rb * f.prm.nu0) / (o.ra * q.rb) * q.fab;
+        let (ux, uy) = (o.ua[0] - q.ub[0], o.ua[1] - q.ub[1]);
+        if wall_pair {
+            self.wl[0] += vis * ux;
+            self.wl[1] += vis * uy;
+            let vb = f.mass[b] / f.rho[b];
+            self.n[0] -= vb * gx;
+            self.n[1] -= vb * gy;
+            if q.r2 < self.r2min {
+                self.r2min = q.r2;
+                self.wall_u = turb.map_or([0.0; 2], |t| t.vel[b]);
+            }
+            self.a[0] -= pt * gx;
+            self.a[1] -= pt * gy;
+        } else {
+            self.a[0] += -pt * gx + vis * ux;
+            self.a[1] += -pt * gy + vis * uy;
         }
-        (true, true) => {
-            forces_with::<true, true>(prm, grid, pos, uw, rho, p, mass, kind, two_sided, right, turb, also, acc, ratio)
+        (pt, [ux, uy])
+    }
+
+    /// The closure's terms: k and eps diffusion, the eddy-viscous force (its wall-pair part kept
+    /// apart under a wall law), the (2/3) rho k term; and the pressure part for the ratio.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn closure<const NONLINEAR: bool>(
+        &mut self,
+        f: &Fields,
+        o: &Own,
+        q: &Pair,
+        t: Turbulence,
+        dcp: Option<&ClosureParams>,
+        wall_pair: bool,
+        pt: f32,
+        [ux, uy]: [f32; 2],
+    ) {
+        let b = q.b;
+        let [gx, gy] = q.g;
+        let (ra, rb, ta) = (o.ra, q.rb, o.ta);
+        let tb = t.nu_k[b];
+        // m_b F_ab / (rho_a rho_b) with b's own density (diffusion: also right of a gate), and
+        // with the right side's density for the eddy terms
+        let c_own = f.mass[b] / (ra * f.rho[b]) * q.fab;
+        let c = if q.right_side { f.mass[b] / (ra * rb) * q.fab } else { c_own };
+        if let Some(cp) = dcp {
+            let (sk, se) = (cp.inv_sigma_k(), cp.inv_sigma_eps());
+            self.dk += c_own * (o.mk + f.rho[b] * (f.prm.nu0 + tb[0] * sk)) * (ta[2] - tb[2]);
+            self.de += c_own * (o.me + f.rho[b] * (f.prm.nu0 + tb[0] * se)) * (ta[3] - tb[3]);
         }
+        let iso = c * (ra * ta[0] + rb * tb[0]);
+        // eddy-viscous force, J u = (u_y, -u_x); nu_anti is the non-linear model's only
+        let (mut fx, mut fy) = (iso * ux, iso * uy);
+        if NONLINEAR {
+            let anti = c * (ra * ta[1] + rb * tb[1]);
+            (fx, fy) = (iso * ux + anti * uy, iso * uy - anti * ux);
+        }
+        if wall_pair {
+            self.we[0] += fx;
+            self.we[1] += fy;
+            fx = 0.0;
+            fy = 0.0;
+        }
+        if t.k_term {
+            let kt = f.mass[b] * (2.0 / 3.0) * (o.ka + tb[2] / rb);
+            fx -= kt * gx;
+            fy -= kt * gy;
+        }
+        self.t[0] += fx;
+        self.t[1] += fy;
+        self.pr[0] -= pt * gx;
+        self.pr[1] -= pt * gy;
     }
 }
 
 /// [`forces`] with IN_FORCES (the gradient and production in the loop) and NONLINEAR (nu_anti)
 /// fixed.
-#[allow(clippy::too_many_arguments)]
 fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
-    prm: &SimParams,
-    grid: &Grid,
-    pos: &[[f32; 2]],
-    uw: &[[f32; 2]],
-    rho: &[f32],
-    p: &[f32],
-    mass: &[f32],
-    kind: &[u32],
-    two_sided: &[u32],
-    right: &[[f32; 4]],
+    f: &Fields,
     turb: Option<Turbulence>,
     also: Also,
     acc: &mut [[f32; 2]],
     ratio: &mut [f32],
 ) {
     assert!(also.diffusion.is_none() || turb.is_some(), "k and eps diffusion needs the closure state");
+    let prm = f.prm;
     let cont = also.continuity.as_ref().map(|c| (c.vel, c.rho_h));
     let dcp = also.diffusion.as_ref().map(|d| d.cp);
     // with diffusion and `free_surface_turbulence = "zero"`: div r, to hold k and eps at their
     // floors on free-surface particles
     let surface_zero = dcp.is_some_and(|cp| cp.surface_zero());
-    // the velocity gradient and the production in this loop
-    let in_forces = IN_FORCES;
     // outputs not asked for go to scratch columns, so that the loop keeps one shape
     let (mut s1, mut s2, mut s3, mut s4) = (vec![], vec![], vec![], vec![]);
     let drho: &mut [f32] = match also.continuity {
@@ -178,186 +363,114 @@ fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
         }
     };
     let k = prm.kernel();
-    let zero = [0f32; 4];
+    let law = turb.and_then(|t| t.wall_law);
     let outs = acc.par_iter_mut().zip(ratio.par_iter_mut()).zip(drho.par_iter_mut()).zip(dturb.par_iter_mut());
     let outs = outs.zip(first.par_iter_mut()).zip(prod.par_iter_mut());
     outs.enumerate().for_each(|(a, (((((out, ratio), drho), dturb), first), prod))| {
-        if kind[a] != FLUID {
+        if f.kind[a] != FLUID {
             *out = [0.0, 0.0];
             *ratio = 0.0;
             *drho = 0.0;
             *dturb = [0.0; 2];
             *first = false;
-            if in_forces {
+            if IN_FORCES {
                 *prod = 0.0;
             }
             return;
         }
-        // continuity sums (velocity term, diffusion term), as in density_rate
-        let (mut s, mut d) = (0f32, 0f32);
-        let ta = turb.map_or(zero, |t| t.nu_k[a]);
-        // k and eps diffusion: mu_k and mu_eps of a, the sums
-        let (mut dk, mut de) = (0f32, 0f32);
-        let (mk_a, me_a) = dcp.map_or((0.0, 0.0), |cp| {
-            (rho[a] * (prm.nu0 + ta[0] * cp.inv_sigma_k()), rho[a] * (prm.nu0 + ta[0] * cp.inv_sigma_eps()))
-        });
-        // k_a / rho_a of the (2/3) rho k term
-        let ka = ta[2] / rho[a];
-        let k_term = turb.is_some_and(|t| t.k_term);
-        let nonlinear = NONLINEAR;
-        let (mut tx, mut ty, mut px, mut py) = (0f32, 0f32, 0f32, 0f32);
-        let (ua, ra) = (uw[a], rho[a]);
-        let pa = p[a] / (ra * ra);
-        let mua = ra * prm.nu0;
-        let (mut ax, mut ay) = (prm.gx, prm.gy);
-        let law = turb.and_then(|t| t.wall_law);
-        let (mut r2min, mut wall_u, mut n) = (f32::MAX, [0f32; 2], [0f32; 2]);
-        // viscous terms of wall pairs (laminar, eddy): only their wall-normal part is kept
-        let (mut wl, mut we) = ([0f32; 2], [0f32; 2]);
-        // the velocity gradient sum (in_forces)
-        let mut g = [0f32; 4];
-        // div r = -sum_b V_b r_ab . grad_a w_ab (surface_zero), as analysis::position_divergence
-        let mut divr = 0f32;
-        grid.for_neighbours(prm, pos, a, |b, dx, dy, r2| {
-            if b == a || kind[b] == OUT {
+        let o = Own::of(f, turb, dcp, a);
+        let mut sums = Sums { a: [prm.gx, prm.gy], r2min: f32::MAX, ..Default::default() };
+        f.grid.for_neighbours(prm, f.pos, a, |b, dx, dy, r2| {
+            if b == a || f.kind[b] == OUT {
                 return;
             }
-            let gf = k.grad_factor(r2.sqrt());
-            let (gx, gy) = (gf * dx, gf * dy);
-            let fab = (dx * gx + dy * gy) / (r2 + prm.eta2);
+            let q = Pair::of(f, &k, b, dx, dy, r2);
             if surface_zero {
-                divr -= mass[b] / rho[b] * gf * r2;
+                // div r = -sum_b V_b r_ab . grad_a w_ab, as analysis::position_divergence
+                sums.divr -= f.mass[b] / f.rho[b] * q.gf * r2;
             }
             if let Some((vel, rho_h)) = cont {
-                let va = vel[a];
-                s += mass[b] * ((va[0] - vel[b][0]) * gx + (va[1] - vel[b][1]) * gy);
-                if prm.diffusion != 0 && kind[b] == FLUID {
-                    let mut drab = ra - rho[b];
-                    if prm.diffusion == 2 {
-                        drab -= rho_h[a] - rho_h[b];
-                    }
-                    d += mass[b] / rho[b] * drab * fab;
-                }
+                sums.continuity(f, &o, &q, vel, rho_h);
             }
-            if in_forces {
-                // velocity_gradient's sum: b's own u_w (not the right side's); with the wall
-                // law, walls take the fluid's extrapolated velocity 2 u_wall - u_w
-                let ug = match turb {
-                    Some(t) if law.is_some() && kind[b] == WALL => {
-                        [2.0 * t.vel[b][0] - uw[b][0], 2.0 * t.vel[b][1] - uw[b][1]]
-                    }
-                    _ => uw[b],
-                };
-                let t = gradient_term(mass[b], ua, ug, gx, gy);
-                (0..4).for_each(|c| g[c] += t[c]);
+            if IN_FORCES {
+                sums.gradient(f, &o, &q, turb, law.is_some());
             }
-            let right_side = two_sided[b] != 0 && dx > 0.0;
-            let (pb, rb, ub) = if right_side {
-                let r = right[b];
-                (r[0], r[1], [r[2], r[3]])
-            } else {
-                (p[b], rho[b], uw[b])
-            };
-            let pt = mass[b] * (pa + pb / (rb * rb));
-            let vis = mass[b] * (mua + rb * prm.nu0) / (ra * rb) * fab;
-            let (ux, uy) = (ua[0] - ub[0], ua[1] - ub[1]);
-            let wall_pair = law.is_some() && kind[b] == WALL;
-            if wall_pair {
-                wl[0] += vis * ux;
-                wl[1] += vis * uy;
-                let vb = mass[b] / rho[b];
-                n[0] -= vb * gx;
-                n[1] -= vb * gy;
-                if r2 < r2min {
-                    r2min = r2;
-                    wall_u = turb.map_or([0.0; 2], |t| t.vel[b]);
-                }
-                ax -= pt * gx;
-                ay -= pt * gy;
-            } else {
-                ax += -pt * gx + vis * ux;
-                ay += -pt * gy + vis * uy;
-            }
+            let wall_pair = law.is_some() && f.kind[b] == WALL;
+            let (pt, u) = sums.momentum(f, &o, &q, turb, wall_pair);
             if let Some(t) = turb {
-                let tb = t.nu_k[b];
-                // m_b F_ab / (rho_a rho_b) with b's own density (diffusion: also right of a
-                // gate), and with the right side's density for the eddy terms
-                let c_own = mass[b] / (ra * rho[b]) * fab;
-                let c = if right_side { mass[b] / (ra * rb) * fab } else { c_own };
-                if let Some(cp) = dcp {
-                    let (sk, se) = (cp.inv_sigma_k(), cp.inv_sigma_eps());
-                    dk += c_own * (mk_a + rho[b] * (prm.nu0 + tb[0] * sk)) * (ta[2] - tb[2]);
-                    de += c_own * (me_a + rho[b] * (prm.nu0 + tb[0] * se)) * (ta[3] - tb[3]);
-                }
-                let iso = c * (ra * ta[0] + rb * tb[0]);
-                // eddy-viscous force, J u = (u_y, -u_x); nu_anti is the non-linear model's only
-                let (mut fx, mut fy) = (iso * ux, iso * uy);
-                if nonlinear {
-                    let anti = c * (ra * ta[1] + rb * tb[1]);
-                    (fx, fy) = (iso * ux + anti * uy, iso * uy - anti * ux);
-                }
-                if wall_pair {
-                    we[0] += fx;
-                    we[1] += fy;
-                    fx = 0.0;
-                    fy = 0.0;
-                }
-                if k_term {
-                    let kt = mass[b] * (2.0 / 3.0) * (ka + tb[2] / rb);
-                    fx -= kt * gx;
-                    fy -= kt * gy;
-                }
-                tx += fx;
-                ty += fy;
-                px -= pt * gx;
-                py -= pt * gy;
+                sums.closure::<NONLINEAR>(f, &o, &q, t, dcp, wall_pair, pt, u);
             }
         });
-        // with diffusion, the wall function of a first-layer particle: (k_w, eps_w)
-        let mut wall_fn = None;
-        if let Some((code, k_s)) = law {
-            let y = (r2min.sqrt() - 0.5 * prm.dr).max(0.1 * prm.dr);
-            let nn = (n[0] * n[0] + n[1] * n[1]).sqrt();
-            if r2min < f32::MAX && nn > 0.0 {
-                let (nx, ny) = (n[0] / nn, n[1] / nn);
-                let (l, e) = (wl[0] * nx + wl[1] * ny, we[0] * nx + we[1] * ny);
-                ax += l * nx;
-                ay += l * ny;
-                tx += e * nx;
-                ty += e * ny;
-                let [sx, sy] = along_wall([ua[0] - wall_u[0], ua[1] - wall_u[1]], [nx, ny]);
-                let u_t = (sx * sx + sy * sy).sqrt();
-                // 0 where u_t is 0
-                let u_star = friction_velocity(code, k_s, u_t, y, prm.nu0);
-                if u_t > 0.0 {
-                    let c = u_star * u_star * 2.0 * nn / u_t;
-                    tx -= c * sx;
-                    ty -= c * sy;
-                }
-                if let Some(cp) = dcp.filter(|_| y < prm.dr) {
-                    wall_fn = Some(wall_function(cp, u_star, y, ta[3]));
-                }
-            }
-        }
+        let (ax, ay, wall_fn) = wall_law_terms(prm, &o, &mut sums, law, dcp);
         // a free-surface particle (not in the first layer): k and eps held at their floors
-        if surface_zero && wall_fn.is_none() && divr < crate::analysis::SURFACE_DIV {
-            wall_fn = Some([crate::closure::K_FLOOR, crate::closure::EPS_FLOOR]);
-        }
+        let wall_fn = match wall_fn {
+            None if surface_zero && sums.divr < crate::analysis::SURFACE_DIV => {
+                Some([crate::closure::K_FLOOR, crate::closure::EPS_FLOOR])
+            }
+            w => w,
+        };
+        let (mut ax, mut ay) = (ax, ay);
         if turb.is_some() {
+            let [tx, ty] = sums.t;
+            let [px, py] = sums.pr;
             ax += tx;
             ay += ty;
             *ratio = (tx * tx + ty * ty).sqrt() / (px * px + py * py).sqrt().max(1e-30);
         }
         *out = [ax, ay];
-        *drho = s + prm.diff_coef * 2.0 * d;
-        *dturb = wall_fn.unwrap_or([dk, de]);
+        *drho = sums.s + prm.diff_coef * 2.0 * sums.d;
+        *dturb = wall_fn.unwrap_or([sums.dk, sums.de]);
         *first = wall_fn.is_some();
-        if let Some(cp) = dcp.filter(|_| in_forces) {
-            let inv = -1.0 / ra;
+        if let Some(cp) = dcp.filter(|_| IN_FORCES) {
+            let inv = -1.0 / o.ra;
+            let g = sums.grad;
             let s = crate::closure::invariants([g[0] * inv, g[1] * inv, g[2] * inv, g[3] * inv]).s;
-            *prod = crate::closure::production(cp.production, cp.c_mu, ta[0], ta[2], ta[3], s);
+            *prod = crate::closure::production(cp.production, cp.c_mu, o.ta[0], o.ta[2], o.ta[3], s);
         }
     });
+}
+
+/// With a wall law: the wall-normal part of the wall pairs' viscous terms, the log-law wall
+/// stress along the wall, and (with diffusion) the wall function of a first-layer particle,
+/// (k_w, eps_w). Returns the acceleration without the closure's part (which goes into
+/// `sums.t`).
+fn wall_law_terms(
+    prm: &SimParams,
+    o: &Own,
+    sums: &mut Sums,
+    law: Option<(u32, f32)>,
+    dcp: Option<&ClosureParams>,
+) -> (f32, f32, Option<[f32; 2]>) {
+    let [mut ax, mut ay] = sums.a;
+    let mut wall_fn = None;
+    if let Some((code, k_s)) = law {
+        let y = (sums.r2min.sqrt() - 0.5 * prm.dr).max(0.1 * prm.dr);
+        let n = sums.n;
+        let nn = (n[0] * n[0] + n[1] * n[1]).sqrt();
+        if sums.r2min < f32::MAX && nn > 0.0 {
+            let (nx, ny) = (n[0] / nn, n[1] / nn);
+            let (wl, we) = (sums.wl, sums.we);
+            let (l, e) = (wl[0] * nx + wl[1] * ny, we[0] * nx + we[1] * ny);
+            ax += l * nx;
+            ay += l * ny;
+            sums.t[0] += e * nx;
+            sums.t[1] += e * ny;
+            let ua = o.ua;
+            let [sx, sy] = along_wall([ua[0] - sums.wall_u[0], ua[1] - sums.wall_u[1]], [nx, ny]);
+            let u_t = (sx * sx + sy * sy).sqrt();
+            // 0 where u_t is 0
+            let u_star = friction_velocity(code, k_s, u_t, y, prm.nu0);
+            if u_t > 0.0 {
+                let c = u_star * u_star * 2.0 * nn / u_t;
+                sums.t[0] -= c * sx;
+                sums.t[1] -= c * sy;
+            }
+            if let Some(cp) = dcp.filter(|_| y < prm.dr) {
+                wall_fn = Some(wall_function(cp, u_star, y, o.ta[3]));
+            }
+        }
+    }
+    (ax, ay, wall_fn)
 }
 
 /// Twin of shaders/forces_subgroup.wgsl and its variants: forces' sums in forces' order (the

@@ -5,7 +5,7 @@ use super::closure::{closure, ClosureParams};
 use super::density_rate::density_rate;
 use super::dt_reduce::dt_step;
 use super::flag_out::flag_out;
-use super::forces::{forces, Also, Continuity, Diffusion, Turbulence};
+use super::forces::{forces, Also, Continuity, Diffusion, Fields, Turbulence};
 use super::gate_motion::{gate_motion, GpuMotion};
 use super::integrate::{integrate_corrector, integrate_euler_position, integrate_euler_velocity, integrate_predictor};
 use super::periodic_wrap::periodic_wrap;
@@ -272,16 +272,18 @@ impl CpuSolver {
             self.clock,
             "forces",
             forces(
-                &self.prm,
-                &self.grid,
-                &ps.pos,
-                &self.uw,
-                &ps.rho,
-                &ps.p,
-                &ps.mass,
-                &ps.kind,
-                &ps.two_sided,
-                &self.right,
+                &Fields {
+                    prm: &self.prm,
+                    grid: &self.grid,
+                    pos: &ps.pos,
+                    uw: &self.uw,
+                    rho: &ps.rho,
+                    p: &ps.p,
+                    mass: &ps.mass,
+                    kind: &ps.kind,
+                    two_sided: &ps.two_sided,
+                    right: &self.right,
+                },
                 turb,
                 also,
                 &mut self.acc,
