@@ -141,6 +141,7 @@ struct Own {
 }
 
 impl Own {
+    #[inline(always)]
     fn of(f: &Fields, turb: Option<Turbulence>, dcp: Option<&ClosureParams>, a: usize) -> Own {
         let ta = turb.map_or([0f32; 4], |t| t.nu_k[a]);
         let ra = f.rho[a];
@@ -434,6 +435,7 @@ fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
 /// stress along the wall, and (with diffusion) the wall function of a first-layer particle,
 /// (k_w, eps_w). Returns the acceleration without the closure's part (which goes into
 /// `sums.t`).
+#[inline(always)]
 fn wall_law_terms(
     prm: &SimParams,
     o: &Own,
