@@ -69,6 +69,8 @@ fn quick_suite_passes_and_writes_its_report() {
     let err = String::from_utf8_lossy(&again.stderr);
     assert!(!err.contains(" ...\n"), "nothing reruns:\n{err}");
     assert!(err.matches("reused").count() >= 15, "{err}");
+    let gz = std::fs::read_dir(out.join("runs")).unwrap().flatten();
+    assert!(gz.filter(|e| e.file_name().to_string_lossy().ends_with(".json.gz")).count() >= 15, "records gzipped");
 }
 
 #[test]

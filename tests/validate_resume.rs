@@ -67,7 +67,7 @@ fn an_interrupted_validation_run_resumes_to_the_same_record() {
         }
         remous::signals::clear();
         assert!(b.path().join("runs/gate.checkpoint").exists(), "{how}: the checkpoint is there");
-        assert!(!b.path().join("runs/gate.json").exists(), "{how}: no record of an unfinished run");
+        assert!(!b.path().join("runs/gate.json.gz").exists(), "{how}: no record of an unfinished run");
         let mut r = Runner::new(opts(b.path())).unwrap();
         let resumed = r.simulate("gate", case(), &TIMES, &KEEP, visit).unwrap();
         assert_eq!(r.resumed, 1, "{how}: went on from the checkpoint");

@@ -326,6 +326,27 @@ impl Record {
 /// 4: surfaces carry their outer-outline flags.
 const RECORD_FORMAT: u32 = 4;
 
+/// A record of a run as the runs folder keeps it: `<label>.json.gz` (gzip, which the records'
+/// surfaces at 1 mm need: a few MB of JSON a run), or `<label>.json` as earlier versions wrote it.
+fn read_record(dir: &Path, label: &str) -> Option<(PathBuf, String)> {
+    let gz = dir.join(format!("{label}.json.gz"));
+    if let Ok(bytes) = std::fs::read(&gz) {
+        let mut text = String::new();
+        use std::io::Read;
+        flate2::read::GzDecoder::new(&bytes[..]).read_to_string(&mut text).ok()?;
+        return Some((gz, text));
+    }
+    let plain = dir.join(format!("{label}.json"));
+    std::fs::read_to_string(&plain).ok().map(|t| (plain, t))
+}
+
+fn gzip(data: &[u8]) -> Vec<u8> {
+    use std::io::Write;
+    let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    e.write_all(data).expect("in memory");
+    e.finish().expect("in memory")
+}
+
 /// A simple, stable fingerprint (FNV-1a) of a record's inputs.
 fn fingerprint(s: &str) -> String {
     let mut h: u64 = 0xcbf29ce484222325;
@@ -397,12 +418,12 @@ impl Runner {
         let ident = serde_json::to_string(&(&case, self.opts.backend, keep, env!("CARGO_PKG_VERSION"), RECORD_FORMAT))
             .expect("case serialises");
         let key = fingerprint(&ident);
-        let path = self.runs_dir.join(format!("{label}.json"));
+        let path = self.runs_dir.join(format!("{label}.json.gz"));
         if !self.opts.fresh {
-            if let Ok(text) = std::fs::read_to_string(&path) {
+            if let Some((from, text)) = read_record(&self.runs_dir, label) {
                 if let Ok(r) = serde_json::from_str::<Record>(&text) {
                     if r.key == key && r.ok() {
-                        eprintln!("  {label}: reused from {}", path.display());
+                        eprintln!("  {label}: reused from {}", from.display());
                         self.reused += 1;
                         self.records.push(r.clone());
                         return Ok(r);
@@ -428,7 +449,7 @@ impl Runner {
             let rec = match self.record_of_sweep_run(&from, key.clone(), label, &case, keep, visit)? {
                 Some(rec) => {
                     let json = serde_json::to_string(&rec).expect("record serialises");
-                    crate::checkpoint::write_atomic(&path, json.as_bytes())
+                    crate::checkpoint::write_atomic(&path, &gzip(json.as_bytes()))
                         .map_err(|e| RunError::Io { path: path.clone(), err: e })?;
                     rec
                 }
@@ -603,7 +624,7 @@ impl Runner {
             rec.status, rec.wall_time_s, rec.particles, rec.steps
         );
         let json = serde_json::to_string(&rec).expect("record serialises");
-        crate::checkpoint::write_atomic(&path, json.as_bytes())
+        crate::checkpoint::write_atomic(&path, &gzip(json.as_bytes()))
             .map_err(|e| RunError::Io { path: path.clone(), err: e })?;
         if ck_path.exists() {
             std::fs::remove_file(&ck_path).map_err(|e| RunError::Io { path: ck_path.clone(), err: e })?;
