@@ -319,3 +319,19 @@ fn an_unwritable_output_folder_is_named_with_exit_1() {
     assert!(msg.contains(&out.display().to_string()), "names the folder: {msg}");
     assert_eq!(std::fs::read(&file).unwrap(), b"not a folder");
 }
+
+#[test]
+fn a_running_runs_json_says_how_far_it_got() {
+    // outputs at 0, 0.156 and 0.2 s; killed between the last two: run.json is the one of the
+    // output at 0.156 s
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("run");
+    let mut c = remous();
+    c.arg("run").arg(case_file()).args(["--dr", "0.008", "--t-end", "0.2", "-q", "--backend", "cpu", "--out"]);
+    let o = c.arg(&out).env("REMOUS_FAULT", "KILL@step:1200").output().expect("runs");
+    assert_eq!(status(&o), "signal 9");
+    let js = run_json(&out);
+    assert_eq!(js["status"], "running", "{js}");
+    assert!((js["t_reached_s"].as_f64().unwrap() - 0.156).abs() < 1e-6, "{js}");
+    assert!(js["steps"].as_u64().unwrap() > 0 && js["wall_time_s"].as_f64().unwrap() > 0.0, "{js}");
+}
