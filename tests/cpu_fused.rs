@@ -28,25 +28,7 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
         cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
         // the separate sums, then the one loop
         let forces = |also: Also<'_>, acc: &mut [[f32; 2]], ratio: &mut [f32]| {
-            let (pos, rho, p, m) = (&ps.pos, &ps.rho, &ps.p, &ps.mass);
-            cpu::forces::forces(
-                &cpu::forces::Fields {
-                    prm: &prm,
-                    grid: &grid,
-                    pos: pos,
-                    uw: &uw,
-                    rho: rho,
-                    p: p,
-                    mass: m,
-                    kind: &ps.kind,
-                    two_sided: &ps.two_sided,
-                    right: &right,
-                },
-                turb,
-                also,
-                acc,
-                ratio,
-            )
+            cpu::forces::forces(&cpu::forces::Fields::of(&prm, &grid, &ps, &uw, &right), turb, also, acc, ratio)
         };
         let (mut acc, mut ratio) = (vec![[0f32; 2]; n], vec![0f32; n]);
         forces(Also::default(), &mut acc, &mut ratio);

@@ -156,18 +156,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
             ..Default::default()
         };
         cpu::forces::forces(
-            &cpu::forces::Fields {
-                prm: &prm,
-                grid: &grid,
-                pos: &ps.pos,
-                uw: &uw,
-                rho: &ps.rho,
-                p: &ps.p,
-                mass: &ps.mass,
-                kind: &ps.kind,
-                two_sided: &ps.two_sided,
-                right: &right,
-            },
+            &cpu::forces::Fields::of(&prm, &grid, &ps, &uw, &right),
             Some(turb),
             also,
             &mut acc,

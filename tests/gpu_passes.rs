@@ -289,18 +289,7 @@ fn neighbour_passes(src: &str, seed: u64) {
     cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
     let mut ratio = vec![0f32; n];
     cpu::forces::forces(
-        &cpu::forces::Fields {
-            prm: &prm,
-            grid: &grid,
-            pos: &ps.pos,
-            uw: &uw,
-            rho: &ps.rho,
-            p: &ps.p,
-            mass: &ps.mass,
-            kind: &ps.kind,
-            two_sided: &ps.two_sided,
-            right: &right,
-        },
+        &cpu::forces::Fields::of(&prm, &grid, &ps, &uw, &right),
         None,
         Default::default(),
         &mut acc,

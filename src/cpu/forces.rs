@@ -108,6 +108,30 @@ pub struct Fields<'a> {
     pub right: &'a [[f32; 4]],
 }
 
+impl<'a> Fields<'a> {
+    /// The view of a particle set with the step's wall values.
+    pub fn of(
+        prm: &'a SimParams,
+        grid: &'a Grid,
+        ps: &'a crate::geometry::Particles,
+        uw: &'a [[f32; 2]],
+        right: &'a [[f32; 4]],
+    ) -> Fields<'a> {
+        Fields {
+            prm,
+            grid,
+            pos: &ps.pos,
+            uw,
+            rho: &ps.rho,
+            p: &ps.p,
+            mass: &ps.mass,
+            kind: &ps.kind,
+            two_sided: &ps.two_sided,
+            right,
+        }
+    }
+}
+
 /// Acceleration and stress ratio of every fluid particle (0 for the others). In the same loop
 /// over neighbours, what `also` asks for, term for term as the separate sums give it
 /// (`Also::default()`: nothing). Diffusion needs `turb`.
