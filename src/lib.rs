@@ -263,6 +263,17 @@ pub struct RunSummary {
     pub pid: u32,
 }
 
+impl RunSummary {
+    /// Where the run stands: the engine's (t, step, escaped, dt_min, dt_max) and the wall time.
+    fn reached(&mut self, st: (f64, u64, usize, f64, f64), wall_time_s: f64) {
+        let (t, steps, escaped, dt_min, dt_max) = st;
+        (self.t_reached_s, self.steps, self.escaped_particles, self.dt_min, self.dt_max) =
+            (t, steps, escaped, dt_min, dt_max);
+        self.wall_time_s = wall_time_s;
+        self.particle_steps_per_second = self.particles as f64 * steps as f64 / wall_time_s.max(1e-9);
+    }
+}
+
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     move |err| RunError::Io { path: path.to_path_buf(), err }
 }
@@ -745,14 +756,7 @@ fn drive(
     let start = Instant::now();
     let wall_before = part.wall_before;
     let result = run_loop(case, opts, engine, summary, dir, writers, part, start);
-    let (t, steps, escaped, dt_min, dt_max) = engine.status();
-    summary.t_reached_s = t;
-    summary.steps = steps;
-    summary.escaped_particles = escaped;
-    summary.dt_min = dt_min;
-    summary.dt_max = dt_max;
-    summary.wall_time_s = wall_before + start.elapsed().as_secs_f64();
-    summary.particle_steps_per_second = summary.particles as f64 * steps as f64 / summary.wall_time_s.max(1e-9);
+    summary.reached(engine.status(), wall_before + start.elapsed().as_secs_f64());
     summary.status = match &result {
         Ok(()) => "completed".into(),
         Err(RunError::Interrupted { .. }) => "interrupted".into(),
@@ -920,10 +924,7 @@ fn run_loop(
         last_good = Some(h);
         if err.is_none() {
             // how far the run has got, for `remous sweep status` and whoever watches the folder
-            let (t, step, escaped, dt_min, dt_max) = st;
-            (sum.t_reached_s, sum.steps, sum.escaped_particles, sum.dt_min, sum.dt_max) =
-                (t, step, escaped, dt_min, dt_max);
-            sum.wall_time_s = part.wall_before + start.elapsed().as_secs_f64();
+            sum.reached(st, part.wall_before + start.elapsed().as_secs_f64());
             write_summary(dir, sum)?;
         }
         if let Some(err) = err {

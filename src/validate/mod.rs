@@ -340,11 +340,14 @@ fn read_record(dir: &Path, label: &str) -> Option<(PathBuf, String)> {
     std::fs::read_to_string(&plain).ok().map(|t| (plain, t))
 }
 
-fn gzip(data: &[u8]) -> Vec<u8> {
+/// Write a record as [`read_record`] reads it (gzip JSON, replaced atomically).
+fn write_record(path: &Path, rec: &Record) -> Result<(), RunError> {
     use std::io::Write;
+    let json = serde_json::to_string(rec).expect("record serialises");
     let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
-    e.write_all(data).expect("in memory");
-    e.finish().expect("in memory")
+    e.write_all(json.as_bytes()).expect("in memory");
+    let gz = e.finish().expect("in memory");
+    crate::checkpoint::write_atomic(path, &gz).map_err(|e| RunError::Io { path: path.to_path_buf(), err: e })
 }
 
 /// A simple, stable fingerprint (FNV-1a) of a record's inputs.
@@ -418,6 +421,12 @@ impl Runner {
         let ident = serde_json::to_string(&(&case, self.opts.backend, keep, env!("CARGO_PKG_VERSION"), RECORD_FORMAT))
             .expect("case serialises");
         let key = fingerprint(&ident);
+        // a run that a suite's sections share (the grid study takes the gate runs it has)
+        if let Some(r) = self.records.iter().find(|r| r.label == label && r.key == key) {
+            let r = r.clone();
+            self.records.push(r.clone());
+            return Ok(r);
+        }
         let path = self.runs_dir.join(format!("{label}.json.gz"));
         if !self.opts.fresh {
             if let Some((from, text)) = read_record(&self.runs_dir, label) {
@@ -431,12 +440,6 @@ impl Runner {
                 }
             }
         }
-        // a run that a suite's sections share (the grid study takes the gate runs it has)
-        if let Some(r) = self.records.iter().find(|r| r.label == label && r.key == key) {
-            let r = r.clone();
-            self.records.push(r.clone());
-            return Ok(r);
-        }
         if self.opts.emit_sweep.is_some() {
             let run = sweep_case(&case);
             match self.planned.iter().find(|(l, _)| l == label) {
@@ -448,9 +451,7 @@ impl Runner {
         if let Some(from) = self.opts.from.clone() {
             let rec = match self.record_of_sweep_run(&from, key.clone(), label, &case, keep, visit)? {
                 Some(rec) => {
-                    let json = serde_json::to_string(&rec).expect("record serialises");
-                    crate::checkpoint::write_atomic(&path, &gzip(json.as_bytes()))
-                        .map_err(|e| RunError::Io { path: path.clone(), err: e })?;
+                    write_record(&path, &rec)?;
                     rec
                 }
                 // a sweep still under way: its report so far
@@ -623,9 +624,7 @@ impl Runner {
             "  {label}: {} in {:.1} s ({} particles, {} steps)",
             rec.status, rec.wall_time_s, rec.particles, rec.steps
         );
-        let json = serde_json::to_string(&rec).expect("record serialises");
-        crate::checkpoint::write_atomic(&path, &gzip(json.as_bytes()))
-            .map_err(|e| RunError::Io { path: path.clone(), err: e })?;
+        write_record(&path, &rec)?;
         if ck_path.exists() {
             std::fs::remove_file(&ck_path).map_err(|e| RunError::Io { path: ck_path.clone(), err: e })?;
         }
@@ -633,8 +632,6 @@ impl Runner {
         Ok(rec)
     }
 
-    /// The record of a run made by a sweep (`from`/<label>/): its snapshots read back in the
-    /// order of the output times and analysed as the run's states would have been.
     /// The record of a run that was not made.
     fn not_run(&self, key: String, label: &str, case: &Case, status: &str) -> Record {
         Record {
@@ -649,8 +646,9 @@ impl Runner {
         }
     }
 
-    /// The record of a sweep's run of `label`, analysed from its snapshots; None (and a line on
-    /// stderr) where the sweep has not made it or has not completed it yet.
+    /// The record of a sweep's run of `label` (`from`/<label>/): its snapshots read back in the
+    /// order of the output times and analysed as the run's states would have been; None (and a
+    /// line on stderr) where the sweep has not made it or has not completed it yet.
     fn record_of_sweep_run(
         &self,
         from: &Path,
