@@ -32,6 +32,11 @@ pub struct BenchRow {
     /// (pass, ms per step): timestamp queries on the GPU (empty where the adapter has none), the
     /// wall clock around each pass on the CPU.
     pub passes: Vec<(String, f64)>,
+    /// CPU path: (neighbour pass, flop per step) as cpu::work counts them from the source, the
+    /// median over the profiled steps; with `peak_gflops` the achieved fraction of the peak.
+    pub pass_flops: Vec<(String, f64)>,
+    /// The machine's f32 peak (cpu::work::peak_gflops) on the CPU path.
+    pub peak_gflops: Option<f64>,
 }
 
 /// Profiled steps (timestamps, or on the CPU the wall clock, around every pass) after the timed
@@ -42,6 +47,7 @@ pub const PROFILE_STEPS: usize = 9;
 pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<BenchRow, RunError> {
     let backend = if backend == Backend::Auto { backend.resolve().backend } else { backend };
     let mut engine = Engine::new(case, backend)?;
+    let mut pass_flops = vec![];
     let (ms, bytes, passes) = match &mut engine {
         Engine::Cpu(c) => {
             for _ in 0..warmup {
@@ -55,10 +61,13 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
             let profiles: Vec<_> = (0..PROFILE_STEPS)
                 .map(|_| {
                     c.clock = Some(vec![]);
+                    c.flops.clear();
                     c.advance(f64::MAX);
-                    c.clock.take().unwrap_or_default()
+                    (c.clock.take().unwrap_or_default(), std::mem::take(&mut c.flops))
                 })
                 .collect();
+            let (profiles, flops): (Vec<_>, Vec<_>) = profiles.into_iter().unzip();
+            pass_flops = pass_medians(&flops);
             (ms, c.bytes() as f64 / c.ps.len() as f64, pass_medians(&profiles))
         }
         Engine::Gpu(g) => {
@@ -96,6 +105,8 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
         repeats: 1,
         ms_per_step_rounds: vec![ms],
         passes,
+        pass_flops,
+        peak_gflops: (backend == Backend::Cpu).then(crate::cpu::work::peak_gflops).flatten(),
     })
 }
 
@@ -218,7 +229,23 @@ pub fn table(rows: &[BenchRow]) -> String {
             let how = if r.backend == Backend::Cpu { "wall clock" } else { "timestamps" };
             let _ = writeln!(o, "  ms per pass ({how}, median of {PROFILE_STEPS} profiled steps; sum {total:.3} ms):");
             for (name, ms) in &r.passes {
-                let _ = writeln!(o, "    {name:<26} {ms:>9.3}");
+                let flops = r.pass_flops.iter().find(|f| f.0 == *name).map(|f| f.1);
+                let rate = match (flops, r.peak_gflops) {
+                    (Some(f), peak) => {
+                        let g = f / (ms * 1e6);
+                        let of = peak.map_or(String::new(), |p| format!(", {:.1} % of {p:.0}", 100.0 * g / p));
+                        format!("   {g:>6.2} Gflop/s{of}")
+                    }
+                    _ => String::new(),
+                };
+                let _ = writeln!(o, "    {name:<26} {ms:>9.3}{rate}");
+            }
+            if !r.pass_flops.is_empty() && r.peak_gflops.is_some() {
+                let _ = writeln!(
+                    o,
+                    "  (neighbour passes: flop counted from the source per pair (cpu::work); peak: threads x \
+                     nominal clock x f32 operations a cycle)"
+                );
             }
         }
     }
@@ -248,6 +275,8 @@ mod tests {
             repeats: 1,
             ms_per_step_rounds: vec![ms],
             passes: vec![],
+            pass_flops: vec![],
+            peak_gflops: None,
         }
     }
 

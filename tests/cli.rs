@@ -310,4 +310,18 @@ fn bench_writes_its_table_as_json_with_repeats() {
     assert_eq!(rows[0]["cost_vs_laminar"].as_f64(), Some(1.0));
     assert_eq!(rows[1]["closure"], "k-epsilon");
     assert!(rows[1]["cost_vs_laminar"].as_f64().unwrap() > 0.0);
+    // the neighbour passes' arithmetic: forces (twice a step) and wall_extrapolation, counted;
+    // k-epsilon's forces loop sums more per pair than laminar's on the same particles
+    let flops = |r: &serde_json::Value, pass: &str| {
+        r["pass_flops"].as_array().unwrap().iter().find(|p| p[0] == pass).map(|p| p[1].as_f64().unwrap())
+    };
+    for r in &rows {
+        assert!(flops(r, "forces").unwrap() > 0.0 && flops(r, "wall_extrapolation").unwrap() > 0.0, "{r}");
+        assert_eq!(flops(r, "bin"), None, "not a neighbour pass");
+    }
+    assert!(flops(&rows[1], "forces").unwrap() > 1.2 * flops(&rows[0], "forces").unwrap());
+    assert!(stdout.contains("Gflop/s"), "{stdout}");
+    if std::path::Path::new("/proc/cpuinfo").exists() {
+        assert!(stdout.contains("% of"), "the fraction of the peak: {stdout}");
+    }
 }

@@ -16,6 +16,7 @@ pub mod turbulence;
 pub mod velocity_gradient;
 pub mod wall_extrapolation;
 pub mod wall_function;
+pub mod work;
 
 mod solver;
 pub use solver::CpuSolver;

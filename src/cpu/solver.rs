@@ -12,9 +12,10 @@ use super::periodic_wrap::periodic_wrap;
 use super::turbulence::{turbulence_update, wall_turbulence};
 use super::velocity_gradient::velocity_gradient;
 use super::wall_extrapolation::wall_extrapolation;
+use super::work;
 use super::Grid;
 use crate::case::{Case, ClosureKind, Integrator};
-use crate::geometry::{self, Particles, FLUID};
+use crate::geometry::{self, Particles, FLUID, WALL};
 use crate::params::SimParams;
 
 /// Steps between reorders of the CPU path's particle arrays (the GPU path reorders at the first
@@ -73,6 +74,8 @@ pub struct CpuSolver {
     pub slot: Vec<u32>,
     /// Pass timings (name, ms) of the steps taken while it is Some.
     pub clock: Option<Vec<(&'static str, f64)>>,
+    /// The arithmetic (flop, cpu::work) of each neighbour pass taken while `clock` is Some.
+    pub flops: Vec<(&'static str, f64)>,
 }
 
 impl CpuSolver {
@@ -113,6 +116,7 @@ impl CpuSolver {
             id: (0..n as u32).collect(),
             slot: (0..n as u32).collect(),
             clock: None,
+            flops: vec![],
         };
         let (k0, eps0) = if s.cp.kind.has_k() { (s.cp.k0, s.cp.eps0) } else { (0.0, 0.0) };
         s.nu_k.iter_mut().for_each(|t| *t = [0.0, 0.0, k0, eps0]);
@@ -192,6 +196,20 @@ impl CpuSolver {
                 &mut self.rho_h,
             )
         );
+        self.count("wall_extrapolation", |s| work::wall_extrapolation(&s.prm, s.visits(WALL)));
+    }
+
+    /// With the pass clock on: the arithmetic of the neighbour pass `name` just run, from the
+    /// visits of the particles it gathers for (cpu::work); the count's own walk is not timed.
+    fn count(&mut self, name: &'static str, flops: impl FnOnce(&Self) -> f64) {
+        if self.clock.is_some() {
+            let f = flops(self);
+            self.flops.push((name, f));
+        }
+    }
+
+    fn visits(&self, of: u32) -> work::Visits {
+        work::visits(&self.prm, &self.grid, &self.ps.pos, &self.ps.kind, of)
     }
 
     /// The closure passes at the current state: velocity gradient (for the closures whose eddy
@@ -222,7 +240,9 @@ impl CpuSolver {
                     &mut self.grad,
                 )
             );
+            self.count("velocity_gradient", |s| work::velocity_gradient(&s.prm, s.visits(FLUID)));
         }
+        let ps = &self.ps;
         pass!(self.clock, "closure", closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production));
         pass!(self.clock, "wall_turbulence", wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k));
         // k and eps diffusion: in the forces loop that follows (rates)
@@ -279,6 +299,17 @@ impl CpuSolver {
                 &mut self.ratio,
             )
         );
+        let diffusion = with_diffusion && self.cp.kind.has_k();
+        let shape = work::ForcesShape {
+            continuity: with_density,
+            turbulence: self.cp.kind != ClosureKind::Laminar,
+            k_term: self.cp.kind.k_term(),
+            nonlinear: self.cp.kind == ClosureKind::Nonlinear,
+            diffusion,
+            gradient: diffusion && self.cp.kind.production_in_forces(),
+            surface_zero: diffusion && self.cp.surface_zero(),
+        };
+        self.count("forces", |s| work::forces(&s.prm, shape, s.visits(FLUID)));
     }
 
     /// One time step, dt capped at `dt_cap` (to land on output times). Assumes `prepare` was
@@ -317,6 +348,8 @@ impl CpuSolver {
                         &mut self.drho,
                     )
                 );
+                self.count("density_rate", |s| work::density_rate(&s.prm, s.visits(FLUID)));
+                let ps = &mut self.ps;
                 pass!(
                     self.clock,
                     "integrate_euler_position",
