@@ -61,6 +61,7 @@ pub mod kernel;
 pub mod output;
 pub mod params;
 pub mod signals;
+pub mod step;
 pub mod sweep;
 pub mod validate;
 

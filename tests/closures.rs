@@ -247,7 +247,7 @@ fn gradient(s: &mut remous::cpu::CpuSolver, wall_law: bool) {
     use remous::cpu::velocity_gradient::velocity_gradient;
     let ps = &s.ps;
     let wall = wall_law.then_some(ps.vel.as_slice());
-    velocity_gradient(&s.prm, &s.grid, &ps.pos, &s.uw, &ps.rho, &ps.mass, &ps.kind, wall, &mut s.grad);
+    velocity_gradient(&s.prm, &s.grid, ps, &s.uw, wall, &mut s.grad);
 }
 
 /// The mixing length is a physical length, by default the paper's 1 mm, which `--dr` does not

@@ -25,7 +25,7 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
     let mut checked = 0;
     for turb in [None, Some(k_eps)] {
         let mut drho = vec![0f32; n];
-        cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
+        cpu::density_rate::density_rate(&prm, &grid, &ps, &rho_h, &mut drho);
         // the separate sums, then the one loop
         let forces = |also: Also<'_>, acc: &mut [[f32; 2]], ratio: &mut [f32]| {
             cpu::forces::forces(&cpu::forces::Fields::of(&prm, &grid, &ps, &uw, &right), turb, also, acc, ratio)
@@ -52,9 +52,7 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
             // (walls with the slip velocity of the wall law), bit for bit
             let mut grad = vec![[0f32; 4]; n];
             let slip = Some(ps.vel.as_slice());
-            cpu::velocity_gradient::velocity_gradient(
-                &prm, &grid, &ps.pos, &uw, &ps.rho, &ps.mass, &ps.kind, slip, &mut grad,
-            );
+            cpu::velocity_gradient::velocity_gradient(&prm, &grid, &ps, &uw, slip, &mut grad);
             let want_p: Vec<f32> = (0..n)
                 .map(|i| {
                     if ps.kind[i] != remous::geometry::FLUID {

@@ -77,6 +77,32 @@ fn physics_constants_and_defaults_are_the_code_s() {
     }
 }
 
+/// The step's table in docs/architecture.md has a row for every pass of `step::passes` (any
+/// integrator, any closure) and none for a pass the list does not take.
+#[test]
+fn the_step_table_lists_the_passes_both_solvers_walk() {
+    use remous::case::{ClosureKind, Integrator};
+    let rows = table_rows(&doc("architecture.md"), "## One step");
+    let documented: Vec<String> = rows.iter().map(|r| r[0].trim_matches('`').to_string()).collect();
+    let mut taken: Vec<String> = vec![];
+    for integrator in [Integrator::SymplecticEuler, Integrator::Symplectic] {
+        for kind in ClosureKind::ALL {
+            for p in remous::step::passes(integrator, kind) {
+                let name = format!("{p:?}").split([' ', '{']).next().unwrap().to_string();
+                if !taken.contains(&name) {
+                    taken.push(name);
+                }
+            }
+        }
+    }
+    for name in &taken {
+        assert!(documented.contains(name), "docs/architecture.md's step table has no row for step::Pass::{name}");
+    }
+    for name in &documented {
+        assert!(taken.contains(name), "docs/architecture.md's step table names `{name}`, which no step takes");
+    }
+}
+
 #[test]
 fn every_shader_is_in_the_architecture_pass_table_with_its_twin_and_test() {
     let text = doc("architecture.md");

@@ -104,9 +104,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
                 assert_eq!(sg, gg, "{kind:?}: velocity_gradient_subgroup against velocity_gradient");
             }
             let slip = cp.wall_law().map(|_| ps.vel.as_slice());
-            cpu::velocity_gradient::velocity_gradient(
-                &prm, &grid, &ps.pos, &uw, &ps.rho, &ps.mass, &ps.kind, slip, &mut grad,
-            );
+            cpu::velocity_gradient::velocity_gradient(&prm, &grid, &ps, &uw, slip, &mut grad);
             for c in 0..4 {
                 check(&format!("velocity gradient {c}"), &col(&gg, c, n), &col(&grad, c, n), 1e-5);
             }
@@ -176,7 +174,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
             assert_eq!(col(&fused, c, n), col(&ad, c, n), "{kind:?}: forces_density column {c}");
         }
         let mut drho = vec![0f32; n];
-        cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
+        cpu::density_rate::density_rate(&prm, &grid, &ps, &rho_h, &mut drho);
         check("forces_density: density rate", &col(&fused, 2, n), &drho, 1e-5);
         // with a k-model, the pipelines of a step's first evaluation add the diffusion of k and
         // eps, or the wall function's k and eps (prod.yzw), and for one-equation and k-epsilon

@@ -286,7 +286,7 @@ fn neighbour_passes(src: &str, seed: u64) {
     common::run_forces_checking_subgroup_form(&mut g, "forces");
     let mut drho = vec![0f32; n];
     let mut acc = vec![[0f32; 2]; n];
-    cpu::density_rate::density_rate(&prm, &grid, &ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind, &rho_h, &mut drho);
+    cpu::density_rate::density_rate(&prm, &grid, &ps, &rho_h, &mut drho);
     let mut ratio = vec![0f32; n];
     cpu::forces::forces(
         &cpu::forces::Fields::of(&prm, &grid, &ps, &uw, &right),

@@ -2,25 +2,15 @@
 //! d rho_a/dt = sum_b m_b u_ab . grad_a w_ab + D_a (docs/physics.md sections 2 and 2.3).
 
 use super::Grid;
-use crate::geometry::FLUID;
+use crate::geometry::{Particles, FLUID};
 use crate::params::SimParams;
 use rayon::prelude::*;
 
 /// drho/dt of every fluid particle (0 for the others). Walls enter with their own (prescribed)
 /// velocity and mass; diffusion acts on fluid-fluid pairs only. `rho_h` is the hydrostatic
 /// density of each fluid particle (fourtakas), from wall_extrapolation.
-#[allow(clippy::too_many_arguments)]
-pub fn density_rate(
-    prm: &SimParams,
-    grid: &Grid,
-    pos: &[[f32; 2]],
-    vel: &[[f32; 2]],
-    rho: &[f32],
-    mass: &[f32],
-    kind: &[u32],
-    rho_h: &[f32],
-    drho: &mut [f32],
-) {
+pub fn density_rate(prm: &SimParams, grid: &Grid, ps: &Particles, rho_h: &[f32], drho: &mut [f32]) {
+    let (pos, vel, rho, mass, kind) = (&ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind);
     let k = prm.kernel();
     drho.par_iter_mut().enumerate().for_each(|(a, out)| {
         if kind[a] != FLUID {

@@ -11,12 +11,13 @@ use super::integrate::{integrate_corrector, integrate_euler_position, integrate_
 use super::periodic_wrap::periodic_wrap;
 use super::turbulence::{turbulence_update, wall_turbulence};
 use super::velocity_gradient::velocity_gradient;
-use super::wall_extrapolation::wall_extrapolation;
+use super::wall_extrapolation::{wall_extrapolation, WallValues};
 use super::work;
 use super::Grid;
 use crate::case::{Case, ClosureKind, Integrator};
 use crate::geometry::{self, Particles, FLUID, WALL};
 use crate::params::SimParams;
+use crate::step::{self, Pass};
 
 /// Steps between reorders of the CPU path's particle arrays (the GPU path reorders at the first
 /// step of every submission, every 8 to 200 steps).
@@ -184,16 +185,8 @@ impl CpuSolver {
                 &self.grid,
                 &self.motions,
                 t as f32,
-                &ps.pos,
-                &ps.vel,
-                &ps.kind,
-                &ps.body,
-                &ps.two_sided,
-                &mut ps.p,
-                &mut ps.rho,
-                &mut self.uw,
-                &mut self.right,
-                &mut self.rho_h,
+                ps,
+                WallValues { uw: &mut self.uw, right: &mut self.right, rho_h: &mut self.rho_h },
             )
         );
         self.count("wall_extrapolation", |s| work::wall_extrapolation(&s.prm, s.visits(WALL)));
@@ -212,40 +205,18 @@ impl CpuSolver {
         work::visits(&self.prm, &self.grid, &self.ps.pos, &self.ps.kind, of)
     }
 
-    /// The closure passes at the current state: velocity gradient (for the closures whose eddy
-    /// viscosity needs it), eddy viscosity and production, wall values. One-equation and
-    /// k-epsilon take the gradient, the production and the wall function in the forces loop
-    /// that follows (rates); the other k-model, nonlinear, the wall function there.
-    fn closure_passes(&mut self) {
-        if self.cp.kind == ClosureKind::Laminar {
-            return;
-        }
+    /// velocity_gradient at the current state (for the closures whose eddy viscosity needs it and
+    /// that do not sum it in the forces loop); with a wall law, walls enter with the fluid's
+    /// extrapolated velocity.
+    fn velocity_gradient_pass(&mut self) {
         let ps = &self.ps;
-        let entry = crate::closure::registry(self.cp.kind);
-        if entry.needs_gradient && !entry.production_in_forces {
-            // with a wall law, walls enter the gradient with the fluid's extrapolated velocity
-            let wall = self.cp.wall_law().map(|_| ps.vel.as_slice());
-            pass!(
-                self.clock,
-                "velocity_gradient",
-                velocity_gradient(
-                    &self.prm,
-                    &self.grid,
-                    &ps.pos,
-                    &self.uw,
-                    &ps.rho,
-                    &ps.mass,
-                    &ps.kind,
-                    wall,
-                    &mut self.grad,
-                )
-            );
-            self.count("velocity_gradient", |s| work::velocity_gradient(&s.prm, s.visits(FLUID)));
-        }
-        let ps = &self.ps;
-        pass!(self.clock, "closure", closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production));
-        pass!(self.clock, "wall_turbulence", wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k));
-        // k and eps diffusion: in the forces loop that follows (rates)
+        let wall = self.cp.wall_law().map(|_| ps.vel.as_slice());
+        pass!(
+            self.clock,
+            "velocity_gradient",
+            velocity_gradient(&self.prm, &self.grid, ps, &self.uw, wall, &mut self.grad)
+        );
+        self.count("velocity_gradient", |s| work::velocity_gradient(&s.prm, s.visits(FLUID)));
     }
 
     /// k and eps over the step just taken (rates of its start; the positivity-preserving update).
@@ -312,74 +283,81 @@ impl CpuSolver {
         self.count("forces", |s| work::forces(&s.prm, shape, s.visits(FLUID)));
     }
 
-    /// One time step, dt capped at `dt_cap` (to land on output times). Assumes `prepare` was
-    /// called for the current state (the constructor and every step leave it so).
+    /// One time step, dt capped at `dt_cap` (to land on output times): the passes of
+    /// [`step::passes`]. Assumes `prepare` was called for the current state (the constructor
+    /// and every step leave it so).
     pub fn advance(&mut self, dt_cap: f64) -> f64 {
         let t = self.t;
-        match self.integrator {
-            Integrator::SymplecticEuler => {
-                self.closure_passes();
-                self.rates(false, true);
-                let dt = pass!(
-                    self.clock,
-                    "dt_reduce",
-                    dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, &self.nu_k, self.cp.sigma_min())
-                );
-                let dt = (dt as f64).min(dt_cap) as f32;
-                self.closure_update(dt);
-                let ps = &mut self.ps;
-                pass!(
-                    self.clock,
-                    "integrate_euler_velocity",
-                    integrate_euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel)
-                );
-                pass!(
-                    self.clock,
-                    "density_rate",
-                    density_rate(
-                        &self.prm,
-                        &self.grid,
-                        &ps.pos,
-                        &ps.vel,
-                        &ps.rho,
-                        &ps.mass,
-                        &ps.kind,
-                        &self.rho_h,
-                        &mut self.drho,
-                    )
-                );
-                self.count("density_rate", |s| work::density_rate(&s.prm, s.visits(FLUID)));
-                let ps = &mut self.ps;
-                pass!(
-                    self.clock,
-                    "integrate_euler_position",
-                    integrate_euler_position(
-                        &self.prm,
-                        dt,
-                        &ps.kind,
-                        &ps.vel,
-                        &self.drho,
-                        &mut ps.pos,
-                        &mut ps.rho,
-                        &mut ps.p,
-                    )
-                );
-                self.finish(t + dt as f64)
-            }
-            Integrator::Symplectic => {
-                // the eddy viscosity of the step's start serves both evaluations
-                self.closure_passes();
-                self.rates(true, true);
-                let dt = pass!(
-                    self.clock,
-                    "dt_reduce",
-                    dt_step(&self.prm, &self.ps.vel, &self.acc, &self.ps.kind, &self.nu_k, self.cp.sigma_min())
-                );
-                let dt = (dt as f64).min(dt_cap) as f32;
-                self.closure_update(dt);
-                self.vel_n.clone_from(&self.ps.vel);
-                self.rho_n.clone_from(&self.ps.rho);
-                {
+        let mut dt = 0f32;
+        for p in step::passes(self.integrator, self.cp.kind) {
+            match p {
+                // done at the end of the step before
+                Pass::Prepare => {}
+                Pass::VelocityGradient => self.velocity_gradient_pass(),
+                Pass::Closure => {
+                    let ps = &self.ps;
+                    pass!(
+                        self.clock,
+                        "closure",
+                        closure(&self.cp, &self.grad, &ps.kind, &mut self.nu_k, &mut self.production)
+                    );
+                }
+                Pass::WallTurbulence => {
+                    let ps = &self.ps;
+                    pass!(
+                        self.clock,
+                        "wall_turbulence",
+                        wall_turbulence(&self.prm, &self.grid, &ps.pos, &ps.kind, &mut self.nu_k)
+                    );
+                }
+                Pass::Forces { density, diffusion } => self.rates(density, diffusion),
+                Pass::Dt => {
+                    let ps = &self.ps;
+                    let step = pass!(
+                        self.clock,
+                        "dt_reduce",
+                        dt_step(&self.prm, &ps.vel, &self.acc, &ps.kind, &self.nu_k, self.cp.sigma_min())
+                    );
+                    dt = (step as f64).min(dt_cap) as f32;
+                }
+                Pass::TurbulenceUpdate => self.closure_update(dt),
+                Pass::EulerVelocity => {
+                    let ps = &mut self.ps;
+                    pass!(
+                        self.clock,
+                        "integrate_euler_velocity",
+                        integrate_euler_velocity(dt, &ps.kind, &self.acc, &mut ps.vel)
+                    );
+                }
+                Pass::DensityRate => {
+                    let ps = &self.ps;
+                    pass!(
+                        self.clock,
+                        "density_rate",
+                        density_rate(&self.prm, &self.grid, ps, &self.rho_h, &mut self.drho)
+                    );
+                    self.count("density_rate", |s| work::density_rate(&s.prm, s.visits(FLUID)));
+                }
+                Pass::EulerPosition => {
+                    let ps = &mut self.ps;
+                    pass!(
+                        self.clock,
+                        "integrate_euler_position",
+                        integrate_euler_position(
+                            &self.prm,
+                            dt,
+                            &ps.kind,
+                            &ps.vel,
+                            &self.drho,
+                            &mut ps.pos,
+                            &mut ps.rho,
+                            &mut ps.p,
+                        )
+                    );
+                }
+                Pass::Predictor => {
+                    self.vel_n.clone_from(&self.ps.vel);
+                    self.rho_n.clone_from(&self.ps.rho);
                     let ps = &mut self.ps;
                     pass!(
                         self.clock,
@@ -397,31 +375,34 @@ impl CpuSolver {
                         )
                     );
                 }
-                let th = t + 0.5 * dt as f64;
-                self.move_walls(th);
-                self.prepare(th);
-                self.rates(true, false);
-                let ps = &mut self.ps;
-                pass!(
-                    self.clock,
-                    "integrate_corrector",
-                    integrate_corrector(
-                        &self.prm,
-                        dt,
-                        &ps.kind,
-                        &self.acc,
-                        &self.drho,
-                        &self.vel_n,
-                        &self.rho_n,
-                        &mut ps.pos,
-                        &mut ps.vel,
-                        &mut ps.rho,
-                        &mut ps.p,
-                    )
-                );
-                self.finish(t + dt as f64)
+                Pass::Midpoint => {
+                    let th = t + 0.5 * dt as f64;
+                    self.move_walls(th);
+                    self.prepare(th);
+                }
+                Pass::Corrector => {
+                    let ps = &mut self.ps;
+                    pass!(
+                        self.clock,
+                        "integrate_corrector",
+                        integrate_corrector(
+                            &self.prm,
+                            dt,
+                            &ps.kind,
+                            &self.acc,
+                            &self.drho,
+                            &self.vel_n,
+                            &self.rho_n,
+                            &mut ps.pos,
+                            &mut ps.vel,
+                            &mut ps.rho,
+                            &mut ps.p,
+                        )
+                    );
+                }
             }
         }
+        self.finish(t + dt as f64)
     }
 
     fn finish(&mut self, t: f64) -> f64 {

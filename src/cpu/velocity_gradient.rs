@@ -11,25 +11,22 @@
 //! Twin of shaders/velocity_gradient.wgsl.
 
 use super::Grid;
-use crate::geometry::{FLUID, WALL};
+use crate::geometry::{Particles, FLUID, WALL};
 use crate::params::SimParams;
 use rayon::prelude::*;
 
 /// [G11, G12, G21, G22] of every fluid particle (zeros elsewhere). `slip`: with the wall law
 /// of a k-model, the particle velocities (the walls' own), and walls enter with the fluid's
 /// extrapolated velocity.
-#[allow(clippy::too_many_arguments)]
 pub fn velocity_gradient(
     prm: &SimParams,
     grid: &Grid,
-    pos: &[[f32; 2]],
+    ps: &Particles,
     uw: &[[f32; 2]],
-    rho: &[f32],
-    mass: &[f32],
-    kind: &[u32],
     slip: Option<&[[f32; 2]]>,
     grad: &mut [[f32; 4]],
 ) {
+    let (pos, rho, mass, kind) = (&ps.pos, &ps.rho, &ps.mass, &ps.kind);
     let k = prm.kernel();
     grad.par_iter_mut().enumerate().for_each(|(a, out)| {
         *out = [0.0; 4];

@@ -8,7 +8,7 @@
 
 use super::Grid;
 use crate::cpu::gate_motion::{body_acc, GpuMotion};
-use crate::geometry::{FLUID, WALL};
+use crate::geometry::{Particles, FLUID, WALL};
 use crate::params::SimParams;
 use rayon::prelude::*;
 
@@ -35,27 +35,28 @@ impl Sums {
     }
 }
 
+/// The wall values written by [`wall_extrapolation`] besides the walls' p and rho.
+pub struct WallValues<'a> {
+    pub uw: &'a mut [[f32; 2]],
+    pub right: &'a mut [[f32; 4]],
+    pub rho_h: &'a mut [f32],
+}
+
 /// For every binned wall particle: p, rho and uw (left or only side) and `right` =
 /// (p, rho, uw_x, uw_y) of the right side (a copy of the left for one-sided walls). For fluid
 /// particles uw = u, and `rho_h` their hydrostatic density (fourtakas diffusion; 0 otherwise);
 /// their `right` is left as it is (the forces read the right side of two-sided walls only).
-#[allow(clippy::too_many_arguments)]
 pub fn wall_extrapolation(
     prm: &SimParams,
     grid: &Grid,
     motions: &[GpuMotion],
     t: f32,
-    pos: &[[f32; 2]],
-    vel: &[[f32; 2]],
-    kind: &[u32],
-    body: &[u32],
-    two_sided: &[u32],
-    p: &mut [f32],
-    rho: &mut [f32],
-    uw: &mut [[f32; 2]],
-    right: &mut [[f32; 4]],
-    rho_h: &mut [f32],
+    ps: &mut Particles,
+    out: WallValues,
 ) {
+    let WallValues { uw, right, rho_h } = out;
+    let (pos, vel, kind, body, two_sided) = (&ps.pos, &ps.vel, &ps.kind, &ps.body, &ps.two_sided);
+    let (p, rho) = (&mut ps.p, &mut ps.rho);
     let k = prm.kernel();
     let (p_in, rho_in): (&[f32], &[f32]) = (p, rho);
     let out: Vec<Option<([f32; 4], [f32; 4])>> = (0..pos.len())

@@ -10,6 +10,7 @@ use crate::cpu::closure::ClosureParams;
 use crate::cpu::gate_motion::GpuMotion;
 use crate::geometry::{self, Particles, NO_BODY};
 use crate::params::{GpuState, SimParams};
+use crate::step::{self, Pass as StepPass};
 use bytemuck::{Pod, Zeroable};
 use std::collections::HashMap;
 use wgpu::util::DeviceExt;
@@ -687,20 +688,6 @@ impl GpuSolver {
         self.dispatch_names(enc, &[self.form("wall_extrapolation", "wall_extrapolation_subgroup")]);
     }
 
-    /// The closure passes of a step's start (none for laminar); twin of CpuSolver's.
-    fn closure_passes(&self) -> Vec<&'static str> {
-        let entry = crate::closure::registry(self.cp.kind);
-        let Some(model) = entry.pass else { return vec![] };
-        let mut v = vec![];
-        // one-equation and k-epsilon take the gradient in the forces loop
-        if entry.needs_gradient && !entry.production_in_forces {
-            v.push(self.form("velocity_gradient", "velocity_gradient_subgroup"));
-        }
-        // the diffusion of k and eps follows in the forces loop (forces_pipeline)
-        v.extend([model, "wall_turbulence"]);
-        v
-    }
-
     /// A neighbour pass, or on a CPU adapter with subgroups its form with shared neighbour
     /// loads (the same sums in the same order; gpu::shaders::SUBGROUP_SHADERS).
     fn form(&self, plain: &'static str, shared: &'static str) -> &'static str {
@@ -712,10 +699,10 @@ impl GpuSolver {
     }
 
     /// The forces pipeline of an evaluation: with the continuity equation (the
-    /// predictor-corrector step) and, at the step's first evaluation with a k-model, the
-    /// diffusion of k and eps.
-    fn forces_pipeline(&self, density: bool, first: bool) -> &'static str {
-        let (plain, shared) = match (density, first && self.cp.kind.has_k()) {
+    /// predictor-corrector step) and with the diffusion of k and eps (a k-model's first
+    /// evaluation of the step).
+    fn forces_pipeline(&self, density: bool, diffusion: bool) -> &'static str {
+        let (plain, shared) = match (density, diffusion && self.cp.kind.has_k()) {
             (false, false) => ("forces", "forces_subgroup"),
             (false, true) => ("forces_diffusion", "forces_diffusion_subgroup"),
             (true, false) => ("forces_density", "forces_density_subgroup"),
@@ -724,38 +711,46 @@ impl GpuSolver {
         self.form(plain, shared)
     }
 
-    /// One time step: the fixed list of passes of the integrator; with `reorder`, the particle
-    /// arrays are first reordered into cell order (the first step of every submission: sums
-    /// take neighbours by input index, so results do not depend on when it happens). The step's
+    /// One time step: the passes of [`step::passes`]; with `reorder`, the particle arrays are
+    /// first reordered into cell order (the first step of every submission: sums take
+    /// neighbours by input index, so results do not depend on when it happens). The step's
     /// times are set in dt_final (its variants) and the moving walls moved by the integrators,
     /// in the dispatches that were there anyway (through lavapipe a dispatch costs about 0.1 ms
-    /// however little it does); time_half and gate_motion are not dispatched.
+    /// however little it does); time_half and gate_motion are not dispatched. Consecutive
+    /// dispatches share a compute pass.
     pub fn encode_step(&self, enc: &mut wgpu::CommandEncoder, reorder: bool) {
-        self.encode_prepare(enc, reorder);
-        let closure = self.closure_passes();
-        self.dispatch_names(enc, &closure);
-        let update: &[&str] = if self.cp.kind.has_k() { &["turbulence_update"] } else { &[] };
-        match self.integrator {
-            Integrator::SymplecticEuler => {
-                self.dispatch_names(enc, &[self.forces_pipeline(false, true), "dt_final_advance"]);
-                self.dispatch_names(enc, update);
-                self.dispatch_names(
-                    enc,
-                    &[
-                        "integrate_euler_velocity",
-                        self.form("density_rate", "density_rate_subgroup"),
-                        "integrate_euler_position",
-                    ],
-                );
+        let mut run: Vec<&'static str> = vec![];
+        for p in step::passes(self.integrator, self.cp.kind) {
+            match p {
+                StepPass::Prepare | StepPass::Midpoint => {
+                    if !run.is_empty() {
+                        self.dispatch_names(enc, &run);
+                        run.clear();
+                    }
+                    self.encode_prepare(enc, reorder && p == StepPass::Prepare);
+                }
+                p => run.extend(self.pipelines_of(p)),
             }
-            Integrator::Symplectic => {
-                // the eddy viscosity of the step's start serves both evaluations
-                self.dispatch_names(enc, &[self.forces_pipeline(true, true), "dt_final_half"]);
-                self.dispatch_names(enc, update);
-                self.dispatch_names(enc, &["integrate_predictor"]);
-                self.encode_prepare(enc, false);
-                self.dispatch_names(enc, &[self.forces_pipeline(true, false), "integrate_corrector", "time_advance"]);
-            }
+        }
+        self.dispatch_names(enc, &run);
+    }
+
+    /// The pipelines of a pass of the step other than Prepare and Midpoint, in order.
+    fn pipelines_of(&self, p: StepPass) -> Vec<&'static str> {
+        let euler = self.integrator == Integrator::SymplecticEuler;
+        match p {
+            StepPass::Prepare | StepPass::Midpoint => unreachable!("encode_prepare"),
+            StepPass::VelocityGradient => vec![self.form("velocity_gradient", "velocity_gradient_subgroup")],
+            StepPass::Closure => crate::closure::registry(self.cp.kind).pass.into_iter().collect(),
+            StepPass::WallTurbulence => vec!["wall_turbulence"],
+            StepPass::Forces { density, diffusion } => vec![self.forces_pipeline(density, diffusion)],
+            StepPass::Dt => vec![if euler { "dt_final_advance" } else { "dt_final_half" }],
+            StepPass::TurbulenceUpdate => vec!["turbulence_update"],
+            StepPass::EulerVelocity => vec!["integrate_euler_velocity"],
+            StepPass::DensityRate => vec![self.form("density_rate", "density_rate_subgroup")],
+            StepPass::EulerPosition => vec!["integrate_euler_position"],
+            StepPass::Predictor => vec!["integrate_predictor"],
+            StepPass::Corrector => vec!["integrate_corrector", "time_advance"],
         }
     }
 

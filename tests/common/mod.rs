@@ -80,22 +80,8 @@ pub fn cpu_prepare(
     let mut grid = remous::cpu::Grid::default();
     remous::cpu::bin::bin(prm, &ps.pos, &ps.kind, &mut grid);
     let (mut uw, mut right, mut rho_h) = (vec![[0f32; 2]; n], vec![[0f32; 4]; n], vec![0f32; n]);
-    remous::cpu::wall_extrapolation::wall_extrapolation(
-        prm,
-        &grid,
-        motions,
-        t,
-        &ps.pos,
-        &ps.vel,
-        &ps.kind,
-        &ps.body,
-        &ps.two_sided,
-        &mut ps.p,
-        &mut ps.rho,
-        &mut uw,
-        &mut right,
-        &mut rho_h,
-    );
+    let out = remous::cpu::wall_extrapolation::WallValues { uw: &mut uw, right: &mut right, rho_h: &mut rho_h };
+    remous::cpu::wall_extrapolation::wall_extrapolation(prm, &grid, motions, t, ps, out);
     Prepared { grid, uw, right, rho_h }
 }
 
