@@ -114,22 +114,31 @@ fn every_shader_is_in_the_architecture_pass_table_with_its_twin_and_test() {
             .find(|r| r[0].trim_matches('`') == *shader)
             .unwrap_or_else(|| panic!("docs/architecture.md has no row for shader {shader}"));
         assert!(root.join("shaders").join(format!("{shader}.wgsl")).is_file(), "{shader}");
-        let twin_file = row[1].split('`').nth(1).unwrap_or_else(|| panic!("{shader}: no twin file in `{}`", row[1]));
-        let twin =
-            std::fs::read_to_string(root.join(twin_file)).unwrap_or_else(|e| panic!("{shader}: {twin_file}: {e}"));
+        let twin = row[1].split('`').nth(1).unwrap_or_else(|| panic!("{shader}: no twin in `{}`", row[1]));
+        let (twin_file, twin_fn) =
+            twin.split_once("::").unwrap_or_else(|| panic!("{shader}: twin `{twin}` is not file::function"));
+        let src = std::fs::read_to_string(root.join(twin_file)).unwrap_or_else(|e| panic!("{shader}: {twin_file}: {e}"));
         assert!(
-            twin.contains(&format!("fn {shader}("))
-                || twin.contains(&format!("fn {shader}<"))
-                || twin.contains(&format!("as {shader}"))
-                || twin.contains(&format!("{shader},"))
-                || twin.contains(&format!("{shader})")),
-            "{shader}: its twin is not in {twin_file}"
+            src.contains(&format!("pub fn {twin_fn}(")) || src.contains(&format!("pub fn {twin_fn}<")),
+            "{shader}: no pub fn {twin_fn} in {twin_file}"
         );
         let test = row[2].split('`').nth(1).unwrap_or_else(|| panic!("{shader}: no test in `{}`", row[2]));
         let (file, func) =
             test.split_once("::").unwrap_or_else(|| panic!("{shader}: test `{test}` is not file::function"));
         let src = std::fs::read_to_string(root.join(file)).unwrap_or_else(|e| panic!("{shader}: {file}: {e}"));
         assert!(src.contains(&format!("fn {func}(")), "{shader}: no test {func} in {file}");
+        // the pairing: the test (or the helpers of tests/common it uses) calls the twin
+        let helpers = std::fs::read_to_string(root.join("tests/common/mod.rs")).unwrap_or_default();
+        let calls = |text: &str| {
+            text.match_indices(&format!("{twin_fn}(")).any(|(i, _)| {
+                let before = text[..i].chars().next_back();
+                !before.is_some_and(|c| c.is_alphanumeric() || c == '_') && !text[..i].ends_with("fn ")
+            })
+        };
+        assert!(
+            calls(&src) || (src.contains("common::") && calls(&helpers)),
+            "{shader}: {file} never calls its twin {twin_fn}"
+        );
     }
     assert_eq!(rows.len(), remous::gpu::shaders::SHADERS.len(), "a row in docs/architecture.md names no shader");
 }
