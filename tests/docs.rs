@@ -117,7 +117,8 @@ fn every_shader_is_in_the_architecture_pass_table_with_its_twin_and_test() {
         let twin = row[1].split('`').nth(1).unwrap_or_else(|| panic!("{shader}: no twin in `{}`", row[1]));
         let (twin_file, twin_fn) =
             twin.split_once("::").unwrap_or_else(|| panic!("{shader}: twin `{twin}` is not file::function"));
-        let src = std::fs::read_to_string(root.join(twin_file)).unwrap_or_else(|e| panic!("{shader}: {twin_file}: {e}"));
+        let src =
+            std::fs::read_to_string(root.join(twin_file)).unwrap_or_else(|e| panic!("{shader}: {twin_file}: {e}"));
         assert!(
             src.contains(&format!("pub fn {twin_fn}(")) || src.contains(&format!("pub fn {twin_fn}<")),
             "{shader}: no pub fn {twin_fn} in {twin_file}"
