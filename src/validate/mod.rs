@@ -632,6 +632,61 @@ impl Runner {
         Ok(rec)
     }
 
+    /// Make a planned run (or take its record): [`Self::simulate`] with what its role measures
+    /// at the output states, into its record (the analytic errors, the open channel's mean
+    /// profile) or as figures (k-epsilon's stress ratio).
+    pub fn run(&mut self, p: &Planned) -> Result<Record, RunError> {
+        let case = p.case.clone();
+        let (label, times, keep) = (p.label.as_str(), p.times.as_slice(), p.keep.as_slice());
+        match p.role {
+            Role::Gate if case.closure.kind == ClosureKind::KEpsilon && self.opts.suite != Suite::Sensitivity => {
+                let fig_dir = self.figures_dir.clone();
+                self.simulate(label, case, times, keep, |v| {
+                    if RATIO_TIMES.iter().any(|&t| (t - v.h.t).abs() < 1e-6) {
+                        if let Err(e) = report::ratio_figure(&fig_dir, v.h) {
+                            eprintln!("warning: ratio figure at t = {}: {e}", v.h.t);
+                        }
+                    }
+                })
+            }
+            Role::Hydrostatic => {
+                let (rho0, depth, hh) = (case.fluid.rho0_kg_m3, case.fluid_block[0].max_m[1], case.h());
+                let t_end = case.case.t_end_s;
+                self.simulate(label, case, times, keep, |v: Visit| {
+                    if (v.h.t - t_end).abs() < 1e-9 {
+                        let (p, u) = analytic::hydrostatic_errors(&v.h.ps, rho0, 9.81, depth, hh);
+                        v.rec.measures = vec![("pressure".into(), p), ("speed".into(), u)];
+                    }
+                })
+            }
+            Role::Poiseuille | Role::Couette => {
+                let (nu, l) = (case.fluid.nu0_m2_s, case.fluid_block[0].max_m[1]);
+                let f = case.fluid.gravity_m_s2[0];
+                let v0 = case.wall.iter().filter_map(|w| w.motion.as_ref()).map(|m| m.velocity_m_s[0]).next();
+                let poiseuille = p.role == Role::Poiseuille;
+                self.simulate(label, case, times, keep, |v: Visit| {
+                    let t = v.h.t;
+                    let exact = |y: f64| {
+                        if poiseuille {
+                            analytic::poiseuille(y, t, f, l, nu)
+                        } else {
+                            analytic::couette(y, t, v0.unwrap_or(0.0), l, nu)
+                        }
+                    };
+                    if t > 0.0 {
+                        v.rec.measures.push((format!("L2 at t = {t:.3} s"), analytic::profile_error(&v.h.ps, &exact)));
+                    }
+                })
+            }
+            Role::Channel => {
+                let (dr, depth) = (case.numerics.dr_m, case.fluid_block[0].max_m[1]);
+                let t_avg = case.case.t_end_s - report::CHANNEL_AVERAGE_S;
+                self.simulate(label, case, times, keep, |v: Visit| report::channel_visit(v, dr, depth, t_avg))
+            }
+            _ => self.simulate(label, case, times, keep, |_| {}),
+        }
+    }
+
     /// The record of a run that was not made.
     fn not_run(&self, key: String, label: &str, case: &Case, status: &str) -> Record {
         Record {
@@ -815,7 +870,155 @@ impl Outcome {
     }
 }
 
-/// Run a suite, write report.md and the figures, return the checks.
+/// What a run of a suite is for: the section of the report that reads its record, and what is
+/// measured at its output states besides the fronts and surfaces every run keeps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// The d38 gate case of a closure at the plan's spacing (k-epsilon's also draws the
+    /// stress-ratio figures, but in the sensitivity suite).
+    Gate,
+    /// The ranking's spreads: the gate run again on cells of 4 x 1, and at other spacings.
+    Roundoff,
+    Rank,
+    /// The gate removed at once (the time lag).
+    Instant,
+    /// The d18 gate case against Stoker.
+    D18,
+    /// A grid-convergence run of its own (the gate run serves at the gate's spacing).
+    Grid,
+    /// The analytic cases: errors measured at the states (records' measures and curves).
+    Hydrostatic,
+    Poiseuille,
+    Couette,
+    Channel,
+}
+
+/// A planned run: its label (its record's name), its case with the output times, the times
+/// whose surfaces its record keeps, and its role.
+#[derive(Clone, Debug)]
+pub struct Planned {
+    pub label: String,
+    pub case: Case,
+    pub times: Vec<f64>,
+    pub keep: Vec<f64>,
+    pub role: Role,
+}
+
+/// The runs of a suite, in the order they are made: the plan alone decides them (the
+/// sensitivity study adds, after these, the runs its first results call for). The grid study
+/// takes the gate run at the gate's spacing; the instant-removal run takes the suite's first
+/// closure.
+pub fn suite_runs(plan: &Plan, suite: Suite, closures: &[ClosureKind]) -> Vec<Planned> {
+    let exp_times: Vec<f64> = experiment::janosi_d38().iter().map(|p| p.t).collect();
+    let keep = align::window_times(&exp_times);
+    let d38 = |ov: Overrides| shipped("janosi_d38", &ov);
+    let at = |dr: f64, c: ClosureKind| Overrides { dr_m: Some(dr), closure: Some(c), ..Default::default() };
+    let gate_run = |label: String, case: Case, role: Role| {
+        let times = gate_times(&keep, case.case.t_end_s);
+        Planned { label, case, times, keep: keep.clone(), role }
+    };
+    let mut v = vec![];
+    for &c in closures {
+        let label = format!("d38-{}-{}mm", c.name(), plan.gate_dr * 1e3);
+        v.push(gate_run(label, d38(at(plan.gate_dr, c)), Role::Gate));
+    }
+    if suite == Suite::Sensitivity {
+        return v;
+    }
+    if plan.roundoff_dr.is_some() || !plan.rank_drs.is_empty() {
+        for &c in closures {
+            if let Some(rdr) = plan.roundoff_dr {
+                let ov = Overrides { cell_reach: Some(4), cell_reach_y: Some(1), ..at(rdr, c) };
+                let label = format!("d38-{}-{}mm-cells4x1", c.name(), rdr * 1e3);
+                v.push(gate_run(label, d38(ov), Role::Roundoff));
+            }
+            for &dr in &plan.rank_drs {
+                v.push(gate_run(format!("d38-{}-{}mm", c.name(), dr * 1e3), d38(at(dr, c)), Role::Rank));
+            }
+        }
+    }
+    if plan.gate_only {
+        return v;
+    }
+    let first = closures.first().copied().unwrap_or(ClosureKind::Laminar);
+    let mut case = d38(at(plan.instant_dr, first));
+    case.wall.retain(|w| w.kind != WallType::Gate);
+    case.case.name = "janosi_d38_instant".into();
+    let times = gate_times(&exp_times, case.case.t_end_s);
+    let label = format!("d38-instant-{}-{}mm", first.name(), plan.instant_dr * 1e3);
+    v.push(Planned { label, case, times, keep: exp_times.clone(), role: Role::Instant });
+    for &c in closures {
+        let case = shipped("janosi_d18", &at(plan.d18_dr, c));
+        let times = gate_times(&report::D18_TIMES, case.case.t_end_s);
+        let label = format!("d18-{}-{}mm", c.name(), plan.d18_dr * 1e3);
+        v.push(Planned { label, case, times, keep: report::D18_TIMES.to_vec(), role: Role::D18 });
+    }
+    let grid_closure = grid_closure(closures);
+    for &dr in &plan.grid_drs {
+        if (dr - plan.gate_dr).abs() < 1e-12 {
+            continue;
+        }
+        let case = d38(at(dr, grid_closure));
+        let times = gate_times(&exp_times, case.case.t_end_s);
+        // outputs at the experiment's times only: not the ranking's run of that spacing (whose
+        // window of times caps other steps), so a name of its own
+        let label = format!("d38-{}-{}mm-grid", grid_closure.name(), dr * 1e3);
+        v.push(Planned { label, case, times, keep: exp_times.clone(), role: Role::Grid });
+    }
+    let hydrostatic = shipped("hydrostatic", &Overrides::default());
+    let t_end = hydrostatic.case.t_end_s;
+    v.push(Planned {
+        label: "hydrostatic".into(),
+        case: hydrostatic,
+        times: vec![t_end],
+        keep: vec![],
+        role: Role::Hydrostatic,
+    });
+    for (name, role) in [("poiseuille", Role::Poiseuille), ("couette", Role::Couette)] {
+        let case = shipped(name, &Overrides::default());
+        let times = case.output.times_s.clone();
+        v.push(Planned { label: name.into(), case, times, keep: vec![], role });
+    }
+    for dr in std::iter::once(plan.channel_dr).chain(plan.channel_study_drs.iter().copied()) {
+        let case = shipped("open_channel", &Overrides { dr_m: Some(dr), ..Default::default() });
+        let times: Vec<f64> = (1..=((case.case.t_end_s / 0.25).round() as usize)).map(|i| i as f64 * 0.25).collect();
+        v.push(Planned {
+            label: format!("open-channel-{}mm", dr * 1e3),
+            case,
+            times,
+            keep: vec![],
+            role: Role::Channel,
+        });
+    }
+    v
+}
+
+/// The closure of the grid-convergence study: k-epsilon where the suite has it.
+fn grid_closure(closures: &[ClosureKind]) -> ClosureKind {
+    if closures.contains(&ClosureKind::KEpsilon) {
+        ClosureKind::KEpsilon
+    } else {
+        closures[0]
+    }
+}
+
+/// The runs made, with their records, for the report to read.
+pub struct Made {
+    pub runs: Vec<(Planned, Record)>,
+}
+
+impl Made {
+    /// The records of a role, in the plan's order.
+    pub fn of(&self, role: Role) -> Vec<Record> {
+        self.runs.iter().filter(|(p, _)| p.role == role).map(|(_, r)| r.clone()).collect()
+    }
+    pub fn first(&self, role: Role) -> Option<&Record> {
+        self.runs.iter().find(|(p, _)| p.role == role).map(|(_, r)| r)
+    }
+}
+
+/// Run a suite, write report.md and the figures, return the checks: the plan's runs
+/// ([`suite_runs`]), each into its record, then the report rendered from the records.
 pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
     // `auto` settles on one path for the whole suite, so records name the path they ran on
     let choice = opts.backend.resolve();
@@ -825,135 +1028,68 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
     opts.backend = choice.backend;
     let plan = Plan::of(opts.suite);
     let mut r = Runner::new(opts)?;
+    let closures = r.opts.closures.clone();
+    let suite = r.opts.suite;
+    // 1. the runs
+    let mut made = Made { runs: vec![] };
+    let mut heading = None;
+    for p in suite_runs(&plan, suite, &closures) {
+        let line = match p.role {
+            Role::Gate => Some(format!("gate case d = 38 mm at dr = {} mm", plan.gate_dr * 1e3)),
+            Role::D18 => Some(format!("gate case d = 18 mm at dr = {} mm", plan.d18_dr * 1e3)),
+            Role::Hydrostatic => Some("analytic cases".to_string()),
+            _ => None,
+        };
+        if line.is_some() && line != heading {
+            eprintln!("{}", line.as_deref().unwrap_or(""));
+            heading = line;
+        }
+        let rec = r.run(&p)?;
+        made.runs.push((p, rec));
+    }
+    let profiles = experiment::janosi_d38();
+    let gate = made.of(Role::Gate);
+    if suite == Suite::Sensitivity {
+        // its second stage runs what the first results call for
+        let (s, c) = sensitivity(&mut r, &plan, &profiles, &gate)?;
+        return finish(&r, &plan, &[s], c);
+    }
+    // 2. the report, from the records alone
     let mut sections = vec![];
     let mut checks = vec![];
-    let profiles = experiment::janosi_d38();
-    let exp_times: Vec<f64> = profiles.iter().map(|p| p.t).collect();
-    let closures = r.opts.closures.clone();
-
-    // 1. the d38 gate case, every closure
-    eprintln!("gate case d = 38 mm at dr = {} mm", plan.gate_dr * 1e3);
-    let mut gate = vec![];
-    for &c in &closures {
-        let case =
-            shipped("janosi_d38", &Overrides { dr_m: Some(plan.gate_dr), closure: Some(c), ..Default::default() });
-        let keep = align::window_times(&exp_times);
-        let times = gate_times(&keep, case.case.t_end_s);
-        let fig_dir = r.figures_dir.clone();
-        let label = format!("d38-{}-{}mm", c.name(), plan.gate_dr * 1e3);
-        // the stress-ratio figures (not in the sensitivity report)
-        let ratios = c == ClosureKind::KEpsilon && r.opts.suite != Suite::Sensitivity;
-        let rec = r.simulate(&label, case, &times, &keep, |v| {
-            if ratios && RATIO_TIMES.iter().any(|&t| (t - v.h.t).abs() < 1e-6) {
-                if let Err(e) = report::ratio_figure(&fig_dir, v.h) {
-                    eprintln!("warning: ratio figure at t = {}: {e}", v.h.t);
-                }
-            }
-        })?;
-        gate.push(rec);
-    }
-    if r.opts.suite == Suite::Sensitivity {
-        let (s, c) = sensitivity(&mut r, &plan, &profiles, &gate)?;
-        sections.push(s);
-        checks.extend(c);
-        return finish(&r, &plan, &sections, checks);
-    }
     let (s, c) = report::gate_section(&r, &plan, &profiles, &gate);
     sections.push(s);
     checks.extend(c);
     let (s, c) = report::alignment_section(&r, &plan, &profiles, &gate);
     sections.push(s);
     checks.extend(c);
-    // the ranking's spreads: the same runs on cells of 4 x 1, and at other spacings
     if plan.roundoff_dr.is_some() || !plan.rank_drs.is_empty() {
-        let mut roundoff = vec![];
-        let mut grids: Vec<Record> = vec![];
-        for &c in &closures {
-            if let Some(rdr) = plan.roundoff_dr {
-                let ov = Overrides {
-                    dr_m: Some(rdr),
-                    closure: Some(c),
-                    cell_reach: Some(4),
-                    cell_reach_y: Some(1),
-                    ..Default::default()
-                };
-                let case = shipped("janosi_d38", &ov);
-                let keep = align::window_times(&exp_times);
-                let times = gate_times(&keep, case.case.t_end_s);
-                let label = format!("d38-{}-{}mm-cells4x1", c.name(), rdr * 1e3);
-                roundoff.push(r.simulate(&label, case, &times, &keep, |_| {})?);
-            }
-            for &dr in &plan.rank_drs {
-                let case = shipped("janosi_d38", &Overrides { dr_m: Some(dr), closure: Some(c), ..Default::default() });
-                let keep = align::window_times(&exp_times);
-                let times = gate_times(&keep, case.case.t_end_s);
-                let label = format!("d38-{}-{}mm", c.name(), dr * 1e3);
-                grids.push(r.simulate(&label, case, &times, &keep, |_| {})?);
-            }
-        }
-        let (s, c) = report::ranking_section(&plan, &profiles, &gate, &roundoff, &grids);
+        let (s, c) = report::ranking_section(&plan, &profiles, &gate, &made.of(Role::Roundoff), &made.of(Role::Rank));
         sections.insert(0, s);
         checks.extend(c);
     }
     if plan.gate_only {
         return finish(&r, &plan, &sections, checks);
     }
-
-    // 2. gate removed at once: the time lag
-    // (a sweep file being written: the run the first gate record would ask for)
-    let lifted = gate.iter().find(|g| g.ok() || r.opts.emit_sweep.is_some()).cloned();
-    if let Some(lifted) = lifted {
-        let kind = closures.iter().copied().find(|c| c.name() == lifted.closure).unwrap_or(ClosureKind::Laminar);
-        let mut case = shipped(
-            "janosi_d38",
-            &Overrides { dr_m: Some(plan.instant_dr), closure: Some(kind), ..Default::default() },
-        );
-        case.wall.retain(|w| w.kind != WallType::Gate);
-        case.case.name = "janosi_d38_instant".into();
-        let times = gate_times(&exp_times, case.case.t_end_s);
-        let label = format!("d38-instant-{}-{}mm", kind.name(), plan.instant_dr * 1e3);
-        let rec = r.simulate(&label, case, &times, &exp_times, |_| {})?;
-        let lifted_same_dr = if (lifted.dr_m - plan.instant_dr).abs() < 1e-12 { Some(&lifted) } else { None };
-        let (s, c) = report::lag_section(&r, &profiles, lifted_same_dr, &rec);
+    if let Some(instant) = made.first(Role::Instant) {
+        let lifted =
+            gate.iter().find(|g| g.ok() && g.closure == instant.closure && (g.dr_m - instant.dr_m).abs() < 1e-12);
+        let (s, c) = report::lag_section(&r, &profiles, lifted, instant);
         sections.push(s);
         checks.extend(c);
     }
-
-    // 3. d18 against Stoker
-    eprintln!("gate case d = 18 mm at dr = {} mm", plan.d18_dr * 1e3);
-    let mut d18 = vec![];
-    for &c in &closures {
-        let case =
-            shipped("janosi_d18", &Overrides { dr_m: Some(plan.d18_dr), closure: Some(c), ..Default::default() });
-        let t_end = case.case.t_end_s;
-        let label = format!("d18-{}-{}mm", c.name(), plan.d18_dr * 1e3);
-        d18.push(r.simulate(&label, case, &gate_times(&report::D18_TIMES, t_end), &report::D18_TIMES, |_| {})?);
-    }
-    let (s, c) = report::d18_section(&r, &d18);
+    let (s, c) = report::d18_section(&r, &made.of(Role::D18));
     sections.push(s);
     checks.extend(c);
-
-    // 4. grid convergence
-    let grid_closure = if closures.contains(&ClosureKind::KEpsilon) { ClosureKind::KEpsilon } else { closures[0] };
+    let grid_closure = grid_closure(&closures);
     let mut grid = vec![];
     for &dr in &plan.grid_drs {
-        if let Some(g) = gate.iter().find(|g| g.closure == grid_closure.name() && (g.dr_m - dr).abs() < 1e-12) {
-            grid.push(g.clone());
-            continue;
-        }
-        let case =
-            shipped("janosi_d38", &Overrides { dr_m: Some(dr), closure: Some(grid_closure), ..Default::default() });
-        let times = gate_times(&exp_times, case.case.t_end_s);
-        // outputs at the experiment's times only: not the ranking's run of that spacing (whose
-        // window of times caps other steps), so a name of its own
-        let label = format!("d38-{}-{}mm-grid", grid_closure.name(), dr * 1e3);
-        grid.push(r.simulate(&label, case, &times, &exp_times, |_| {})?);
+        let own = made.runs.iter().find(|(p, rec)| p.role == Role::Grid && (rec.dr_m - dr).abs() < 1e-12);
+        let at_gate = gate.iter().find(|g| g.closure == grid_closure.name() && (g.dr_m - dr).abs() < 1e-12);
+        grid.extend(own.map(|o| &o.1).or(at_gate).cloned());
     }
     sections.push(report::grid_section(&profiles, &grid));
-
-    // 5. analytic cases
-    eprintln!("analytic cases");
-    let (s, c) = report::analytic_section(&mut r, &plan)?;
+    let (s, c) = report::analytic_section(&r, &plan, &made);
     sections.push(s);
     checks.extend(c);
     finish(&r, &plan, &sections, checks)

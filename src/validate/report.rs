@@ -2,7 +2,7 @@
 
 use super::experiment::{self, Profile};
 use super::plot::{Plot, BLACK, PALETTE};
-use super::{analytic, mm, shipped, Check, Dam, Kind, Plan, Record, Runner, Visit};
+use super::{analytic, mm, shipped, Check, Dam, Kind, Made, Plan, Record, Role, Runner, Visit};
 use crate::case::Overrides;
 use crate::geometry::FLUID;
 use crate::{HostState, RunError};
@@ -644,55 +644,44 @@ fn u_profile(h: &HostState, dr: f64, depth: f64) -> Vec<(f64, f64, usize)> {
     s.iter().enumerate().map(|(b, (u, n))| ((b as f64 + 0.5) * dr, u / (*n).max(1) as f64, *n)).collect()
 }
 
-/// The open channel at spacing `dr` to its end: its record, and (y+, u+) by layers of one dr,
-/// the mean over the outputs from `t_avg` on.
-fn channel_run(
-    r: &mut Runner,
-    dr: f64,
-    times: &[f64],
-    t_avg: f64,
-    depth: f64,
-    u_star: f64,
-    nu: f64,
-) -> Result<(Record, Vec<(f64, f64)>), RunError> {
-    let case = shipped("open_channel", &Overrides { dr_m: Some(dr), ..Default::default() });
-    // the running sums live in the record (curve u_sum, measure u_samples), so that a resumed
-    // run goes on with them; "u" is their mean so far
-    let rec = r.simulate(&format!("open-channel-{}mm", dr * 1e3), case, times, &[], |v: Visit| {
-        if v.h.t < t_avg - 1e-9 {
-            return;
-        }
-        let prof = u_profile(v.h, dr, depth);
-        if v.rec.curves.len() < 2 {
-            let zero = prof.iter().map(|p| [p.0, 0.0]).collect::<Vec<_>>();
-            v.rec.curves = vec![("u".into(), vec![]), ("u_sum".into(), zero)];
-        }
-        for (k, p) in prof.iter().enumerate() {
-            v.rec.curves[1].1[k][1] += p.1;
-        }
-        let samples = v.rec.measure("u_samples").unwrap_or(0.0) + 1.0;
-        v.rec.measures.retain(|m| m.0 != "u_samples");
-        v.rec.measures.push(("u_samples".into(), samples));
-        v.rec.curves[0].1 = v.rec.curves[1].1.iter().map(|a| [a[0], a[1] / samples]).collect();
-    })?;
-    let prof = rec.curves.first().map_or(vec![], |c| c.1.iter().map(|p| (p[0] * u_star / nu, p[1] / u_star)).collect());
-    Ok((rec, prof))
+/// The open channel's averaging: its last 2 s.
+pub const CHANNEL_AVERAGE_S: f64 = 2.0;
+
+/// What the open channel keeps of an output state from `t_avg` on: the running sums of u by
+/// layers of one dr live in the record (curve u_sum, measure u_samples), so that a resumed run
+/// goes on with them; curve "u" is their mean so far.
+pub fn channel_visit(v: Visit, dr: f64, depth: f64, t_avg: f64) {
+    if v.h.t < t_avg - 1e-9 {
+        return;
+    }
+    let prof = u_profile(v.h, dr, depth);
+    if v.rec.curves.len() < 2 {
+        let zero = prof.iter().map(|p| [p.0, 0.0]).collect::<Vec<_>>();
+        v.rec.curves = vec![("u".into(), vec![]), ("u_sum".into(), zero)];
+    }
+    for (k, p) in prof.iter().enumerate() {
+        v.rec.curves[1].1[k][1] += p.1;
+    }
+    let samples = v.rec.measure("u_samples").unwrap_or(0.0) + 1.0;
+    v.rec.measures.retain(|m| m.0 != "u_samples");
+    v.rec.measures.push(("u_samples".into(), samples));
+    v.rec.curves[0].1 = v.rec.curves[1].1.iter().map(|a| [a[0], a[1] / samples]).collect();
 }
 
-/// Hydrostatic, Poiseuille, Couette, k-epsilon decay, open channel.
-pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Check>), RunError> {
+/// The open channel's (y+, u+) by layers of one dr, the mean its record keeps.
+fn channel_profile(rec: &Record, u_star: f64, nu: f64) -> Vec<(f64, f64)> {
+    rec.curves.first().map_or(vec![], |c| c.1.iter().map(|p| (p[0] * u_star / nu, p[1] / u_star)).collect())
+}
+
+/// Hydrostatic, Poiseuille, Couette, k-epsilon decay, open channel: from the records of the
+/// analytic runs.
+pub fn analytic_section(r: &Runner, plan: &Plan, made: &Made) -> (String, Vec<Check>) {
     let mut md =
         String::from("## Analytic cases\n\n| case | quantity | value | limit | result |\n|---|---|---|---|---|\n");
     let mut checks = vec![];
+    let missing = |name: &str| Record { label: name.into(), status: "not planned".into(), ..Record::default() };
     // hydrostatic tank
-    let case = shipped("hydrostatic", &Overrides::default());
-    let (rho0, depth, hh, t_end) = (case.fluid.rho0_kg_m3, case.fluid_block[0].max_m[1], case.h(), case.case.t_end_s);
-    let rec = r.simulate("hydrostatic", case, &[t_end], &[], |v: Visit| {
-        if (v.h.t - t_end).abs() < 1e-9 {
-            let (p, u) = analytic::hydrostatic_errors(&v.h.ps, rho0, 9.81, depth, hh);
-            v.rec.measures = vec![("pressure".into(), p), ("speed".into(), u)];
-        }
-    })?;
+    let rec = made.first(Role::Hydrostatic).cloned().unwrap_or_else(|| missing("hydrostatic"));
     checks.extend(integrity(&rec, "hydrostatic"));
     checks.push(Check::new(
         "hydrostatic",
@@ -711,25 +700,8 @@ pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Chec
         Kind::Tolerance,
     ));
     // Poiseuille and Couette start-up
-    for name in ["poiseuille", "couette"] {
-        let case = shipped(name, &Overrides::default());
-        let times = case.output.times_s.clone();
-        let (nu, l) = (case.fluid.nu0_m2_s, case.fluid_block[0].max_m[1]);
-        let f = case.fluid.gravity_m_s2[0];
-        let v0 = case.wall.iter().filter_map(|w| w.motion.as_ref()).map(|m| m.velocity_m_s[0]).next().unwrap_or(0.0);
-        let rec = r.simulate(name, case, &times, &[], |v: Visit| {
-            let t = v.h.t;
-            let exact = |y: f64| {
-                if name == "poiseuille" {
-                    analytic::poiseuille(y, t, f, l, nu)
-                } else {
-                    analytic::couette(y, t, v0, l, nu)
-                }
-            };
-            if t > 0.0 {
-                v.rec.measures.push((format!("L2 at t = {t:.3} s"), analytic::profile_error(&v.h.ps, &exact)));
-            }
-        })?;
+    for (name, role) in [("poiseuille", Role::Poiseuille), ("couette", Role::Couette)] {
+        let rec = made.first(role).cloned().unwrap_or_else(|| missing(name));
         checks.extend(integrity(&rec, name));
         for (q, e) in &rec.measures {
             checks.push(Check::new(name, &format!("relative {q}"), e * 100.0, "%", Some(3.0), Kind::Tolerance));
@@ -767,10 +739,17 @@ pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Chec
     let nu = case.fluid.nu0_m2_s;
     let u_star = (case.fluid.gravity_m_s2[0] * depth).sqrt();
     let t_end = case.case.t_end_s;
-    let t_avg = t_end - 2.0;
-    let times: Vec<f64> = (1..=((t_end / 0.25).round() as usize)).map(|i| i as f64 * 0.25).collect();
+    let t_avg = t_end - CHANNEL_AVERAGE_S;
     let dr = plan.channel_dr;
-    let (rec, prof) = channel_run(r, dr, &times, t_avg, depth, u_star, nu)?;
+    let channel = |d: f64| {
+        made.runs
+            .iter()
+            .find(|(p, rec)| p.role == Role::Channel && (rec.dr_m - d).abs() < 1e-12)
+            .map(|x| x.1.clone())
+            .unwrap_or_else(|| missing(&format!("open-channel-{}mm", d * 1e3)))
+    };
+    let rec = channel(dr);
+    let prof = channel_profile(&rec, u_star, nu);
     checks.extend(integrity(&rec, "open channel"));
     let h_plus = u_star * depth / nu;
     let in_range: Vec<&(f64, f64)> = prof.iter().filter(|p| p.0 > 30.0 && p.0 < 0.2 * h_plus).collect();
@@ -816,7 +795,8 @@ pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Chec
     // the departure by layer at every spacing run: where it sits, and how it goes with dr
     let mut study = vec![(dr, prof.clone())];
     for &d in &plan.channel_study_drs {
-        let (rec, p) = channel_run(r, d, &times, t_avg, depth, u_star, nu)?;
+        let rec = channel(d);
+        let p = channel_profile(&rec, u_star, nu);
         checks.extend(integrity(&rec, &format!("open channel {}", mm(d))));
         study.push((d, p));
     }
@@ -887,7 +867,7 @@ pub fn analytic_section(r: &mut Runner, plan: &Plan) -> Result<(String, Vec<Chec
             let _ = writeln!(md, "![{f}](figures/{f})\n");
         }
     }
-    Ok((md, checks))
+    (md, checks)
 }
 
 /// Write report.md and checks.json.
