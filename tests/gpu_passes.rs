@@ -224,6 +224,85 @@ fn binning_and_scan_are_exact() {
     eprintln!("{subgroup_scans} of 3 scans by bin_scan_subgroup; subgroup binning in {subgroup_forms} of 3 cases");
 }
 
+/// The binning's passes one at a time, plain and subgroup forms, against their own twins:
+/// bin_count (after it the out-of-domain flags of flag_out, the cells and counts of bin_count,
+/// the block totals of bin_block_totals) and bin_scatter (each cell's particles, as a set: the
+/// order inside a cell is its atomics' until bin_sort_cells, tested above).
+#[test]
+fn binning_passes_one_at_a_time_match_their_twins() {
+    let Some(ctx) = context() else { return };
+    let mut forms = 0;
+    for src in [TANK, CHANNEL] {
+        let (_, prm, mut ps, motions) = random_state(src, 11);
+        // a few fluid particles pushed out of the domain box, for the flags
+        let mut rng = Rng(3);
+        for i in 0..ps.len() {
+            if ps.kind[i] == FLUID && rng.f() < 0.01 {
+                ps.pos[i][1] = prm.domain_max[1] + 0.05;
+            }
+        }
+        for sub in [false, true] {
+            let mut g = solver(ctx_clone_or_new(&ctx), prm, &ps, &motions);
+            if g.set_subgroup_binning(sub) != sub {
+                continue;
+            }
+            forms += 1;
+            let (count, scatter) =
+                if sub { ("bin_count_subgroup", "bin_scatter_subgroup") } else { ("bin_count", "bin_scatter") };
+            let n = g.n;
+            let ncell = prm.n_cells as usize;
+            let pv: Vec<[f32; 4]> = g.read_buffer(bind::PV);
+            let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
+            let pos: Vec<[f32; 2]> = pv[..n].iter().map(|v| [v[0], v[1]]).collect();
+            let mut kind: Vec<u32> = rpm[..n].iter().map(|r| remous::gpu::solver::kind_of_flags(r[3])).collect();
+            let escaped = cpu::flag_out::flag_out(&prm, &pos, &mut kind);
+            assert!(escaped > 0, "no particle outside the domain box");
+            let (mut cell, mut counts) = (vec![0u32; n], vec![0u32; ncell]);
+            let mut sums = vec![0u32; (ncell + 1).div_ceil(remous::cpu::bin::SCAN_BLOCK)];
+            if sub {
+                cpu::bin::bin_count_subgroup(&prm, &pos, &kind, &mut cell, &mut counts, &mut sums);
+            } else {
+                cpu::bin::bin_count(&prm, &pos, &kind, &mut cell, &mut counts);
+                cpu::bin::bin_block_totals(&counts, &mut sums);
+            }
+            g.write_buffer(bind::START, &vec![0u32; ncell + 1]);
+            g.write_scan_sums(&vec![0u32; sums.len()]);
+            g.run_pass(count);
+            let flagged: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
+            let gk: Vec<u32> = flagged[..n].iter().map(|r| remous::gpu::solver::kind_of_flags(r[3])).collect();
+            assert_eq!(gk, kind, "{count}: the out-of-domain flags");
+            let gc: Vec<u32> = g.read_buffer(bind::CELL);
+            assert_eq!(&gc[..n], &cell[..], "{count}: cells");
+            let gn: Vec<u32> = g.read_buffer(bind::START);
+            assert_eq!(&gn[..ncell], &counts[..], "{count}: counts");
+            assert_eq!(&g.scan_sums()[..sums.len()], &sums[..], "{count}: block totals");
+            // the scatter from the scan of those counts
+            let mut start = vec![];
+            bin_scan(&counts, &mut start);
+            let mut sorted = vec![];
+            if sub {
+                cpu::bin::bin_scatter_subgroup(&cell, &start, &mut sorted);
+            } else {
+                cpu::bin::bin_scatter(&cell, &start, &mut sorted);
+            }
+            g.write_buffer(bind::START, &start);
+            g.write_buffer(bind::CURSOR, &start);
+            g.write_buffer(bind::SORTED, &vec![u32::MAX; n]);
+            g.run_pass(scatter);
+            let gs: Vec<u32> = g.read_buffer(bind::SORTED);
+            for c in 0..=ncell {
+                let end = if c < ncell { start[c + 1] as usize } else { n };
+                let mut got = gs[start[c] as usize..end].to_vec();
+                got.sort_unstable();
+                let mut want = sorted[start[c] as usize..end].to_vec();
+                want.sort_unstable();
+                assert_eq!(got, want, "{scatter}: the particles of cell {c}");
+            }
+        }
+    }
+    assert!(forms >= 2, "neither form of the binning ran");
+}
+
 /// Contexts cannot be cloned; every solver opens its own.
 fn ctx_clone_or_new(_ctx: &GpuContext) -> GpuContext {
     GpuContext::new().unwrap()
