@@ -2,6 +2,10 @@
 // velocity_gradient_subgroup, forces_subgroup): the 8 lanes of a SIMD batch take particles in
 // cell order; where they lie in one row of cells, they walk the union of their runs of the
 // cell list together. Needs params.wgsl, the `sorted` binding and the SUBGROUP feature.
+// Each pass hands the 8 candidates of a batch to its pair function in 8 written-out calls
+// (take_all): WGSL wants subgroupBroadcast's lane as a constant, and a loop over the lanes with
+// a switch per broadcast, which would share that code, measured 1.4 times the time of
+// forces_density_subgroup and of density_rate_subgroup on lavapipe.
 
 // invocation i's particle: sorted[i], or the last particle past the end (such a lane still
 // takes part in the subgroup operations, with nothing of its own to sum)
