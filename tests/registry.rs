@@ -34,7 +34,7 @@ fn every_registered_closure_has_its_shader_twin_and_code() {
             .validate(&m)
             .unwrap_or_else(|err| panic!("{pass}: {err:?}"));
         assert!(
-            arch.contains(&format!("| `{pass}` | `src/cpu/closure.rs` |")),
+            arch.contains(&format!("| `{pass}` | `src/cpu/closure.rs::closure` |")),
             "{pass}: its twin in docs/architecture.md"
         );
     }
