@@ -14,7 +14,7 @@ use super::velocity_gradient::velocity_gradient;
 use super::wall_extrapolation::{wall_extrapolation, WallValues};
 use super::work;
 use super::Grid;
-use crate::case::{Case, ClosureKind, Integrator};
+use crate::case::{Case, ClosureKind};
 use crate::geometry::{self, Particles, FLUID, WALL};
 use crate::params::SimParams;
 use crate::step::{self, Pass};
@@ -54,7 +54,8 @@ pub struct CpuSolver {
     pub escaped: usize,
     pub dt_min: f64,
     pub dt_max: f64,
-    integrator: Integrator,
+    /// The passes of a step (step::passes of the integrator and closure, which do not change).
+    passes: Vec<Pass>,
     pub motions: Vec<GpuMotion>,
     vel_n: Vec<[f32; 2]>,
     rho_n: Vec<f32>,
@@ -103,7 +104,7 @@ impl CpuSolver {
             escaped: 0,
             dt_min: 0.0,
             dt_max: 0.0,
-            integrator: case.numerics.integrator,
+            passes: step::passes(case.numerics.integrator, case.closure.kind),
             motions: geometry::moving_walls(case).iter().map(GpuMotion::from_case).collect(),
             vel_n: vec![],
             rho_n: vec![],
@@ -284,13 +285,13 @@ impl CpuSolver {
     }
 
     /// One time step, dt capped at `dt_cap` (to land on output times): the passes of
-    /// [`step::passes`]. Assumes `prepare` was called for the current state (the constructor
+    /// [`step::passes`], listed once at the solver's start. Assumes `prepare` was called for the current state (the constructor
     /// and every step leave it so).
     pub fn advance(&mut self, dt_cap: f64) -> f64 {
         let t = self.t;
         let mut dt = 0f32;
-        for p in step::passes(self.integrator, self.cp.kind) {
-            match p {
+        for k in 0..self.passes.len() {
+            match self.passes[k] {
                 // done at the end of the step before
                 Pass::Prepare => {}
                 Pass::VelocityGradient => self.velocity_gradient_pass(),

@@ -132,6 +132,13 @@ struct Prof {
     cap: u32,
 }
 
+/// A piece of the step for the encoder: the preparation (at the step's start, with the reorder
+/// where asked, or mid-step), or dispatches in one compute pass.
+enum Segment {
+    Prepare { start: bool },
+    Dispatch(Vec<&'static str>),
+}
+
 struct Pass {
     name: &'static str,
     pipeline: usize,
@@ -164,6 +171,9 @@ pub struct GpuSolver {
     /// bin_reorder once per field, and the copies of its scratch back: (pass, scratch
     /// binding, byte offset there, field binding)
     reorder_passes: Vec<(Pass, u32, u64, u32)>,
+    /// The step as encode_step walks it: step::passes with each pass's pipelines, made once
+    /// (the integrator, the closure and the adapter's forms are fixed).
+    step_plan: Vec<Segment>,
     /// Host copy of what does not change on the GPU: masses are read back, bodies and initial
     /// positions kept here.
     template: Particles,
@@ -383,6 +393,7 @@ impl GpuSolver {
             passes: HashMap::new(),
             scan_passes: vec![],
             reorder_passes: vec![],
+            step_plan: vec![],
             template: ps.clone(),
             staging: [HashMap::new(), HashMap::new()],
             next_set: 0,
@@ -392,6 +403,7 @@ impl GpuSolver {
         };
         s.subgroup_binning = s.ctx.shared_neighbour_loads();
         s.build_passes();
+        s.step_plan = s.build_step_plan();
         s.upload(ps);
         Ok(s)
     }
@@ -719,20 +731,34 @@ impl GpuSolver {
     /// however little it does); time_half and gate_motion are not dispatched. Consecutive
     /// dispatches share a compute pass.
     pub fn encode_step(&self, enc: &mut wgpu::CommandEncoder, reorder: bool) {
+        for seg in &self.step_plan {
+            match seg {
+                Segment::Prepare { start } => self.encode_prepare(enc, reorder && *start),
+                Segment::Dispatch(names) => self.dispatch_names(enc, names),
+            }
+        }
+    }
+
+    /// [`step::passes`] as the encoder walks it: Prepare and Midpoint as preparations, the
+    /// pipelines of the passes between them in one compute pass each.
+    fn build_step_plan(&self) -> Vec<Segment> {
+        let mut plan = vec![];
         let mut run: Vec<&'static str> = vec![];
         for p in step::passes(self.integrator, self.cp.kind) {
             match p {
                 StepPass::Prepare | StepPass::Midpoint => {
                     if !run.is_empty() {
-                        self.dispatch_names(enc, &run);
-                        run.clear();
+                        plan.push(Segment::Dispatch(std::mem::take(&mut run)));
                     }
-                    self.encode_prepare(enc, reorder && p == StepPass::Prepare);
+                    plan.push(Segment::Prepare { start: p == StepPass::Prepare });
                 }
                 p => run.extend(self.pipelines_of(p)),
             }
         }
-        self.dispatch_names(enc, &run);
+        if !run.is_empty() {
+            plan.push(Segment::Dispatch(run));
+        }
+        plan
     }
 
     /// The pipelines of a pass of the step other than Prepare and Midpoint, in order.
