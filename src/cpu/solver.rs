@@ -271,17 +271,21 @@ impl CpuSolver {
                 &mut self.ratio,
             )
         );
-        let diffusion = with_diffusion && self.cp.kind.has_k();
-        let shape = work::ForcesShape {
-            continuity: with_density,
-            turbulence: self.cp.kind != ClosureKind::Laminar,
-            k_term: self.cp.kind.k_term(),
-            nonlinear: self.cp.kind == ClosureKind::Nonlinear,
-            diffusion,
-            gradient: diffusion && self.cp.kind.production_in_forces(),
-            surface_zero: diffusion && self.cp.surface_zero(),
-        };
-        self.count("forces", |s| work::forces(&s.prm, shape, s.visits(FLUID)));
+        // the arithmetic's shape, only in the profiled steps
+        self.count("forces", |s| {
+            let kind = s.cp.kind;
+            let diffusion = with_diffusion && kind.has_k();
+            let shape = work::ForcesShape {
+                continuity: with_density,
+                turbulence: kind != ClosureKind::Laminar,
+                k_term: kind.k_term(),
+                nonlinear: kind == ClosureKind::Nonlinear,
+                diffusion,
+                gradient: diffusion && kind.production_in_forces(),
+                surface_zero: diffusion && s.cp.surface_zero(),
+            };
+            work::forces(&s.prm, shape, s.visits(FLUID))
+        });
     }
 
     /// One time step, dt capped at `dt_cap` (to land on output times): the passes of
