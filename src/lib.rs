@@ -262,6 +262,8 @@ pub struct RunSummary {
     /// process is gone was killed).
     pub host: String,
     pub pid: u32,
+    /// The processor, threads and system of the run's last part ([`sweep::machine`]).
+    pub machine: String,
 }
 
 impl RunSummary {
@@ -567,6 +569,7 @@ fn new_summary(case: &Case, opts: &RunOptions, choice: &BackendChoice, engine: &
         case_hash: checkpoint::case_hash(case),
         host: sweep::hostname(),
         pid: std::process::id(),
+        machine: sweep::machine(),
     }
 }
 

@@ -386,6 +386,27 @@ pub fn status_table(states: &[RunState]) -> String {
     s
 }
 
+/// What this machine computes with, for run.json and the reports: the processor's model (from
+/// /proc/cpuinfo where there is one), the threads the CPU path runs on and the logical CPUs there
+/// are, and the operating system and architecture; a GPU run names its adapter beside it.
+pub fn machine() -> String {
+    let model = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|info| {
+            let line = info.lines().find(|l| l.starts_with("model name"))?;
+            Some(line.split_once(':')?.1.trim().to_string())
+        })
+        .filter(|m| !m.is_empty())
+        .unwrap_or_else(|| "unknown processor".into());
+    let cpus = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    format!(
+        "{model}, {} of {cpus} logical CPUs, {} {}",
+        rayon::current_num_threads(),
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
+}
+
 /// This machine's name (for run.json and the status of killed runs).
 pub fn hostname() -> String {
     let mut buf = [0u8; 256];

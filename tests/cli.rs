@@ -71,6 +71,9 @@ fn run_writes_every_output() {
     // the grid sets the order of every sum: the case's default, 2 x 2
     assert_eq!((json["cell_reach"].as_u64(), json["cell_reach_y"].as_u64()), (Some(2), Some(2)));
     assert!(json["dt_min"].as_f64().unwrap() > 0.0 && json["dt_min"].as_f64() <= json["dt_max"].as_f64());
+    // the machine it ran on: the processor, the threads of the CPU path and the system
+    let machine = json["machine"].as_str().unwrap();
+    assert!(machine.contains(" logical CPUs, ") && machine.contains(std::env::consts::OS), "{machine}");
     // the .pvd lists every .vtu, in time order
     let pvd = std::fs::read_to_string(out.join("particles.pvd")).unwrap();
     let mut vtus: Vec<String> = std::fs::read_dir(&out)

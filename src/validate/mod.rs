@@ -280,6 +280,10 @@ pub struct Record {
     pub dr_m: f64,
     pub backend: Backend,
     pub adapter: String,
+    /// The processor, threads and system the run (its last part) ran on (`sweep::machine`;
+    /// empty in records written before it was kept).
+    #[serde(default)]
+    pub machine: String,
     pub particles: usize,
     pub steps: u64,
     /// Fluid particles that left the domain box (None in records written before it was kept).
@@ -744,6 +748,7 @@ impl Runner {
             dr_m: case.numerics.dr_m,
             backend: serde_json::from_value(js["backend"].clone()).unwrap_or(self.opts.backend),
             adapter: js["adapter"].as_str().unwrap_or("").into(),
+            machine: js["machine"].as_str().unwrap_or("").into(),
             particles: template.len(),
             steps: js["steps"].as_u64().unwrap_or(0),
             escaped: js["escaped_particles"].as_u64().map(|e| e as usize),
@@ -772,6 +777,7 @@ impl Runner {
             dr_m: case.numerics.dr_m,
             backend: self.opts.backend,
             adapter: engine.adapter(),
+            machine: crate::sweep::machine(),
             particles: engine.particles(),
             status: "completed".into(),
             ..Record::default()

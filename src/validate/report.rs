@@ -875,7 +875,13 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
     let mut md = String::new();
     let o = &r.opts;
     let adapters: Vec<String> = {
-        let mut v: Vec<String> = r.records.iter().map(|x| x.adapter.clone()).collect();
+        let mut v: Vec<String> = r.records.iter().map(|x| x.adapter.clone()).filter(|a| !a.is_empty()).collect();
+        v.sort();
+        v.dedup();
+        v
+    };
+    let machines: Vec<String> = {
+        let mut v: Vec<String> = r.records.iter().map(|x| x.machine.clone()).filter(|m| !m.is_empty()).collect();
         v.sort();
         v.dedup();
         v
@@ -883,12 +889,13 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
     let _ = writeln!(md, "# remous validation report: suite `{}`\n", o.suite.name());
     let _ = writeln!(
         md,
-        "remous {}; backend {:?} ({}); closures {}; gate case at dr = {}. The runs of the suite \
-         took {:.0} s of wall time in all (each run's own time is in the last table); this \
-         invocation took {:.0} s, reusing {} of {} runs recorded earlier.\n",
+        "remous {}; backend {:?} ({}){}; closures {}; gate case at dr = {}. The runs of the suite \
+         took {:.0} s of wall time in all (each run's own time and machine are in the last \
+         table); this invocation took {:.0} s, reusing {} of {} runs recorded earlier.\n",
         env!("CARGO_PKG_VERSION"),
         o.backend,
         adapters.join(", "),
+        if machines.is_empty() { String::new() } else { format!(" on {}", machines.join("; ")) },
         o.closures.iter().map(|c| c.name()).collect::<Vec<_>>().join(", "),
         mm(plan.gate_dr),
         r.records.iter().map(|x| x.wall_time_s).sum::<f64>(),
@@ -926,9 +933,18 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
             c.verdict()
         );
     }
-    let _ = writeln!(md, "\n## Runs\n\n| run | particles | steps | wall time (s) | status |\n|---|---|---|---|---|");
+    let _ = writeln!(
+        md,
+        "\n## Runs\n\n| run | particles | steps | wall time (s) | adapter | machine | status |\n|---|---|---|---|---|---|---|"
+    );
     for x in &r.records {
-        let _ = writeln!(md, "| {} | {} | {} | {:.1} | {} |", x.label, x.particles, x.steps, x.wall_time_s, x.status);
+        let machine = if x.machine.is_empty() { "not recorded (an older record)" } else { x.machine.as_str() };
+        let adapter = if x.adapter.is_empty() { "-" } else { x.adapter.as_str() };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.1} | {adapter} | {machine} | {} |",
+            x.label, x.particles, x.steps, x.wall_time_s, x.status
+        );
     }
     let path = o.out_dir.join("report.md");
     crate::checkpoint::write_atomic(&path, md.as_bytes()).map_err(io(&path))?;
