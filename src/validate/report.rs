@@ -938,7 +938,11 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
         "\n## Runs\n\n| run | particles | steps | wall time (s) | adapter | machine | status |\n|---|---|---|---|---|---|---|"
     );
     for x in &r.records {
-        let machine = if x.machine.is_empty() { "not recorded (an older record)" } else { x.machine.as_str() };
+        let machine = match (x.machine.as_str(), x.ok()) {
+            (_, false) => "-",
+            ("", true) => "not recorded (an older record)",
+            (m, true) => m,
+        };
         let adapter = if x.adapter.is_empty() { "-" } else { x.adapter.as_str() };
         let _ = writeln!(
             md,
