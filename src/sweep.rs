@@ -390,14 +390,8 @@ pub fn status_table(states: &[RunState]) -> String {
 /// /proc/cpuinfo where there is one), the threads the CPU path runs on and the logical CPUs there
 /// are, and the operating system and architecture; a GPU run names its adapter beside it.
 pub fn machine() -> String {
-    let model = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|info| {
-            let line = info.lines().find(|l| l.starts_with("model name"))?;
-            Some(line.split_once(':')?.1.trim().to_string())
-        })
-        .filter(|m| !m.is_empty())
-        .unwrap_or_else(|| "unknown processor".into());
+    let model =
+        crate::cpu::work::cpuinfo("model name").filter(|m| !m.is_empty()).unwrap_or_else(|| "unknown processor".into());
     let cpus = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     format!(
         "{model}, {} of {cpus} logical CPUs, {} {}",

@@ -133,9 +133,15 @@ pub fn forces(prm: &SimParams, s: ForcesShape, v: Visits) -> f64 {
 /// multiply-add units of 8 lanes with AVX2 and FMA: 32; AVX-512: 64; AVX: 16; else 8). None
 /// where the clock is not known.
 pub fn peak_gflops() -> Option<f64> {
-    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
-    let mhz: f64 = info.lines().find(|l| l.starts_with("cpu MHz"))?.split(':').nth(1)?.trim().parse().ok()?;
+    let mhz: f64 = cpuinfo("cpu MHz")?.parse().ok()?;
     Some(rayon::current_num_threads() as f64 * mhz * 1e-3 * per_cycle())
+}
+
+/// The first value of a key of /proc/cpuinfo ("model name", "cpu MHz"), trimmed; None where
+/// there is no such file or key.
+pub fn cpuinfo(key: &str) -> Option<String> {
+    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    Some(info.lines().find(|l| l.starts_with(key))?.split_once(':')?.1.trim().to_string())
 }
 
 fn per_cycle() -> f64 {

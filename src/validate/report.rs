@@ -874,18 +874,14 @@ pub fn analytic_section(r: &Runner, plan: &Plan, made: &Made) -> (String, Vec<Ch
 pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wall: f64) -> Result<PathBuf, RunError> {
     let mut md = String::new();
     let o = &r.opts;
-    let adapters: Vec<String> = {
-        let mut v: Vec<String> = r.records.iter().map(|x| x.adapter.clone()).filter(|a| !a.is_empty()).collect();
+    // the distinct non-empty values of a field of the records, sorted
+    let distinct = |field: fn(&Record) -> &str| {
+        let mut v: Vec<&str> = r.records.iter().map(field).filter(|s| !s.is_empty()).collect();
         v.sort();
         v.dedup();
         v
     };
-    let machines: Vec<String> = {
-        let mut v: Vec<String> = r.records.iter().map(|x| x.machine.clone()).filter(|m| !m.is_empty()).collect();
-        v.sort();
-        v.dedup();
-        v
-    };
+    let (adapters, machines) = (distinct(|x| &x.adapter), distinct(|x| &x.machine));
     let _ = writeln!(md, "# remous validation report: suite `{}`\n", o.suite.name());
     let _ = writeln!(
         md,
