@@ -101,13 +101,14 @@ fn a_local_sweep_matches_remous_run_and_skips_what_is_done() {
     let st = status();
     let table = String::from_utf8_lossy(&st.stdout);
     assert!(st.status.success() && table.contains("2 runs: 2 completed"), "{table}");
+    // the sweep gave each run cores / 2 threads (at least one); the references run at one more,
+    // so the comparison also says that a run's files do not depend on its number of threads
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = ((cores / 2).max(1) + 1).to_string();
     for name in ["janosi_d38_closure-laminar", "janosi_d38_closure-k-epsilon"] {
         let r = d.path().join(format!("ref-{name}"));
-        // the sweep gave each run cores / 2 threads; the reference runs at one more, so the
-        // comparison also says that a run's files do not depend on its number of threads
-        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let o = remous()
-            .env("RAYON_NUM_THREADS", (cores / 2).max(1).saturating_add(1).to_string())
+            .env("RAYON_NUM_THREADS", &threads)
             .arg("run")
             .arg(sw.join("cases").join(format!("{name}.toml")))
             .args(["--backend", "cpu", "-q", "--out"])
