@@ -45,7 +45,7 @@ pub const PROFILE_STEPS: usize = 9;
 
 /// Warm up, then time `steps` steps. Output times do not apply: the run is not capped.
 pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<BenchRow, RunError> {
-    let backend = if backend == Backend::Auto { backend.resolve().backend } else { backend };
+    let backend = backend.resolve_for(case, false)?.backend;
     let mut engine = Engine::new(case, backend)?;
     let mut pass_flops = vec![];
     let (ms, bytes, passes) = match &mut engine {

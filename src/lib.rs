@@ -50,6 +50,7 @@
 //! ```
 
 pub mod analysis;
+pub mod auto;
 pub mod bench;
 pub mod case;
 pub mod checkpoint;
@@ -80,7 +81,8 @@ use std::time::Instant;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Backend {
-    /// The GPU path on a real GPU, else the CPU path.
+    /// The GPU path on a real GPU; else, between the CPU path and a software adapter, the one
+    /// faster for the run at hand on this machine ([`auto`]).
     #[default]
     Auto,
     /// The Rust reference path on all CPU cores.
@@ -90,12 +92,14 @@ pub enum Backend {
 }
 
 /// The path a run takes and why: what [`Backend::resolve`] makes of a requested backend.
-#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct BackendChoice {
     /// [`Backend::Cpu`] or [`Backend::Gpu`], never `Auto`.
     pub backend: Backend,
     pub requested: Backend,
     pub reason: String,
+    /// How `auto` weighed a software adapter against the CPU path: the figures it used.
+    pub basis: Option<auto::Basis>,
 }
 
 impl Backend {
@@ -107,37 +111,45 @@ impl Backend {
         }
     }
 
-    /// Settle `auto` on a concrete path by looking at the adapter `--backend gpu` would use;
-    /// `cpu` and `gpu` stay as asked.
+    /// Settle `auto` for `case` ([`auto::choose`]: a real GPU, else the faster of the CPU path
+    /// and a software adapter for this run, from cached figures or, where `may_probe`, a short
+    /// probe); `cpu` and `gpu` stay as asked.
+    pub fn resolve_for(self, case: &Case, may_probe: bool) -> Result<BackendChoice, RunError> {
+        match self {
+            Backend::Auto => auto::choose(case, may_probe),
+            b => Ok(b.resolve()),
+        }
+    }
+
+    /// [`Self::resolve_for`] without a case: `auto` by the adapter's kind alone (a real GPU, else
+    /// the CPU path); `cpu` and `gpu` stay as asked.
     pub fn resolve(self) -> BackendChoice {
         match self {
-            Backend::Auto => {
-                let best = gpu::context::best_adapter().map(|a| {
-                    let info = a.get_info();
-                    (info.device_type, gpu::context::describe(&info))
-                });
-                choose_auto(best.as_ref().map(|(t, d)| (*t, d.as_str())))
-            }
-            b => BackendChoice { backend: b, requested: b, reason: "asked for".into() },
+            Backend::Auto => choose_auto(auto::AdapterFacts::best().as_ref()),
+            b => BackendChoice { backend: b, requested: b, reason: "asked for".into(), basis: None },
         }
     }
 }
 
-/// What `auto` picks given the best adapter (its type and description), if any: the GPU path on
-/// a real GPU (discrete, integrated or virtual), else the CPU path. On the reference machine the
-/// CPU path beat GL llvmpipe and bookworm's lavapipe at every size measured and Mesa 25's
-/// lavapipe at 7 250 particles, but not at 25 685 or more (docs/performance.md): so `auto`
-/// never runs the shaders on a software adapter, and `--backend gpu` does.
-pub fn choose_auto(best: Option<(wgpu::DeviceType, &str)>) -> BackendChoice {
-    use wgpu::DeviceType as T;
-    let (backend, reason) = match best {
-        None => (Backend::Cpu, "no GPU adapter found".to_string()),
-        Some((T::DiscreteGpu | T::IntegratedGpu | T::VirtualGpu, name)) => (Backend::Gpu, format!("GPU found: {name}")),
-        Some((_, name)) => {
-            (Backend::Cpu, format!("only a software adapter found ({name}); --backend gpu runs the shaders on it"))
+/// What `auto` picks knowing only the best adapter, if any: the GPU path on a real GPU
+/// (discrete, integrated or virtual), else the CPU path. A run refines this for a software
+/// adapter with figures for its own size ([`auto::choose`]).
+pub fn choose_auto(best: Option<&auto::AdapterFacts>) -> BackendChoice {
+    let run = auto::RunFacts { particles: 0, settings: String::new(), steps_estimate: 0 };
+    match auto::decide(best, None, &run, false) {
+        auto::Decision::Take(mut c) => {
+            if c.basis.is_some() {
+                c.reason = format!(
+                    "only a software adapter found ({}): per run, the faster of it and the CPU path where figures are \
+                     cached or a probe is worth it, else the CPU path",
+                    best.map_or("", |a| a.name.as_str())
+                );
+                c.basis = None;
+            }
+            c
         }
-    };
-    BackendChoice { backend, requested: Backend::Auto, reason }
+        auto::Decision::Probe => unreachable!("no probe without a run"),
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -226,6 +238,10 @@ pub struct RunSummary {
     /// The backend asked for (auto, cpu or gpu) and why `backend` was taken.
     pub backend_requested: Backend,
     pub backend_reason: String,
+    /// Where `auto` weighed a software adapter against the CPU path: the figures it used
+    /// (probed now, cached or interpolated) and the probe's seconds; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub backend_basis: Option<auto::Basis>,
     pub adapter: String,
     pub closure: String,
     /// Every constant of the closure in force (L_m, C_mu, sigmas, k0, eps0, the wall
@@ -374,7 +390,7 @@ impl Engine {
         Ok(match backend {
             Backend::Cpu => Engine::Cpu(Box::new(CpuSolver::new(case))),
             Backend::Gpu => Engine::Gpu(Box::new(GpuSolver::new(case)?)),
-            Backend::Auto => return Engine::new(case, backend.resolve().backend),
+            Backend::Auto => return Engine::new(case, backend.resolve_for(case, false)?.backend),
         })
     }
 
@@ -543,6 +559,7 @@ fn new_summary(case: &Case, opts: &RunOptions, choice: &BackendChoice, engine: &
         backend: choice.backend,
         backend_requested: choice.requested,
         backend_reason: choice.reason.clone(),
+        backend_basis: choice.basis.clone(),
         adapter: engine.adapter(),
         closure: case.closure.kind.name().into(),
         closure_constants: case.closure.in_force(case),
@@ -580,7 +597,11 @@ fn new_summary(case: &Case, opts: &RunOptions, choice: &BackendChoice, engine: &
 /// [`RunError::Interrupted`], and [`resume`] goes on from there.
 pub fn run(case: &Case, opts: &RunOptions) -> Result<RunSummary, RunError> {
     // open the backend before touching the output folder: a run that cannot start writes nothing
-    let choice = opts.backend.resolve();
+    // (and a folder that will be refused is refused before `auto` probes anything)
+    if !opts.force && std::fs::read_dir(&opts.out_dir).is_ok_and(|mut d| d.next().is_some()) {
+        return Err(RunError::OutputExists(opts.out_dir.clone()));
+    }
+    let choice = opts.backend.resolve_for(case, true)?;
     if choice.requested == Backend::Auto && opts.progress {
         eprintln!("backend auto: {} ({})", choice.backend.name(), choice.reason);
     }
@@ -676,6 +697,7 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
         backend: h.backend,
         requested: opts.backend,
         reason: format!("resumed on the checkpoint's path ({})", h.backend.name()),
+        basis: None,
     };
     let mut engine = Engine::restore(&case, &ck).map_err(|e| match e {
         RunError::Resume { message, .. } => refuse(message),

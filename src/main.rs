@@ -26,11 +26,22 @@ enum Cmd {
     Validate(ValidateArgs),
     /// Time steps of a case after a warm-up: ms per step, particle-steps/s, memory, ms per pass.
     Bench(BenchArgs),
-    /// Print what this build can run on: backends, adapters and limits, kernels, closures.
-    Info,
+    /// Print what this build can run on: backends, adapters and limits, kernels, closures, and
+    /// the figures `--backend auto` has measured here; with a case, which path `auto` would take
+    /// for it and why.
+    Info(InfoArgs),
     /// Run a sweep file's runs here (--jobs N) or as a Slurm job array (--slurm); `sweep status
     /// DIR` tells where each run stands.
     Sweep(SweepArgs),
+}
+
+#[derive(Args)]
+struct InfoArgs {
+    /// A case file: say which path `--backend auto` would take for it (from the cached figures;
+    /// a run may probe where none is near).
+    case: Option<PathBuf>,
+    #[command(flatten)]
+    over: OverrideArgs,
 }
 
 #[derive(Args)]
@@ -257,9 +268,18 @@ impl OverrideArgs {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
-        Cmd::Info => {
-            info();
-            ExitCode::SUCCESS
+        Cmd::Info(a) => {
+            let case = match a.case {
+                None => None,
+                Some(path) => match (CaseArgs { case: path, over: a.over }).load() {
+                    Ok(c) => Some(c),
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
+                    }
+                },
+            };
+            info(case.as_ref())
         }
         Cmd::Bench(a) => {
             let case = match a.case.load() {
@@ -282,7 +302,13 @@ fn main() -> ExitCode {
             // `auto` settles once, before any row is timed
             let mut backends: Vec<Backend> = vec![];
             for b in &a.backend {
-                let choice = b.resolve();
+                let choice = match b.resolve_for(&case, false) {
+                    Ok(c) => c,
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(e.exit_code().max(1));
+                    }
+                };
                 if choice.requested == Backend::Auto {
                     eprintln!("backend auto: {} ({})", choice.backend.name(), choice.reason);
                 }
@@ -659,16 +685,28 @@ fn validate(a: ValidateArgs) -> ExitCode {
     }
 }
 
-fn info() {
+fn info(case: Option<&Case>) -> ExitCode {
     println!("remous {}", env!("CARGO_PKG_VERSION"));
     println!("backends:");
     println!("  cpu  Rust reference path, {} threads (rayon)", rayon::current_num_threads());
     print!("{}", remous::gpu::context::report());
     let auto = Backend::Auto.resolve();
     println!("--backend auto (the default) takes: {} ({})", auto.backend.name(), auto.reason);
+    print!("{}", remous::auto::report());
     let names = |v: Vec<&str>| v.join(", ");
     println!("kernels: {}", names(KernelKind::ALL.iter().map(|k| k.name()).collect()));
     println!("integrators: symplectic (default), symplectic-euler");
     println!("density diffusion: none (default), molteni, fourtakas");
     println!("closures: {}", names(ClosureKind::ALL.iter().map(|c| c.name()).collect()));
+    if let Some(case) = case {
+        let n = remous::auto::RunFacts::of(case).particles;
+        match Backend::Auto.resolve_for(case, false) {
+            Ok(c) => println!("--backend auto for {} ({n} particles): {} ({})", case.case.name, c.backend.name(), c.reason),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(e.exit_code().max(1));
+            }
+        }
+    }
+    ExitCode::SUCCESS
 }

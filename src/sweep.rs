@@ -246,14 +246,12 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
                 return Err(err(format!("two runs are named `{name}`; give the groups names")));
             }
             let ps = crate::geometry::build(&case);
-            let prm = crate::params::SimParams::new(&case, ps.len(), 0.0);
-            let dt = prm.cfl as f64 * prm.h as f64 / prm.c0 as f64;
             runs.push(PlannedRun {
                 name,
                 base: g.case.clone(),
                 varied: combo.iter().map(|(k, v)| (k.clone(), v.to_string())).collect(),
                 particles: ps.len(),
-                steps_estimate: (case.case.t_end_s / dt).ceil() as u64,
+                steps_estimate: crate::auto::steps_estimate(&case, ps.len()),
                 t_end_s: case.case.t_end_s,
                 case_text,
                 case: Some(case),

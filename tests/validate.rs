@@ -29,7 +29,7 @@ fn quick_suite_passes_and_writes_its_report() {
         assert!(report.contains(section), "report lacks {section}");
     }
     // the last table names each run's wall time and machine
-    assert!(report.contains("| run | particles | steps | wall time (s) | adapter | machine | status |"));
+    assert!(report.contains("| run | path | particles | steps | wall time (s) | adapter | machine | status |"));
     let cpus = format!("{} logical CPUs", std::thread::available_parallelism().unwrap().get());
     assert!(report.lines().filter(|l| l.starts_with("| d38-") && l.contains(&cpus)).count() >= 6, "machines");
     let figures = out.join("figures");

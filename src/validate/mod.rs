@@ -422,11 +422,21 @@ impl Runner {
     ) -> Result<Record, RunError> {
         case.output.times_s = times.to_vec();
         case.output.interval_s = None;
-        let ident = serde_json::to_string(&(&case, self.opts.backend, keep, env!("CARGO_PKG_VERSION"), RECORD_FORMAT))
-            .expect("case serialises");
-        let key = fingerprint(&ident);
+        let key_of = |backend: crate::Backend| {
+            let ident = serde_json::to_string(&(&case, backend, keep, env!("CARGO_PKG_VERSION"), RECORD_FORMAT))
+                .expect("case serialises");
+            fingerprint(&ident)
+        };
+        // `auto` settles per run ([`crate::auto`]): a record of either path serves, and a run
+        // not recorded yet takes the path `auto` chooses for it
+        let auto = self.opts.backend == crate::Backend::Auto;
+        let candidates: Vec<String> = if auto {
+            vec![key_of(crate::Backend::Cpu), key_of(crate::Backend::Gpu)]
+        } else {
+            vec![key_of(self.opts.backend)]
+        };
         // a run that a suite's sections share (the grid study takes the gate runs it has)
-        if let Some(r) = self.records.iter().find(|r| r.label == label && r.key == key) {
+        if let Some(r) = self.records.iter().find(|r| r.label == label && candidates.contains(&r.key)) {
             let r = r.clone();
             self.records.push(r.clone());
             return Ok(r);
@@ -435,7 +445,7 @@ impl Runner {
         if !self.opts.fresh {
             if let Some((from, text)) = read_record(&self.runs_dir, label) {
                 if let Ok(r) = serde_json::from_str::<Record>(&text) {
-                    if r.key == key && r.ok() {
+                    if candidates.contains(&r.key) && r.ok() {
                         eprintln!("  {label}: reused from {}", from.display());
                         self.reused += 1;
                         self.records.push(r.clone());
@@ -444,6 +454,7 @@ impl Runner {
                 }
             }
         }
+        let mut key = candidates[0].clone();
         if self.opts.emit_sweep.is_some() {
             let run = sweep_case(&case);
             match self.planned.iter().find(|(l, _)| l == label) {
@@ -485,7 +496,20 @@ impl Runner {
         // an interrupted run of the same inputs goes on from its checkpoint
         let ck_path = self.runs_dir.join(format!("{label}.checkpoint"));
         let case_hash = crate::checkpoint::case_hash(&case);
-        let backend = self.opts.backend.resolve().backend;
+        // under auto, a checkpoint left by an interrupted run keeps that run on its path
+        let ck_backend = (auto && !self.opts.fresh && ck_path.exists())
+            .then(|| Checkpoint::read(&ck_path).ok().map(|ck| ck.header.backend))
+            .flatten();
+        let backend = match ck_backend {
+            Some(b) => b,
+            None if auto => {
+                let c = crate::Backend::Auto.resolve_for(&case, true)?;
+                eprintln!("  {label}: backend auto: {} ({})", c.backend.name(), c.reason);
+                c.backend
+            }
+            None => self.opts.backend,
+        };
+        key = key_of(backend);
         let mut resumed = None;
         if ck_path.exists() && !self.opts.fresh {
             match Checkpoint::read(&ck_path) {
@@ -519,8 +543,9 @@ impl Runner {
                 (engine, rec, first, wall)
             }
             None => {
-                let engine = Engine::new(&case, self.opts.backend)?;
-                let rec = self.fresh_record(&key, label, &case, &engine);
+                let engine = Engine::new(&case, backend)?;
+                let mut rec = self.fresh_record(&key, label, &case, &engine);
+                rec.backend = backend;
                 (engine, rec, 0, 0.0)
             }
         };
@@ -699,7 +724,7 @@ impl Runner {
             case: case.case.name.clone(),
             closure: case.closure.kind.name().into(),
             dr_m: case.numerics.dr_m,
-            backend: self.opts.backend,
+            backend: self.opts.backend.resolve().backend,
             status: status.into(),
             ..Record::default()
         }
@@ -1026,12 +1051,18 @@ impl Made {
 /// Run a suite, write report.md and the figures, return the checks: the plan's runs
 /// ([`suite_runs`]), each into its record, then the report rendered from the records.
 pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
-    // `auto` settles on one path for the whole suite, so records name the path they ran on
-    let choice = opts.backend.resolve();
-    if choice.requested == crate::Backend::Auto {
-        eprintln!("backend auto: {} ({})", choice.backend.name(), choice.reason);
+    // `auto` settles per run where the runs are made here (each record names its path); where
+    // none is (--from, --report-only, --emit-sweep) by the adapter's kind, as the runs' keys were
+    let here = opts.from.is_none() && !opts.report_only && opts.emit_sweep.is_none();
+    if opts.backend == crate::Backend::Auto && here {
+        eprintln!("backend auto: per run (a real GPU, else the faster of the CPU path and a software adapter for the run)");
+    } else {
+        let choice = opts.backend.resolve();
+        if choice.requested == crate::Backend::Auto {
+            eprintln!("backend auto: {} ({})", choice.backend.name(), choice.reason);
+        }
+        opts.backend = choice.backend;
     }
-    opts.backend = choice.backend;
     let plan = Plan::of(opts.suite);
     let mut r = Runner::new(opts)?;
     let closures = r.opts.closures.clone();

@@ -885,11 +885,11 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
     let _ = writeln!(md, "# remous validation report: suite `{}`\n", o.suite.name());
     let _ = writeln!(
         md,
-        "remous {}; backend {:?} ({}){}; closures {}; gate case at dr = {}. The runs of the suite \
+        "remous {}; backend {} ({}){}; closures {}; gate case at dr = {}. The runs of the suite \
          took {:.0} s of wall time in all (each run's own time and machine are in the last \
          table); this invocation took {:.0} s, reusing {} of {} runs recorded earlier.\n",
         env!("CARGO_PKG_VERSION"),
-        o.backend,
+        BackendName(o.backend),
         adapters.join(", "),
         if machines.is_empty() { String::new() } else { format!(" on {}", machines.join("; ")) },
         o.closures.iter().map(|c| c.name()).collect::<Vec<_>>().join(", "),
@@ -931,7 +931,7 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
     }
     let _ = writeln!(
         md,
-        "\n## Runs\n\n| run | particles | steps | wall time (s) | adapter | machine | status |\n|---|---|---|---|---|---|---|"
+        "\n## Runs\n\n| run | path | particles | steps | wall time (s) | adapter | machine | status |\n|---|---|---|---|---|---|---|---|"
     );
     for x in &r.records {
         let machine = match (x.machine.as_str(), x.ok()) {
@@ -942,8 +942,13 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
         let adapter = if x.adapter.is_empty() { "-" } else { x.adapter.as_str() };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {:.1} | {adapter} | {machine} | {} |",
-            x.label, x.particles, x.steps, x.wall_time_s, x.status
+            "| {} | {} | {} | {} | {:.1} | {adapter} | {machine} | {} |",
+            x.label,
+            if x.ok() { x.backend.name() } else { "-" },
+            x.particles,
+            x.steps,
+            x.wall_time_s,
+            x.status
         );
     }
     let path = o.out_dir.join("report.md");
@@ -1543,4 +1548,17 @@ pub fn ranking_section(
         checks.push(Check::new(&format!("ranking {}", mm(plan.gate_dr)), q, b as u8 as f64, "", None, Kind::Info));
     }
     (md, checks)
+}
+
+/// The suite's backend in the report's first line: as the older reports print `cpu` and `gpu`
+/// (`Cpu`, `Gpu`), and `auto` as settled per run.
+struct BackendName(crate::Backend);
+
+impl std::fmt::Display for BackendName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            crate::Backend::Auto => write!(f, "auto, per run (the path of each in the last table)"),
+            b => write!(f, "{b:?}"),
+        }
+    }
 }
