@@ -4,7 +4,9 @@
 # nothing in /etc/slurm touched), submits a sweep of four 8 mm gate runs with
 # `remous sweep --slurm --submit`, requeues one task while it runs, waits for the array, and
 # checks that every run's files are byte-identical to the same run made with `remous run`
-# (run.json aside) and that the requeued task went on from its checkpoint.
+# (run.json aside) and that the requeued task went on from its checkpoint; then a run longer
+# than its task's time limit, which requeues itself at the limit until it completes; and that
+# every daemon it started has stopped at its end.
 #
 #   scripts/slurm-test.sh [path/to/remous]    (default target/release/remous; needs root)
 #
@@ -25,12 +27,25 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
 fi
 
 WORK=$(mktemp -d /tmp/remous-slurm.XXXXXX)
-PIDS=()
+MUNGED_STARTED=
+# stop what this script started (slurmctld, slurmd, and munged where it started it), and wait
+# until they are gone
 cleanup() {
-    for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done
-    [ -f "$WORK/slurmctld.pid" ] && kill "$(cat "$WORK/slurmctld.pid")" 2>/dev/null || true
-    [ -f "$WORK/slurmd.pid" ] && kill "$(cat "$WORK/slurmd.pid")" 2>/dev/null || true
-    sleep 1
+    local pids=()
+    for f in "$WORK/slurmctld.pid" "$WORK/slurmd.pid"; do
+        [ -f "$f" ] && pids+=("$(cat "$f")")
+    done
+    if [ -n "$MUNGED_STARTED" ] && [ -f /run/munge/munged.pid ]; then
+        pids+=("$(cat /run/munge/munged.pid)")
+    fi
+    for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+    for _ in $(seq 20); do
+        local alive=
+        for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+        [ -z "$alive" ] && break
+        sleep 0.5
+    done
+    for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
 }
 trap cleanup EXIT
 
@@ -43,6 +58,7 @@ if ! munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
     mkdir -p /run/munge /var/log/munge /var/lib/munge
     chown munge:munge /run/munge /var/log/munge /var/lib/munge
     su -s /bin/sh munge -c /usr/sbin/munged || skip "munged does not start"
+    MUNGED_STARTED=1
     sleep 1
     munge -n | unmunge >/dev/null 2>&1 || skip "munge does not authenticate"
 fi
@@ -132,5 +148,45 @@ while read -r RUN; do
     [ "$n_ref" = "$n_got" ] || fail "$RUN: $n_got files, remous run wrote $n_ref"
     echo "slurm-test: $RUN: $((n_ref - 1)) files identical to remous run's"
 done < "$SWEEP/runs.txt"
-echo "slurm-test: passed (job $JOB; task 3 requeued and resumed)"
+echo "slurm-test: job $JOB passed (task 3 requeued and resumed)"
+
+# a run longer than its task's time limit (1 minute; the warning 15 s before it): the task
+# checkpoints and requeues itself until the run completes, unattended
+cat > "$WORK/long.toml" <<EOF
+[sweep]
+version = 1
+name = "slurm-limit"
+backend = "cpu"
+
+[[group]]
+case = "$PWD/cases/janosi_d38.toml"
+set = { "numerics.dr_m" = 0.004, "case.t_end_s" = 0.3 }
+EOF
+LSWEEP="$WORK/limit"
+LJOB=$("$REMOUS" sweep "$WORK/long.toml" --out "$LSWEEP" --slurm --time 1 --cpus-per-task 1 --submit)
+echo "slurm-test: submitted job $LJOB (one run, a time limit of 1 minute)"
+for _ in $(seq 900); do
+    [ -z "$(squeue -h -j "$LJOB" 2>/dev/null)" ] && break
+    sleep 1
+done
+[ -z "$(squeue -h -j "$LJOB")" ] || fail "the time-limited array did not finish in 15 minutes: $(squeue -j "$LJOB")"
+"$REMOUS" sweep status "$LSWEEP" || fail "the time-limited run did not complete: $(cat "$LSWEEP"/logs/task-0.out)"
+grep -q "time limit near; checkpointing and requeueing" "$LSWEEP/logs/task-0.out" \
+    || fail "the task never reached its time limit: $(cat "$LSWEEP/logs/task-0.out")"
+LRUN=$(sed -n 1p "$LSWEEP/runs.txt")
+"$REMOUS" run "$LSWEEP/cases/$LRUN.toml" --out "$WORK/ref/$LRUN" --backend cpu --quiet 2>/dev/null
+for f in "$WORK/ref/$LRUN"/*; do
+    name=$(basename "$f")
+    [ "$name" = run.json ] && continue
+    cmp -s "$f" "$LSWEEP/$LRUN/$name" || fail "$LRUN/$name (requeued at its time limit) differs from remous run's"
+done
+echo "slurm-test: job $LJOB requeued itself $(grep -c 'time limit near' "$LSWEEP/logs/task-0.out") times at its time limit; its files are identical to remous run's"
+echo "slurm-test: passed"
+cleanup
+trap - EXIT
+for d in slurmctld slurmd; do
+    ! pgrep -x "$d" >/dev/null || fail "$d still running after the test"
+done
+[ -z "$MUNGED_STARTED" ] || ! pgrep -x munged >/dev/null || fail "munged still running after the test"
+echo "slurm-test: every daemon it started has stopped"
 rm -rf "$WORK"

@@ -68,7 +68,12 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
                 .collect();
             let (profiles, flops): (Vec<_>, Vec<_>) = profiles.into_iter().unzip();
             pass_flops = pass_medians(&flops);
-            (ms, c.bytes() as f64 / c.ps.len() as f64, pass_medians(&profiles))
+            let mut passes = pass_medians(&profiles);
+            // the wrap is a no-op (timed, but not work) where the domain is not periodic
+            if !case.domain.periodic_x {
+                passes.retain(|(name, _)| name != "periodic_wrap");
+            }
+            (ms, c.bytes() as f64 / c.ps.len() as f64, passes)
         }
         Engine::Gpu(g) => {
             g.set_t_out(1e30);
@@ -233,7 +238,7 @@ pub fn table(rows: &[BenchRow]) -> String {
                 let rate = match (flops, r.peak_gflops) {
                     (Some(f), peak) => {
                         let g = f / (ms * 1e6);
-                        let of = peak.map_or(String::new(), |p| format!(", {:.1} % of {p:.0}", 100.0 * g / p));
+                        let of = peak.map_or(String::new(), |p| format!(", {:.1} % of the {p:.0} Gflop/s peak", 100.0 * g / p));
                         format!("   {g:>6.2} Gflop/s{of}")
                     }
                     _ => String::new(),

@@ -18,6 +18,9 @@ pub enum CaseError {
     Parse { file: String, message: String },
     #[error("{file}:{line}: `{key}`: {message}")]
     Invalid { file: String, line: usize, key: String, message: String },
+    /// A value the command line set (`flag`), not the case file, is at fault.
+    #[error("{flag} {value}: `{key}`: {message} (the command line's value; {file} is not at fault)")]
+    Override { file: String, flag: String, value: String, key: String, message: String },
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -35,6 +38,10 @@ pub struct Case {
     pub fluid_block: Vec<FluidBlock>,
     #[serde(default)]
     pub wall: Vec<Wall>,
+    /// What the checks let through but a user should hear of (a closure constant the closure
+    /// does not use, ...): `file:line: message`, for the command line to print.
+    #[serde(skip)]
+    pub warnings: Vec<String>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -365,13 +372,59 @@ pub enum MixingLengthRule {
 /// the particles as built and as snapshots, the analysis of an output, with a margin.
 pub const HOST_BYTES_PER_PARTICLE: f64 = 600.0;
 
-/// Memory available to a new process (bytes): MemAvailable of /proc/meminfo; None where it is
-/// not known.
+/// Memory this process may still take (bytes): the least of the machine's MemAvailable
+/// (/proc/meminfo), what its cgroup's limit leaves (v2 `memory.max` less `memory.current`, v1
+/// `memory.limit_in_bytes` less `memory.usage_in_bytes`) and what its address-space and data
+/// limits leave (RLIMIT_AS less VmSize, RLIMIT_DATA less VmData); None where none is known.
 pub fn available_memory() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024)
+    memory_limits().into_iter().map(|(b, _)| b).min()
+}
+
+/// Each limit [`available_memory`] weighs, with where it comes from (bytes left, source).
+pub fn memory_limits() -> Vec<(u64, String)> {
+    let read = |p: &str| std::fs::read_to_string(p).ok();
+    let num = |t: Option<String>| t.and_then(|t| t.trim().parse::<u64>().ok());
+    let kib_of = |text: &str, key: &str| -> Option<u64> {
+        let line = text.lines().find(|l| l.starts_with(key))?;
+        Some(line.split_whitespace().nth(1)?.parse::<u64>().ok()? * 1024)
+    };
+    let mut v = vec![];
+    if let Some(m) = read("/proc/meminfo").and_then(|t| kib_of(&t, "MemAvailable:")) {
+        v.push((m, "MemAvailable".to_string()));
+    }
+    // cgroup v2: the process's own group (from /proc/self/cgroup), else the root of the mount
+    let own = read("/proc/self/cgroup")
+        .and_then(|t| t.lines().find_map(|l| l.strip_prefix("0::").map(|p| p.trim().to_string())));
+    let mut v2 = vec![];
+    if let Some(p) = own.filter(|p| p != "/") {
+        v2.push(format!("/sys/fs/cgroup{p}"));
+    }
+    v2.push("/sys/fs/cgroup".into());
+    for d in v2 {
+        let max = read(&format!("{d}/memory.max"));
+        if let Some(limit) = max.as_deref().map(str::trim).filter(|m| *m != "max").and_then(|m| m.parse::<u64>().ok()) {
+            let used = num(read(&format!("{d}/memory.current"))).unwrap_or(0);
+            v.push((limit.saturating_sub(used), format!("the cgroup's memory.max ({d})")));
+            break;
+        }
+        if max.is_some() {
+            break;
+        }
+    }
+    // cgroup v1 (a limit of 2^60 or more means none)
+    if let Some(limit) = num(read("/sys/fs/cgroup/memory/memory.limit_in_bytes")).filter(|&l| l < 1 << 60) {
+        let used = num(read("/sys/fs/cgroup/memory/memory.usage_in_bytes")).unwrap_or(0);
+        v.push((limit.saturating_sub(used), "the cgroup's memory.limit_in_bytes".into()));
+    }
+    let status = read("/proc/self/status").unwrap_or_default();
+    for (res, name, used) in [(libc::RLIMIT_AS, "RLIMIT_AS", "VmSize:"), (libc::RLIMIT_DATA, "RLIMIT_DATA", "VmData:")] {
+        let mut r = libc::rlimit { rlim_cur: 0, rlim_max: 0 };
+        if unsafe { libc::getrlimit(res, &mut r) } == 0 && r.rlim_cur != libc::RLIM_INFINITY {
+            let now = kib_of(&status, used).unwrap_or(0);
+            v.push(((r.rlim_cur as u64).saturating_sub(now), format!("{name} (ulimit)")));
+        }
+    }
+    v
 }
 
 /// The paper's mixing length, its initial particle spacing (docs/physics.md 4b).
@@ -518,6 +571,20 @@ impl Closure {
             put("b3", self.b3.into());
         }
         m
+    }
+
+    /// The keys of the source's `[closure]` table that this closure does not use (none of its
+    /// constants in force: [`Self::in_force`]).
+    pub fn unused_keys(&self, src: &str, case: &Case) -> Vec<String> {
+        let Ok(doc) = toml::from_str::<toml::Table>(src) else { return vec![] };
+        let Some(table) = doc.get("closure").and_then(|c| c.as_table()) else { return vec![] };
+        let used = self.in_force(case);
+        table
+            .keys()
+            .filter(|k| k.as_str() != "type" && !used.contains_key(k.as_str()))
+            .filter(|k| !(k.as_str() == "l_m" && used.contains_key("l_m_rule")))
+            .cloned()
+            .collect()
     }
 
     pub fn k0(&self, c0: f64) -> f64 {
@@ -751,6 +818,23 @@ pub struct Overrides {
     pub cell_reach_y: Option<u32>,
 }
 
+impl Overrides {
+    /// The command-line flag that set the case key `key`, with its value, if one did.
+    pub fn flag_of(&self, key: &str) -> Option<(String, String)> {
+        let named = |flag: &str, v: String| Some((flag.to_string(), v));
+        match key {
+            "numerics.dr_m" => self.dr_m.and_then(|v| named("--dr", v.to_string())),
+            "case.t_end_s" => self.t_end_s.and_then(|v| named("--t-end", v.to_string())),
+            "numerics.kernel" => self.kernel.and_then(|v| named("--kernel", v.name().to_string())),
+            "numerics.integrator" => self.integrator.and_then(|v| named("--integrator", v.name().to_string())),
+            "closure.type" => self.closure.and_then(|v| named("--closure", v.name().to_string())),
+            "numerics.cell_reach" => self.cell_reach.and_then(|v| named("--cell-reach", v.to_string())),
+            "numerics.cell_reach_y" => self.cell_reach_y.and_then(|v| named("--cell-reach-y", v.to_string())),
+            _ => None,
+        }
+    }
+}
+
 /// A refusal of a case: the key at fault and what is wrong with it.
 type Fault = (String, String);
 
@@ -792,8 +876,23 @@ impl Case {
         if let Some(c) = ov.closure {
             case.closure.kind = c;
         }
+        case.warnings = case
+            .closure
+            .unused_keys(src, &case)
+            .into_iter()
+            .map(|k| {
+                format!(
+                    "{file}:{}: `closure.{k}`: the {} closure does not use it; it has no effect",
+                    locate_or_parent(src, &format!("closure.{k}")),
+                    case.closure.kind.name()
+                )
+            })
+            .collect();
         case.check().and_then(|_| case.check_memory(available_memory())).map_err(|(key, message)| {
-            CaseError::Invalid { file: file.to_string(), line: locate_or_parent(src, &key), key, message }
+            match ov.flag_of(&key) {
+                Some((flag, value)) => CaseError::Override { file: file.to_string(), flag, value, key, message },
+                None => CaseError::Invalid { file: file.to_string(), line: locate_or_parent(src, &key), key, message },
+            }
         })?;
         Ok(case)
     }
@@ -841,7 +940,8 @@ impl Case {
                 "numerics.dr_m".into(),
                 format!(
                     "the case would have about {n:.3e} particles, {:.1} GiB of host memory at {HOST_BYTES_PER_PARTICLE} bytes each; \
-                     {:.1} GiB are available, so at most about {fit:.3e} particles fit: use a larger dr_m",
+                     {:.1} GiB are available (the least of MemAvailable, the cgroup's limit and the process's \
+                     ulimits), so at most about {fit:.3e} particles fit: use a larger dr_m",
                     n * HOST_BYTES_PER_PARTICLE / (1u64 << 30) as f64,
                     avail as f64 / (1u64 << 30) as f64
                 ),

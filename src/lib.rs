@@ -175,6 +175,10 @@ pub enum RunError {
     Resume { dir: PathBuf, message: String },
     #[error("{dir}: {message}")]
     FromSweep { dir: PathBuf, message: String },
+    #[error("no runs recorded in {0}: --report-only renders the report of runs made before (run the suite without it first)")]
+    NothingRecorded(PathBuf),
+    #[error("--continue refuses {dir}: it holds {what}; --continue resumes, skips or starts over only this case's run (choose another --out, or pass --force to start afresh there)")]
+    ContinueRefused { dir: PathBuf, what: String },
 }
 
 impl RunError {
@@ -186,7 +190,9 @@ impl RunError {
             | RunError::NotAReport(_)
             | RunError::Checkpoint(_)
             | RunError::Resume { .. }
-            | RunError::FromSweep { .. } => 2,
+            | RunError::FromSweep { .. }
+            | RunError::ContinueRefused { .. }
+            | RunError::NothingRecorded(_) => 2,
             RunError::Interrupted { signal, .. } => (128 + signal) as u8,
             _ => 1,
         }
@@ -266,6 +272,11 @@ pub struct RunSummary {
     pub wall_time_s: f64,
     pub particle_steps_per_second: f64,
     pub escaped_particles: usize,
+    /// The largest Mach number |u| / c0 of the fluid at the output times (warned of above
+    /// [`MACH_WARN`]).
+    pub mach_max: f64,
+    /// The case's artificial speed of sound (m/s).
+    pub c0_m_s: f64,
     pub snapshots: usize,
     /// "running" while it runs, then "completed", "interrupted" or `"failed: <why>"`.
     pub status: String,
@@ -321,6 +332,58 @@ pub fn prepare_out_dir(dir: &Path, force: bool) -> Result<(), RunError> {
         }
     }
     std::fs::create_dir_all(dir).map_err(io_err(dir))
+}
+
+/// What `remous run --continue` does with an output folder ([`continue_in`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Continue {
+    /// The folder holds this case's checkpoint: go on from it.
+    Resume,
+    /// The folder holds this case's completed run: nothing to do.
+    Done,
+    /// The folder is missing, empty, or holds this case's unfinished run without a checkpoint:
+    /// start afresh (over that run's own files).
+    Start,
+}
+
+/// What `--continue` does with `dir` for `case`; anything but this case's run refused
+/// ([`RunError::ContinueRefused`], exit 2): another case's checkpoint or run, or files that are
+/// not a run's.
+pub fn continue_in(dir: &Path, case: &Case) -> Result<Continue, RunError> {
+    let refuse = |what: String| RunError::ContinueRefused { dir: dir.to_path_buf(), what };
+    let mut entries: Vec<String> = match std::fs::read_dir(dir) {
+        Ok(d) => d.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect(),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Continue::Start),
+        Err(e) => return Err(RunError::Io { path: dir.to_path_buf(), err: e }),
+    };
+    if entries.is_empty() {
+        return Ok(Continue::Start);
+    }
+    entries.sort();
+    let hash = checkpoint::case_hash(case);
+    let ck_path = dir.join(checkpoint::FILE_NAME);
+    if ck_path.exists() {
+        let ck = checkpoint::Checkpoint::read(&ck_path)
+            .map_err(|e| refuse(format!("a checkpoint that cannot be read ({e})")))?;
+        return if ck.header.case_hash == hash {
+            Ok(Continue::Resume)
+        } else {
+            Err(refuse(format!("a checkpoint of another case (`{}`, case_hash {})", ck.header.case.case.name, ck.header.case_hash)))
+        };
+    }
+    let run: Option<serde_json::Value> =
+        std::fs::read_to_string(dir.join("run.json")).ok().and_then(|t| serde_json::from_str(&t).ok());
+    let Some(run) = run else {
+        let shown: Vec<&str> = entries.iter().take(3).map(String::as_str).collect();
+        let more = if entries.len() > 3 { format!(" and {} more", entries.len() - 3) } else { String::new() };
+        return Err(refuse(format!("files that are not a remous run's ({}{more}; no run.json)", shown.join(", "))));
+    };
+    let status = run["status"].as_str().unwrap_or("?");
+    if run["case_hash"] != hash.as_str() {
+        let name = run["case"].as_str().unwrap_or("?");
+        return Err(refuse(format!("a run of another case (`{name}`, {status})")));
+    }
+    Ok(if status == "completed" { Continue::Done } else { Continue::Start })
 }
 
 /// Free-surface flags and front position of a state (its grid binned for that state).
@@ -535,12 +598,29 @@ impl Engine {
     }
 }
 
-/// What a run's checkpoints carry for its driver ([`run`]): the writers' states, and the
-/// snapshots written.
+/// What a run's checkpoints carry for its driver ([`run`]): the writers' states, the
+/// snapshots written, the largest Mach number so far.
 #[derive(serde::Serialize, serde::Deserialize)]
 struct RunDriver {
     writers: Vec<serde_json::Value>,
     snapshots: usize,
+    #[serde(default)]
+    mach_max: f64,
+}
+
+/// The Mach number above which a run is warned of: the weakly-compressible model's density
+/// errors grow as Ma^2, about 1 % at 0.1 (Monaghan 1994).
+pub const MACH_WARN: f64 = 0.1;
+
+/// The largest |u| / c0 of the bulk's fluid particles (`bulk`: [`analysis::bulk_cluster`]):
+/// spray and drops thrown clear of the flow, which leave the weakly-compressible model's range
+/// first and alone, do not count.
+pub fn mach(ps: &geometry::Particles, bulk: &[bool], c0: f64) -> f64 {
+    (0..ps.len())
+        .filter(|&i| ps.kind[i] == geometry::FLUID && bulk[i])
+        .map(|i| (ps.vel[i][0] as f64).hypot(ps.vel[i][1] as f64))
+        .fold(0.0, f64::max)
+        / c0
 }
 
 fn write_summary(dir: &Path, summary: &RunSummary) -> Result<(), RunError> {
@@ -580,6 +660,8 @@ fn new_summary(case: &Case, opts: &RunOptions, choice: &BackendChoice, engine: &
         wall_time_s: 0.0,
         particle_steps_per_second: 0.0,
         escaped_particles: 0,
+        mach_max: 0.0,
+        c0_m_s: case.fluid.c0_m_s,
         snapshots: 0,
         status: "running".into(),
         interruptions: vec![],
@@ -716,7 +798,23 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
     ropts.case_file = h.case_file.as_ref().map(PathBuf::from);
     let mut summary = new_summary(&case, &ropts, &choice, &engine);
     summary.interruptions = h.interruptions.clone();
+    // run.json still saying "running" with no live process: a hard stop (kill -9, a second
+    // signal, a lost machine) after the checkpoint's step, which no signal handler recorded
+    let before: Option<serde_json::Value> =
+        std::fs::read_to_string(dir.join("run.json")).ok().and_then(|t| serde_json::from_str(&t).ok());
+    if let Some(js) = before {
+        let alive = js["host"].as_str() == Some(sweep::hostname().as_str())
+            && js["pid"].as_u64().is_some_and(|p| p != std::process::id() as u64 && unsafe { libc::kill(p as libc::pid_t, 0) } == 0);
+        if js["status"] == "running" && !alive {
+            summary.interruptions.push(checkpoint::Interruption {
+                signal: "hard stop (no signal recorded; found at resume)".into(),
+                step: h.step,
+                t_s: h.t,
+            });
+        }
+    }
     summary.snapshots = driver.snapshots;
+    summary.mach_max = driver.mach_max;
     write_summary(dir, &summary)?;
     let mut writers = make_writers(&case, dir, Some(&driver.writers))?;
     eprintln!("resuming {} at step {}, t = {:.6} s", dir.display(), h.step, h.t);
@@ -831,7 +929,11 @@ fn run_loop(
     type Status = (f64, u64, usize, f64, f64);
     let header = |st: Status, sum: &RunSummary, next: usize, writers: &[Box<dyn SnapshotWriter>]| {
         let (t, step, escaped, dt_min, dt_max) = st;
-        let run = RunDriver { writers: writers.iter().map(|w| w.state()).collect(), snapshots: sum.snapshots };
+        let run = RunDriver {
+            writers: writers.iter().map(|w| w.state()).collect(),
+            snapshots: sum.snapshots,
+            mach_max: sum.mach_max,
+        };
         checkpoint::Header {
             version: env!("CARGO_PKG_VERSION").into(),
             case: case.clone(),
@@ -925,7 +1027,12 @@ fn run_loop(
             engine.start_towards(next);
         }
         let h = engine.finish_output(pending);
-        let (surface, front) = surface_and_front(case, &h.prm, &h.grid, &h.ps);
+        let (surface, mut front, _, bulk) = surface_and_fronts(case, &h.prm, &h.grid, &h.ps);
+        if index == 0 && front.is_none() {
+            // before the flow has passed `front_x_min_m`: the front of the water as it stands
+            front = analysis::front_position(&h.ps, &bulk, case.output.front_layer_depth_m, None, 2.0 * h.prm.dr as f64);
+        }
+        sum.mach_max = sum.mach_max.max(mach(&h.ps, &bulk, h.prm.c0 as f64));
         let snap =
             Snapshot { index, t: h.t, prm: &h.prm, ps: &h.ps, surface: &surface, front, fields: h.fields.clone() };
         for w in writers.iter_mut() {

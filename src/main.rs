@@ -19,19 +19,24 @@ struct Cli {
 #[derive(Subcommand)]
 enum Cmd {
     /// Run a case file and write its outputs (VTU+PVD, PNG, CSV, run.json).
+    #[command(after_help = "Examples:\n  remous run cases/janosi_d38.toml --dr 0.004            the gate case at 4 mm into runs/janosi_d38-laminar/\n  remous run cases/janosi_d38.toml --closure k-epsilon --out runs/ke\n  remous run --resume runs/ke                             go on after an interruption\n  remous run cases/janosi_d38.toml --out runs/ke --continue   resume, skip or start, as a sweep does")]
     Run(RunArgs),
     /// Run the validation suite: every closure on the gate case against the experiment, Stoker,
     /// analytic cases; a table on stdout, report.md and figures in the output folder. Exit
     /// status 1 when a tolerance check fails.
+    #[command(after_help = "Examples:\n  remous validate                                        the quick suite into validation/quick/\n  remous validate --suite standard --backend cpu\n  remous validate --suite full --emit-sweep full.toml     the full study as a sweep file\n  remous validate --suite full --from sweeps/full --out validation/full")]
     Validate(ValidateArgs),
     /// Time steps of a case after a warm-up: ms per step, particle-steps/s, memory, ms per pass.
+    #[command(after_help = "Examples:\n  remous bench cases/janosi_d38.toml --dr 0.002 --backend cpu,gpu\n  remous bench cases/janosi_d38.toml --dr 0.004 --closures all --repeat 3 --json bench.json")]
     Bench(BenchArgs),
     /// Print what this build can run on: backends, adapters and limits, kernels, closures, and
     /// the figures `--backend auto` has measured here; with a case, which path `auto` would take
     /// for it and why.
+    #[command(after_help = "Examples:\n  remous info\n  remous info cases/janosi_d38.toml --dr 0.001             the path --backend auto takes for that run")]
     Info(InfoArgs),
     /// Run a sweep file's runs here (--jobs N) or as a Slurm job array (--slurm); `sweep status
     /// DIR` tells where each run stands.
+    #[command(after_help = "Examples:\n  remous sweep sweeps/closures-4mm.toml --plan\n  remous sweep sweeps/closures-4mm.toml --jobs 2\n  remous sweep status sweeps/closures-4mm\n  remous sweep sweeps/closures-4mm.toml --slurm --time 01:00:00 --submit")]
     Sweep(SweepArgs),
 }
 
@@ -52,14 +57,15 @@ struct SweepArgs {
     /// The sweep file (TOML, `[sweep] version = 1`).
     #[arg(required = true)]
     file: Option<PathBuf>,
-    /// Print the runs and their cost (particles x steps); run nothing.
-    #[arg(long)]
+    /// Print the runs and their cost (particles x steps); run and write nothing (so not with
+    /// --slurm).
+    #[arg(long, conflicts_with = "slurm")]
     plan: bool,
     /// The sweep's folder (default sweeps/<name>/).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Runs at a time on this machine.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    /// Runs at a time on this machine (not with --slurm, whose tasks Slurm places).
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, conflicts_with = "slurm")]
     jobs: u64,
     /// Compute backend of every run (default: the sweep file's, else auto).
     #[arg(long, value_enum)]
@@ -67,18 +73,26 @@ struct SweepArgs {
     /// Write a Slurm job-array script (sweep.sbatch in the sweep's folder) instead of running.
     #[arg(long)]
     slurm: bool,
+    /// Plan the sweep into a folder that holds another sweep (its runs' folders stay).
+    #[arg(long)]
+    force: bool,
     /// Slurm partition.
     #[arg(long, requires = "slurm")]
     partition: Option<String>,
-    /// Slurm time limit of each task (HH:MM:SS).
-    #[arg(long, requires = "slurm", value_name = "HH:MM:SS")]
+    /// Slurm time limit of each task (M, H:M:S, D-H:M:S, ...); default: the largest run's
+    /// particle-steps at 2.5e5 a second a CPU, at least 10 minutes. A run longer than the limit
+    /// checkpoints before it and requeues its task.
+    #[arg(long, requires = "slurm", value_name = "H:M:S")]
     time: Option<String>,
     /// GPUs per task.
-    #[arg(long, requires = "slurm", value_name = "N")]
+    #[arg(long, requires = "slurm", value_name = "N", value_parser = at_least_one_u32)]
     gpus_per_task: Option<u32>,
     /// CPUs per task (default 1; each run's threads).
-    #[arg(long, requires = "slurm", value_name = "N")]
+    #[arg(long, requires = "slurm", value_name = "N", value_parser = at_least_one_u32)]
     cpus_per_task: Option<u32>,
+    /// At most N tasks of the array at once (`--array=...%N`).
+    #[arg(long, requires = "slurm", value_name = "N", value_parser = at_least_one_u32)]
+    max_parallel: Option<u32>,
     /// Submit the script with sbatch and print the job id.
     #[arg(long, requires = "slurm")]
     submit: bool,
@@ -119,10 +133,10 @@ struct OverrideArgs {
     #[arg(long, value_enum)]
     integrator: Option<Integrator>,
     /// Particle spacing in metres, overriding `numerics.dr_m` (the geometry is re-latticed).
-    #[arg(long, value_name = "METRES")]
+    #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
     dr: Option<f64>,
     /// End time in seconds, overriding `case.t_end_s`.
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     t_end: Option<f64>,
     /// Cells per kernel support each way (1 to 4; along x alone with --cell-reach-y), overriding
     /// `numerics.cell_reach`: cells of R / N, neighbours sought in 2 N + 1 rows of 2 N + 1 cells.
@@ -147,11 +161,13 @@ struct RunArgs {
     resume: Option<PathBuf>,
     /// Also write a checkpoint every so many seconds of wall time (one is written at every
     /// output time; the run folder keeps the latest).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     checkpoint_every: Option<f64>,
-    /// Whatever the output folder holds: resume from its checkpoint, or do nothing when it
-    /// holds this case's completed run, or start afresh (what each run of a sweep does).
-    #[arg(long = "continue", conflicts_with_all = ["resume", "force"])]
+    /// Resume this case's run from the output folder's checkpoint, or do nothing where the folder
+    /// holds this case's completed run, or start afresh where it is empty or holds this case's
+    /// unfinished run without a checkpoint (what each run of a sweep does). A folder holding
+    /// anything else is refused (exit 2) unless --force, which starts afresh there.
+    #[arg(long = "continue", conflicts_with = "resume")]
     continue_: bool,
     /// Compute backend: auto takes a real GPU when there is one, else the CPU path.
     #[arg(long, value_enum, default_value = "auto")]
@@ -175,7 +191,7 @@ struct BenchArgs {
     #[arg(long, value_enum, value_delimiter = ',', default_value = "auto")]
     backend: Vec<Backend>,
     /// Timed steps (at least 1).
-    #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, default_value_t = 200, value_parser = at_least_one)]
     steps: u64,
     /// Untimed steps first.
     #[arg(long, default_value_t = 20)]
@@ -187,7 +203,7 @@ struct BenchArgs {
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
     /// Rounds: each times every row once; the table gives medians (and each row's range).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, default_value_t = 1, value_parser = at_least_one)]
     repeat: u64,
 }
 
@@ -245,9 +261,55 @@ fn parse_closures(list: &str) -> Result<Vec<ClosureKind>, String> {
     Ok(v)
 }
 
+fn at_least_one_u32(v: &str) -> Result<u32, String> {
+    at_least_one(v).and_then(|n| u32::try_from(n).map_err(|_| "too large".to_string()))
+}
+
+/// A count of at least 1, said so where it is not.
+fn at_least_one(v: &str) -> Result<u64, String> {
+    match v.parse::<u64>() {
+        Ok(n) if n >= 1 => Ok(n),
+        Ok(_) => Err("at least 1".into()),
+        Err(_) => Err(format!("a whole number, at least 1 (not {v:?})")),
+    }
+}
+
 impl CaseArgs {
     fn load(&self) -> Result<Case, CaseError> {
-        Case::load(&self.case, &self.over.overrides())
+        Case::load(&self.case, &self.over.overrides()).inspect(warn)
+    }
+}
+
+/// Whether a file can be written at `path` (its folder there, the file not a folder), without
+/// leaving it behind where it was not there.
+fn writable(path: &std::path::Path) -> Result<(), String> {
+    if path.is_dir() {
+        return Err("is a folder".into());
+    }
+    let existed = path.exists();
+    match std::fs::OpenOptions::new().create(true).append(true).open(path) {
+        Ok(_) => {
+            if !existed {
+                let _ = std::fs::remove_file(path);
+            }
+            Ok(())
+        }
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// An output folder that names a file: refused (exit 2) before anything runs.
+fn not_a_folder(out: &std::path::Path) -> Option<ExitCode> {
+    (out.exists() && !out.is_dir()).then(|| {
+        eprintln!("error: --out {}: a file, not a folder", out.display());
+        ExitCode::from(2)
+    })
+}
+
+/// A case's warnings (what its checks let through but its user should hear of), on stderr.
+fn warn(case: &Case) {
+    for w in &case.warnings {
+        eprintln!("warning: {w}");
     }
 }
 
@@ -262,6 +324,70 @@ impl OverrideArgs {
             cell_reach: self.cell_reach,
             cell_reach_y: self.cell_reach_y,
         }
+    }
+}
+
+/// The system allocator, but a failed allocation ends the process with a message and exit
+/// status 1 instead of an abort and its backtrace (the memory check before a run weighs every
+/// limit it can see; this is for what it cannot).
+struct Allocator;
+
+unsafe impl std::alloc::GlobalAlloc for Allocator {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        let p = unsafe { std::alloc::System.alloc(layout) };
+        if p.is_null() {
+            out_of_memory(layout.size());
+        }
+        p
+    }
+    unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
+        let p = unsafe { std::alloc::System.alloc_zeroed(layout) };
+        if p.is_null() {
+            out_of_memory(layout.size());
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
+        let p = unsafe { std::alloc::System.realloc(ptr, layout, new_size) };
+        if p.is_null() {
+            out_of_memory(new_size);
+        }
+        p
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Allocator = Allocator;
+
+/// Say that `bytes` could not be had and leave (no allocation here: the message is formatted
+/// into a buffer on the stack).
+fn out_of_memory(bytes: usize) -> ! {
+    let mut buf = [0u8; 256];
+    let mut at = 0;
+    let mut put = |b: &[u8]| {
+        let n = b.len().min(buf.len() - at);
+        buf[at..at + n].copy_from_slice(&b[..n]);
+        at += n;
+    };
+    put(b"error: out of memory: an allocation of ");
+    let mut digits = [0u8; 20];
+    let (mut k, mut v) = (digits.len(), bytes);
+    loop {
+        k -= 1;
+        digits[k] = b'0' + (v % 10) as u8;
+        v /= 10;
+        if v == 0 {
+            break;
+        }
+    }
+    put(&digits[k..]);
+    put(b" bytes failed; use a larger dr, or give the process more memory (ulimit -v, the cgroup's limit)\n");
+    unsafe {
+        libc::write(2, buf.as_ptr() as *const libc::c_void, at);
+        libc::_exit(1)
     }
 }
 
@@ -299,6 +425,13 @@ fn main() -> ExitCode {
                     }
                 },
             };
+            // a JSON file that cannot be written is refused before anything is timed
+            if let Some(path) = &a.json {
+                if let Err(e) = writable(path) {
+                    eprintln!("error: --json {}: {e}", path.display());
+                    return ExitCode::from(2);
+                }
+            }
             // `auto` settles once, before any row is timed
             let mut backends: Vec<Backend> = vec![];
             for b in &a.backend {
@@ -362,7 +495,10 @@ fn main() -> ExitCode {
             let mut seen = vec![];
             for r in &rows {
                 if !seen.contains(&r.backend) {
-                    println!("  {:?}: {}", r.backend, r.adapter);
+                    match r.backend {
+                        Backend::Cpu => println!("  cpu path: {} threads", rayon::current_num_threads()),
+                        _ => println!("  gpu path: {}", r.adapter),
+                    }
                     seen.push(r.backend);
                 }
             }
@@ -408,16 +544,32 @@ fn sweep(a: SweepArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // a bad Slurm option is refused before anything is written
+    if let Some(t) = &a.time {
+        if let Err(e) = sweep::slurm_seconds(t) {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    }
     if a.plan {
         print!("{}", sweep::plan_table(&plan));
         return ExitCode::SUCCESS;
     }
     let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("sweeps").join(&plan.name));
+    if let Some(code) = not_a_folder(&dir) {
+        return code;
+    }
     let backend = a.backend.unwrap_or(plan.backend);
     let fail = |e: &dyn std::fmt::Display| {
         eprintln!("error: {e}");
         ExitCode::from(1)
     };
+    if !a.force {
+        if let Err(e) = sweep::check_same_sweep(&plan, &dir) {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    }
     if let Err(e) = sweep::materialise(&plan, &dir) {
         return fail(&e);
     }
@@ -431,12 +583,24 @@ fn sweep(a: SweepArgs) -> ExitCode {
         Err(e) => return fail(&e),
     };
     if a.slurm {
+        if a.gpus_per_task.is_some() && backend == Backend::Cpu {
+            eprintln!("warning: --gpus-per-task with the CPU path (backend cpu): the runs will not use the GPUs asked for");
+        }
         let o = sweep::Slurm {
             partition: a.partition.clone(),
             time: a.time.clone(),
             gpus_per_task: a.gpus_per_task,
             cpus_per_task: a.cpus_per_task,
+            max_parallel: a.max_parallel,
         };
+        if a.time.is_none() {
+            let t = sweep::default_time_s(&plan, a.cpus_per_task.unwrap_or(1));
+            eprintln!(
+                "no --time: each task gets {} (the largest run's particle-steps at {:.1e} a second a CPU, at least 10 minutes); a run that needs longer checkpoints and requeues itself",
+                sweep::slurm_time(t),
+                sweep::SLURM_RATE_PER_CPU
+            );
+        }
         let path = dir.join("sweep.sbatch");
         let script = sweep::slurm_script(&plan, &dir, &exe, backend, &o);
         if let Err(e) = remous::checkpoint::write_atomic(&path, script.as_bytes()) {
@@ -492,6 +656,14 @@ fn run(a: RunArgs) -> ExitCode {
             eprintln!("error: --resume goes on with the case recorded in {}; it takes no case options", dir.display());
             return ExitCode::from(2);
         }
+        if let Some(out) = &a.out {
+            eprintln!(
+                "error: --resume goes on in {} itself, its outputs there; it takes no --out (asked: {})",
+                dir.display(),
+                out.display()
+            );
+            return ExitCode::from(2);
+        }
         let opts = RunOptions {
             out_dir: dir.clone(),
             backend: a.backend,
@@ -505,7 +677,7 @@ fn run(a: RunArgs) -> ExitCode {
     } else {
         let file = a.case.clone().expect("clap requires a case without --resume");
         // a bad case: message, exit status 2, nothing written
-        let case = match Case::load(&file, &overrides) {
+        let case = match Case::load(&file, &overrides).inspect(warn) {
             Ok(c) => c,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -517,8 +689,24 @@ fn run(a: RunArgs) -> ExitCode {
             .clone()
             .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-{}", case.case.name, case.closure.kind.name())));
         out_dir = Some(out.clone());
-        if a.continue_ {
-            if out.join(remous::checkpoint::FILE_NAME).exists() {
+        if let Some(code) = not_a_folder(&out) {
+            return code;
+        }
+        // --continue: only this case's run is resumed, skipped or started over; with --force a
+        // folder holding anything else is started afresh, as `run --force` does
+        let continued = match a.continue_ {
+            false => None,
+            true => match remous::continue_in(&out, &case) {
+                Ok(c) => Some(c),
+                Err(e) if a.force && matches!(e, remous::RunError::ContinueRefused { .. }) => None,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(e.exit_code());
+                }
+            },
+        };
+        match continued {
+            Some(remous::Continue::Resume) => {
                 let opts = RunOptions {
                     progress: !a.quiet,
                     checkpoint_every_s: a.checkpoint_every,
@@ -531,16 +719,11 @@ fn run(a: RunArgs) -> ExitCode {
                     Some(out),
                 );
             }
-            let done = std::fs::read_to_string(out.join("run.json"))
-                .ok()
-                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-                .is_some_and(|v| {
-                    v["status"] == "completed" && v["case_hash"] == remous::checkpoint::case_hash(&case).as_str()
-                });
-            if done {
+            Some(remous::Continue::Done) => {
                 eprintln!("{}: complete already (run.json); nothing to do", out.display());
                 return ExitCode::SUCCESS;
             }
+            Some(remous::Continue::Start) | None => {}
         }
         let opts = RunOptions {
             out_dir: out.clone(),
@@ -571,6 +754,16 @@ fn report(result: anyhow::Result<(remous::RunSummary, PathBuf)>, out_dir: Option
                 s.escaped_particles,
                 out.display()
             );
+            if s.mach_max > remous::MACH_WARN {
+                eprintln!(
+                    "warning: the largest Mach number at the output times was {:.3} (|u| / c0 with c0 = {} m/s), above {}: \
+                     the weakly-compressible model's density errors grow as Ma^2; raise fluid.c0_m_s to at least 10 times the largest speed{}",
+                    s.mach_max,
+                    s.c0_m_s,
+                    remous::MACH_WARN,
+                    if s.escaped_particles > 0 { format!(" ({} particles escaped)", s.escaped_particles) } else { String::new() }
+                );
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -616,6 +809,9 @@ fn validate(a: ValidateArgs) -> ExitCode {
     let scratch =
         a.emit_sweep.as_ref().map(|_| std::env::temp_dir().join(format!("remous-emit-{}", std::process::id())));
     let out = scratch.clone().or(a.out).unwrap_or_else(|| PathBuf::from("validation").join(a.suite.name()));
+    if let Some(code) = not_a_folder(&out) {
+        return code;
+    }
     if let Err(e) = remous::validate::prepare(&out) {
         eprintln!("error: {e}");
         return ExitCode::from(2);

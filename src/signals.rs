@@ -12,9 +12,13 @@ use std::sync::atomic::{AtomicI32, AtomicU64, Ordering};
 static SIGNAL: AtomicI32 = AtomicI32::new(0);
 
 extern "C" fn on_signal(sig: libc::c_int) {
-    // a second signal: leave at once (only async-signal-safe calls here)
+    // a second signal: leave at once, saying so (only async-signal-safe calls here)
     if SIGNAL.swap(sig, Ordering::SeqCst) != 0 {
-        unsafe { libc::_exit(128 + sig) };
+        const MSG: &[u8] = b"\nsecond signal: stopped at once, without a checkpoint; the last checkpoint written stands (remous run --resume goes on from it, and records this stop)\n";
+        unsafe {
+            libc::write(2, MSG.as_ptr() as *const libc::c_void, MSG.len());
+            libc::_exit(128 + sig)
+        };
     }
 }
 

@@ -110,6 +110,9 @@ impl PlannedRun {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Plan {
     pub name: String,
+    /// The sweep file it was planned from.
+    #[serde(default)]
+    pub file: Option<String>,
     pub backend: Backend,
     pub runs: Vec<PlannedRun>,
 }
@@ -184,6 +187,16 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
     if f.group.is_empty() {
         return Err(err("no `[[group]]`: nothing to run".into()));
     }
+    let safe = |c: char| c.is_ascii_alphanumeric() || c == '.' || c == '-' || c == '_';
+    let name = &f.sweep.name;
+    if name.is_empty() || !name.chars().all(safe) || name.chars().all(|c| c == '.') {
+        let suggest: String = name.chars().map(|c| if safe(c) { c } else { '_' }).collect();
+        return Err(err(format!(
+            "`sweep.name` {name:?}: the sweep's folder is sweeps/<name>, so the name is one path component of \
+             letters, digits, `.`, `-` and `_` (not `.` or `..`){}",
+            if suggest.chars().all(|c| c == '.' || c == '_') { String::new() } else { format!("; for example {suggest:?}") }
+        )));
+    }
     let base_dir = path.parent().unwrap_or(Path::new("."));
     let mut runs: Vec<PlannedRun> = vec![];
     for (gi, g) in f.group.iter().enumerate() {
@@ -193,8 +206,17 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
             std::fs::read_to_string(&case_path).map_err(|e| err(format!("{gname}: {}: {e}", case_path.display())))?;
         let mut base: toml::Table =
             toml::from_str(&text).map_err(|e| err(format!("{gname}: {}: {e}", case_path.display())))?;
+        let base_text = text.clone();
         for (k, v) in &g.set {
             set_path(&mut base, &alias(k), v.clone()).map_err(|m| err(format!("{gname}: set: {m}")))?;
+        }
+        if let Some(k) = g.vary.keys().find(|k| g.set.keys().any(|s| alias(s) == alias(k))) {
+            return Err(err(format!(
+                "{gname}: `{k}` is both set and varied: set it for every run, or vary it, not both"
+            )));
+        }
+        if g.vary.is_empty() {
+            eprintln!("warning: {file}: {gname} varies nothing (`vary` empty or absent): it is one run");
         }
         // the varied keys and their lists
         let mut axes: Vec<(String, Vec<toml::Value>)> = vec![];
@@ -240,8 +262,13 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
             for (k, v) in &combo {
                 name.push_str(&format!("_{}-{}", labels[k], value_label(v)));
             }
-            let case = Case::parse(&case_text, &format!("{file}: run {name}"), &Overrides::default())
-                .map_err(|e| err(format!("{gname}: {e}")))?;
+            let case = match Case::parse(&case_text, &format!("{file}: run {name}"), &Overrides::default()) {
+                Ok(c) => c,
+                Err(e) => {
+                    let at = Culprit { src: &src, group: gi, set: &g.set, vary: &g.vary, combo: &combo, base: &base_text };
+                    return Err(SweepError::File { file: file.clone(), message: at.explain(&case_path, &name, e) });
+                }
+            };
             if runs.iter().any(|r| r.name == name) {
                 return Err(err(format!("two runs are named `{name}`; give the groups names")));
             }
@@ -258,7 +285,138 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
             });
         }
     }
-    Ok(Plan { name: f.sweep.name, backend: f.sweep.backend.unwrap_or_default(), runs })
+    // two runs that differ only in what their closure does not use would be the same run
+    for (i, a) in runs.iter().enumerate() {
+        for b in &runs[i + 1..] {
+            let (Some(ca), Some(cb)) = (&a.case, &b.case) else { continue };
+            if in_effect(ca) == in_effect(cb) {
+                let differ: Vec<String> = a
+                    .varied
+                    .iter()
+                    .filter(|(k, v)| b.varied.iter().any(|(kb, vb)| kb == k && vb != v))
+                    .map(|(k, _)| format!("`{k}`"))
+                    .collect();
+                return Err(err(format!(
+                    "runs {} and {} would be the same run: they differ only in {}, which the {} closure does not use",
+                    a.name,
+                    b.name,
+                    if differ.is_empty() { "keys".to_string() } else { differ.join(", ") },
+                    ca.closure.kind.name()
+                )));
+            }
+        }
+    }
+    let file = Some(path.canonicalize().unwrap_or_else(|_| path.to_path_buf()).display().to_string());
+    Ok(Plan { name: f.sweep.name, file, backend: f.sweep.backend.unwrap_or_default(), runs })
+}
+
+/// A case as far as it changes the run: its closure by its kind and the constants in force.
+fn in_effect(case: &Case) -> String {
+    let mut v = serde_json::to_value(case).expect("a case serialises");
+    v["closure"] = serde_json::json!({ "type": case.closure.kind.name(), "in_force": case.closure.in_force(case) });
+    v.to_string()
+}
+
+/// What a generated case's refusal is due to: a key the sweep file sets or varies (named by its
+/// own line), or the base case (named by the base case file's line).
+struct Culprit<'a> {
+    src: &'a str,
+    group: usize,
+    set: &'a toml::Table,
+    vary: &'a toml::Table,
+    combo: &'a [(String, toml::Value)],
+    base: &'a str,
+}
+
+impl Culprit<'_> {
+    /// The line (1-based) in the sweep file where group `self.group`'s key `key` (as written)
+    /// stands: the first line of that group holding it before an `=`, else the group's header.
+    fn line_of(&self, key: &str) -> usize {
+        let mut group = None;
+        let mut header = 1;
+        for (i, raw) in self.src.lines().enumerate() {
+            let line = raw.trim();
+            if line.starts_with("[[group]]") {
+                group = Some(group.map_or(0, |g| g + 1));
+                if group == Some(self.group) {
+                    header = i + 1;
+                }
+                continue;
+            }
+            if group != Some(self.group) {
+                continue;
+            }
+            let holds = |k: &str| {
+                line.match_indices(k).any(|(at, _)| {
+                    let before = line[..at].chars().last();
+                    let after = line[at + k.len()..].trim_start();
+                    !before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.')
+                        && (after.starts_with('=') || after.starts_with("\"") && after[1..].trim_start().starts_with('='))
+                })
+            };
+            if holds(key) || holds(&format!("\"{key}\"")) {
+                return i + 1;
+            }
+        }
+        header
+    }
+
+    /// The refusal `e` of a generated case explained for the sweep file's reader.
+    fn explain(&self, case_path: &Path, run: &str, e: crate::case::CaseError) -> String {
+        use crate::case::CaseError;
+        let what = |e: &CaseError| match e {
+            CaseError::Invalid { key, message, .. } | CaseError::Override { key, message, .. } => {
+                format!("`{key}`: {message}")
+            }
+            CaseError::Parse { message, .. } => toml_reason(message),
+            CaseError::Io { .. } => e.to_string(),
+        };
+        let g = self.group + 1;
+        // the base case alone fails the same way: its own file and line
+        if let Err(b) = Case::parse(self.base, &case_path.display().to_string(), &Overrides::default()) {
+            if what(&b) == what(&e) {
+                return format!("group {g} (run {run}): the base case: {b}");
+            }
+        }
+        // else the first key whose value, put into the base case, makes it fail
+        let written = |k: &str| self.vary.keys().find(|w| alias(w) == k).cloned().unwrap_or_else(|| k.to_string());
+        let keys = self
+            .set
+            .iter()
+            .map(|(k, v)| (format!("set.{k}"), k.clone(), v.clone()))
+            .chain(self.combo.iter().map(|(k, v)| (format!("vary.{}", written(k)), k.clone(), v.clone())));
+        let mut doc: toml::Table = toml::from_str(self.base).unwrap_or_default();
+        for (shown, k, v) in keys {
+            let path = alias(&k);
+            let _ = set_path(&mut doc, &path, v.clone());
+            let text = toml::to_string(&doc).unwrap_or_default();
+            if let Err(ek) = Case::parse(&text, "", &Overrides::default()) {
+                let written = shown.split_once('.').map_or(shown.as_str(), |(_, k)| k);
+                return format!(
+                    "line {}: group {g}, `{shown}` = {v} (run {run}): {}",
+                    self.line_of(written),
+                    what(&ek)
+                );
+            }
+        }
+        format!("group {g} (run {run}): {}", what(&e))
+    }
+}
+
+/// A TOML error's reason, without the line and column of a generated text.
+fn toml_reason(message: &str) -> String {
+    let lines: Vec<&str> = message.lines().map(str::trim).collect();
+    let reason: Vec<&str> = lines
+        .iter()
+        .copied()
+        .filter(|l| !l.is_empty() && !l.starts_with("TOML parse error") && !l.starts_with('|') && !l.starts_with('^'))
+        .filter(|l| !l.split_once('|').is_some_and(|(n, _)| n.trim().chars().all(|c| c.is_ascii_digit())))
+        .collect();
+    if reason.is_empty() {
+        message.to_string()
+    } else {
+        reason.join(" ")
+    }
 }
 
 /// The plan as a table: run, particles, steps, particle-steps.
@@ -274,6 +432,61 @@ pub fn plan_table(p: &Plan) -> String {
         total
     ));
     s
+}
+
+/// Where `dir` holds a sweep already, whether `p` is that sweep: the same runs, each of the same
+/// case. Err with what differs (naming both sweep files) where it is another.
+pub fn check_same_sweep(p: &Plan, dir: &Path) -> Result<(), String> {
+    let Ok(text) = std::fs::read_to_string(dir.join("plan.json")) else { return Ok(()) };
+    let old: Option<Plan> = serde_json::from_str(&text).ok();
+    let old_file = old.as_ref().and_then(|o| o.file.clone()).unwrap_or_else(|| "a sweep file not recorded".into());
+    let old_names: Vec<String> = match &old {
+        Some(o) => o.runs.iter().map(|r| r.name.clone()).collect(),
+        None => std::fs::read_to_string(dir.join("runs.txt")).unwrap_or_default().lines().map(str::to_string).collect(),
+    };
+    let new_names: Vec<String> = p.runs.iter().map(|r| r.name.clone()).collect();
+    let gone: Vec<&String> = old_names.iter().filter(|n| !new_names.contains(n)).collect();
+    let added: Vec<&String> = new_names.iter().filter(|n| !old_names.contains(n)).collect();
+    let changed: Vec<&String> = p
+        .runs
+        .iter()
+        .filter(|r| old_names.contains(&r.name))
+        .filter(|r| {
+            let text = std::fs::read_to_string(dir.join("cases").join(format!("{}.toml", r.name))).unwrap_or_default();
+            // the first line names the sweep; the case is the rest
+            text.split_once('\n').map(|(_, c)| c) != Some(r.case_text.as_str())
+        })
+        .map(|r| &r.name)
+        .collect();
+    if gone.is_empty() && added.is_empty() && changed.is_empty() {
+        return Ok(());
+    }
+    let list = |v: &[&String]| {
+        let head: Vec<&str> = v.iter().take(3).map(|s| s.as_str()).collect();
+        if v.len() > 3 {
+            format!("{} and {} more", head.join(", "), v.len() - 3)
+        } else {
+            head.join(", ")
+        }
+    };
+    let mut what = vec![];
+    if !added.is_empty() {
+        what.push(format!("{} runs it does not have ({})", added.len(), list(&added)));
+    }
+    if !gone.is_empty() {
+        what.push(format!("not its {} runs {}", gone.len(), list(&gone)));
+    }
+    if !changed.is_empty() {
+        what.push(format!("other cases for {} of its runs ({})", changed.len(), list(&changed)));
+    }
+    Err(format!(
+        "{} holds the sweep `{}` planned from {old_file}; {} plans {}: choose another --out, or pass --force to \
+         plan it there (the other runs' folders stay)",
+        dir.display(),
+        old.as_ref().map_or("?", |o| o.name.as_str()),
+        p.file.as_deref().unwrap_or("this sweep file"),
+        what.join(", ")
+    ))
 }
 
 /// Write the sweep's folder: `plan.json`, `runs.txt`, `cases/<run>.toml`, `logs/`.
@@ -414,45 +627,142 @@ pub fn hostname() -> String {
 #[derive(Clone, Debug, Default)]
 pub struct Slurm {
     pub partition: Option<String>,
+    /// Each task's time limit as Slurm writes it ([`slurm_seconds`] checks it); None: from the
+    /// plan ([`default_time_s`]).
     pub time: Option<String>,
     pub gpus_per_task: Option<u32>,
     pub cpus_per_task: Option<u32>,
+    /// At most so many tasks at once (`--array=...%N`).
+    pub max_parallel: Option<u32>,
+}
+
+/// Seconds of a Slurm time limit: `M`, `M:S`, `H:M:S`, `D-H`, `D-H:M` or `D-H:M:S`, minutes and
+/// seconds below 60, hours below 24 after a day count; Err says what is wrong.
+pub fn slurm_seconds(t: &str) -> Result<u64, String> {
+    let bad = |why: &str| Err(format!("--time {t:?}: {why} (Slurm's forms: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S)"));
+    let (days, rest) = match t.split_once('-') {
+        Some((d, r)) => match d.parse::<u64>() {
+            Ok(d) => (Some(d), r),
+            Err(_) => return bad("the days are not a number"),
+        },
+        None => (None, t),
+    };
+    let parts: Vec<&str> = rest.split(':').collect();
+    if parts.is_empty() || parts.len() > 3 || parts.iter().any(|p| p.is_empty() || !p.chars().all(|c| c.is_ascii_digit())) {
+        return bad("not a time");
+    }
+    let n: Vec<u64> = parts.iter().map(|p| p.parse::<u64>().unwrap_or(u64::MAX)).collect();
+    let (h, m, sec) = match (days.is_some(), n.len()) {
+        (false, 1) => (0, n[0], 0),
+        (false, 2) => (0, n[0], n[1]),
+        (false, _) => (n[0], n[1], n[2]),
+        (true, 1) => (n[0], 0, 0),
+        (true, 2) => (n[0], n[1], 0),
+        (true, _) => (n[0], n[1], n[2]),
+    };
+    let minutes_only = days.is_none() && n.len() == 1;
+    if (!minutes_only && m >= 60) || sec >= 60 || (days.is_some() && h >= 24) {
+        return bad("minutes and seconds run to 59, hours after a day count to 23");
+    }
+    let total = days.unwrap_or(0) * 86_400 + h * 3_600 + m * 60 + sec;
+    if total == 0 {
+        return bad("a time limit of 0");
+    }
+    Ok(total)
+}
+
+/// Slurm's form H:MM:SS of `s` seconds.
+pub fn slurm_time(s: u64) -> String {
+    format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+}
+
+/// The particle-steps a second a task's CPU is taken to make when no `--time` is given: a quarter
+/// of what one core of the reference machine makes on the CPU path (about 5e5), so a margin of
+/// two for a slower core or a busier node on top of the estimate's own.
+pub const SLURM_RATE_PER_CPU: f64 = 2.5e5;
+
+/// A task's time limit from the plan where `--time` is not given: the largest run's
+/// particle-steps at [`SLURM_RATE_PER_CPU`] a CPU, at least 10 minutes, in whole minutes. A run
+/// that needs longer checkpoints and requeues itself at the limit (the script's USR1 trap).
+pub fn default_time_s(p: &Plan, cpus: u32) -> u64 {
+    let cost = p.runs.iter().map(|r| r.cost()).fold(0.0, f64::max);
+    let s = cost / (SLURM_RATE_PER_CPU * cpus.max(1) as f64);
+    ((s.max(600.0) / 60.0).ceil() * 60.0) as u64
+}
+
+/// Each task's memory where the plan says it (MiB): the largest run's particle estimate at the
+/// host bytes a particle a run needs (the case check's figure), half again for a margin, at
+/// least 1 GiB.
+pub fn task_mem_mib(p: &Plan) -> u64 {
+    let n = p.runs.iter().filter_map(|r| r.case.as_ref()).map(|c| c.particle_estimate()).fold(0.0, f64::max);
+    let bytes = n * crate::case::HOST_BYTES_PER_PARTICLE * 1.5;
+    ((bytes / (1u64 << 20) as f64).ceil() as u64).max(1024)
 }
 
 fn quote(s: &str) -> String {
     format!("'{}'", s.replace('\'', "'\\''"))
 }
 
-/// The job-array script of a materialised sweep: one task per run, each `exec remous run
-/// ... --continue`, so that a requeued or preempted task goes on from its checkpoint; Slurm's
-/// warning signal (SIGTERM to the task, 120 s before its time limit) makes remous checkpoint.
+/// The job-array script of a materialised sweep: one task per run, each `remous run ...
+/// --continue`, so that a requeued or preempted task goes on from its checkpoint. Slurm's warning
+/// signal (USR1 to the batch shell a quarter of the time limit, at most 120 s and at least 10 s,
+/// before it) makes the script stop remous with SIGTERM (a checkpoint) and requeue its own task,
+/// so a run longer than one time limit goes on in the next; a cancel or a requeue by hand (SIGTERM
+/// from Slurm to every process of the task) stops remous with its checkpoint, without a requeue.
 pub fn slurm_script(p: &Plan, dir: &Path, exe: &Path, backend: Backend, o: &Slurm) -> String {
     let d = dir.display().to_string();
+    let cpus = o.cpus_per_task.unwrap_or(1);
+    let limit = o.time.as_deref().and_then(|t| slurm_seconds(t).ok()).unwrap_or_else(|| default_time_s(p, cpus));
+    let lead = (limit / 4).clamp(10, 120);
     let mut s = String::from("#!/bin/bash\n");
     s.push_str(&format!("#SBATCH --job-name={}\n", quote(&format!("remous-{}", p.name))));
-    s.push_str(&format!("#SBATCH --array=0-{}\n", p.runs.len().saturating_sub(1)));
+    let throttle = o.max_parallel.map_or(String::new(), |n| format!("%{n}"));
+    s.push_str(&format!("#SBATCH --array=0-{}{throttle}\n", p.runs.len().saturating_sub(1)));
     s.push_str(&format!("#SBATCH --output={}\n", quote(&format!("{d}/logs/task-%a.out"))));
-    s.push_str("#SBATCH --open-mode=append\n#SBATCH --requeue\n#SBATCH --signal=B:TERM@120\n");
-    s.push_str(&format!("#SBATCH --cpus-per-task={}\n", o.cpus_per_task.unwrap_or(1)));
+    s.push_str(&format!("#SBATCH --open-mode=append\n#SBATCH --requeue\n#SBATCH --signal=B:USR1@{lead}\n"));
+    s.push_str(&format!("#SBATCH --cpus-per-task={cpus}\n"));
+    s.push_str(&format!("#SBATCH --time={}\n", o.time.clone().unwrap_or_else(|| slurm_time(limit))));
+    s.push_str(&format!("#SBATCH --mem={}M\n", task_mem_mib(p)));
     if let Some(x) = &o.partition {
         s.push_str(&format!("#SBATCH --partition={}\n", quote(x)));
-    }
-    if let Some(x) = &o.time {
-        s.push_str(&format!("#SBATCH --time={x}\n"));
     }
     if let Some(x) = o.gpus_per_task {
         s.push_str(&format!("#SBATCH --gpus-per-task={x}\n"));
     }
-    s.push_str("set -euo pipefail\n");
+    s.push_str("set -uo pipefail\n");
     s.push_str("export RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n");
     s.push_str(&format!("SWEEP={}\n", quote(&d)));
     s.push_str("RUN=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" \"$SWEEP/runs.txt\")\n");
     s.push_str("echo \"task $SLURM_ARRAY_TASK_ID: $RUN (restart ${SLURM_RESTART_COUNT:-0}) on $(hostname)\"\n");
     s.push_str(&format!(
-        "exec {} run \"$SWEEP/cases/$RUN.toml\" --out \"$SWEEP/$RUN\" --continue --quiet --backend {}\n",
+        "{} run \"$SWEEP/cases/$RUN.toml\" --out \"$SWEEP/$RUN\" --continue --quiet --backend {} &\n",
         quote(&exe.display().to_string()),
         backend.name()
     ));
+    s.push_str(
+        "CHILD=$!\n\
+         # the time limit near: a checkpoint (SIGTERM to remous), then this task again, from it\n\
+         near_limit() {\n\
+         \x20   echo \"task $SLURM_ARRAY_TASK_ID: time limit near; checkpointing and requeueing\"\n\
+         \x20   kill -TERM \"$CHILD\" 2>/dev/null\n\
+         \x20   wait \"$CHILD\"\n\
+         \x20   rc=$?\n\
+         \x20   if [ \"$rc\" = 143 ] || [ \"$rc\" = 0 ]; then\n\
+         \x20       [ \"$rc\" = 0 ] || scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n\
+         \x20   fi\n\
+         \x20   exit \"$rc\"\n\
+         }\n\
+         # cancelled, requeued by hand or at the limit: Slurm sends SIGTERM to every process of\n\
+         # the task, remous too (a second from here would stop it without its checkpoint)\n\
+         stopped() {\n\
+         \x20   wait \"$CHILD\"\n\
+         \x20   exit $?\n\
+         }\n\
+         trap near_limit USR1\n\
+         trap stopped TERM INT\n\
+         wait \"$CHILD\"\n\
+         exit $?\n",
+    );
     s
 }
 
@@ -554,11 +864,19 @@ pub fn run_local(
                             format!("failed (exit {c}; logs/{}.log)", p.runs[k].name)
                         }
                         None => {
-                            bad += 1;
-                            "killed".to_string()
+                            // as `sweep status` tells it: with its checkpoint the run resumes
+                            use std::os::unix::process::ExitStatusExt;
+                            let sig = st.signal().map_or("a signal".to_string(), |s| format!("signal {s}"));
+                            if dir.join(&p.runs[k].name).join(checkpoint::FILE_NAME).exists() {
+                                format!("interrupted (killed by {sig}; its checkpoint resumes)")
+                            } else {
+                                bad += 1;
+                                format!("failed (killed by {sig}, no checkpoint; logs/{}.log)", p.runs[k].name)
+                            }
                         }
                     };
-                    if !quiet {
+                    // one line per run at its end, also with --quiet
+                    {
                         eprintln!(
                             "[{}/{total}] {}: {what} in {:.1} s; sweep: {ok} completed, {bad} failed, {} running, {} to start",
                             k + 1,

@@ -96,6 +96,10 @@ fn interrupt_and_resume(backend: &str, fault: &str, expect: &str, signals_record
     let out = dir.path().join("run");
     let o = run(&case_file(), backend, &out, Some(fault));
     assert_eq!(status(&o), expect, "{fault}: {}", String::from_utf8_lossy(&o.stderr));
+    if fault.starts_with("INT2") {
+        let msg = String::from_utf8_lossy(&o.stderr);
+        assert!(msg.contains("second signal: stopped at once, without a checkpoint"), "{fault}: says so: {msg}");
+    }
     let js = run_json(&out);
     if stopped {
         assert_eq!(js["status"], "interrupted", "{fault}");
@@ -109,7 +113,14 @@ fn interrupt_and_resume(backend: &str, fault: &str, expect: &str, signals_record
     assert!(o.status.success(), "{fault}: resume: {}", String::from_utf8_lossy(&o.stderr));
     let js = run_json(&out);
     assert_eq!(js["status"], "completed", "{fault}");
-    assert_eq!(js["interruptions"].as_array().map(|a| a.len()), Some(signals_recorded), "{fault}: {js}");
+    // a kill, or a second signal, is found at the resume and recorded as a hard stop
+    let hard = usize::from(!stopped);
+    let list = js["interruptions"].as_array().expect("interruptions");
+    assert_eq!(list.len(), signals_recorded + hard, "{fault}: {js}");
+    if hard == 1 {
+        let last = &list[list.len() - 1];
+        assert!(last["signal"].as_str().unwrap().starts_with("hard stop"), "{fault}: {last}");
+    }
     same_as_reference(&out, backend, fault);
 }
 

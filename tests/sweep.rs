@@ -170,7 +170,10 @@ fn the_slurm_script_runs_one_task_per_run_that_resumes() {
     for line in [
         "#SBATCH --array=0-2",
         "#SBATCH --requeue",
-        "#SBATCH --signal=B:TERM@120",
+        "#SBATCH --signal=B:USR1@120",
+        "#SBATCH --mem=1024M",
+        "trap near_limit USR1",
+        "scontrol requeue",
         "#SBATCH --partition='gpu'",
         "#SBATCH --time=02:00:00",
         "#SBATCH --gpus-per-task=1",

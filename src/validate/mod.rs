@@ -1063,6 +1063,14 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
         }
         opts.backend = choice.backend;
     }
+    if let Some(from) = &opts.from {
+        if !from.is_dir() {
+            return Err(RunError::FromSweep {
+                dir: from.clone(),
+                message: "no such folder: --from names a sweep's folder (remous sweep FILE --out DIR)".into(),
+            });
+        }
+    }
     let plan = Plan::of(opts.suite);
     let mut r = Runner::new(opts)?;
     let closures = r.opts.closures.clone();
@@ -1083,6 +1091,9 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
         }
         let rec = r.run(&p)?;
         made.runs.push((p, rec));
+    }
+    if r.opts.report_only && !made.runs.iter().any(|(_, rec)| rec.ok()) {
+        return Err(RunError::NothingRecorded(r.runs_dir.clone()));
     }
     let profiles = experiment::janosi_d38();
     let gate = made.of(Role::Gate);
