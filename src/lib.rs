@@ -575,6 +575,34 @@ impl Engine {
         }
     }
 
+    /// [`Self::begin_output`] with the state of a checkpoint: on the CPU here (a copy), on the
+    /// GPU copied with the snapshot's buffers in one submission and handed back by
+    /// [`Self::finish_output_checkpointed`], so that the device need not stop for it.
+    #[allow(clippy::type_complexity)]
+    pub fn begin_output_checkpointed(&mut self) -> (Pending, Option<Vec<(String, Vec<u8>)>>) {
+        match self {
+            Engine::Cpu(_) => {
+                let fields = self.checkpoint_fields();
+                (self.begin_output(), Some(fields))
+            }
+            Engine::Gpu(g) => (Pending::Gpu(g.stage_with(true)), None),
+        }
+    }
+
+    /// [`Self::finish_output`], with the checkpoint's state where it was staged on the GPU.
+    #[allow(clippy::type_complexity)]
+    pub fn finish_output_checkpointed(&self, p: Pending) -> (HostState, Option<Vec<(String, Vec<u8>)>>) {
+        match (self, p) {
+            (Engine::Gpu(g), Pending::Gpu(s)) => {
+                let (t, ps, fields, ck) = g.finish_with(s);
+                let mut h = HostState::new(t, g.prm, ps);
+                h.fields = fields;
+                (h, ck)
+            }
+            (e, p) => (e.finish_output(p), None),
+        }
+    }
+
     /// Set off towards the next output time without waiting (GPU: the first batch of steps is
     /// submitted, so the device computes while the host writes the outputs of the last one).
     pub fn start_towards(&mut self, t_next: f64) {
@@ -1021,12 +1049,12 @@ fn run_loop(
         }
         // the state of this output time for its checkpoint, read before the GPU sets off
         // towards the next one; the next steps then run while the snapshot is written
-        let pending = engine.begin_output();
-        let fields = engine.checkpoint_fields();
+        let (pending, ck_now) = engine.begin_output_checkpointed();
         if let Some(&next) = times.get(index + 1) {
             engine.start_towards(next);
         }
-        let h = engine.finish_output(pending);
+        let (h, ck_staged) = engine.finish_output_checkpointed(pending);
+        let fields = ck_now.or(ck_staged).expect("a checkpoint's state from one path or the other");
         let (surface, mut front, _, bulk) = surface_and_fronts(case, &h.prm, &h.grid, &h.ps);
         if index == 0 && front.is_none() {
             // before the flow has passed `front_x_min_m`: the front of the water as it stands

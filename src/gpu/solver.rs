@@ -152,6 +152,8 @@ pub struct Staged {
     t: f64,
     set: usize,
     bindings: Vec<u32>,
+    /// Whether every state binding was copied too (a checkpoint with the snapshot).
+    checkpoint: bool,
     mapped: std::sync::Arc<std::sync::atomic::AtomicUsize>,
     submission: wgpu::SubmissionIndex,
 }
@@ -999,10 +1001,24 @@ impl GpuSolver {
     /// returns at once. Work submitted afterwards runs while the host waits in [`Self::finish`]
     /// (snapshots are double-buffered: two sets serve in turn).
     pub fn stage(&mut self) -> Staged {
+        self.stage_with(false)
+    }
+
+    /// [`Self::stage`], with every buffer of a checkpoint ([`Self::checkpoint_fields`]) copied in
+    /// the same submission where `checkpoint`: [`Self::finish_with`] hands them back, and the
+    /// solver goes on meanwhile instead of waiting for a read of each.
+    pub fn stage_with(&mut self, checkpoint: bool) -> Staged {
         let t = self.state().t();
         let set = self.next_set;
         self.next_set = 1 - set;
-        let bindings = self.snapshot_bindings();
+        let mut bindings = self.snapshot_bindings();
+        if checkpoint {
+            for k in self.state_bindings() {
+                if !bindings.contains(&k) {
+                    bindings.push(k);
+                }
+            }
+        }
         let dev = &self.ctx.device;
         let mut enc = dev.create_command_encoder(&Default::default());
         for &b in &bindings {
@@ -1026,26 +1042,36 @@ impl GpuSolver {
                 m.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
             });
         }
-        Staged { t, set, bindings, mapped, submission }
+        Staged { t, set, bindings, checkpoint, mapped, submission }
     }
 
     /// Wait for a staged snapshot (only for its own copies, not for work submitted after it)
     /// and unpack it: particles and closure fields.
     pub fn finish(&self, s: Staged) -> (f64, Particles, Vec<(&'static str, Vec<f32>)>) {
+        let (t, ps, fields, _) = self.finish_with(s);
+        (t, ps, fields)
+    }
+
+    /// [`Self::finish`], with the checkpoint's fields where the snapshot was staged with them
+    /// ([`Self::stage_with`]): the same bytes [`Self::checkpoint_fields`] reads at that point.
+    #[allow(clippy::type_complexity)]
+    pub fn finish_with(
+        &self,
+        s: Staged,
+    ) -> (f64, Particles, Vec<(&'static str, Vec<f32>)>, Option<Vec<(String, Vec<u8>)>>) {
         let dev = &self.ctx.device;
         while s.mapped.load(std::sync::atomic::Ordering::SeqCst) < s.bindings.len() {
             dev.poll(wgpu::PollType::Wait { submission_index: Some(s.submission.clone()), timeout: None })
                 .expect("device poll");
         }
-        let read = |b: u32| -> Vec<[f32; 4]> {
+        let mut raw: HashMap<u32, Vec<u8>> = HashMap::new();
+        for &b in &s.bindings {
             let buf = &self.staging[s.set][&b];
-            let v = {
-                let data = buf.slice(..).get_mapped_range().expect("mapped range");
-                bytemuck::cast_slice(&data).to_vec()
-            };
+            let v = buf.slice(..).get_mapped_range().expect("mapped range").to_vec();
             buf.unmap();
-            v
-        };
+            raw.insert(b, v);
+        }
+        let read = |b: u32| -> Vec<[f32; 4]> { bytemuck::pod_collect_to_vec(&raw[&b]) };
         let ids = Self::ids_of(&read(bind::P0), self.n);
         let ps = self.unpack(&read(bind::PV), &read(bind::RPM), &ids);
         let fields = if self.cp.kind == ClosureKind::Laminar {
@@ -1053,7 +1079,10 @@ impl GpuSolver {
         } else {
             self.fields_of(&read(bind::NU_K), &read(bind::PROD), &read(bind::AD), &ids)
         };
-        (s.t, ps, fields)
+        let checkpoint = s.checkpoint.then(|| {
+            self.state_bindings().into_iter().map(|k| (format!("gpu.binding.{k}"), raw.remove(&k).unwrap_or_default())).collect()
+        });
+        (s.t, ps, fields, checkpoint)
     }
 
     /// Read the particle state back, in the input order.
