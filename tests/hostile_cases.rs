@@ -188,3 +188,148 @@ fn particle_estimates_bound_the_built_particles() {
     assert!(e.1.contains("particles fit"), "{}", e.1);
     assert!(case.check_memory(Some(1 << 40)).is_ok());
 }
+
+/// A sweep file over a shipped case, as a user writes one.
+fn sweep_source(case: &std::path::Path) -> String {
+    format!(
+        "[sweep]\nversion = 1\nname = \"fuzz\"\nbackend = \"cpu\"\n\n[[group]]\ncase = {:?}\nname = \"g\"\nmode = \"product\"\n\
+         vary = {{ closure = [\"laminar\", \"k-epsilon\"], dr = [0.02, 0.01] }}\nset = {{ \"case.t_end_s\" = 0.01, \"output.interval_s\" = 0.005 }}\n\n\
+         [[group]]\ncase = {:?}\nmode = \"zip\"\nvary = {{ \"numerics.kernel\" = [\"wendland-c2\", \"cubic\"], \"wall.1.motion.velocity_m_s\" = [[0.0, 1.0], [0.0, 2.0]] }}\n",
+        case.display().to_string(),
+        case.display().to_string()
+    )
+}
+
+/// Sweep files mutated thousands of times (truncations, byte flips, lines deleted and doubled,
+/// values of every wrong type and size): `sweep::plan` never panics, and each refusal names the
+/// sweep file.
+#[test]
+fn mutated_sweep_files_never_panic_and_are_answered() {
+    let tmp = tempfile::tempdir().unwrap();
+    // two sweep files (the gate case's two groups; the open channel's one), two seeds each
+    let sources = [
+        sweep_source(&common::case_path("janosi_d38")),
+        format!(
+            "[sweep]\nversion = 1\nname = \"oc\"\n[[group]]\ncase = {:?}\nvary = {{ \"closure.c_mu\" = [0.09, 0.1], t_end = [0.01] }}\nset = {{ closure = \"k-epsilon\", dr = 0.02 }}\n",
+            common::case_path("open_channel").display().to_string()
+        ),
+    ];
+    let file = tmp.path().join("fuzz.toml");
+    let mut rng = Rng(20261224);
+    let (mut tried, mut refused) = (0usize, 0usize);
+    let all: Vec<Vec<u8>> = sources.iter().flat_map(|s| [mutants(s.as_bytes(), &mut rng), mutants(s.as_bytes(), &mut rng)]).flatten().collect();
+    for m in all {
+        std::fs::write(&file, &m).unwrap();
+        tried += 1;
+        match catch_unwind(AssertUnwindSafe(|| remous::sweep::plan(&file))) {
+            Err(_) => panic!("sweep::plan panicked on a mutant: {:?}", String::from_utf8_lossy(&m)),
+            Ok(Ok(_)) => {}
+            Ok(Err(e)) => {
+                refused += 1;
+                let msg = e.to_string();
+                assert!(msg.starts_with(&file.display().to_string()), "{msg}");
+                // a line cited is the sweep file's own (never one of a generated case's)
+                let lines = String::from_utf8_lossy(&m).lines().count().max(1);
+                for (at, _) in msg.match_indices("line ") {
+                    let n: String = msg[at + 5..].chars().take_while(|c| c.is_ascii_digit()).collect();
+                    if let Ok(n) = n.parse::<usize>() {
+                        assert!(n <= lines + 1, "line {n} of a {lines}-line file: {msg}");
+                    }
+                }
+            }
+        }
+    }
+    println!("{tried} sweep-file mutants: {refused} refused, 0 panics");
+    assert!(tried > 1500 && refused > tried / 2, "{tried} {refused}");
+}
+
+/// Command lines mutated (each value replaced by a wrong or extreme one, options dropped,
+/// doubled, unknown ones added) through the binary, in a folder of their own and bounded in
+/// time: exit 0, 1 or 2, never a panic, and every refusal with a message.
+#[test]
+fn mutated_command_lines_never_panic_and_are_answered() {
+    let tmp = tempfile::tempdir().unwrap();
+    let case = common::case_path("janosi_d38").display().to_string();
+    let sweep = tmp.path().join("s.toml");
+    std::fs::write(&sweep, sweep_source(&common::case_path("janosi_d38"))).unwrap();
+    let sweep = sweep.display().to_string();
+    let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<String>>();
+    let bases = [
+        s(&["run", &case, "--dr", "0.03", "--t-end", "0.002", "--backend", "cpu", "-q", "--out", "o", "--checkpoint-every", "5"]),
+        s(&["bench", &case, "--dr", "0.03", "--backend", "cpu", "--steps", "1", "--warmup", "0", "--repeat", "1"]),
+        s(&["sweep", &sweep, "--plan", "--jobs", "1"]),
+        s(&["sweep", &sweep, "--slurm", "--time", "01:00:00", "--cpus-per-task", "2", "--max-parallel", "2", "--out", "sw"]),
+        s(&["validate", "--suite", "quick", "--report-only", "--closures", "laminar", "--out", "v"]),
+        s(&["info", &case, "--dr", "0.03"]),
+    ];
+    let values = ["-1", "0", "-0", "nan", "inf", "-inf", "1e400", "", "x", "--", "-q", "18446744073709551616", "0.5e-9", "1e9", "../..", "/dev/null"];
+    let mut rng = Rng(7);
+    let mut lines: Vec<Vec<String>> = vec![];
+    for b in &bases {
+        lines.push(b.clone());
+        for i in 1..b.len() {
+            // without --report-only the quick suite runs (minutes): that option stays
+            if b[i] == "--report-only" {
+                continue;
+            }
+            for v in values {
+                let mut m = b.clone();
+                m[i] = v.to_string();
+                lines.push(m);
+            }
+            let mut del = b.clone();
+            del.remove(i);
+            lines.push(del);
+            let mut dup = b.clone();
+            dup.insert(i, b[i].clone());
+            lines.push(dup);
+        }
+        for _ in 0..20 {
+            let mut m = b.clone();
+            let at = 1 + (rng.f() * (m.len() - 1) as f32) as usize;
+            m.insert(at.min(m.len()), ["--nope", "-Z", "--force", "--fresh", "--continue", "--resume", "--slurm"][(rng.f() * 7.0) as usize % 7].into());
+            lines.push(m);
+        }
+    }
+    // and two values at once, at random places of a random base
+    while lines.len() < 2000 {
+        let b = &bases[(rng.f() * bases.len() as f32) as usize % bases.len()];
+        let mut m = b.clone();
+        for _ in 0..2 {
+            let i = 1 + (rng.f() * (m.len() - 1) as f32) as usize % (m.len() - 1);
+            if m[i] != "--report-only" {
+                m[i] = values[(rng.f() * values.len() as f32) as usize % values.len()].to_string();
+            }
+        }
+        lines.push(m);
+    }
+    let mut codes = [0usize; 4];
+    for (k, args) in lines.iter().enumerate() {
+        let dir = tmp.path().join(format!("c{k}"));
+        std::fs::create_dir(&dir).unwrap();
+        let o = assert_cmd::Command::cargo_bin("remous")
+            .unwrap()
+            .args(args)
+            .current_dir(&dir)
+            .env("REMOUS_CACHE_DIR", tmp.path().join("cache"))
+            .timeout(std::time::Duration::from_secs(10))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: a panic: {err}");
+        match o.status.code() {
+            Some(c @ 0..=2) => {
+                if c != 0 {
+                    assert!(err.contains("error"), "{args:?}: exit {c} without a message: {err}");
+                }
+                codes[c as usize] += 1;
+            }
+            // a run still going at the bound (a mutant that asked for more work), stopped by it
+            None => codes[3] += 1,
+            Some(c) => panic!("{args:?}: exit {c}: {err}"),
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    println!("{} command lines: {} exit 0, {} exit 1, {} exit 2, {} stopped at the bound", lines.len(), codes[0], codes[1], codes[2], codes[3]);
+    assert!(lines.len() >= 2000 && codes[2] > lines.len() / 3, "{codes:?}");
+}

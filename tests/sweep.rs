@@ -186,3 +186,40 @@ fn the_slurm_script_runs_one_task_per_run_that_resumes() {
     let syntax = Command::new("bash").arg("-n").arg(sw.join("sweep.sbatch")).status().unwrap();
     assert!(syntax.success());
 }
+
+/// The shipped sweep files plan as they say; the full study's is what `remous validate --suite
+/// full --emit-sweep` writes now (so a sweep of it feeds `--from`); the closures' sweep runs
+/// through at a coarse spacing.
+#[test]
+fn the_shipped_sweep_files_plan_and_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let closures = remous::sweep::plan(&root.join("sweeps/closures-4mm.toml")).unwrap();
+    assert_eq!(closures.runs.len(), remous::case::ClosureKind::ALL.len());
+    assert!(closures.runs.iter().all(|r| r.case.as_ref().unwrap().numerics.dr_m == 0.004));
+    let full = remous::sweep::plan(&root.join("sweeps/full.toml")).unwrap();
+    assert_eq!(full.runs.len(), 44);
+    // emitted afresh: the same file and cases
+    let d = tempfile::tempdir().unwrap();
+    let o = remous().args(["validate", "--suite", "full", "--emit-sweep"]).arg(d.path().join("full.toml")).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let shipped = std::fs::read_to_string(root.join("sweeps/full.toml")).unwrap();
+    let fresh = std::fs::read_to_string(d.path().join("full.toml")).unwrap();
+    let body = |t: &str| t.lines().skip_while(|l| l.starts_with('#')).collect::<Vec<_>>().join("\n");
+    assert_eq!(body(&shipped), body(&fresh), "sweeps/full.toml is stale: emit it again");
+    for r in &full.runs {
+        let a = std::fs::read(root.join("sweeps/full-cases").join(format!("{}.toml", r.name))).unwrap();
+        let b = std::fs::read(d.path().join("full-cases").join(format!("{}.toml", r.name))).unwrap();
+        assert!(a == b, "sweeps/full-cases/{}.toml is stale: emit the full suite's sweep again", r.name);
+    }
+    // the closures' sweep at 3 cm to 0.01 s, two at a time
+    let text = std::fs::read_to_string(root.join("sweeps/closures-4mm.toml"))
+        .unwrap()
+        .replace("../cases/janosi_d38.toml", &gate())
+        .replace("\"numerics.dr_m\" = 0.004", "\"numerics.dr_m\" = 0.03, \"case.t_end_s\" = 0.01");
+    let f = d.path().join("c.toml");
+    std::fs::write(&f, text).unwrap();
+    let o = remous().arg("sweep").arg(&f).args(["--jobs", "2", "-q", "--out"]).arg(d.path().join("c")).output().unwrap();
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{table}{}", String::from_utf8_lossy(&o.stderr));
+    assert!(table.contains("7 runs: 7 completed"), "{table}");
+}
