@@ -245,8 +245,8 @@ pub fn estimate(figures: &[Figure], run: &RunFacts) -> Option<(Figure, Vec<Figur
     let w = -dist(lo) / (dist(hi) - dist(lo));
     let lerp = |a: f64, b: f64| a + w * (b - a);
     let ratio = lerp(lo.ratio().ln(), hi.ratio().ln()).exp();
-    let per = lerp((lo.cpu_ms_per_step / lo.particles as f64).ln(), (hi.cpu_ms_per_step / hi.particles as f64).ln())
-        .exp();
+    let per =
+        lerp((lo.cpu_ms_per_step / lo.particles as f64).ln(), (hi.cpu_ms_per_step / hi.particles as f64).ln()).exp();
     let cpu = per * n;
     let f = Figure {
         settings: run.settings.clone(),
@@ -457,10 +457,7 @@ fn probe(case: &Case, run: &RunFacts, setup_known: Option<f64>) -> Result<Probed
     let setup_guess = setup_known.unwrap_or(SETUP_PRIOR_S);
     let steps_guess = PROBE_STEPS as f64 * cpu_ms * 1e-3 * 0.5;
     let over = |what: &str| {
-        format!(
-            "{what} would pass {:.0} % of the run's estimated {run_s:.0} s on the CPU path",
-            PROBE_SHARE * 100.0
-        )
+        format!("{what} would pass {:.0} % of the run's estimated {run_s:.0} s on the CPU path", PROBE_SHARE * 100.0)
     };
     if spent() + setup_guess + steps_guess > budget {
         let what = match setup_known {
@@ -481,8 +478,12 @@ fn probe(case: &Case, run: &RunFacts, setup_known: Option<f64>) -> Result<Probed
     let tg = Instant::now();
     gpu.advance_batch(PROBE_STEPS);
     let gpu_ms = tg.elapsed().as_secs_f64() * 1e3 / PROBE_STEPS as f64;
-    let figure =
-        Figure { settings: run.settings.clone(), particles: run.particles, cpu_ms_per_step: cpu_ms, gpu_ms_per_step: gpu_ms };
+    let figure = Figure {
+        settings: run.settings.clone(),
+        particles: run.particles,
+        cpu_ms_per_step: cpu_ms,
+        gpu_ms_per_step: gpu_ms,
+    };
     Ok(Probed { figure: Some(figure), setup_s: Some(setup), spent_s: spent(), why_not: None })
 }
 
@@ -504,7 +505,11 @@ pub fn report() -> String {
         Some(e) if !e.figures.is_empty() => {
             let setup = e.gpu_setup_s.map_or(String::new(), |s| format!("; adapter set-up {s:.2} s"));
             let _ = writeln!(o, "  auto's figures for this adapter and machine ({}{setup}):", path.display());
-            let _ = writeln!(o, "    {:<44} {:>10} {:>12} {:>12}  faster", "settings", "particles", "cpu ms/step", "gpu ms/step");
+            let _ = writeln!(
+                o,
+                "    {:<44} {:>10} {:>12} {:>12}  faster",
+                "settings", "particles", "cpu ms/step", "gpu ms/step"
+            );
             for f in &e.figures {
                 let faster = if f.ratio() < 1.0 { "gpu" } else { "cpu" };
                 let _ = writeln!(

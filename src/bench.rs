@@ -238,7 +238,8 @@ pub fn table(rows: &[BenchRow]) -> String {
                 let rate = match (flops, r.peak_gflops) {
                     (Some(f), peak) => {
                         let g = f / (ms * 1e6);
-                        let of = peak.map_or(String::new(), |p| format!(", {:.1} % of the {p:.0} Gflop/s peak", 100.0 * g / p));
+                        let of = peak
+                            .map_or(String::new(), |p| format!(", {:.1} % of the {p:.0} Gflop/s peak", 100.0 * g / p));
                         format!("   {g:>6.2} Gflop/s{of}")
                     }
                     _ => String::new(),

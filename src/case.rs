@@ -417,7 +417,8 @@ pub fn memory_limits() -> Vec<(u64, String)> {
         v.push((limit.saturating_sub(used), "the cgroup's memory.limit_in_bytes".into()));
     }
     let status = read("/proc/self/status").unwrap_or_default();
-    for (res, name, used) in [(libc::RLIMIT_AS, "RLIMIT_AS", "VmSize:"), (libc::RLIMIT_DATA, "RLIMIT_DATA", "VmData:")] {
+    for (res, name, used) in [(libc::RLIMIT_AS, "RLIMIT_AS", "VmSize:"), (libc::RLIMIT_DATA, "RLIMIT_DATA", "VmData:")]
+    {
         let mut r = libc::rlimit { rlim_cur: 0, rlim_max: 0 };
         if unsafe { libc::getrlimit(res, &mut r) } == 0 && r.rlim_cur != libc::RLIM_INFINITY {
             let now = kib_of(&status, used).unwrap_or(0);

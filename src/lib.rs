@@ -368,7 +368,10 @@ pub fn continue_in(dir: &Path, case: &Case) -> Result<Continue, RunError> {
         return if ck.header.case_hash == hash {
             Ok(Continue::Resume)
         } else {
-            Err(refuse(format!("a checkpoint of another case (`{}`, case_hash {})", ck.header.case.case.name, ck.header.case_hash)))
+            Err(refuse(format!(
+                "a checkpoint of another case (`{}`, case_hash {})",
+                ck.header.case.case.name, ck.header.case_hash
+            )))
         };
     }
     let run: Option<serde_json::Value> =
@@ -832,7 +835,9 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
         std::fs::read_to_string(dir.join("run.json")).ok().and_then(|t| serde_json::from_str(&t).ok());
     if let Some(js) = before {
         let alive = js["host"].as_str() == Some(sweep::hostname().as_str())
-            && js["pid"].as_u64().is_some_and(|p| p != std::process::id() as u64 && unsafe { libc::kill(p as libc::pid_t, 0) } == 0);
+            && js["pid"]
+                .as_u64()
+                .is_some_and(|p| p != std::process::id() as u64 && unsafe { libc::kill(p as libc::pid_t, 0) } == 0);
         if js["status"] == "running" && !alive {
             summary.interruptions.push(checkpoint::Interruption {
                 signal: "hard stop (no signal recorded; found at resume)".into(),
@@ -1058,7 +1063,8 @@ fn run_loop(
         let (surface, mut front, _, bulk) = surface_and_fronts(case, &h.prm, &h.grid, &h.ps);
         if index == 0 && front.is_none() {
             // before the flow has passed `front_x_min_m`: the front of the water as it stands
-            front = analysis::front_position(&h.ps, &bulk, case.output.front_layer_depth_m, None, 2.0 * h.prm.dr as f64);
+            front =
+                analysis::front_position(&h.ps, &bulk, case.output.front_layer_depth_m, None, 2.0 * h.prm.dr as f64);
         }
         sum.mach_max = sum.mach_max.max(mach(&h.ps, &bulk, h.prm.c0 as f64));
         let snap =

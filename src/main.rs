@@ -19,24 +19,34 @@ struct Cli {
 #[derive(Subcommand)]
 enum Cmd {
     /// Run a case file and write its outputs (VTU+PVD, PNG, CSV, run.json).
-    #[command(after_help = "Examples:\n  remous run cases/janosi_d38.toml --dr 0.004            the gate case at 4 mm into runs/janosi_d38-laminar/\n  remous run cases/janosi_d38.toml --closure k-epsilon --out runs/ke\n  remous run --resume runs/ke                             go on after an interruption\n  remous run cases/janosi_d38.toml --out runs/ke --continue   resume, skip or start, as a sweep does")]
+    #[command(
+        after_help = "Examples:\n  remous run cases/janosi_d38.toml --dr 0.004            the gate case at 4 mm into runs/janosi_d38-laminar/\n  remous run cases/janosi_d38.toml --closure k-epsilon --out runs/ke\n  remous run --resume runs/ke                             go on after an interruption\n  remous run cases/janosi_d38.toml --out runs/ke --continue   resume, skip or start, as a sweep does"
+    )]
     Run(RunArgs),
     /// Run the validation suite: every closure on the gate case against the experiment, Stoker,
     /// analytic cases; a table on stdout, report.md and figures in the output folder. Exit
     /// status 1 when a tolerance check fails.
-    #[command(after_help = "Examples:\n  remous validate                                        the quick suite into validation/quick/\n  remous validate --suite standard --backend cpu\n  remous validate --suite full --emit-sweep full.toml     the full study as a sweep file\n  remous validate --suite full --from sweeps/full --out validation/full")]
+    #[command(
+        after_help = "Examples:\n  remous validate                                        the quick suite into validation/quick/\n  remous validate --suite standard --backend cpu\n  remous validate --suite full --emit-sweep full.toml     the full study as a sweep file\n  remous validate --suite full --from sweeps/full --out validation/full"
+    )]
     Validate(ValidateArgs),
     /// Time steps of a case after a warm-up: ms per step, particle-steps/s, memory, ms per pass.
-    #[command(after_help = "Examples:\n  remous bench cases/janosi_d38.toml --dr 0.002 --backend cpu,gpu\n  remous bench cases/janosi_d38.toml --dr 0.004 --closures all --repeat 3 --json bench.json")]
+    #[command(
+        after_help = "Examples:\n  remous bench cases/janosi_d38.toml --dr 0.002 --backend cpu,gpu\n  remous bench cases/janosi_d38.toml --dr 0.004 --closures all --repeat 3 --json bench.json"
+    )]
     Bench(BenchArgs),
     /// Print what this build can run on: backends, adapters and limits, kernels, closures, and
     /// the figures `--backend auto` has measured here; with a case, which path `auto` would take
     /// for it and why.
-    #[command(after_help = "Examples:\n  remous info\n  remous info cases/janosi_d38.toml --dr 0.001             the path --backend auto takes for that run")]
+    #[command(
+        after_help = "Examples:\n  remous info\n  remous info cases/janosi_d38.toml --dr 0.001             the path --backend auto takes for that run"
+    )]
     Info(InfoArgs),
     /// Run a sweep file's runs here (--jobs N) or as a Slurm job array (--slurm); `sweep status
     /// DIR` tells where each run stands.
-    #[command(after_help = "Examples:\n  remous sweep sweeps/closures-4mm.toml --plan\n  remous sweep sweeps/closures-4mm.toml --jobs 2\n  remous sweep status sweeps/closures-4mm\n  remous sweep sweeps/closures-4mm.toml --slurm --time 01:00:00 --submit")]
+    #[command(
+        after_help = "Examples:\n  remous sweep sweeps/closures-4mm.toml --plan\n  remous sweep sweeps/closures-4mm.toml --jobs 2\n  remous sweep status sweeps/closures-4mm\n  remous sweep sweeps/closures-4mm.toml --slurm --time 01:00:00 --submit"
+    )]
     Sweep(SweepArgs),
 }
 
@@ -584,7 +594,9 @@ fn sweep(a: SweepArgs) -> ExitCode {
     };
     if a.slurm {
         if a.gpus_per_task.is_some() && backend == Backend::Cpu {
-            eprintln!("warning: --gpus-per-task with the CPU path (backend cpu): the runs will not use the GPUs asked for");
+            eprintln!(
+                "warning: --gpus-per-task with the CPU path (backend cpu): the runs will not use the GPUs asked for"
+            );
         }
         let o = sweep::Slurm {
             partition: a.partition.clone(),
@@ -897,7 +909,9 @@ fn info(case: Option<&Case>) -> ExitCode {
     if let Some(case) = case {
         let n = remous::auto::RunFacts::of(case).particles;
         match Backend::Auto.resolve_for(case, false) {
-            Ok(c) => println!("--backend auto for {} ({n} particles): {} ({})", case.case.name, c.backend.name(), c.reason),
+            Ok(c) => {
+                println!("--backend auto for {} ({n} particles): {} ({})", case.case.name, c.backend.name(), c.reason)
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 return ExitCode::from(e.exit_code().max(1));

@@ -194,7 +194,11 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
         return Err(err(format!(
             "`sweep.name` {name:?}: the sweep's folder is sweeps/<name>, so the name is one path component of \
              letters, digits, `.`, `-` and `_` (not `.` or `..`){}",
-            if suggest.chars().all(|c| c == '.' || c == '_') { String::new() } else { format!("; for example {suggest:?}") }
+            if suggest.chars().all(|c| c == '.' || c == '_') {
+                String::new()
+            } else {
+                format!("; for example {suggest:?}")
+            }
         )));
     }
     let base_dir = path.parent().unwrap_or(Path::new("."));
@@ -265,7 +269,8 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
             let case = match Case::parse(&case_text, &format!("{file}: run {name}"), &Overrides::default()) {
                 Ok(c) => c,
                 Err(e) => {
-                    let at = Culprit { src: &src, group: gi, set: &g.set, vary: &g.vary, combo: &combo, base: &base_text };
+                    let at =
+                        Culprit { src: &src, group: gi, set: &g.set, vary: &g.vary, combo: &combo, base: &base_text };
                     return Err(SweepError::File { file: file.clone(), message: at.explain(&case_path, &name, e) });
                 }
             };
@@ -351,7 +356,8 @@ impl Culprit<'_> {
                     let before = line[..at].chars().last();
                     let after = line[at + k.len()..].trim_start();
                     !before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.')
-                        && (after.starts_with('=') || after.starts_with("\"") && after[1..].trim_start().starts_with('='))
+                        && (after.starts_with('=')
+                            || after.starts_with("\"") && after[1..].trim_start().starts_with('='))
                 })
             };
             if holds(key) || holds(&format!("\"{key}\"")) {
@@ -648,7 +654,10 @@ pub fn slurm_seconds(t: &str) -> Result<u64, String> {
         None => (None, t),
     };
     let parts: Vec<&str> = rest.split(':').collect();
-    if parts.is_empty() || parts.len() > 3 || parts.iter().any(|p| p.is_empty() || !p.chars().all(|c| c.is_ascii_digit())) {
+    if parts.is_empty()
+        || parts.len() > 3
+        || parts.iter().any(|p| p.is_empty() || !p.chars().all(|c| c.is_ascii_digit()))
+    {
         return bad("not a time");
     }
     let n: Vec<u64> = parts.iter().map(|p| p.parse::<u64>().unwrap_or(u64::MAX)).collect();

@@ -114,7 +114,11 @@ fn a_software_adapter_is_weighed_by_its_figures() {
 #[test]
 fn a_stale_entry_is_not_used_and_is_replaced() {
     let here = entry(vec![], None).key;
-    let stale = Key { driver: "llvmpipe Mesa 22.3.6".into(), adapter: here.adapter.replace("25.0.7", "22.3.6"), ..here.clone() };
+    let stale = Key {
+        driver: "llvmpipe Mesa 22.3.6".into(),
+        adapter: here.adapter.replace("25.0.7", "22.3.6"),
+        ..here.clone()
+    };
     let other_version = Key { version: "0.0.9".into(), ..here.clone() };
     let other_machine = Key { machine: "another".into(), ..here.clone() };
     let mut cache = Cache::default();
@@ -148,7 +152,12 @@ fn a_stale_entry_is_not_used_and_is_replaced() {
 /// need one say why they stop).
 fn software_here() -> Option<AdapterFacts> {
     match AdapterFacts::best() {
-        Some(a) if remous::gpu::context::best_adapter().is_some_and(|x| remous::gpu::context::is_software(&x.get_info())) => Some(a),
+        Some(a)
+            if remous::gpu::context::best_adapter()
+                .is_some_and(|x| remous::gpu::context::is_software(&x.get_info())) =>
+        {
+            Some(a)
+        }
         Some(_) => {
             eprintln!("skipping: a real GPU is here, so auto takes it whatever the figures");
             None
@@ -183,7 +192,12 @@ fn auto_follows_the_cache_here_and_cpu_and_gpu_force_a_path() {
     let cache_file = tmp.path().join(auto::CACHE_FILE);
     let write = |cpu: f64, gpu: f64| {
         let mut c = Cache::default();
-        let f = Figure { settings: facts.settings.clone(), particles: facts.particles, cpu_ms_per_step: cpu, gpu_ms_per_step: gpu };
+        let f = Figure {
+            settings: facts.settings.clone(),
+            particles: facts.particles,
+            cpu_ms_per_step: cpu,
+            gpu_ms_per_step: gpu,
+        };
         c.record(&Key::here(&a), Some(0.0), Some(f));
         c.save(&cache_file).unwrap();
     };

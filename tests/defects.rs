@@ -150,7 +150,9 @@ fn a_sweep_folder_is_not_replanned_by_another_sweep_file() {
     let b = sweep_file(tmp.path(), "b.toml", "s", "0.04");
     let dir = tmp.path().join("out");
     // --slurm plans the folder and writes the job script without running anything
-    let plan = |f: &Path, extra: &[&str]| remous().arg("sweep").arg(f).arg("--out").arg(&dir).arg("--slurm").args(extra).output().unwrap();
+    let plan = |f: &Path, extra: &[&str]| {
+        remous().arg("sweep").arg(f).arg("--out").arg(&dir).arg("--slurm").args(extra).output().unwrap()
+    };
     let o = plan(&a, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let before = std::fs::read(dir.join("plan.json")).unwrap();
@@ -235,8 +237,14 @@ fn sweep_errors_name_the_sweep_files_own_line_and_key() {
     // generated case
     for (group, want) in [
         ("set = { \"case.t_end_s\" = 0.01 }\nvary = { dr = [\"a\"] }", vec!["line 9", "`vary.dr` = \"a\"", "expected"]),
-        ("set = { \"case.t_end_s\" = 0.01 }\nvary = { \"numerics.nope\" = [1] }", vec!["line 9", "`vary.numerics.nope`", "unknown field"]),
-        ("set = { \"case.t_end_s\" = 0.01 }\nvary = { dr = [0.05, -0.01] }", vec!["line 9", "`vary.dr` = -0.01", "must be > 0"]),
+        (
+            "set = { \"case.t_end_s\" = 0.01 }\nvary = { \"numerics.nope\" = [1] }",
+            vec!["line 9", "`vary.numerics.nope`", "unknown field"],
+        ),
+        (
+            "set = { \"case.t_end_s\" = 0.01 }\nvary = { dr = [0.05, -0.01] }",
+            vec!["line 9", "`vary.dr` = -0.01", "must be > 0"],
+        ),
         ("set = { \"case.t_end_s\" = -1.0 }", vec!["line 8", "`set.case.t_end_s` = -1.0", "must be > 0"]),
     ] {
         let f = sweep_with(tmp.path(), group);
@@ -250,10 +258,15 @@ fn sweep_errors_name_the_sweep_files_own_line_and_key() {
     }
     // a fault of the base case itself names the base case file and its line
     let bad = tmp.path().join("bad.toml");
-    let text = std::fs::read_to_string(common::case_path("hydrostatic")).unwrap().replace("c0_m_s = 20.0", "c0_m_s = -20.0");
+    let text =
+        std::fs::read_to_string(common::case_path("hydrostatic")).unwrap().replace("c0_m_s = 20.0", "c0_m_s = -20.0");
     std::fs::write(&bad, text).unwrap();
     let p = tmp.path().join("b.toml");
-    std::fs::write(&p, format!("[sweep]\nversion = 1\nname = \"b\"\n[[group]]\ncase = {:?}\n", bad.display().to_string())).unwrap();
+    std::fs::write(
+        &p,
+        format!("[sweep]\nversion = 1\nname = \"b\"\n[[group]]\ncase = {:?}\n", bad.display().to_string()),
+    )
+    .unwrap();
     let o = sweep_plan(&p);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("the base case") && stderr(&o).contains("bad.toml:"), "{}", stderr(&o));
@@ -264,7 +277,8 @@ fn silent_no_ops_are_said() {
     let tmp = tempfile::tempdir().unwrap();
     // a closure constant the closure does not use: a warning naming its line
     let case = tmp.path().join("lam.toml");
-    let text = std::fs::read_to_string(common::case_path("hydrostatic")).unwrap() + "\n[closure]\ntype = \"laminar\"\nc_mu = 0.09\n";
+    let text = std::fs::read_to_string(common::case_path("hydrostatic")).unwrap()
+        + "\n[closure]\ntype = \"laminar\"\nc_mu = 0.09\n";
     std::fs::write(&case, &text).unwrap();
     let o = remous()
         .arg("run")
@@ -275,7 +289,11 @@ fn silent_no_ops_are_said() {
         .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     let line = text.lines().position(|l| l.starts_with("c_mu")).unwrap() + 1;
-    assert!(stderr(&o).contains(&format!("lam.toml:{line}: `closure.c_mu`: the laminar closure does not use it")), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!("lam.toml:{line}: `closure.c_mu`: the laminar closure does not use it")),
+        "{}",
+        stderr(&o)
+    );
     // a sweep varying it would plan the same run twice: refused
     let f = sweep_with(tmp.path(), "vary = { \"closure.c_mu\" = [0.09, 0.1] }");
     let o = sweep_plan(&f);
@@ -302,7 +320,13 @@ fn validate_says_when_there_is_nothing_to_report_or_no_folder() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("no runs recorded"), "{}", stderr(&o));
     assert!(!stderr(&o).contains("FAIL"), "{}", stderr(&o));
-    let o = remous().args(["validate", "--from"]).arg(tmp.path().join("nonexist")).arg("--out").arg(tmp.path().join("w")).output().unwrap();
+    let o = remous()
+        .args(["validate", "--from"])
+        .arg(tmp.path().join("nonexist"))
+        .arg("--out")
+        .arg(tmp.path().join("w"))
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("no such folder"), "{}", stderr(&o));
 }
@@ -311,7 +335,8 @@ fn validate_says_when_there_is_nothing_to_report_or_no_folder() {
 fn a_run_records_its_mach_number_warns_past_a_tenth_and_writes_the_initial_front() {
     let tmp = tempfile::tempdir().unwrap();
     let slow = tmp.path().join("slow.toml");
-    let text = std::fs::read_to_string(common::case_path("janosi_d38")).unwrap().replace("c0_m_s = 24.0", "c0_m_s = 8.0");
+    let text =
+        std::fs::read_to_string(common::case_path("janosi_d38")).unwrap().replace("c0_m_s = 24.0", "c0_m_s = 8.0");
     std::fs::write(&slow, text).unwrap();
     let run = |case: &Path, out: &str| {
         let o = remous()
@@ -322,7 +347,8 @@ fn a_run_records_its_mach_number_warns_past_a_tenth_and_writes_the_initial_front
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", stderr(&o));
-        let js: serde_json::Value = serde_json::from_slice(&std::fs::read(tmp.path().join(out).join("run.json")).unwrap()).unwrap();
+        let js: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(tmp.path().join(out).join("run.json")).unwrap()).unwrap();
         (js, stderr(&o))
     };
     let (js, e) = run(&slow, "slow");
@@ -344,7 +370,9 @@ fn a_run_records_its_mach_number_warns_past_a_tenth_and_writes_the_initial_front
 fn flags_that_did_nothing_or_misled_are_refused_or_mended() {
     let tmp = tempfile::tempdir().unwrap();
     let f = sweep_with(tmp.path(), "set = { \"case.t_end_s\" = 0.01, dr = 0.05 }");
-    let sweep = |extra: &[&str]| remous().arg("sweep").arg(&f).arg("--out").arg(tmp.path().join("s")).args(extra).output().unwrap();
+    let sweep = |extra: &[&str]| {
+        remous().arg("sweep").arg(&f).arg("--out").arg(tmp.path().join("s")).args(extra).output().unwrap()
+    };
     for extra in [&["--slurm", "--jobs", "2"][..], &["--plan", "--slurm"][..]] {
         let o = sweep(extra);
         assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", stderr(&o));
@@ -374,10 +402,20 @@ fn flags_that_did_nothing_or_misled_are_refused_or_mended() {
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
     // bench: --json into a missing folder refused before any timing; the header names the path
     let gate = common::case_path("janosi_d38");
-    let o = remous().arg("bench").arg(&gate).args(["--dr", "0.02", "--backend", "cpu", "--steps", "2", "--warmup", "1", "--json", "/nonexistent/b.json"]).output().unwrap();
+    let o = remous()
+        .arg("bench")
+        .arg(&gate)
+        .args(["--dr", "0.02", "--backend", "cpu", "--steps", "2", "--warmup", "1", "--json", "/nonexistent/b.json"])
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(o.stdout.is_empty(), "timed before refusing: {}", String::from_utf8_lossy(&o.stdout));
-    let o = remous().arg("bench").arg(&gate).args(["--dr", "0.02", "--backend", "cpu", "--steps", "2", "--warmup", "1"]).output().unwrap();
+    let o = remous()
+        .arg("bench")
+        .arg(&gate)
+        .args(["--dr", "0.02", "--backend", "cpu", "--steps", "2", "--warmup", "1"])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("cpu path:") && !out.contains("Cpu: cpu"), "{out}");
@@ -409,7 +447,15 @@ fn slurm_options_are_checked_and_the_script_throttles_and_sizes_its_tasks() {
     let tmp = tempfile::tempdir().unwrap();
     let f = sweep_with(tmp.path(), "set = { \"case.t_end_s\" = 0.01 }\nvary = { dr = [0.05, 0.04] }");
     let sweep = |extra: &[&str]| {
-        remous().arg("sweep").arg(&f).arg("--out").arg(tmp.path().join("s")).arg("--slurm").args(extra).output().unwrap()
+        remous()
+            .arg("sweep")
+            .arg(&f)
+            .arg("--out")
+            .arg(tmp.path().join("s"))
+            .arg("--slurm")
+            .args(extra)
+            .output()
+            .unwrap()
     };
     for (extra, want) in [
         (&["--time", "abc"][..], "--time \"abc\""),
@@ -427,7 +473,9 @@ fn slurm_options_are_checked_and_the_script_throttles_and_sizes_its_tasks() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("no --time: each task gets 0:10:00"), "{}", stderr(&o));
     let script = std::fs::read_to_string(tmp.path().join("s").join("sweep.sbatch")).unwrap();
-    for line in ["#SBATCH --array=0-1%3", "#SBATCH --time=0:10:00", "#SBATCH --mem=1024M", "#SBATCH --signal=B:USR1@120"] {
+    for line in
+        ["#SBATCH --array=0-1%3", "#SBATCH --time=0:10:00", "#SBATCH --mem=1024M", "#SBATCH --signal=B:USR1@120"]
+    {
         assert!(script.contains(line), "{line}: {script}");
     }
     // GPUs asked for runs on the CPU path: said so
@@ -435,7 +483,12 @@ fn slurm_options_are_checked_and_the_script_throttles_and_sizes_its_tasks() {
     assert!(o.status.success() && stderr(&o).contains("warning: --gpus-per-task with the CPU path"), "{}", stderr(&o));
     let script = std::fs::read_to_string(tmp.path().join("s").join("sweep.sbatch")).unwrap();
     assert!(script.contains("#SBATCH --time=5\n") && script.contains("--signal=B:USR1@75"), "{script}");
-    assert!(std::process::Command::new("bash").arg("-n").arg(tmp.path().join("s").join("sweep.sbatch")).status().unwrap().success());
+    assert!(std::process::Command::new("bash")
+        .arg("-n")
+        .arg(tmp.path().join("s").join("sweep.sbatch"))
+        .status()
+        .unwrap()
+        .success());
 }
 
 #[test]
@@ -449,7 +502,8 @@ fn a_killed_run_is_told_alike_by_the_sweep_and_its_status() {
     std::fs::write(&p, body).unwrap();
     let dir = tmp.path().join("s");
     // the run is killed (SIGKILL) after its first checkpoints
-    let o = remous().arg("sweep").arg(&p).arg("--out").arg(&dir).env("REMOUS_FAULT", "KILL@step:1500").output().unwrap();
+    let o =
+        remous().arg("sweep").arg(&p).arg("--out").arg(&dir).env("REMOUS_FAULT", "KILL@step:1500").output().unwrap();
     let e = stderr(&o);
     assert!(e.contains("interrupted (killed by signal 9; its checkpoint resumes)"), "{e}");
     let table = String::from_utf8_lossy(&o.stdout);
@@ -484,7 +538,10 @@ fn memory_limits_are_weighed_and_a_failed_allocation_ends_with_a_message() {
     assert!(e.contains("--dr 0.0001") && e.contains("ulimits"), "{e}");
     // a limit the estimate passes but the run's allocations do not: a message and exit 1, never
     // the allocator's abort and backtrace
-    let (code, e) = sh(350_000, &format!("run {case} --dr 0.0005 --t-end 0.00005 --backend cpu -q --out {}/b", out.path().display()));
+    let (code, e) = sh(
+        350_000,
+        &format!("run {case} --dr 0.0005 --t-end 0.00005 --backend cpu -q --out {}/b", out.path().display()),
+    );
     assert!(matches!(code, Some(1) | Some(2)), "{code:?}: {e}");
     assert!(e.starts_with("error: "), "{e}");
     assert!(!e.contains("memory allocation of") && !e.contains("backtrace"), "{e}");

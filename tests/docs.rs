@@ -147,10 +147,11 @@ fn every_shader_is_in_the_architecture_pass_table_with_its_twin_and_test() {
 /// Tracked text of the product: the README, docs, code, shaders, tests, cases, scripts.
 fn product_files(root: &Path) -> Vec<std::path::PathBuf> {
     let mut out = vec![root.join("README.md"), root.join("Cargo.toml")];
-    let mut stack: Vec<_> = ["src", "shaders", "tests", "benches", "docs", "cases", "sweeps", "scripts", ".ci", "validation"]
-        .iter()
-        .map(|d| root.join(d))
-        .collect();
+    let mut stack: Vec<_> =
+        ["src", "shaders", "tests", "benches", "docs", "cases", "sweeps", "scripts", ".ci", "validation"]
+            .iter()
+            .map(|d| root.join(d))
+            .collect();
     while let Some(d) = stack.pop() {
         let Ok(rd) = std::fs::read_dir(&d) else { continue };
         for e in rd.flatten() {

@@ -217,7 +217,11 @@ fn mutated_sweep_files_never_panic_and_are_answered() {
     let file = tmp.path().join("fuzz.toml");
     let mut rng = Rng(20261224);
     let (mut tried, mut refused) = (0usize, 0usize);
-    let all: Vec<Vec<u8>> = sources.iter().flat_map(|s| [mutants(s.as_bytes(), &mut rng), mutants(s.as_bytes(), &mut rng)]).flatten().collect();
+    let all: Vec<Vec<u8>> = sources
+        .iter()
+        .flat_map(|s| [mutants(s.as_bytes(), &mut rng), mutants(s.as_bytes(), &mut rng)])
+        .flatten()
+        .collect();
     for m in all {
         std::fs::write(&file, &m).unwrap();
         tried += 1;
@@ -255,14 +259,57 @@ fn mutated_command_lines_never_panic_and_are_answered() {
     let sweep = sweep.display().to_string();
     let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<String>>();
     let bases = [
-        s(&["run", &case, "--dr", "0.03", "--t-end", "0.002", "--backend", "cpu", "-q", "--out", "o", "--checkpoint-every", "5"]),
+        s(&[
+            "run",
+            &case,
+            "--dr",
+            "0.03",
+            "--t-end",
+            "0.002",
+            "--backend",
+            "cpu",
+            "-q",
+            "--out",
+            "o",
+            "--checkpoint-every",
+            "5",
+        ]),
         s(&["bench", &case, "--dr", "0.03", "--backend", "cpu", "--steps", "1", "--warmup", "0", "--repeat", "1"]),
         s(&["sweep", &sweep, "--plan", "--jobs", "1"]),
-        s(&["sweep", &sweep, "--slurm", "--time", "01:00:00", "--cpus-per-task", "2", "--max-parallel", "2", "--out", "sw"]),
+        s(&[
+            "sweep",
+            &sweep,
+            "--slurm",
+            "--time",
+            "01:00:00",
+            "--cpus-per-task",
+            "2",
+            "--max-parallel",
+            "2",
+            "--out",
+            "sw",
+        ]),
         s(&["validate", "--suite", "quick", "--report-only", "--closures", "laminar", "--out", "v"]),
         s(&["info", &case, "--dr", "0.03"]),
     ];
-    let values = ["-1", "0", "-0", "nan", "inf", "-inf", "1e400", "", "x", "--", "-q", "18446744073709551616", "0.5e-9", "1e9", "../..", "/dev/null"];
+    let values = [
+        "-1",
+        "0",
+        "-0",
+        "nan",
+        "inf",
+        "-inf",
+        "1e400",
+        "",
+        "x",
+        "--",
+        "-q",
+        "18446744073709551616",
+        "0.5e-9",
+        "1e9",
+        "../..",
+        "/dev/null",
+    ];
     let mut rng = Rng(7);
     let mut lines: Vec<Vec<String>> = vec![];
     for b in &bases {
@@ -287,7 +334,12 @@ fn mutated_command_lines_never_panic_and_are_answered() {
         for _ in 0..20 {
             let mut m = b.clone();
             let at = 1 + (rng.f() * (m.len() - 1) as f32) as usize;
-            m.insert(at.min(m.len()), ["--nope", "-Z", "--force", "--fresh", "--continue", "--resume", "--slurm"][(rng.f() * 7.0) as usize % 7].into());
+            m.insert(
+                at.min(m.len()),
+                ["--nope", "-Z", "--force", "--fresh", "--continue", "--resume", "--slurm"]
+                    [(rng.f() * 7.0) as usize % 7]
+                    .into(),
+            );
             lines.push(m);
         }
     }
@@ -330,6 +382,13 @@ fn mutated_command_lines_never_panic_and_are_answered() {
         }
         let _ = std::fs::remove_dir_all(&dir);
     }
-    println!("{} command lines: {} exit 0, {} exit 1, {} exit 2, {} stopped at the bound", lines.len(), codes[0], codes[1], codes[2], codes[3]);
+    println!(
+        "{} command lines: {} exit 0, {} exit 1, {} exit 2, {} stopped at the bound",
+        lines.len(),
+        codes[0],
+        codes[1],
+        codes[2],
+        codes[3]
+    );
     assert!(lines.len() >= 2000 && codes[2] > lines.len() / 3, "{codes:?}");
 }

@@ -200,7 +200,11 @@ fn the_shipped_sweep_files_plan_and_run() {
     assert_eq!(full.runs.len(), 44);
     // emitted afresh: the same file and cases
     let d = tempfile::tempdir().unwrap();
-    let o = remous().args(["validate", "--suite", "full", "--emit-sweep"]).arg(d.path().join("full.toml")).output().unwrap();
+    let o = remous()
+        .args(["validate", "--suite", "full", "--emit-sweep"])
+        .arg(d.path().join("full.toml"))
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let shipped = std::fs::read_to_string(root.join("sweeps/full.toml")).unwrap();
     let fresh = std::fs::read_to_string(d.path().join("full.toml")).unwrap();
@@ -218,7 +222,8 @@ fn the_shipped_sweep_files_plan_and_run() {
         .replace("\"numerics.dr_m\" = 0.004", "\"numerics.dr_m\" = 0.03, \"case.t_end_s\" = 0.01");
     let f = d.path().join("c.toml");
     std::fs::write(&f, text).unwrap();
-    let o = remous().arg("sweep").arg(&f).args(["--jobs", "2", "-q", "--out"]).arg(d.path().join("c")).output().unwrap();
+    let o =
+        remous().arg("sweep").arg(&f).args(["--jobs", "2", "-q", "--out"]).arg(d.path().join("c")).output().unwrap();
     let table = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{table}{}", String::from_utf8_lossy(&o.stderr));
     assert!(table.contains("7 runs: 7 completed"), "{table}");

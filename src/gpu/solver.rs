@@ -1080,7 +1080,10 @@ impl GpuSolver {
             self.fields_of(&read(bind::NU_K), &read(bind::PROD), &read(bind::AD), &ids)
         };
         let checkpoint = s.checkpoint.then(|| {
-            self.state_bindings().into_iter().map(|k| (format!("gpu.binding.{k}"), raw.remove(&k).unwrap_or_default())).collect()
+            self.state_bindings()
+                .into_iter()
+                .map(|k| (format!("gpu.binding.{k}"), raw.remove(&k).unwrap_or_default()))
+                .collect()
         });
         (s.t, ps, fields, checkpoint)
     }

@@ -1055,7 +1055,9 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
     // none is (--from, --report-only, --emit-sweep) by the adapter's kind, as the runs' keys were
     let here = opts.from.is_none() && !opts.report_only && opts.emit_sweep.is_none();
     if opts.backend == crate::Backend::Auto && here {
-        eprintln!("backend auto: per run (a real GPU, else the faster of the CPU path and a software adapter for the run)");
+        eprintln!(
+            "backend auto: per run (a real GPU, else the faster of the CPU path and a software adapter for the run)"
+        );
     } else {
         let choice = opts.backend.resolve();
         if choice.requested == crate::Backend::Auto {
