@@ -48,6 +48,30 @@ cleanup() {
     for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
 }
 trap cleanup EXIT
+# wait for job $1 to leave the queue, at most $2 seconds
+wait_for() {
+    for _ in $(seq "$2"); do
+        [ -z "$(squeue -h -j "$1" 2>/dev/null)" ] && return 0
+        sleep 1
+    done
+    fail "job $1 did not finish in $2 s: $(squeue -j "$1")"
+}
+# the run $2 of the sweep in $1 made again by remous run: every file but run.json the same
+same_as_run() {
+    local sweep=$1 run=$2
+    "$REMOUS" run "$sweep/cases/$run.toml" --out "$WORK/ref/$run" --backend cpu --quiet 2>/dev/null
+    for f in "$WORK/ref/$run"/*; do
+        local name
+        name=$(basename "$f")
+        [ "$name" = run.json ] && continue
+        cmp -s "$f" "$sweep/$run/$name" || fail "$run/$name differs from remous run's"
+    done
+    local n_ref n_got
+    n_ref=$(ls "$WORK/ref/$run" | wc -l)
+    n_got=$(ls "$sweep/$run" | wc -l)
+    [ "$n_ref" = "$n_got" ] || fail "$run: $n_got files, remous run wrote $n_ref"
+    echo "slurm-test: $run: $((n_ref - 1)) files identical to remous run's"
+}
 
 # munge
 if ! munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
@@ -124,11 +148,7 @@ done
 sleep 2
 scontrol requeue "${JOB}_3" || fail "scontrol requeue ${JOB}_3"
 echo "slurm-test: requeued task 3 ($LONG) mid-run"
-for _ in $(seq 600); do
-    [ -z "$(squeue -h -j "$JOB" 2>/dev/null)" ] && break
-    sleep 1
-done
-[ -z "$(squeue -h -j "$JOB")" ] || fail "the array did not finish in 10 minutes: $(squeue -j "$JOB")"
+wait_for "$JOB" 600
 "$REMOUS" sweep status "$SWEEP" || fail "not every run completed"
 grep -q "restart 1" "$SWEEP/logs/task-3.out" || fail "task 3 did not run again: $(cat "$SWEEP/logs/task-3.out")"
 grep -q "resuming\|resumed" "$SWEEP/logs/task-3.out" "$SWEEP/$LONG/run.json" 2>/dev/null \
@@ -137,20 +157,12 @@ grep -q "resuming\|resumed" "$SWEEP/logs/task-3.out" "$SWEEP/$LONG/run.json" 2>/
 
 # the same runs by remous run, compared file by file
 while read -r RUN; do
-    "$REMOUS" run "$SWEEP/cases/$RUN.toml" --out "$WORK/ref/$RUN" --backend cpu --quiet 2>/dev/null
-    for f in "$WORK/ref/$RUN"/*; do
-        name=$(basename "$f")
-        [ "$name" = run.json ] && continue
-        cmp -s "$f" "$SWEEP/$RUN/$name" || fail "$RUN/$name differs from remous run's"
-    done
-    n_ref=$(ls "$WORK/ref/$RUN" | wc -l)
-    n_got=$(ls "$SWEEP/$RUN" | wc -l)
-    [ "$n_ref" = "$n_got" ] || fail "$RUN: $n_got files, remous run wrote $n_ref"
-    echo "slurm-test: $RUN: $((n_ref - 1)) files identical to remous run's"
+    same_as_run "$SWEEP" "$RUN"
 done < "$SWEEP/runs.txt"
 echo "slurm-test: job $JOB passed (task 3 requeued and resumed)"
 
-# a run longer than its task's time limit (1 minute; the warning 15 s before it): the task
+# a run longer than its task's time limit (2 minutes; the warning 30 s before it, or up to a minute
+# earlier at Slurm's resolution): the task
 # checkpoints and requeues itself until the run completes, unattended
 cat > "$WORK/long.toml" <<EOF
 [sweep]
@@ -160,26 +172,16 @@ backend = "cpu"
 
 [[group]]
 case = "$PWD/cases/janosi_d38.toml"
-set = { "numerics.dr_m" = 0.004, "case.t_end_s" = 0.3 }
+set = { "numerics.dr_m" = 0.003, "case.t_end_s" = 0.3 }
 EOF
 LSWEEP="$WORK/limit"
-LJOB=$("$REMOUS" sweep "$WORK/long.toml" --out "$LSWEEP" --slurm --time 1 --cpus-per-task 1 --submit)
-echo "slurm-test: submitted job $LJOB (one run, a time limit of 1 minute)"
-for _ in $(seq 900); do
-    [ -z "$(squeue -h -j "$LJOB" 2>/dev/null)" ] && break
-    sleep 1
-done
-[ -z "$(squeue -h -j "$LJOB")" ] || fail "the time-limited array did not finish in 15 minutes: $(squeue -j "$LJOB")"
+LJOB=$("$REMOUS" sweep "$WORK/long.toml" --out "$LSWEEP" --slurm --time 2 --cpus-per-task 1 --submit)
+echo "slurm-test: submitted job $LJOB (one run, a time limit of 2 minutes)"
+wait_for "$LJOB" 1800
 "$REMOUS" sweep status "$LSWEEP" || fail "the time-limited run did not complete: $(cat "$LSWEEP"/logs/task-0.out)"
 grep -q "time limit near; checkpointing and requeueing" "$LSWEEP/logs/task-0.out" \
     || fail "the task never reached its time limit: $(cat "$LSWEEP/logs/task-0.out")"
-LRUN=$(sed -n 1p "$LSWEEP/runs.txt")
-"$REMOUS" run "$LSWEEP/cases/$LRUN.toml" --out "$WORK/ref/$LRUN" --backend cpu --quiet 2>/dev/null
-for f in "$WORK/ref/$LRUN"/*; do
-    name=$(basename "$f")
-    [ "$name" = run.json ] && continue
-    cmp -s "$f" "$LSWEEP/$LRUN/$name" || fail "$LRUN/$name (requeued at its time limit) differs from remous run's"
-done
+same_as_run "$LSWEEP" "$(sed -n 1p "$LSWEEP/runs.txt")"
 echo "slurm-test: job $LJOB requeued itself $(grep -c 'time limit near' "$LSWEEP/logs/task-0.out") times at its time limit; its files are identical to remous run's"
 echo "slurm-test: passed"
 cleanup

@@ -15,27 +15,26 @@ fn remous() -> Command {
     c
 }
 
-/// `remous run` of the hydrostatic tank at 5 cm for 0.01 s, on the CPU path, with `extra`.
-fn tank(out: &Path, extra: &[&str]) -> std::process::Output {
+/// `remous run` of a shipped case at `dr` for 0.01 s, on the CPU path, into `out`, with `extra`.
+fn run_case(case: &str, dr: &str, out: &Path, extra: &[&str]) -> std::process::Output {
     remous()
         .arg("run")
-        .arg(common::case_path("hydrostatic"))
-        .args(["--dr", "0.05", "--t-end", "0.01", "-q", "--backend", "cpu", "--out"])
+        .arg(common::case_path(case))
+        .args(["--dr", dr, "--t-end", "0.01", "-q", "--backend", "cpu", "--out"])
         .arg(out)
         .args(extra)
         .output()
         .unwrap()
 }
 
+/// The hydrostatic tank at 5 cm.
+fn tank(out: &Path, extra: &[&str]) -> std::process::Output {
+    run_case("hydrostatic", "0.05", out, extra)
+}
+
+/// The gate case at 2 cm.
 fn gate(out: &Path, extra: &[&str]) -> std::process::Output {
-    remous()
-        .arg("run")
-        .arg(common::case_path("janosi_d38"))
-        .args(["--dr", "0.02", "--t-end", "0.01", "-q", "--backend", "cpu", "--out"])
-        .arg(out)
-        .args(extra)
-        .output()
-        .unwrap()
+    run_case("janosi_d38", "0.02", out, extra)
 }
 
 fn stderr(o: &std::process::Output) -> String {

@@ -189,12 +189,14 @@ fn particle_estimates_bound_the_built_particles() {
     assert!(case.check_memory(Some(1 << 40)).is_ok());
 }
 
-/// A sweep file over a shipped case, as a user writes one.
+/// A sweep file over a shipped case, as a user writes one; every run of it is short (a mutated
+/// command line may run it here, and a sweep's runs outlive a sweep stopped at the bound).
 fn sweep_source(case: &std::path::Path) -> String {
     format!(
         "[sweep]\nversion = 1\nname = \"fuzz\"\nbackend = \"cpu\"\n\n[[group]]\ncase = {:?}\nname = \"g\"\nmode = \"product\"\n\
          vary = {{ closure = [\"laminar\", \"k-epsilon\"], dr = [0.02, 0.01] }}\nset = {{ \"case.t_end_s\" = 0.01, \"output.interval_s\" = 0.005 }}\n\n\
-         [[group]]\ncase = {:?}\nmode = \"zip\"\nvary = {{ \"numerics.kernel\" = [\"wendland-c2\", \"cubic\"], \"wall.1.motion.velocity_m_s\" = [[0.0, 1.0], [0.0, 2.0]] }}\n",
+         [[group]]\ncase = {:?}\nmode = \"zip\"\nvary = {{ \"numerics.kernel\" = [\"wendland-c2\", \"cubic\"], \"wall.1.motion.velocity_m_s\" = [[0.0, 1.0], [0.0, 2.0]] }}\n\
+         set = {{ dr = 0.03, \"case.t_end_s\" = 0.01 }}\n",
         case.display().to_string(),
         case.display().to_string()
     )
