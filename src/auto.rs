@@ -78,7 +78,7 @@ impl Figure {
 }
 
 /// Where figures hold: one adapter with its driver, on one machine (processor and the CPU path's
-/// threads, [`crate::sweep::machine`]), for one version of remous. Figures of another driver or
+/// threads, [`crate::host::machine`]), for one version of remous. Figures of another driver or
 /// version are stale: measured again, and replaced.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Key {
@@ -93,7 +93,7 @@ impl Key {
         Key {
             adapter: adapter.name.clone(),
             driver: adapter.driver.clone(),
-            machine: crate::sweep::machine(),
+            machine: crate::host::machine(),
             version: env!("CARGO_PKG_VERSION").to_string(),
         }
     }
@@ -199,7 +199,7 @@ pub struct RunFacts {
 impl RunFacts {
     pub fn of(case: &Case) -> RunFacts {
         let n = crate::geometry::build(case).len();
-        RunFacts { particles: n, settings: settings(case), steps_estimate: steps_estimate(case, n) }
+        RunFacts { particles: n, settings: settings(case), steps_estimate: crate::params::steps_estimate(case, n) }
     }
 }
 
@@ -214,13 +214,6 @@ pub fn settings(case: &Case) -> String {
         n.cell_reach,
         n.reach_y()
     )
-}
-
-/// Steps to the case's end time at dt = C h / c0, for `particles` particles.
-pub fn steps_estimate(case: &Case, particles: usize) -> u64 {
-    let prm = crate::params::SimParams::new(case, particles, 0.0);
-    let dt = prm.cfl as f64 * prm.h as f64 / prm.c0 as f64;
-    (case.case.t_end_s / dt).ceil() as u64
 }
 
 /// The figure for a run from cached ones of its settings: the nearest within [`NEAR`] of its

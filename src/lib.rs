@@ -58,6 +58,7 @@ pub mod closure;
 pub mod cpu;
 pub mod geometry;
 pub mod gpu;
+pub mod host;
 pub mod kernel;
 pub mod output;
 pub mod params;
@@ -289,7 +290,7 @@ pub struct RunSummary {
     /// process is gone was killed).
     pub host: String,
     pub pid: u32,
-    /// The processor, threads and system of the run's last part ([`sweep::machine`]).
+    /// The processor, threads and system of the run's last part ([`host::machine`]).
     pub machine: String,
 }
 
@@ -697,9 +698,9 @@ fn new_summary(case: &Case, opts: &RunOptions, choice: &BackendChoice, engine: &
         status: "running".into(),
         interruptions: vec![],
         case_hash: checkpoint::case_hash(case),
-        host: sweep::hostname(),
+        host: host::hostname(),
         pid: std::process::id(),
-        machine: sweep::machine(),
+        machine: host::machine(),
     }
 }
 
@@ -834,7 +835,7 @@ pub fn resume(dir: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
     let before: Option<serde_json::Value> =
         std::fs::read_to_string(dir.join("run.json")).ok().and_then(|t| serde_json::from_str(&t).ok());
     if let Some(js) = before {
-        let alive = js["host"].as_str() == Some(sweep::hostname().as_str())
+        let alive = js["host"].as_str() == Some(host::hostname().as_str())
             && js["pid"]
                 .as_u64()
                 .is_some_and(|p| p != std::process::id() as u64 && unsafe { libc::kill(p as libc::pid_t, 0) } == 0);

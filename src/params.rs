@@ -199,3 +199,10 @@ impl GpuState {
         self.t_hi as f64 + self.t_lo as f64
     }
 }
+
+/// Steps to the case's end time at dt = C h / c0, for `particles` particles.
+pub fn steps_estimate(case: &Case, particles: usize) -> u64 {
+    let prm = SimParams::new(case, particles, 0.0);
+    let dt = prm.cfl as f64 * prm.h as f64 / prm.c0 as f64;
+    (case.case.t_end_s / dt).ceil() as u64
+}

@@ -24,6 +24,7 @@
 
 use crate::case::{Case, Overrides};
 use crate::checkpoint;
+pub use crate::host::{hostname, machine};
 use crate::Backend;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -283,7 +284,7 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
                 base: g.case.clone(),
                 varied: combo.iter().map(|(k, v)| (k.clone(), v.to_string())).collect(),
                 particles: ps.len(),
-                steps_estimate: crate::auto::steps_estimate(&case, ps.len()),
+                steps_estimate: crate::params::steps_estimate(&case, ps.len()),
                 t_end_s: case.case.t_end_s,
                 case_text,
                 case: Some(case),
@@ -601,32 +602,6 @@ pub fn status_table(states: &[RunState]) -> String {
         count("pending")
     ));
     s
-}
-
-/// What this machine computes with, for run.json and the reports: the processor's model (from
-/// /proc/cpuinfo where there is one), the threads the CPU path runs on and the logical CPUs there
-/// are, and the operating system and architecture; a GPU run names its adapter beside it.
-pub fn machine() -> String {
-    let model =
-        crate::cpu::work::cpuinfo("model name").filter(|m| !m.is_empty()).unwrap_or_else(|| "unknown processor".into());
-    let cpus = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    format!(
-        "{model}, {} of {cpus} logical CPUs, {} {}",
-        rayon::current_num_threads(),
-        std::env::consts::OS,
-        std::env::consts::ARCH
-    )
-}
-
-/// This machine's name (for run.json and the status of killed runs).
-pub fn hostname() -> String {
-    let mut buf = [0u8; 256];
-    let ok = unsafe { libc::gethostname(buf.as_mut_ptr() as *mut libc::c_char, buf.len()) } == 0;
-    if !ok {
-        return String::new();
-    }
-    let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
-    String::from_utf8_lossy(&buf[..end]).into_owned()
 }
 
 /// Options of a Slurm job array.

@@ -280,7 +280,7 @@ pub struct Record {
     pub dr_m: f64,
     pub backend: Backend,
     pub adapter: String,
-    /// The processor, threads and system the run (its last part) ran on (`sweep::machine`;
+    /// The processor, threads and system the run (its last part) ran on (`host::machine`;
     /// empty in records written before it was kept).
     #[serde(default)]
     pub machine: String,
@@ -802,7 +802,7 @@ impl Runner {
             dr_m: case.numerics.dr_m,
             backend: self.opts.backend,
             adapter: engine.adapter(),
-            machine: crate::sweep::machine(),
+            machine: crate::host::machine(),
             particles: engine.particles(),
             status: "completed".into(),
             ..Record::default()
