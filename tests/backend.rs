@@ -159,11 +159,11 @@ fn software_here() -> Option<AdapterFacts> {
             Some(a)
         }
         Some(_) => {
-            eprintln!("skipping: a real GPU is here, so auto takes it whatever the figures");
+            common::skip(common::Skip::Here, "auto between software paths", "a real GPU is here, so auto takes it");
             None
         }
-        None if std::env::var("REMOUS_SKIP_GPU").as_deref() == Ok("1") => {
-            eprintln!("skipping: no adapter (REMOUS_SKIP_GPU=1)");
+        None if common::skip_gpu() => {
+            common::skip(common::Skip::Here, "auto between software paths", "no adapter (REMOUS_SKIP_GPU=1)");
             None
         }
         None => panic!("no adapter: set REMOUS_SKIP_GPU=1 to skip the GPU tests"),

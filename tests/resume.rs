@@ -275,7 +275,7 @@ fn a_full_disk_stops_the_run_with_the_file_named_and_the_folder_resumable() {
     let m = Command::new("mount").args(["-t", "tmpfs", "-o", &size, "tmpfs"]).arg(&mnt).output();
     if !m.as_ref().is_ok_and(|m| m.status.success()) {
         assert!(unsafe { libc::geteuid() } != 0, "root, and mount -t tmpfs failed: {m:?}");
-        eprintln!("skipping the full-disk test: mounting a tmpfs needs root");
+        common::skip(common::Skip::Missing, "the full disk", "mounting a tmpfs needs root");
         return;
     }
     struct Unmount(PathBuf);

@@ -78,7 +78,11 @@ fn raw_zlib_and_ascii_snapshots_hold_the_same_numbers() {
             std::env::var_os("REMOUS_REQUIRE_VTK").is_none(),
             "REMOUS_REQUIRE_VTK is set but python3 cannot import vtk"
         );
-        eprintln!("skipping VTK's reader: python3-vtk9 is not installed");
+        common::skip(
+            common::Skip::Missing,
+            "VTK's reader of the snapshots",
+            "python3 cannot import vtk (python3-vtk9)",
+        );
         return;
     }
     let script = r#"

@@ -85,13 +85,50 @@ pub fn cpu_prepare(
     Prepared { grid, uw, right, rho_h }
 }
 
+/// Why a check is skipped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Skip {
+    /// A tool the check needs is missing here (an adapter, VTK, root): an error under
+    /// REMOUS_NO_SKIP=1, as in CI.
+    Missing,
+    /// The check does not apply to this machine (a real GPU where a software adapter is tested),
+    /// or REMOUS_SKIP_GPU=1 asked for it.
+    Here,
+}
+
+/// Says that a check is skipped, where `cargo test` shows it: written to the process's stderr
+/// itself, past the harness's capture of a passing test's output, and appended to the file
+/// REMOUS_SKIP_LOG names (`.ci/run` lists it at the end). Under REMOUS_NO_SKIP=1 a skip for a
+/// missing tool fails the test instead.
+pub fn skip(kind: Skip, check: &str, why: &str) {
+    use std::io::Write;
+    if kind == Skip::Missing && std::env::var("REMOUS_NO_SKIP").as_deref() == Ok("1") {
+        panic!("{check}: {why} (REMOUS_NO_SKIP=1: a missing tool is an error here)");
+    }
+    let bin = std::env::current_exe().ok().and_then(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()));
+    // the test binary's name without cargo's hash
+    let bin = bin.map(|b| b.rsplit_once('-').map_or(b.clone(), |(n, _)| n.to_string())).unwrap_or_default();
+    let line = format!("SKIPPED [{bin}] {check}: {why}\n");
+    let _ = std::io::stderr().write_all(line.as_bytes());
+    if let Some(log) = std::env::var_os("REMOUS_SKIP_LOG") {
+        if let Ok(mut f) = std::fs::OpenOptions::new().create(true).append(true).open(log) {
+            let _ = f.write_all(line.as_bytes());
+        }
+    }
+}
+
+/// Whether REMOUS_SKIP_GPU asks to skip the GPU tests: the value 1, and only it.
+pub fn skip_gpu() -> bool {
+    std::env::var("REMOUS_SKIP_GPU").as_deref() == Ok("1")
+}
+
 /// The GPU context of a GPU test; without an adapter the test fails, unless REMOUS_SKIP_GPU=1
-/// says to skip it (then None).
+/// says to skip it (then None, and the skip is reported by [`skip`]).
 pub fn gpu_context() -> Option<remous::gpu::context::GpuContext> {
     match remous::gpu::context::GpuContext::new() {
         Ok(c) => Some(c),
-        Err(e) if std::env::var("REMOUS_SKIP_GPU").as_deref() == Ok("1") => {
-            eprintln!("skipping GPU test: {e}");
+        Err(e) if skip_gpu() => {
+            skip(Skip::Here, "a GPU test", &format!("{e} (REMOUS_SKIP_GPU=1)"));
             None
         }
         Err(e) => panic!("{e} (set REMOUS_SKIP_GPU=1 to skip the GPU tests)"),
