@@ -198,6 +198,18 @@ fn every_closure_pass_matches_its_cpu_twin() {
             &mut ratio,
         );
         let ad: Vec<[f32; 4]> = g.read_buffer(bind::AD);
+        // the time step's first stage, written by the forces pass after the particles' entries:
+        // its maxima against the twin's. On the GPU's own eddy viscosity (the pass's input) the
+        // term |nu_iso| + |nu_anti| agrees bit for bit (maxima do not depend on order), on the
+        // CPU's to its 1e-5; |u|^2 bit for bit; |a|^2 to the forces' 1e-5
+        let stage = ad[n..].iter().fold([0f32; 3], |m, p| [m[0].max(p[0]), m[1].max(p[1]), m[2].max(p[2])]);
+        let twin = cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind, &nu_k);
+        let own = cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind, &g.read_buffer::<[f32; 4]>(bind::NU_K));
+        assert!(twin[2] > 0.0, "{kind:?}: no eddy viscosity in the time step's terms");
+        assert_eq!(stage[2], own[2], "{kind:?}: the eddy viscosity of the time step's first stage");
+        check("eddy viscosity of the time step's first stage", &[stage[2]], &[twin[2]], 1e-5);
+        assert_eq!(stage[0], twin[0], "{kind:?}: max |u|^2 of the time step's first stage");
+        check("max |a|^2 of the time step's first stage", &[stage[1]], &[twin[1]], 1e-5);
         check("acceleration x", &col(&ad, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>(), 1e-5);
         check("acceleration y", &col(&ad, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>(), 1e-5);
         // the ratio divides by a pressure sum that can nearly cancel (|F_p| small), which

@@ -420,6 +420,92 @@ fn neighbour_passes(src: &str, seed: u64) {
     assert_close("max |a|", &[st.amax], &[amax], 1e-5);
 }
 
+/// dt_final on the GPU against its twin and against its formula written out here, with the
+/// partials (|u|^2, |a|^2, eddy viscosity) and the parameters chosen so that each limit wins in
+/// turn: the acoustic C h/(c0 + |u|), the acceleration 0.25 sqrt(h/|a|), the viscous
+/// 0.125 h^2/nu with nu0, the same with the eddy viscosity over sigma_min (0.5 here, so that
+/// dropping the division shows), dt_max, the time left to the output, and none left (dt = 0).
+/// The particles' own entries hold NaN: the pass reads only the partials after them, and
+/// their largest values sit in one slot among smaller ones.
+#[test]
+fn dt_final_matches_its_twin_and_formula_whichever_limit_wins() {
+    let Some(ctx) = context() else { return };
+    let (_, prm0, ps, motions) = random_state(TANK, 5);
+    let n = ps.len();
+    let cp = remous::cpu::closure::ClosureParams { sigma_k: 0.5, ..laminar() };
+    struct Limit {
+        name: &'static str,
+        u2: f32,
+        a2: f32,
+        nt: f32,
+        nu0: f32,
+        dt_max: f32,
+        left: f32,
+    }
+    let base = Limit { name: "", u2: 0.25, a2: 1.0, nt: 0.0, nu0: 1e-6, dt_max: 1.0, left: 1.0 };
+    let limits = [
+        Limit { name: "acoustic", ..base },
+        Limit { name: "acceleration", a2: 1e10, ..base },
+        Limit { name: "viscous", nu0: 1.0, ..base },
+        Limit { name: "eddy viscosity", nt: 0.5, ..base },
+        Limit { name: "dt_max", dt_max: 1e-5, ..base },
+        Limit { name: "time left", left: 3e-6, ..base },
+        Limit { name: "no time left", left: 0.0, ..base },
+    ];
+    let mut ctx = Some(ctx);
+    let mut rng = Rng(99);
+    for l in limits {
+        let prm = SimParams { nu0: l.nu0, nu_max: l.nu0, dt_max: l.dt_max, ..prm0 };
+        // a solver per parameter set (the parameters are its uniform), on the one context
+        let c = ctx.take().unwrap();
+        let mut gs = GpuSolver::with_context(c, prm, &ps, &motions, Integrator::Symplectic, cp).unwrap();
+        let mut ad: Vec<[f32; 4]> = gs.read_buffer(bind::AD);
+        let n_partial = ad.len() - n;
+        assert!(n_partial > 1, "{n_partial} partial slots");
+        for x in ad[..n].iter_mut() {
+            *x = [f32::NAN; 4];
+        }
+        let top = n + (rng.f() * n_partial as f32) as usize % n_partial;
+        for i in n..ad.len() {
+            let f = if i == top { 1.0 } else { 0.5 * rng.f() };
+            ad[i] = [f * l.u2, f * l.a2, f * l.nt, 0.0];
+        }
+        gs.write_buffer(bind::AD, &ad);
+        let (t, t_out) = (0.25f32, 0.25 + l.left);
+        gs.write_state(&GpuState { t_hi: t, t_eval: t, dt: 0.0, t_out, ..GpuState::initial() });
+        gs.run_pass("dt_final");
+        let st = gs.state();
+        let partials: Vec<[f32; 3]> = ad[n..].iter().map(|a| [a[0], a[1], a[2]]).collect();
+        let remaining = st.t_out - st.t_hi - st.t_lo;
+        let (want, umax, amax) = cpu::dt_reduce::dt_final(&prm, &partials, remaining, st.t_out, cp.sigma_min());
+        // the formula, in f64
+        let (h, c0, cfl) = (prm.h as f64, prm.c0 as f64, prm.cfl as f64);
+        let terms = [
+            ("acoustic", cfl * h / (c0 + (l.u2 as f64).sqrt())),
+            ("acceleration", 0.25 * (h / (l.a2 as f64).sqrt()).sqrt()),
+            ("viscous", if l.nt > 0.0 { f64::MAX } else { 0.125 * h * h / l.nu0 as f64 }),
+            ("eddy viscosity", if l.nt > 0.0 { 0.125 * h * h / (l.nu0 as f64 + l.nt as f64 / 0.5) } else { f64::MAX }),
+            ("dt_max", l.dt_max as f64),
+            ("time left", if l.left > 0.0 { remaining as f64 } else { f64::MAX }),
+        ];
+        let (winner, formula) = terms.iter().fold(("", f64::MAX), |m, t| if t.1 < m.1 { *t } else { m });
+        let formula = if l.left == 0.0 { 0.0 } else { formula };
+        println!("{}: dt GPU {:.6e}, twin {want:.6e}, formula {formula:.6e} ({winner})", l.name, st.dt);
+        if l.left > 0.0 {
+            assert_eq!(winner, l.name, "the intended limit is the smallest");
+        }
+        assert_close(&format!("{}: dt against the twin", l.name), &[st.dt], &[want], 1e-6);
+        assert!(
+            (st.dt as f64 - formula).abs() <= 1e-5 * formula,
+            "{}: dt {} against the formula's {formula}",
+            l.name,
+            st.dt
+        );
+        assert_eq!((st.umax, st.amax), (umax, amax), "{}: max |u|, max |a|", l.name);
+        ctx = Some(gs.ctx);
+    }
+}
+
 #[test]
 fn wall_density_force_and_dt_passes_match_in_a_tank_with_a_gate() {
     neighbour_passes(TANK, 11);
@@ -460,14 +546,33 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     let mut g = solver(ctx, prm, &ps, &motions);
     let fields =
         |g: &GpuSolver| -> (Vec<[f32; 4]>, Vec<[f32; 4]>) { (g.read_buffer(bind::PV), g.read_buffer(bind::RPM)) };
+    // the fluid by its increments from the state before the step (common::assert_increment);
+    // the walls, which the motion places, by their values
+    let fluid: Vec<usize> = (0..n).filter(|&i| ps.kind[i] == FLUID).collect();
+    let walls: Vec<usize> = (0..n).filter(|&i| ps.kind[i] != FLUID).collect();
     let compare = |what: &str, g: &GpuSolver, c: &Particles| {
         let (pv, rpm) = fields(g);
-        assert_close(&format!("{what} x"), &col(&pv, 0, n), &c.pos.iter().map(|p| p[0]).collect::<Vec<_>>(), 1e-6);
-        assert_close(&format!("{what} y"), &col(&pv, 1, n), &c.pos.iter().map(|p| p[1]).collect::<Vec<_>>(), 1e-6);
-        assert_close(&format!("{what} u"), &col(&pv, 2, n), &c.vel.iter().map(|p| p[0]).collect::<Vec<_>>(), 1e-6);
-        assert_close(&format!("{what} v"), &col(&pv, 3, n), &c.vel.iter().map(|p| p[1]).collect::<Vec<_>>(), 1e-6);
-        assert_close(&format!("{what} rho"), &col(&rpm, 0, n), &c.rho, 1e-6);
-        assert_close(&format!("{what} p"), &col(&rpm, 1, n), &c.p, 1e-5);
+        let cols = [
+            (
+                "x",
+                col(&pv, 0, n),
+                c.pos.iter().map(|x| x[0]).collect::<Vec<_>>(),
+                ps.pos.iter().map(|x| x[0]).collect(),
+            ),
+            ("y", col(&pv, 1, n), c.pos.iter().map(|x| x[1]).collect(), ps.pos.iter().map(|x| x[1]).collect()),
+            ("u", col(&pv, 2, n), c.vel.iter().map(|x| x[0]).collect(), ps.vel.iter().map(|x| x[0]).collect()),
+            ("v", col(&pv, 3, n), c.vel.iter().map(|x| x[1]).collect(), ps.vel.iter().map(|x| x[1]).collect()),
+            ("rho", col(&rpm, 0, n), c.rho.clone(), ps.rho.clone()),
+            ("p", col(&rpm, 1, n), c.p.clone(), ps.p.clone()),
+        ];
+        for (name, gv, cv, x0) in cols {
+            let pick = |v: &[f32], set: &[usize]| set.iter().map(|&i| v[i]).collect::<Vec<f32>>();
+            let (gf, cf, xf) = (pick(&gv, &fluid), pick(&cv, &fluid), pick(&x0, &fluid));
+            common::assert_increment(&format!("{what} fluid {name}"), &gf, &cf, &xf, 1e-4);
+            if name != "rho" && name != "p" {
+                assert_close(&format!("{what} walls {name}"), &pick(&gv, &walls), &pick(&cv, &walls), 1e-6);
+            }
+        }
     };
     use remous::cpu::integrate::*;
     // the integrators also move the walls (the moving top wall, across the seam): to t_eval, and

@@ -55,6 +55,34 @@ pub fn assert_close(what: &str, g: &[f32], c: &[f32], tol: f32) {
     assert!(e <= tol, "{what}: GPU and CPU differ by {e:.3e} (tolerance {tol:.0e})");
 }
 
+/// A GPU update against its CPU twin by what the update changed: the increments g - x0 and
+/// c - x0 from the state before, to `tol` of the largest increment, beyond two roundings of
+/// each stored value (2 f32::EPSILON |c|, which an FMA or an order of operations may take).
+/// Held to the field's own scale instead, a 1e-6 tolerance on rho (about 1e-3 kg/m^3) would let
+/// an increment of 1e-2 kg/m^3 be off by a tenth.
+pub fn assert_increment(what: &str, g: &[f32], c: &[f32], x0: &[f32], tol: f32) {
+    assert!(g.len() == c.len() && c.len() == x0.len(), "{what}: lengths");
+    let scale = c.iter().zip(x0).fold(0f32, |m, (c, x)| m.max((c - x).abs()));
+    assert!(scale > 0.0, "{what}: nothing changed");
+    let mut worst = (0f32, 0usize);
+    for i in 0..c.len() {
+        let e = ((g[i] - c[i]).abs() - 2.0 * f32::EPSILON * c[i].abs()).max(0.0);
+        if e > worst.0 {
+            worst = (e, i);
+        }
+    }
+    let e = worst.0 / scale;
+    println!("{what}: increment difference {e:.3e} of the largest increment {scale:.3e}");
+    assert!(
+        e <= tol,
+        "{what}: GPU and CPU increments differ by {e:.3e} of the largest (tolerance {tol:.0e}), at {}: {} against {} from {}",
+        worst.1,
+        g[worst.1],
+        c[worst.1],
+        x0[worst.1]
+    );
+}
+
 /// Component k of the first n vec4 entries.
 pub fn col(v: &[[f32; 4]], k: usize, n: usize) -> Vec<f32> {
     v[..n].iter().map(|x| x[k]).collect()
