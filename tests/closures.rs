@@ -56,7 +56,12 @@ fn k_epsilon_decay_follows_the_power_law() {
 }
 
 /// Equilibrium simple shear (P = eps, Omega = S): tau^2 S^2 = 11.47, C_mu = 0.0872,
-/// C_SO = 0.0215, normal stresses 0.914 k and 0.420 k, -<u'v'>/k = 0.295.
+/// C_SO = 0.0215, normal stresses 0.914 k and 0.420 k, -<u'v'>/k = 0.295. Source: the
+/// closed forms of Wallin & Johansson (2000, J. Fluid Mech. 403:89-132) with A2 = 0 in 2D and
+/// their constants B0 = 0.8, B1 = 4/9, B3 = 8/15 (src/closure/nonlinear.rs), worked by hand:
+/// D = B0 + 1 = 1.8, C_mu = ((B3/2) D - B1^2) / D^2 = 0.08718, tau^2 S^2 = 1/C_mu = 11.47,
+/// C_SO = B1 C_mu / D = 0.02153, uu/k = 2/3 + C_SO tau^2 S^2 = 0.9136, vv/k = 0.4197,
+/// -uv/k = C_mu tau S = 0.2953; the test finds them through the solver's cubic instead.
 #[test]
 fn nonlinear_model_in_equilibrium_simple_shear() {
     let c = Constants::default();
@@ -136,17 +141,7 @@ fn mixing_length_on_a_linear_shear_field() {
         s.ps.vel[i] = [gamma * s.ps.pos[i][1], 0.0];
     }
     s.prepare(0.0);
-    // the lattice's first moment M_yy = sum_b V_b (y_a - y_b) d/dy w_ab, at a lattice site
-    let k = s.prm.kernel();
-    let dr = case.numerics.dr_m as f32;
-    let mut m_yy = 0f32;
-    for j in -4..=4 {
-        for i in -4..=4 {
-            let (dx, dy) = (-(i as f32) * dr, -(j as f32) * dr);
-            let r = (dx * dx + dy * dy).sqrt();
-            m_yy += dr * dr * dy * k.grad_factor(r) * dy;
-        }
-    }
+    let m_yy = lattice_m_yy(&case);
     gradient(&mut s, false);
     remous::cpu::closure::closure(
         &s.cp,
@@ -162,12 +157,12 @@ fn mixing_length_on_a_linear_shear_field() {
         if s.ps.kind[i] != FLUID || y < r || y > 0.4 - r {
             continue;
         }
-        let want = l * l * gamma * m_yy.abs();
+        let want = l * l * gamma * m_yy;
         let got = s.nu_k[i][0];
         assert!((got - want).abs() <= 1e-5 * want, "particle {i} at y = {y}: nu_T = {got}, want {want}");
         n += 1;
     }
-    println!("mixing length: |M_yy| = {}, {n} interior particles with nu_T = L^2 gamma |M_yy|", m_yy.abs());
+    println!("mixing length: |M_yy| = {m_yy}, {n} interior particles with nu_T = L^2 gamma |M_yy|");
     assert!(n > 500);
 }
 
@@ -337,16 +332,22 @@ fn sps_is_smagorinsky_with_the_isotropic_stress_as_k() {
         &mut s.production,
     );
     let (dr, r) = (0.01f32, s.prm.radius);
+    let m_yy = lattice_m_yy(&case);
     let mut n = 0;
     for i in 0..s.ps.len() {
         let y = s.ps.pos[i][1];
         if s.ps.kind[i] != FLUID || y < r || y > 0.4 - r {
             continue;
         }
-        let shear = invariants(s.grad[i]).s;
+        // the shear rate the lattice gives, from the reference kernel (not the solver's gradient)
+        let shear = gamma * m_yy;
         let (nu, k) = ((0.12 * dr) * (0.12 * dr) * shear, 0.0066 * dr * dr * shear * shear);
-        assert!((s.nu_k[i][0] - nu).abs() <= 1e-5 * nu && (s.nu_k[i][2] - k).abs() <= 1e-5 * k, "particle {i}");
-        assert!((shear - gamma).abs() < 0.05 * gamma, "the lattice's shear rate {shear} near {gamma}");
+        assert!(
+            (s.nu_k[i][0] - nu).abs() <= 1e-5 * nu && (s.nu_k[i][2] - k).abs() <= 2e-5 * k,
+            "particle {i}: nu_T {} k {} against {nu} {k}",
+            s.nu_k[i][0],
+            s.nu_k[i][2]
+        );
         n += 1;
     }
     assert!(n > 500);
@@ -356,6 +357,19 @@ fn sps_is_smagorinsky_with_the_isotropic_stress_as_k() {
         (m["c_s"].as_f64(), m["c_i"].as_f64(), m["filter_width_m"].as_f64()),
         (Some(0.12), Some(0.0066), Some(0.01))
     );
+}
+
+/// |M_yy| = |sum_b V_b (y_a - y_b) d/dy w_ab| at a site of the case's full lattice, from the
+/// kernel written again from its definition (tests/common `reference_kernel`, in f64): the
+/// factor by which the SPH gradient of a linear shear field reads the shear rate. 0.99674 for
+/// the quartic at h = 1.3 dr (the shear case's kernel), checked here.
+fn lattice_m_yy(case: &remous::case::Case) -> f32 {
+    let h = case.numerics.h_over_dr;
+    let (_, _, m) = common::reference_lattice_sums(case.numerics.kernel, h, [0.0, 0.0]);
+    if case.numerics.kernel == remous::kernel::KernelKind::Quartic && (h - 1.3).abs() < 1e-12 {
+        assert!((m[1][1].abs() - 0.99674).abs() < 5e-6, "|M_yy| = {}", m[1][1].abs());
+    }
+    m[1][1].abs() as f32
 }
 
 /// A periodic tank of fluid between a bottom and a top wall, dr = 1 cm, no gravity, with the

@@ -1,6 +1,7 @@
 //! docs/physics.md section 1: normalisation, zero gradient sum and first-moment consistency on a
 //! full lattice, for every kernel.
 
+mod common;
 use remous::kernel::{Kernel, KernelKind};
 
 fn lattice_sums(kind: KernelKind, h_over_dr: f32, offset: [f32; 2]) -> (f64, [f64; 2], [[f64; 2]; 2]) {
@@ -68,6 +69,32 @@ fn lattice_sums_at_the_working_spacing() {
     for kind in KernelKind::ALL {
         let (ts, tm) = tol(kind);
         check(kind, 1.3, [0.0, 0.0], ts, 1e-5, tm);
+    }
+}
+
+/// Off the lattice's sites, where no symmetry zeroes the gradient sum, the solver's sums at
+/// h = 1.3 dr equal those of the kernels written again from their published definitions in f64
+/// (tests/common `reference_kernel`): to 2e-6 of the sum's scale, the f32 rounding of
+/// about 30 terms.
+#[test]
+fn lattice_sums_match_the_published_kernels_off_the_sites() {
+    for kind in KernelKind::ALL {
+        for off in [[0.3f32, 0.1], [0.5, 0.5], [0.37, 0.81], [0.05, 0.0]] {
+            let (s, g, m) = lattice_sums(kind, 1.3, off);
+            let (rs, rg, rm) = common::reference_lattice_sums(kind, 1.3, [off[0] as f64, off[1] as f64]);
+            let name = kind.name();
+            assert!((s - rs).abs() < 2e-6, "{name} {off:?}: sum V w {s} against {rs}");
+            for a in 0..2 {
+                assert!((g[a] - rg[a]).abs() < 2e-6, "{name} {off:?}: sum V grad w {g:?} against {rg:?}");
+                for b in 0..2 {
+                    assert!((m[a][b] - rm[a][b]).abs() < 2e-6, "{name} {off:?}: first moment {m:?} against {rm:?}");
+                }
+            }
+            // and off the sites the gradient sum is not zero: the comparison sees its formula
+            if off != [0.5, 0.5] {
+                assert!(rg[0].abs().max(rg[1].abs()) > 1e-5, "{name} {off:?}: gradient sum {rg:?}");
+            }
+        }
     }
 }
 

@@ -49,12 +49,25 @@ pub fn depth(h0: f64, h1: f64, g: f64, x0: f64, t: f64, x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    /// The values docs/physics.md section 5 quotes, and the solution checked against Stoker's
+    /// (1957, Water Waves, section 10.8) conditions written independently of the solve above:
+    /// mass and momentum conserved across the bore in its own frame, h2 (S - u2) = h1 S and
+    /// h2 (S - u2)^2 + g h2^2/2 = h1 S^2 + g h1^2/2, and the rarefaction's Riemann invariant
+    /// u2 + 2 sqrt(g h2) = 2 sqrt(g h0).
     #[test]
     fn physics_md_values() {
-        let (h2, _, s) = wet_dam_break(0.15, 0.018, 9.81);
-        assert!((h2 - 0.0634).abs() < 2e-4 && (s - 1.186).abs() < 2e-3, "{h2} {s}");
-        let (h2, _, s) = wet_dam_break(0.15, 0.038, 9.81);
-        assert!((h2 - 0.0832).abs() < 2e-4 && (s - 1.141).abs() < 2e-3, "{h2} {s}");
+        let g = 9.81;
+        for (h1, want_h2, want_s) in [(0.018, 0.0634, 1.186), (0.038, 0.0832, 1.141)] {
+            let (h2, u2, s) = wet_dam_break(0.15, h1, g);
+            assert!((h2 - want_h2).abs() < 2e-4 && (s - want_s).abs() < 2e-3, "{h2} {s}");
+            let mass = h2 * (s - u2) - h1 * s;
+            let momentum = h2 * (s - u2).powi(2) + 0.5 * g * h2 * h2 - h1 * s * s - 0.5 * g * h1 * h1;
+            let riemann = u2 + 2.0 * (g * h2).sqrt() - 2.0 * (g * 0.15f64).sqrt();
+            assert!(
+                mass.abs() < 1e-12 && momentum.abs() < 1e-12 && riemann.abs() < 1e-12,
+                "{mass} {momentum} {riemann}"
+            );
+        }
     }
 
     #[test]

@@ -277,3 +277,75 @@ pub fn run_forces_checking_subgroup_form(g: &mut remous::gpu::solver::GpuSolver,
     assert!(!written.is_empty(), "no partials after the particles' ad");
     assert!(written.iter().all(|&x| f32::from_bits(x).is_finite()), "{pipeline}: a partial not written");
 }
+
+/// The kernels written again from their published definitions, in f64, as the tests'
+/// reference (not the solver's `remous::kernel`): with q = r/h,
+/// - quartic M5 spline (Price 2012, J. Comput. Phys. 231, table 1, support 2.5 h):
+///   w = 96/(1199 pi h^2) [(5/2 - q)^4 - 5 (3/2 - q)^4 + 10 (1/2 - q)^4], each term where positive;
+/// - Wendland C2 (Wendland 1995; in 2D with support 2 h, Dehnen & Aly 2012):
+///   w = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1);
+/// - cubic M4 spline (Monaghan & Lattanzio 1985, support 2 h):
+///   w = 10/(7 pi h^2) [1 - 3/2 q^2 + 3/4 q^3] on q < 1, 10/(7 pi h^2) (2 - q)^3/4 on 1 <= q < 2.
+/// Returns (w, dw/dr) at r.
+pub fn reference_kernel(kind: remous::kernel::KernelKind, h: f64, r: f64) -> (f64, f64) {
+    use remous::kernel::KernelKind;
+    use std::f64::consts::PI;
+    let q = r / h;
+    let p = |x: f64| x.max(0.0);
+    match kind {
+        KernelKind::Quartic => {
+            let s = 96.0 / (1199.0 * PI * h * h);
+            let w = s * (p(2.5 - q).powi(4) - 5.0 * p(1.5 - q).powi(4) + 10.0 * p(0.5 - q).powi(4));
+            let d = -4.0 * s / h * (p(2.5 - q).powi(3) - 5.0 * p(1.5 - q).powi(3) + 10.0 * p(0.5 - q).powi(3));
+            (w, d)
+        }
+        KernelKind::WendlandC2 => {
+            let s = 7.0 / (4.0 * PI * h * h);
+            if q >= 2.0 {
+                return (0.0, 0.0);
+            }
+            let t = 1.0 - 0.5 * q;
+            // d/dq: -2 t^3 (2q + 1) + 2 t^4
+            (s * t.powi(4) * (2.0 * q + 1.0), s / h * (-2.0 * t.powi(3) * (2.0 * q + 1.0) + 2.0 * t.powi(4)))
+        }
+        KernelKind::Cubic => {
+            let s = 10.0 / (7.0 * PI * h * h);
+            if q < 1.0 {
+                (s * (1.0 - 1.5 * q * q + 0.75 * q * q * q), s / h * (-3.0 * q + 2.25 * q * q))
+            } else if q < 2.0 {
+                (s * 0.25 * (2.0 - q).powi(3), -s / h * 0.75 * (2.0 - q).powi(2))
+            } else {
+                (0.0, 0.0)
+            }
+        }
+    }
+}
+
+/// The lattice sums of the reference kernel for a particle at `offset` (in dr) from a site of a
+/// full square lattice of spacing dr = 1 and h = h_over_dr: sum V w, sum V grad_a w and the first
+/// moment sum V r_ab (x) grad_a w (ideally 1, 0 and -I).
+pub fn reference_lattice_sums(
+    kind: remous::kernel::KernelKind,
+    h_over_dr: f64,
+    offset: [f64; 2],
+) -> (f64, [f64; 2], [[f64; 2]; 2]) {
+    let n = (kind.support() as f64 * h_over_dr).ceil() as i32 + 2;
+    let (mut s, mut g, mut m) = (0f64, [0f64; 2], [[0f64; 2]; 2]);
+    for j in -n..=n {
+        for i in -n..=n {
+            let rab = [offset[0] - i as f64, offset[1] - j as f64];
+            let r = (rab[0] * rab[0] + rab[1] * rab[1]).sqrt();
+            let (w, d) = reference_kernel(kind, h_over_dr, r);
+            s += w;
+            if r > 0.0 {
+                for a in 0..2 {
+                    g[a] += d * rab[a] / r;
+                    for b in 0..2 {
+                        m[a][b] += rab[a] * d * rab[b] / r;
+                    }
+                }
+            }
+        }
+    }
+    (s, g, m)
+}
