@@ -46,6 +46,44 @@ fn every_registered_closure_has_its_shader_twin_and_code() {
     }
 }
 
+/// Whether a line of WGSL compares the word CLOSURE with a number, on either side and with or
+/// without spaces: `CLOSURE == 3u`, `CLOSURE==3u`, `2u != CLOSURE`.
+fn compares_closure_with_a_number(code: &str) -> bool {
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    let ops = |c: char| "=!<>".contains(c);
+    code.match_indices("CLOSURE").any(|(i, w)| {
+        let (before, after) = (&code[..i], &code[i + w.len()..]);
+        if before.ends_with(ident) || after.starts_with(ident) {
+            return false;
+        }
+        let rest = after.trim_start();
+        let op_end = rest.find(|c: char| !ops(c)).unwrap_or(rest.len());
+        let right = op_end > 0 && rest[op_end..].trim_start().starts_with(|c: char| c.is_ascii_digit());
+        let head = before.trim_end();
+        let op_start = head.rfind(|c: char| !ops(c)).map_or(0, |j| j + 1);
+        let left = op_start < head.len()
+            && head[..op_start].trim_end().ends_with(|c: char| c.is_ascii_alphanumeric())
+            && head[..op_start]
+                .trim_end()
+                .rsplit(|c: char| !ident(c))
+                .next()
+                .is_some_and(|t| t.starts_with(|c: char| c.is_ascii_digit()));
+        right || left
+    })
+}
+
+#[test]
+fn the_bare_code_check_sees_every_spelling() {
+    for bad in ["if (CLOSURE == 3u) {", "if (CLOSURE==3u) {", "x = select(a, b, 2u != CLOSURE);", "CLOSURE >= 1u"] {
+        assert!(compares_closure_with_a_number(bad), "{bad}");
+    }
+    for good in
+        ["if (CLOSURE == CLOSURE_K_EPSILON) {", "closure_has_k(CLOSURE)", "MY_CLOSURE == 3u", "let c = CLOSURE;"]
+    {
+        assert!(!compares_closure_with_a_number(good), "{good}");
+    }
+}
+
 #[test]
 fn no_shader_branches_on_a_bare_closure_code() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
@@ -62,17 +100,7 @@ fn no_shader_branches_on_a_bare_closure_code() {
         let text = std::fs::read_to_string(&p).unwrap();
         for (n, line) in text.lines().enumerate() {
             let code = line.split("//").next().unwrap();
-            if let Some(i) = code.find("CLOSURE ") {
-                let rest = code[i + 8..].trim_start();
-                let op_end = rest.find(|c: char| !"=!<>".contains(c)).unwrap_or(rest.len());
-                let operand = rest[op_end..].trim_start();
-                assert!(
-                    op_end == 0 || !operand.starts_with(|c: char| c.is_ascii_digit()),
-                    "{}:{}: a bare closure code: {line}",
-                    p.display(),
-                    n + 1
-                );
-            }
+            assert!(!compares_closure_with_a_number(code), "{}:{}: a bare closure code: {line}", p.display(), n + 1);
         }
     }
 }

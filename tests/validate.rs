@@ -52,6 +52,9 @@ fn quick_suite_passes_and_writes_its_report() {
     let checks: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("checks.json")).unwrap()).unwrap();
     let checks = checks.as_array().unwrap();
+    // the quick suite fails on its tolerances: a report without one would pass whatever it says
+    let tolerances = checks.iter().filter(|c| c["kind"] == "tolerance").count();
+    assert!(tolerances >= 10, "{tolerances} tolerance checks in checks.json");
     for c in checks {
         if c["kind"] == "tolerance" {
             let (v, l) = (c["value"].as_f64(), c["limit"].as_f64().unwrap());

@@ -173,7 +173,8 @@ mod tests {
     #[test]
     fn visits_count_the_lattice_neighbours() {
         let ov = crate::case::Overrides { dr_m: Some(0.008), ..Default::default() };
-        let case = Case::load(std::path::Path::new("cases/janosi_d38.toml"), &ov).unwrap();
+        let case =
+            Case::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/janosi_d38.toml"), &ov).unwrap();
         let s = CpuSolver::new(&case);
         let v = visits(&s.prm, &s.grid, &s.ps.pos, &s.ps.kind, FLUID);
         let n = s.ps.kind.iter().filter(|&&k| k == FLUID).count() as f64;

@@ -277,8 +277,9 @@ mod tests {
 
     #[test]
     fn a_plot_writes_a_png_of_the_right_size() {
-        let dir = std::env::temp_dir().join(format!("remous-plot-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        // removed when dropped, also when an assertion below panics
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let mut p = Plot::new("t", "x (m)", "y (m)", [0.0, 1.0], [0.0, 0.5]);
         p.equal_aspect = true;
         p.line(Some("a"), vec![[0.0, 0.0], [1.0, 0.5]], PALETTE[0], 2);
@@ -290,6 +291,5 @@ mod tests {
         let info = r.info();
         assert_eq!(info.width, 900);
         assert_eq!(info.height as i64, (810.0f64 * 0.5).round() as i64 + MARGIN_T + MARGIN_B);
-        std::fs::remove_dir_all(&dir).ok();
     }
 }
