@@ -43,6 +43,38 @@ y_max_m = 0.4
 motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5] }
 "#;
 
+/// A channel periodic in x, between a bed and a lid moving at 0.3 m/s.
+const CHANNEL: &str = r#"
+[case]
+version = 1
+name = "random_periodic"
+t_end_s = 1.0
+[domain]
+min_m = [0.0, -0.05]
+max_m = [0.6, 0.35]
+periodic_x = true
+[fluid]
+c0_m_s = 20.0
+nu0_m2_s = 1.0e-6
+gravity_m_s2 = [0.5, -9.81]
+[numerics]
+dr_m = 0.01
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.6, 0.3]
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [0.6, 0.3]
+faces = ["bottom"]
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [0.6, 0.3]
+faces = ["top"]
+motion = { velocity_m_s = [0.3, 0.0] }
+"#;
+
 #[test]
 fn every_closure_pass_matches_its_cpu_twin() {
     if common::gpu_context().is_none() {
@@ -59,12 +91,54 @@ fn every_closure_pass_matches_its_cpu_twin() {
     let damped = turbulent().map(|k| (k, "transport", "damped"));
     let zero = turbulent().filter(|k| k.has_k()).map(|k| (k, "zero", "k-models"));
     for (kind, surface, wall) in runs.chain(law).chain(mirror).chain(damped).chain(zero) {
+        twins(TANK, kind, surface, wall, 42 + kind.code() as u64);
+    }
+}
+
+/// The closure passes across a periodic seam: a channel periodic in x between a bed and a
+/// moving lid (cases/open_channel.toml runs k-epsilon so), every closure with an eddy viscosity
+/// under the default wall law.
+#[test]
+fn closure_passes_match_their_twins_across_a_periodic_seam() {
+    if common::gpu_context().is_none() {
+        return;
+    }
+    for kind in ClosureKind::ALL.into_iter().filter(|k| *k != ClosureKind::Laminar) {
+        twins(CHANNEL, kind, "transport", "law", 77 + kind.code() as u64);
+    }
+}
+
+/// The closure passes with the other two kernels and other cell reaches (the tank's are the
+/// quartic at 2 x 2 cells a support): Wendland C2 at 1 x 1, the cubic at 3 x 3, the quartic at
+/// 4 x 1.
+#[test]
+fn closure_passes_match_their_twins_with_other_kernels_and_reaches() {
+    if common::gpu_context().is_none() {
+        return;
+    }
+    let grids = [("wendland-c2", 1, 1), ("cubic", 3, 3), ("quartic", 4, 1)];
+    for (i, (kernel, reach, reach_y)) in grids.into_iter().enumerate() {
+        let tank = TANK.replace(
+            "[numerics]\n",
+            &format!("[numerics]\nkernel = \"{kernel}\"\ncell_reach = {reach}\ncell_reach_y = {reach_y}\n"),
+        );
+        assert!(tank.contains(kernel));
+        for kind in [ClosureKind::MixingLength, ClosureKind::KEpsilon, ClosureKind::Nonlinear] {
+            twins(&tank, kind, "transport", "law", 300 + 10 * i as u64 + kind.code() as u64);
+        }
+    }
+}
+
+/// Every closure pass of one closure on a random state of `base` (a case without its
+/// `[closure]`), against its CPU twin.
+fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
+    {
         println!("== {} (free_surface_turbulence = {surface}, wall = {wall})", kind.name());
         let src = format!(
-            "{TANK}\n[closure]\ntype = \"{}\"\nl_m_m = 0.01\nfree_surface_turbulence = \"{surface}\"\nwall = \"{wall}\"\n",
+            "{base}\n[closure]\ntype = \"{}\"\nl_m_m = 0.01\nfree_surface_turbulence = \"{surface}\"\nwall = \"{wall}\"\n",
             kind.name()
         );
-        let (case, prm, mut ps, motions) = common::random_state(&src, 42 + kind.code() as u64);
+        let (case, prm, mut ps, motions) = common::random_state(&src, seed);
         let n = ps.len();
         let cp = ClosureParams::new(&case);
         let mut rng = Rng(7 + kind.code() as u64);

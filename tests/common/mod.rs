@@ -165,6 +165,9 @@ pub fn gpu_context() -> Option<remous::gpu::context::GpuContext> {
 
 /// A random valid state of a case given as TOML: fluid positions jittered by 0.3 dr, random
 /// velocities (|u_i| < 0.5 m/s) and densities (within 1 % of rho0), pressures from the EOS.
+/// Then, so that the neighbour loops meet what a run meets and the jitter alone never makes:
+/// one fluid particle in 23 moved to 0.1-0.2 dr from another (the kernels' small-r branches,
+/// q < 0.5), and one in 29 put on an interior cell border in x (one in 58 in y too).
 pub fn random_state(
     src: &str,
     seed: u64,
@@ -187,6 +190,20 @@ pub fn random_state(
             ps.vel[i] = [0.5 * rng.sym(), 0.5 * rng.sym()];
             ps.rho[i] = prm.rho0 * (1.0 + 0.01 * rng.sym());
             ps.p[i] = prm.eos(ps.rho[i]);
+        }
+    }
+    let fluid: Vec<usize> = (0..ps.len()).filter(|&i| ps.kind[i] == geometry::FLUID).collect();
+    for w in fluid.windows(2).step_by(23) {
+        let (a, b) = (w[0], w[1]);
+        let (d, angle) = ((0.1 + 0.1 * rng.f()) * dr, std::f32::consts::TAU * rng.f());
+        ps.pos[a] = [ps.pos[b][0] + d * angle.cos(), ps.pos[b][1] + d * angle.sin()];
+    }
+    let (lo, cell, ncell) = (prm.domain_min, prm.cell_size, prm.ncell);
+    let border = |x: f32, k: usize| lo[k] + ((x - lo[k]) / cell[k]).round().clamp(1.0, ncell[k] as f32 - 1.0) * cell[k];
+    for (j, &i) in fluid.iter().enumerate().skip(11).step_by(29) {
+        ps.pos[i][0] = border(ps.pos[i][0], 0);
+        if j % 2 == 0 {
+            ps.pos[i][1] = border(ps.pos[i][1], 1);
         }
     }
     let motions = geometry::moving_walls(&case).iter().map(remous::cpu::gate_motion::GpuMotion::from_case).collect();
