@@ -8,6 +8,9 @@ use remous::case::{ClosureKind, Overrides};
 use remous::cpu::CpuSolver;
 use remous::geometry::{FLUID, OUT};
 
+/// The round-off spread of the toe speeds (m/s), rounded up.
+const ROUNDOFF_M_S: f64 = 0.15;
+
 #[test]
 fn every_closure_runs_the_gate_case() {
     for kind in ClosureKind::ALL {
@@ -39,7 +42,24 @@ fn every_closure_runs_the_gate_case() {
         let out: Vec<[f32; 2]> = (0..s.ps.len()).filter(|&i| s.ps.kind[i] == OUT).map(|i| s.ps.pos[i]).collect();
         assert!(s.escaped <= 1, "{}: {} particles escaped", kind.name(), s.escaped);
         assert!(out.iter().all(|p| p[1] > 0.3), "{}: a particle left below the walls' top: {out:?}", kind.name());
-        assert!(speed > 0.8 && speed < 1.8, "{}: the bore's speed {speed}", kind.name());
+        // the speed measured for each closure (`cargo test --release --test closure_runs --
+        // --nocapture`, solver of f51a849, CPU path), within the round-off spread of the toe speeds (the
+        // most a change that only reorders sums moved them: -0.14 to +0.09 m/s,
+        // docs/validation.md), rounded up
+        let measured = match kind {
+            ClosureKind::Laminar => 1.360,
+            ClosureKind::Constant => 1.220,
+            ClosureKind::MixingLength => 1.307,
+            ClosureKind::OneEquation => 1.317,
+            ClosureKind::KEpsilon => 1.235,
+            ClosureKind::Nonlinear => 1.174,
+            ClosureKind::Sps => 1.321,
+        };
+        assert!(
+            (speed - measured).abs() <= ROUNDOFF_M_S,
+            "{}: the bore's speed {speed} m/s, measured {measured} within {ROUNDOFF_M_S}",
+            kind.name()
+        );
         if kind != ClosureKind::Laminar {
             assert!(nu_max > 0.0, "{}: no eddy viscosity", kind.name());
         }

@@ -1,6 +1,6 @@
 //! The gate case janosi_d38 at dr = 4 mm, laminar, to t = 0.6 s: the bore's front advances at
-//! 1.0 to 1.4 m/s between 0.3 and 0.6 s (Stoker 1.14 m/s, experiment about 1.2 m/s), and no
-//! fluid particle crosses a wall.
+//! its measured speed between 0.3 and 0.6 s within the round-off spread (Stoker 1.14 m/s,
+//! experiment about 1.2 m/s), and no fluid particle crosses a wall.
 
 mod common;
 use remous::case::Overrides;
@@ -25,7 +25,15 @@ fn janosi_d38_front_speed_and_no_leak() {
     let den: f64 = fronts.iter().map(|f| (f.0 - mt).powi(2)).sum();
     let speed = num / den;
     println!("janosi_d38 dr = 4 mm: fronts {fronts:?}, speed {speed:.3} m/s, escaped {}", s.escaped);
-    assert!((1.0..=1.4).contains(&speed), "front speed {speed} m/s");
+    // measured 1.250 m/s (CPU path, `cargo test --release --test gate -- --nocapture`, solver of
+    // f51a849); the margin is the round-off spread of the toe speeds, the most a change that
+    // only reorders sums moved them (-0.14 to +0.09 m/s, docs/validation.md), rounded up
+    const MEASURED_M_S: f64 = 1.250;
+    const ROUNDOFF_M_S: f64 = 0.15;
+    assert!(
+        (speed - MEASURED_M_S).abs() <= ROUNDOFF_M_S,
+        "front speed {speed} m/s, measured {MEASURED_M_S} within the round-off spread {ROUNDOFF_M_S}"
+    );
     // nothing left the domain box, and no fluid particle passed the first layer of dummy
     // particles (their centres stand dr/2 behind the tank's inner faces x = 0, x = 1.18, y = 0;
     // a particle centre may sit a little past the face itself)

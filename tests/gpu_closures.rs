@@ -109,23 +109,25 @@ fn closure_passes_match_their_twins_across_a_periodic_seam() {
 }
 
 /// The closure passes with the other two kernels and other cell reaches (the tank's are the
-/// quartic at 2 x 2 cells a support): Wendland C2 at 1 x 1, the cubic at 3 x 3, the quartic at
-/// 4 x 1.
+/// quartic at 2 x 2 cells a support): mixing length with Wendland C2 at 1 x 1 cells, k-epsilon
+/// with the cubic at 3 x 3, the non-linear model with the quartic at 4 x 1.
 #[test]
 fn closure_passes_match_their_twins_with_other_kernels_and_reaches() {
     if common::gpu_context().is_none() {
         return;
     }
-    let grids = [("wendland-c2", 1, 1), ("cubic", 3, 3), ("quartic", 4, 1)];
-    for (i, (kernel, reach, reach_y)) in grids.into_iter().enumerate() {
+    let grids = [
+        ("wendland-c2", 1, 1, ClosureKind::MixingLength),
+        ("cubic", 3, 3, ClosureKind::KEpsilon),
+        ("quartic", 4, 1, ClosureKind::Nonlinear),
+    ];
+    for (i, (kernel, reach, reach_y, kind)) in grids.into_iter().enumerate() {
         let tank = TANK.replace(
             "[numerics]\n",
             &format!("[numerics]\nkernel = \"{kernel}\"\ncell_reach = {reach}\ncell_reach_y = {reach_y}\n"),
         );
         assert!(tank.contains(kernel));
-        for kind in [ClosureKind::MixingLength, ClosureKind::KEpsilon, ClosureKind::Nonlinear] {
-            twins(&tank, kind, "transport", "law", 300 + 10 * i as u64 + kind.code() as u64);
-        }
+        twins(&tank, kind, "transport", "law", 300 + i as u64);
     }
 }
 

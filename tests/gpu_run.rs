@@ -9,10 +9,10 @@ fn gpu_available() -> bool {
     common::gpu_context().is_some()
 }
 
-/// janosi_d38 at dr = 5 mm to t = 0.3 s: fronts within one dr, energies within 1 %.
+/// janosi_d38 at dr = 5 mm to t = 0.3 s, laminar.
 ///
-/// At 0.3 s the front, a toe reading on a plunging jet, is near the edge of one dr by rounding
-/// alone. Measured at 70ea6b1, this case on each grid of cells (`cell_reach` x
+/// At 0.3 s the front, a toe reading on a plunging jet, moves by up to a spacing with the order of
+/// the sums alone. Measured at 70ea6b1, this case on each grid of cells (`cell_reach` x
 /// `cell_reach_y`), fronts at 0.3 s in m (0.4498 m at 0.1 s and 0.5744 m at 0.2 s in all eight):
 ///
 /// | grid | CPU | lavapipe | apart |
@@ -22,30 +22,33 @@ fn gpu_available() -> bool {
 /// | 3 x 1 | 0.6930 | 0.6937 | 0.7 mm |
 /// | 1 x 1 | 0.6887 | 0.6870 | 1.7 mm |
 ///
-/// So a change that only reorders sums can fail this test at 0.3 s; compare the fronts on the
-/// other grids before reading such a failure as an error.
+/// So the fronts are compared at 0.1 and 0.2 s only, and at every time the water's level over
+/// three bands and the energies, which the order of the sums does not move so. Measured
+/// (`cargo test --release --test gpu_run -- --nocapture`, solver of f51a849, lavapipe of Mesa
+/// 25.0.7 against the CPU path): fronts 0.0 mm apart at 0.1 and 0.2 s; levels at most 0.70 mm
+/// apart (the jet's landing band at 0.2 s), the others within 0.01 mm; kinetic energy 0.075 %
+/// apart at 0.3 s, 0.002 % before, potential energy at most 0.005 %.
 #[test]
 fn janosi_d38_gpu_follows_the_cpu_path() {
     if !gpu_available() {
         return;
     }
-    compare_paths(Overrides { dr_m: Some(0.005), ..Default::default() }, 1.0, 0.01);
+    compare_paths(Overrides { dr_m: Some(0.005), ..Default::default() }, 0.25, 3e-3);
 }
 
 /// The same with the non-linear closure (k, eps, the tensor eddy viscosity, the wall function),
 /// at 8 mm. The front is a maximum over particles: at 8 mm one particle at the jet's tip
 /// crossing the 1 cm threshold moves it by a spacing or more, and after 0.1 s the two paths'
-/// rounding differences (1e-7 per pass) decide such crossings (measured: 1.5 cm apart at 0.2 s
-/// while the energies agreed to 0.1 %). So the fronts are held to one dr at 0.1 s and to three
-/// dr after.
+/// rounding differences (1e-7 per pass) decide such crossings (measured 1.5 cm apart at 0.2 s
+/// at 70ea6b1, while the energies agreed to 0.1 %). So the fronts are compared at 0.1 s only.
 ///
-/// The energies are held to 1 % at 0.1 and 0.2 s (measured: 0.02 %), and to 3 % at 0.3 s, after
-/// the jet has plunged. Widened from 1 %, because this case's kinetic
-/// energy at 0.3 s moves by more than 1 % with nothing but the time steps that output times
-/// clip. Measured on the CPU path (`remous run --dr 0.008 --closure nonlinear --t-end 0.3` with
-/// `times_s` of the case edited): 9.46 to 9.93 J/m over five output schedules. For the same
-/// schedule, the GPU path (lavapipe, Mesa 25.0.7) was 1.8 % above to 0.55 % below the CPU path.
-/// At 0.3 s this test therefore catches gross errors only, and the twin tests of every pass
+/// Measured as above: fronts equal at 0.1 s; levels within 0.011 mm; energies within 0.007 %
+/// up to 0.2 s and 0.016 % at 0.3 s. The energies at 0.3 s are held to 3 % all the same: after
+/// the jet has plunged, this case's kinetic energy moves by more than 1 % with nothing but the
+/// time steps that output times clip (on the CPU path, `remous run --dr 0.008 --closure nonlinear
+/// --t-end 0.3` with `times_s` of the case edited: 9.46 to 9.93 J/m over five output schedules;
+/// for the same schedule, the GPU path was 1.8 % above to 0.55 % below the CPU path). At 0.3 s
+/// the energies therefore catch gross errors only; the levels, and the twin tests of every pass,
 /// catch the small ones.
 #[test]
 fn janosi_d38_nonlinear_closure_gpu_follows_the_cpu_path() {
@@ -54,16 +57,20 @@ fn janosi_d38_nonlinear_closure_gpu_follows_the_cpu_path() {
     }
     compare_paths(
         Overrides { dr_m: Some(0.008), closure: Some(remous::case::ClosureKind::Nonlinear), ..Default::default() },
-        3.0,
+        0.15,
         0.03,
     );
 }
 
-/// Fronts within one dr at 0.1 s and `late_fronts` dr after; energies within 1 % up to 0.2 s
-/// and within `late_energy` (relative) at 0.3 s.
-fn compare_paths(ov: Overrides, late_fronts: f64, late_energy: f64) {
+/// The bands of x (m) whose water level (analysis::level_over) the paths are compared over: the
+/// reservoir, the jet's landing ahead of the gate, the bore's run ahead.
+const LEVEL_BANDS_M: [[f64; 2]; 3] = [[0.0, 0.3], [0.45, 0.55], [0.8, 1.0]];
+
+/// Fronts within 1 mm (measured equal) before `fronts_until` s; levels within 1.5 mm (twice the
+/// largest measured difference) at every time; energies within 0.05 % (seven times the largest
+/// measured) up to 0.2 s and within `late_energy` (relative) at 0.3 s; the mass to 1e-6.
+fn compare_paths(ov: Overrides, fronts_until: f64, late_energy: f64) {
     let case = common::load("janosi_d38", ov);
-    let dr = case.numerics.dr_m;
     let mut runs = vec![];
     for backend in [Backend::Cpu, Backend::Gpu] {
         let mut e = Engine::new(&case, backend).unwrap();
@@ -73,7 +80,8 @@ fn compare_paths(ov: Overrides, late_fronts: f64, late_energy: f64) {
             let h = e.host_state();
             let (_, front) = remous::surface_and_front(&case, &h.prm, &h.grid, &h.ps);
             let (ek, ep, m) = analysis::energy(&h.prm, &h.ps);
-            rows.push((h.t, front.unwrap(), ek, ep, m));
+            let levels = LEVEL_BANDS_M.map(|b| analysis::level_over(&h.prm, &h.ps, b).expect("water in the band"));
+            rows.push((h.t, front.unwrap(), ek, ep, m, levels));
             if case.closure.kind.has_k() {
                 let k = &h.fields.iter().find(|f| f.0 == "k").expect("k field").1;
                 let fluid = (0..h.ps.len()).filter(|&i| h.ps.kind[i] == remous::geometry::FLUID);
@@ -84,13 +92,17 @@ fn compare_paths(ov: Overrides, late_fronts: f64, late_energy: f64) {
     }
     for (c, g) in runs[0].iter().zip(&runs[1]) {
         println!(
-            "t = {:.3}: front cpu {:.4} gpu {:.4}; kinetic cpu {:.4} gpu {:.4}; potential cpu {:.4} gpu {:.4}",
-            c.0, c.1, g.1, c.2, g.2, c.3, g.3
+            "t = {:.3}: front cpu {:.4} gpu {:.4}; kinetic cpu {:.4} gpu {:.4}; potential cpu {:.4} gpu {:.4}; levels cpu {:?} gpu {:?}",
+            c.0, c.1, g.1, c.2, g.2, c.3, g.3, c.5, g.5
         );
         assert!((c.0 - g.0).abs() < 1e-6, "times {} {}", c.0, g.0);
-        let tol = if c.0 < 0.15 { dr } else { late_fronts * dr };
-        assert!((c.1 - g.1).abs() <= tol, "front differs by more than {tol} m at t = {}", c.0);
-        let etol = if c.0 < 0.25 { 0.01 } else { late_energy };
+        if c.0 < fronts_until {
+            assert!((c.1 - g.1).abs() <= 1e-3, "fronts {} and {} at t = {}", c.1, g.1, c.0);
+        }
+        for (b, (lc, lg)) in c.5.iter().zip(&g.5).enumerate() {
+            assert!((lc - lg).abs() <= 1.5e-3, "levels over {:?}: {lc} and {lg} at t = {}", LEVEL_BANDS_M[b], c.0);
+        }
+        let etol = if c.0 < 0.25 { 5e-4 } else { late_energy };
         assert!(
             (c.2 - g.2).abs() <= etol * c.2,
             "kinetic energy differs by more than {etol} (relative) at t = {}",
