@@ -165,11 +165,15 @@ pub const GOALS: GateLimits =
     GateLimits { kind: Kind::Target, e_early_m: 0.01, early_t_s: 0.343, e_best_m: 0.01, front_m: 0.03 };
 
 /// Quick-suite gate tolerances (m), set from the measured 8 mm runs (docs/validation.md).
-/// Measured at 8 mm (CPU path, 2026-12-12): max E up to 0.343 s 2.00 cm (mixing-length), best
-/// closure's max E 1.44 cm (one-equation), worst |front - toe| 16.0 cm (laminar).
-pub const QUICK_E_EARLY_M: f64 = 0.025;
-pub const QUICK_E_BEST_M: f64 = 0.02;
-pub const QUICK_FRONT_M: f64 = 0.20;
+/// Measured at 8 mm (CPU path, `cargo test --release --test validate -- --nocapture`, solver
+/// of f51a849): max E up to 0.343 s 1.55 cm (mixing-length), the best closure's max E 1.43 cm
+/// (sps), worst |front - toe| 13.2 cm (sps). The margins: 0.2 cm on E, three times the largest
+/// round-off spread of the mean aligned E at 8 mm (0.07 cm, one-equation, the quick report's
+/// ranking); 5.8 cm on the toe, the most the late toe moved with the order of the sums alone
+/// (-5.6 to +4.9 cm, docs/validation.md), rounded up.
+pub const QUICK_E_EARLY_M: f64 = 0.0175;
+pub const QUICK_E_BEST_M: f64 = 0.0165;
+pub const QUICK_FRONT_M: f64 = 0.19;
 
 /// The shipped case files, compiled in so that validate runs from any folder.
 pub const CASES: [(&str, &str); 7] = [
