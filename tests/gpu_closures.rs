@@ -43,38 +43,6 @@ y_max_m = 0.4
 motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5] }
 "#;
 
-/// A channel periodic in x, between a bed and a lid moving at 0.3 m/s.
-const CHANNEL: &str = r#"
-[case]
-version = 1
-name = "random_periodic"
-t_end_s = 1.0
-[domain]
-min_m = [0.0, -0.05]
-max_m = [0.6, 0.35]
-periodic_x = true
-[fluid]
-c0_m_s = 20.0
-nu0_m2_s = 1.0e-6
-gravity_m_s2 = [0.5, -9.81]
-[numerics]
-dr_m = 0.01
-[[fluid_block]]
-min_m = [0.0, 0.0]
-max_m = [0.6, 0.3]
-[[wall]]
-type = "box"
-min_m = [0.0, 0.0]
-max_m = [0.6, 0.3]
-faces = ["bottom"]
-[[wall]]
-type = "box"
-min_m = [0.0, 0.0]
-max_m = [0.6, 0.3]
-faces = ["top"]
-motion = { velocity_m_s = [0.3, 0.0] }
-"#;
-
 #[test]
 fn every_closure_pass_matches_its_cpu_twin() {
     if common::gpu_context().is_none() {
@@ -104,7 +72,10 @@ fn closure_passes_match_their_twins_across_a_periodic_seam() {
         return;
     }
     for kind in ClosureKind::ALL.into_iter().filter(|k| *k != ClosureKind::Laminar) {
-        twins(CHANNEL, kind, "transport", "law", 77 + kind.code() as u64);
+        // the channel of the pass tests with water's viscosity, so that nu_T is not lost beside nu0
+        let channel = common::CHANNEL.replace("nu0_m2_s = 1.0e-3", "nu0_m2_s = 1.0e-6");
+        assert!(channel.contains("1.0e-6"));
+        twins(&channel, kind, "transport", "law", 77 + kind.code() as u64);
     }
 }
 

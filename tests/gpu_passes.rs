@@ -7,7 +7,7 @@
 //! REMOUS_SKIP_GPU=1 says to skip them.
 
 mod common;
-use common::{assert_close, col, Rng, TANK};
+use common::{assert_close, col, Rng, CHANNEL, TANK};
 use remous::case::{Case, Integrator, Overrides};
 use remous::cpu::bin::{bin, bin_scan};
 use remous::cpu::gate_motion::GpuMotion;
@@ -20,38 +20,6 @@ use remous::params::{GpuState, SimParams};
 fn context() -> Option<GpuContext> {
     common::gpu_context()
 }
-
-const CHANNEL: &str = r#"
-[case]
-version = 1
-name = "random_periodic"
-t_end_s = 1.0
-[domain]
-min_m = [0.0, -0.05]
-max_m = [0.6, 0.35]
-periodic_x = true
-[fluid]
-c0_m_s = 20.0
-nu0_m2_s = 1.0e-3
-gravity_m_s2 = [0.5, -9.81]
-[numerics]
-dr_m = 0.01
-density_diffusion = "molteni"
-[[fluid_block]]
-min_m = [0.0, 0.0]
-max_m = [0.6, 0.3]
-[[wall]]
-type = "box"
-min_m = [0.0, 0.0]
-max_m = [0.6, 0.3]
-faces = ["bottom"]
-[[wall]]
-type = "box"
-min_m = [0.0, 0.0]
-max_m = [0.6, 0.3]
-faces = ["top"]
-motion = { velocity_m_s = [0.3, 0.0] }
-"#;
 
 use common::random_state;
 

@@ -210,6 +210,40 @@ pub fn random_state(
     (case, prm, ps, motions)
 }
 
+/// A channel periodic in x between a bed and a lid moving at 0.3 m/s, molteni diffusion: the
+/// random states of the passes across a periodic seam (tests/gpu_passes.rs, tests/gpu_closures.rs).
+pub const CHANNEL: &str = r#"
+[case]
+version = 1
+name = "random_periodic"
+t_end_s = 1.0
+[domain]
+min_m = [0.0, -0.05]
+max_m = [0.6, 0.35]
+periodic_x = true
+[fluid]
+c0_m_s = 20.0
+nu0_m2_s = 1.0e-3
+gravity_m_s2 = [0.5, -9.81]
+[numerics]
+dr_m = 0.01
+density_diffusion = "molteni"
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.6, 0.3]
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [0.6, 0.3]
+faces = ["bottom"]
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [0.6, 0.3]
+faces = ["top"]
+motion = { velocity_m_s = [0.3, 0.0] }
+"#;
+
 /// A tank with a gate that opens with acceleration, fourtakas diffusion: the random states of
 /// the pass tests (tests/gpu_passes.rs, tests/cpu_fused.rs).
 pub const TANK: &str = r#"
