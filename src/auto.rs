@@ -275,13 +275,13 @@ pub struct Basis {
 /// `auto`'s verdict before any probe.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Decision {
-    Take(BackendChoice),
+    Take(Box<BackendChoice>),
     /// Measure both paths on the case first.
     Probe,
 }
 
 fn take(backend: Backend, reason: String, basis: Option<Basis>) -> Decision {
-    Decision::Take(BackendChoice { backend, requested: Backend::Auto, reason, basis })
+    Decision::Take(Box::new(BackendChoice { backend, requested: Backend::Auto, reason, basis }))
 }
 
 fn ms(x: f64) -> String {
@@ -412,7 +412,8 @@ pub fn choose_with(case: &Case, may_probe: bool, path: Option<PathBuf>) -> Resul
             ),
         };
     }
-    let Decision::Take(mut choice) = decision else { unreachable!("a probe ends in a choice") };
+    let Decision::Take(choice) = decision else { unreachable!("a probe ends in a choice") };
+    let mut choice = *choice;
     if let Some(b) = choice.basis.as_mut() {
         b.cache = path.as_ref().map(|p| p.display().to_string());
     }

@@ -434,7 +434,7 @@ pub fn memory_limits() -> Vec<(u64, String)> {
         let mut r = libc::rlimit { rlim_cur: 0, rlim_max: 0 };
         if unsafe { libc::getrlimit(res, &mut r) } == 0 && r.rlim_cur != libc::RLIM_INFINITY {
             let now = kib_of(&status, used).unwrap_or(0);
-            v.push(((r.rlim_cur as u64).saturating_sub(now), format!("{name} (ulimit)")));
+            v.push((r.rlim_cur.saturating_sub(now), format!("{name} (ulimit)")));
         }
     }
     v
@@ -1335,7 +1335,7 @@ impl Case {
                 if let Some(top) = m.top_speed_m_s {
                     let key = format!("wall[{i}].motion.top_speed_m_s");
                     let [vx, vy] = m.velocity_m_s;
-                    if !(top > 0.0) {
+                    if top.is_nan() || top <= 0.0 {
                         return fault(&key, format!("must be > 0 m/s, got {top}"));
                     }
                     if m.acceleration_m_s2 == [0.0, 0.0] {
@@ -1409,7 +1409,7 @@ impl Case {
             return fault("output.png_width_px", "must lie in 16..=8192".into());
         }
         if let Some(r) = self.output.front_raise_m {
-            if !(r > 0.0) {
+            if r.is_nan() || r <= 0.0 {
                 return fault("output.front_raise_m", format!("must be > 0 m, got {r}"));
             }
         }

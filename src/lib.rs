@@ -138,7 +138,8 @@ impl Backend {
 pub fn choose_auto(best: Option<&auto::AdapterFacts>) -> BackendChoice {
     let run = auto::RunFacts { particles: 0, settings: String::new(), steps_estimate: 0 };
     match auto::decide(best, None, &run, false) {
-        auto::Decision::Take(mut c) => {
+        auto::Decision::Take(c) => {
+            let mut c = *c;
             if c.basis.is_some() {
                 c.reason = format!(
                     "only a software adapter found ({}): per run, the faster of it and the CPU path where figures are \
@@ -445,7 +446,7 @@ pub enum Engine {
 
 /// A state on its way to the host.
 pub enum Pending {
-    Cpu(HostState),
+    Cpu(Box<HostState>),
     Gpu(gpu::solver::Staged),
 }
 
@@ -573,7 +574,7 @@ impl Engine {
             Engine::Cpu(c) => {
                 // in the input order, binned again for it
                 let (ps, fields) = c.snapshot();
-                Pending::Cpu(HostState { fields, ..HostState::new(c.t, c.prm, ps) })
+                Pending::Cpu(Box::new(HostState { fields, ..HostState::new(c.t, c.prm, ps) }))
             }
             Engine::Gpu(g) => Pending::Gpu(g.stage()),
         }
@@ -618,7 +619,7 @@ impl Engine {
     /// The state of a [`Engine::begin_output`] on the host.
     pub fn finish_output(&self, p: Pending) -> HostState {
         match (self, p) {
-            (_, Pending::Cpu(h)) => h,
+            (_, Pending::Cpu(h)) => *h,
             (Engine::Gpu(g), Pending::Gpu(s)) => {
                 let (t, ps, fields) = g.finish(s);
                 let mut h = HostState::new(t, g.prm, ps);

@@ -35,7 +35,7 @@ fn run(n: usize, steps: u64) -> RunFacts {
 
 fn taken(d: Decision) -> remous::BackendChoice {
     match d {
-        Decision::Take(c) => c,
+        Decision::Take(c) => *c,
         Decision::Probe => panic!("a probe where a choice was expected"),
     }
 }

@@ -137,9 +137,9 @@ fn binning_and_scan_are_exact() {
             let mut rng = Rng(5);
             for (v, r) in pv.iter_mut().zip(&rpm).take(ps.len()) {
                 if remous::gpu::solver::kind_of_flags(r[3]) == FLUID && rng.f() < 0.33 {
-                    for k in 0..2 {
-                        let moved = v[k] + (rng.f() * 2.0 - 1.0) * 0.7 * prm.cell_size[k];
-                        v[k] = moved.clamp(prm.domain_min[k], prm.domain_max[k]);
+                    for (k, x) in v.iter_mut().take(2).enumerate() {
+                        let moved = *x + (rng.f() * 2.0 - 1.0) * 0.7 * prm.cell_size[k];
+                        *x = moved.clamp(prm.domain_min[k], prm.domain_max[k]);
                     }
                 }
             }
@@ -151,7 +151,7 @@ fn binning_and_scan_are_exact() {
             // the scan on random counts; ncell + 1 is no multiple of a block
             let n = prm.n_cells as usize + 1;
             const SCAN: usize = remous::cpu::bin::SCAN_BLOCK;
-            assert!(n % remous::cpu::bin::SCAN_BLOCK != 0);
+            assert!(!n.is_multiple_of(remous::cpu::bin::SCAN_BLOCK));
             let mut rng = Rng(99);
             let mut counts: Vec<u32> = (0..n).map(|_| (rng.f() * 20.0) as u32).collect();
             // the last block of empty cells, as above the water: its cursors are not written,
@@ -434,9 +434,9 @@ fn dt_final_matches_its_twin_and_formula_whichever_limit_wins() {
             *x = [f32::NAN; 4];
         }
         let top = n + (rng.f() * n_partial as f32) as usize % n_partial;
-        for i in n..ad.len() {
+        for (i, x) in ad.iter_mut().enumerate().skip(n) {
             let f = if i == top { 1.0 } else { 0.5 * rng.f() };
-            ad[i] = [f * l.u2, f * l.a2, f * l.nt, 0.0];
+            *x = [f * l.u2, f * l.a2, f * l.nt, 0.0];
         }
         gs.write_buffer(bind::AD, &ad);
         let (t, t_out) = (0.25f32, 0.25 + l.left);

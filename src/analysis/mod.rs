@@ -341,11 +341,8 @@ pub fn front_position_any_raised(
 ) -> Option<f64> {
     let ymin = layer.map(|(d, raise)| d + raise);
     let mut best: Option<f64> = None;
-    for i in 0..ps.len() {
-        if !bulk[i] {
-            continue;
-        }
-        let (x, y) = (ps.pos[i][0] as f64, ps.pos[i][1] as f64);
+    for (p, _) in ps.pos.iter().zip(bulk).filter(|(_, &b)| b) {
+        let (x, y) = (p[0] as f64, p[1] as f64);
         if matches!(ymin, Some(m) if y <= m) || matches!(x_min, Some(m) if x < m) {
             continue;
         }
@@ -464,9 +461,9 @@ mod tests {
         assert_eq!(front_position(&ps, &bulk, Some(0.038), Some(0.61), 2.0 * dr), None);
         // the last raised column parted from the bulk (a jet) still counts
         let x_last = ps.pos.iter().map(|p| p[0]).filter(|&x| x < 0.6).fold(f32::MIN, f32::max);
-        for i in 0..ps.len() {
-            if ps.pos[i][0] == x_last {
-                bulk[i] = false;
+        for (b, p) in bulk.iter_mut().zip(&ps.pos) {
+            if p[0] == x_last {
+                *b = false;
             }
         }
         let toe = front_position(&ps, &bulk, Some(0.038), Some(0.38), 2.0 * dr).unwrap();

@@ -16,6 +16,7 @@ pub fn integrate_euler_velocity(dt: f32, kind: &[u32], acc: &[[f32; 2]], vel: &m
 }
 
 /// Symplectic Euler, second half: x^{n+1} = x^n + dt u^{n+1}, rho^{n+1} = rho^n + dt drho.
+#[allow(clippy::too_many_arguments)]
 pub fn integrate_euler_position(
     prm: &SimParams,
     dt: f32,

@@ -26,6 +26,9 @@ enum Item {
     Colored { pts: Vec<([f64; 2], Rgb)>, size: i64 },
 }
 
+/// A colour bar: its label, its range and the colour map.
+pub type Colorbar = (String, f64, f64, fn(f32) -> Rgb);
+
 pub struct Plot {
     pub width: i64,
     pub height: i64,
@@ -38,7 +41,7 @@ pub struct Plot {
     legend: Vec<(String, Rgb)>,
     /// Same scale on both axes (the plot height follows the width).
     pub equal_aspect: bool,
-    pub colorbar: Option<(String, f64, f64, fn(f32) -> Rgb)>,
+    pub colorbar: Option<Colorbar>,
 }
 
 const MARGIN_L: i64 = 70;

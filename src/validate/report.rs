@@ -1066,13 +1066,7 @@ pub fn sensitivity_section(plan: &Plan, rows: &[SensitivityRow]) -> (String, Vec
             })
             .max_by(|a, b| a.abs().total_cmp(&b.abs()));
         let moved = match base {
-            Some(b) if x.choice != "baseline" => {
-                if x.moved_beyond_roundoff(b) {
-                    "**moved**"
-                } else {
-                    ""
-                }
-            }
+            Some(b) if x.choice != "baseline" && x.moved_beyond_roundoff(b) => "**moved**",
             _ => "",
         };
         let status = if x.rec.ok() { String::new() } else { format!(" ({})", cell(&x.rec.status)) };

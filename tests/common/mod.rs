@@ -337,6 +337,7 @@ pub fn run_forces_checking_subgroup_form(g: &mut remous::gpu::solver::GpuSolver,
 ///   w = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1);
 /// - cubic M4 spline (Monaghan & Lattanzio 1985, support 2 h):
 ///   w = 10/(7 pi h^2) [1 - 3/2 q^2 + 3/4 q^3] on q < 1, 10/(7 pi h^2) (2 - q)^3/4 on 1 <= q < 2.
+///
 /// Returns (w, dw/dr) at r.
 pub fn reference_kernel(kind: remous::kernel::KernelKind, h: f64, r: f64) -> (f64, f64) {
     use remous::kernel::KernelKind;
