@@ -198,7 +198,7 @@ impl CpuSolver {
                 WallValues { uw: &mut self.uw, right: &mut self.right, rho_h: &mut self.rho_h },
             )
         );
-        self.count("wall_extrapolation", |s| work::wall_extrapolation(&s.prm, s.visits(WALL)));
+        self.count("wall_extrapolation", |s| work::wall_extrapolation_flops(&s.prm, s.visits(WALL)));
     }
 
     /// With the pass clock on: the arithmetic of the neighbour pass `name` just run, from the
@@ -225,7 +225,7 @@ impl CpuSolver {
             "velocity_gradient",
             velocity_gradient(&self.prm, &self.grid, ps, &self.uw, wall, &mut self.grad)
         );
-        self.count("velocity_gradient", |s| work::velocity_gradient(&s.prm, s.visits(FLUID)));
+        self.count("velocity_gradient", |s| work::velocity_gradient_flops(&s.prm, s.visits(FLUID)));
     }
 
     /// k and eps over the step just taken (rates of its start; the positivity-preserving update).
@@ -292,7 +292,7 @@ impl CpuSolver {
                 gradient: diffusion && kind.production_in_forces(),
                 surface_zero: diffusion && s.cp.surface_zero(),
             };
-            work::forces(&s.prm, shape, s.visits(FLUID))
+            work::forces_flops(&s.prm, shape, s.visits(FLUID))
         });
     }
 
@@ -356,7 +356,7 @@ impl CpuSolver {
                         "density_rate",
                         density_rate(&self.prm, &self.grid, ps, &self.rho_h, &mut self.drho)
                     );
-                    self.count("density_rate", |s| work::density_rate(&s.prm, s.visits(FLUID)));
+                    self.count("density_rate", |s| work::density_rate_flops(&s.prm, s.visits(FLUID)));
                 }
                 Pass::EulerPosition => {
                     let ps = &mut self.ps;

@@ -73,19 +73,19 @@ fn diffusion(prm: &SimParams) -> f64 {
 }
 
 /// density_rate: the gradient and the velocity term per neighbour, diffusion per fluid pair.
-pub fn density_rate(prm: &SimParams, v: Visits) -> f64 {
+pub fn density_rate_flops(prm: &SimParams, v: Visits) -> f64 {
     let k = prm.kernel().kind;
     WALK * v.candidates + (grad_factor(k) + 9.0) * (v.fluid + v.wall) + diffusion(prm) * v.fluid
 }
 
 /// velocity_gradient: the gradient and the four terms of m_b u_ab (x) grad_a w_ab.
-pub fn velocity_gradient(prm: &SimParams, v: Visits) -> f64 {
+pub fn velocity_gradient_flops(prm: &SimParams, v: Visits) -> f64 {
     let k = prm.kernel().kind;
     WALK * v.candidates + (grad_factor(k) + 16.0) * (v.fluid + v.wall)
 }
 
 /// wall_extrapolation: w and the five Shepard sums of every fluid neighbour of a wall particle.
-pub fn wall_extrapolation(prm: &SimParams, v: Visits) -> f64 {
+pub fn wall_extrapolation_flops(prm: &SimParams, v: Visits) -> f64 {
     let k = prm.kernel().kind;
     WALK * v.candidates + (w(k) + 13.0) * v.fluid
 }
@@ -109,7 +109,7 @@ pub struct ForcesShape {
 /// forces: per neighbour the gradient, F_ab (5), the pressure and viscous terms (20), and what
 /// the shape adds: continuity (7), the eddy-viscous terms (15), the k term (8), nu_anti (8), k
 /// and eps diffusion (16), the velocity gradient (14), div r (4); density diffusion per fluid pair.
-pub fn forces(prm: &SimParams, s: ForcesShape, v: Visits) -> f64 {
+pub fn forces_flops(prm: &SimParams, s: ForcesShape, v: Visits) -> f64 {
     let k = prm.kernel().kind;
     let on = |b: bool, n: f64| if b { n } else { 0.0 };
     let pair = grad_factor(k)
@@ -184,6 +184,6 @@ mod tests {
         // the distance test takes about pi R^2 of the (5 R / 2)^2 walked: a half, with the walls
         let share = (v.fluid + v.wall) / v.candidates;
         assert!(share > 0.3 && share < 0.6, "{share}");
-        assert!(density_rate(&s.prm, v) > WALK * v.candidates);
+        assert!(density_rate_flops(&s.prm, v) > WALK * v.candidates);
     }
 }
