@@ -1,6 +1,6 @@
 //! `remous bench`: cost per step of a case on a backend, after a warm-up.
 
-use crate::case::Case;
+use crate::case::{Case, ClosureKind};
 use crate::{Backend, Engine, RunError};
 use std::time::Instant;
 
@@ -144,6 +144,46 @@ fn median(v: &[f64]) -> f64 {
     } else {
         0.5 * (s[m - 1] + s[m])
     }
+}
+
+/// `remous bench`'s rounds: every closure on every backend, `repeat` times, each row timed by
+/// [`bench`], then combined ([`combine_rounds`]). With laminar among the closures, each other
+/// row's cost relative to laminar comes from a laminar row timed just before it on the same
+/// backend (the machine's speed moves in phases longer than a row).
+pub fn rounds(
+    case: &Case,
+    closures: &[ClosureKind],
+    backends: &[Backend],
+    repeat: u64,
+    steps: u64,
+    warmup: u64,
+) -> Result<Vec<BenchRow>, RunError> {
+    let mut rounds = vec![];
+    for round in 0..repeat {
+        if repeat > 1 {
+            eprintln!("round {} of {}", round + 1, repeat);
+        }
+        let mut rows: Vec<BenchRow> = vec![];
+        let paired = closures.contains(&ClosureKind::Laminar);
+        let mut lam = case.clone();
+        lam.closure.kind = ClosureKind::Laminar;
+        for &c in closures {
+            let mut cc = case.clone();
+            cc.closure.kind = c;
+            for b in backends {
+                let reference = if paired && c != ClosureKind::Laminar {
+                    Some(bench(&lam, *b, steps, warmup)?.ms_per_step)
+                } else {
+                    None
+                };
+                let mut r = bench(&cc, *b, steps, warmup)?;
+                r.cost_vs_laminar = reference.map(|l| r.ms_per_step / l);
+                rows.push(r);
+            }
+        }
+        rounds.push(rows);
+    }
+    Ok(combine_rounds(rounds))
 }
 
 /// Rounds of the same rows (every round times each row once, so that the rows of one round

@@ -186,48 +186,13 @@ fn main() -> ExitCode {
                     backends.push(choice.backend);
                 }
             }
-            let mut rounds = vec![];
-            for round in 0..a.repeat {
-                if a.repeat > 1 {
-                    eprintln!("round {} of {}", round + 1, a.repeat);
+            let rows = match remous::bench::rounds(&case, &closures, &backends, a.repeat, a.steps, a.warmup) {
+                Ok(rows) => rows,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(1);
                 }
-                let mut rows: Vec<remous::bench::BenchRow> = vec![];
-                // with laminar among the rows, each other row's cost relative to laminar comes
-                // from a laminar row timed just before it on the same backend (this machine's
-                // speed moves in phases longer than a row)
-                let paired = closures.contains(&ClosureKind::Laminar);
-                let mut lam = case.clone();
-                lam.closure.kind = ClosureKind::Laminar;
-                for &c in &closures {
-                    let mut cc = case.clone();
-                    cc.closure.kind = c;
-                    for b in &backends {
-                        let reference = if paired && c != ClosureKind::Laminar {
-                            match remous::bench::bench(&lam, *b, a.steps, a.warmup) {
-                                Ok(r) => Some(r.ms_per_step),
-                                Err(e) => {
-                                    eprintln!("error: {e}");
-                                    return ExitCode::from(1);
-                                }
-                            }
-                        } else {
-                            None
-                        };
-                        match remous::bench::bench(&cc, *b, a.steps, a.warmup) {
-                            Ok(mut r) => {
-                                r.cost_vs_laminar = reference.map(|l| r.ms_per_step / l);
-                                rows.push(r)
-                            }
-                            Err(e) => {
-                                eprintln!("error: {e}");
-                                return ExitCode::from(1);
-                            }
-                        }
-                    }
-                }
-                rounds.push(rows);
-            }
-            let rows = remous::bench::combine_rounds(rounds);
+            };
             println!("{} (dr = {} m, cell reach {}):", case.case.name, case.numerics.dr_m, case.numerics.reach_label());
             let mut seen = vec![];
             for r in &rows {
