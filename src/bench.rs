@@ -147,7 +147,7 @@ fn median(v: &[f64]) -> f64 {
 }
 
 /// `remous bench`'s rounds: every closure on every backend, `repeat` times, each row timed by
-/// [`bench`], then combined ([`combine_rounds`]). With laminar among the closures, each other
+/// [`bench()`], then combined ([`combine_rounds`]). With laminar among the closures, each other
 /// row's cost relative to laminar comes from a laminar row timed just before it on the same
 /// backend (the machine's speed moves in phases longer than a row).
 pub fn rounds(
