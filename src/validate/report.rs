@@ -1755,14 +1755,32 @@ pub fn sheet_section(gate: &[Record]) -> (String, Vec<Check>) {
     (md, checks)
 }
 
-/// The least enclosed air that counts as the jet having closed on the water ahead (cells of
-/// one spacing squared): a pocket of four cells.
-pub const BREAKING_CELLS: f64 = 4.0;
+/// The least enclosed air that counts as the jet having closed on the water ahead (m^2): four
+/// cells of 2 mm, an area, so that the measure does not tighten as the spacing shrinks.
+pub const BREAKING_AREA_M2: f64 = 16e-6;
+/// How long that air must stay enclosed (s): the cavity a landed jet traps is carried by the
+/// bore for tens of milliseconds, while the pockets the water folds over by the gate before
+/// the jet lands close and open again within a few outputs.
+pub const BREAKING_HOLD_S: f64 = 0.04;
+
+/// The breaking time: the first output from which at least BREAKING_AREA_M2 of air stays
+/// enclosed at every output for BREAKING_HOLD_S (`times` and `cavity_m2` of one run, in
+/// step). None when no pocket holds that long within the run.
+pub fn breaking_time(times: &[f64], cavity_m2: &[f64]) -> Option<f64> {
+    let n = times.len().min(cavity_m2.len());
+    (0..n).find_map(|i| {
+        let end = times[i] + BREAKING_HOLD_S;
+        let held = (i..n).take_while(|&j| times[j] <= end + 1e-9).all(|j| cavity_m2[j] >= BREAKING_AREA_M2);
+        // the run must reach past the hold to confirm it
+        (cavity_m2[i] >= BREAKING_AREA_M2 && held && times[n - 1] > end + 1e-9).then_some(times[i])
+    })
+}
+
 /// The times of the cavity comparison (s): the jet overturned and landing.
 pub const CAVITY_TIMES: [f64; 3] = [0.343, 0.406, 0.468];
 
 /// A gate run's measures that may tell the closures apart (docs/validation.md): the breaking
-/// time (the first output time with at least BREAKING_CELLS of air enclosed past the gate), the
+/// time ([`breaking_time`], of the air enclosed past the gate), the
 /// air under water at the outputs nearest CAVITY_TIMES (mean), the upstream level (mean over the output times from
 /// 0.281 to 0.468 s) and the peak nu_T / nu0 (largest over the outputs, with its place). None
 /// where the record does not carry them.
@@ -1779,8 +1797,7 @@ impl Measures {
         if rec.cavity_m2.len() != rec.times.len() || rec.times.is_empty() {
             return Measures::default();
         }
-        let min_air = BREAKING_CELLS * rec.dr_m * rec.dr_m;
-        let breaking_s = rec.times.iter().zip(&rec.cavity_m2).find(|(_, a)| **a >= min_air).map(|(t, _)| *t);
+        let breaking_s = breaking_time(&rec.times, &rec.cavity_m2);
         let at = |t: f64| nearest_output(rec, t);
         let air: Vec<Option<f64>> =
             CAVITY_TIMES.iter().map(|&t| at(t).and_then(|i| rec.air_under_m2.get(i).copied())).collect();
@@ -1824,16 +1841,18 @@ pub fn measures_section(
         .collect();
     let _ = writeln!(
         md,
-        "At equal times. Breaking time: the first output (every 4 ms) with at least {BREAKING_CELLS:.0} \
-         cells of one spacing squared of air enclosed by the water past x = {:.2} m (the jet closed on \
-         the water ahead). Air under water: past that x, the air with water above it in the same \
-         column, the mean over {:?} s (the experiment's outline, the air between its second and third \
+        "At equal times. Breaking time: the first output (every 4 ms) from which at least {:.0} mm^2 \
+         of air stays enclosed by the water past x = {:.2} m for {:.0} ms (the jet closed on the water \
+         ahead; the pockets folded over by the gate before it close and open within a few outputs). \
+         Air under water: past that x, the air with water above it in the same column, the mean over {:?} s (the experiment's outline, the air between its second and third \
          crossings of each vertical: {} cm^2). Upstream level: the mean height of the water over \
          x = {:.2}-{:.2} m from 0.281 to 0.468 s. Peak nu_T / nu0: the largest over the fluid and the \
          outputs, where it was. Spreads: round-off (the same run on cells of 4 x 1) and grid (the \
          other spacings run), in the measure's unit; a pair of closures is told apart by a measure \
          where they differ by more than the larger spread of the two.\n",
+        BREAKING_AREA_M2 * 1e6,
         crate::analysis::CAVITY_FROM_M,
+        BREAKING_HOLD_S * 1e3,
         CAVITY_TIMES,
         fmt(super::align::mean(&exp_air), 1e4, 2),
         crate::analysis::UPSTREAM_BAND_M[0],
@@ -1954,11 +1973,14 @@ fn d18_claims(d18: &[Record]) -> (String, Vec<Check>) {
         "\n### The paper's claims on their own bed\n\nThe paper's sections 3.1-3.2 and figures 2-5 are this \
          18 mm bed (only its figure 6 is the 38 mm one). Without data its claims are tested as \
          relative measures between the closures, at equal times: the breaking time (the first \
-         output, every 0.02 s, with at least {BREAKING_CELLS:.0} cells of air enclosed past x = {:.2} m), \
+         output, every 0.02 s, from which at least {:.0} mm^2 of air stays enclosed past x = {:.2} m \
+         for {:.0} ms), \
          the air under water past there (the mean over {:?} s) and the level of the water over \
          x = {:.2}-{:.2} m (docs/validation.md). There is no round-off run at this spacing: a \
          difference under the 38 mm bed's round-off spreads is not resolved.\n",
+        BREAKING_AREA_M2 * 1e6,
         crate::analysis::CAVITY_FROM_M,
+        BREAKING_HOLD_S * 1e3,
         CAVITY_TIMES,
         crate::analysis::UPSTREAM_BAND_M[0],
         crate::analysis::UPSTREAM_BAND_M[1]
@@ -2014,4 +2036,35 @@ fn d18_claims(d18: &[Record]) -> (String, Vec<Check>) {
         verdict(nl_higher)
     );
     (md, checks)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn breaking_time_is_the_first_pocket_that_holds() {
+        // outputs every 4 ms to 0.6 s; a pocket of 20 mm^2 from 0.16 to 0.188 s (closes within
+        // the hold), one of 10 mm^2 held from 0.2 s (too small), the jet's 400 mm^2 from 0.332 s
+        let times: Vec<f64> = (0..=150).map(|i| i as f64 * 0.004).collect();
+        let cavity: Vec<f64> = times
+            .iter()
+            .map(|&t| match t {
+                t if (0.16 - 1e-9..=0.188 + 1e-9).contains(&t) => 20e-6,
+                t if t >= 0.332 - 1e-9 => 400e-6,
+                t if t >= 0.2 - 1e-9 => 10e-6,
+                _ => 0.0,
+            })
+            .collect();
+        let b = breaking_time(&times, &cavity).unwrap();
+        assert!((b - 0.332).abs() < 1e-9, "breaking at {b}");
+        // the first pocket held one output longer than the hold counts
+        let long: Vec<f64> =
+            times.iter().zip(&cavity).map(|(&t, &a)| if (0.16..0.205).contains(&t) { 20e-6 } else { a }).collect();
+        assert!((breaking_time(&times, &long).unwrap() - 0.16).abs() < 1e-9);
+        // a pocket the run ends inside cannot be confirmed
+        let end = times.iter().position(|&t| t > 0.35).unwrap();
+        assert_eq!(breaking_time(&times[..end], &cavity[..end]), None);
+        assert_eq!(breaking_time(&[], &[]), None);
+    }
 }
