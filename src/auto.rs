@@ -145,7 +145,7 @@ impl Cache {
             std::fs::create_dir_all(dir)?;
         }
         let json = serde_json::to_string_pretty(self).expect("the cache serialises");
-        crate::checkpoint::write_atomic(path, (json + "\n").as_bytes())
+        crate::atomic::write_atomic(path, (json + "\n").as_bytes())
     }
 
     /// The entry of exactly this key (adapter, driver, machine and version).

@@ -9,9 +9,8 @@
 //! path's are its buffers as they are on the device (its particle order, with the input index
 //! of each slot in `p0`), so that its restart is the same state, not a re-sorted one.
 
-use crate::Backend;
+use crate::backend::Backend;
 use serde::{Deserialize, Serialize};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 pub const MAGIC: &[u8; 8] = b"REMOUSCK";
@@ -205,7 +204,7 @@ impl Checkpoint {
     /// Write atomically (temporary file, fsync, rename): the file at `path` is the old
     /// checkpoint or the new one at every moment.
     pub fn write(&self, path: &Path) -> std::io::Result<()> {
-        write_atomic(path, &self.to_bytes())
+        crate::atomic::write_atomic(path, &self.to_bytes())
     }
 }
 
@@ -227,40 +226,6 @@ impl<'a> Reader<'a> {
     fn u64(&mut self) -> Option<u64> {
         self.take(8).map(|s| u64::from_le_bytes(s.try_into().expect("8 bytes")))
     }
-}
-
-/// The temporary name a file is written under before it replaces `path`.
-pub fn temp_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp"))
-}
-
-/// Write `bytes` to `path` atomically: into a temporary file beside it, fsync, rename over
-/// `path`, fsync the folder. On failure the temporary file is removed and `path` is as it was;
-/// the error names the file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let tmp = temp_path(path);
-    let named = |e: std::io::Error, p: &Path| std::io::Error::new(e.kind(), format!("{}: {e}", p.display()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        crate::signals::fault_point("write", path);
-        f.sync_all()
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(named(e, path));
-    }
-    if let Err(e) = std::fs::rename(&tmp, path) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(named(e, path));
-    }
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        if let Ok(d) = std::fs::File::open(dir) {
-            let _ = d.sync_all();
-        }
-    }
-    Ok(())
 }
 
 /// The keys of two JSON values that differ, as dotted paths (`numerics.dr_m`).

@@ -50,7 +50,9 @@
 //! ```
 
 pub mod analysis;
+pub mod atomic;
 pub mod auto;
+pub mod backend;
 pub mod bench;
 pub mod case;
 pub mod checkpoint;
@@ -78,19 +80,7 @@ use params::SimParams;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Compute backend.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Backend {
-    /// The GPU path on a real GPU; else, between the CPU path and a software adapter, the one
-    /// faster for the run at hand on this machine ([`auto`]).
-    #[default]
-    Auto,
-    /// The Rust reference path on all CPU cores.
-    Cpu,
-    /// WGSL compute shaders through wgpu: a real GPU if there is one, else a software adapter.
-    Gpu,
-}
+pub use backend::Backend;
 
 /// The path a run takes and why: what [`Backend::resolve`] makes of a requested backend.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -104,14 +94,6 @@ pub struct BackendChoice {
 }
 
 impl Backend {
-    pub fn name(self) -> &'static str {
-        match self {
-            Backend::Auto => "auto",
-            Backend::Cpu => "cpu",
-            Backend::Gpu => "gpu",
-        }
-    }
-
     /// Settle `auto` for `case` ([`auto::choose`]: a real GPU, else the faster of the CPU path
     /// and a software adapter for this run, from cached figures or, where `may_probe`, a short
     /// probe); `cpu` and `gpu` stay as asked.
@@ -659,7 +641,7 @@ pub fn mach(ps: &geometry::Particles, bulk: &[bool], c0: f64) -> f64 {
 fn write_summary(dir: &Path, summary: &RunSummary) -> Result<(), RunError> {
     let json = serde_json::to_string_pretty(summary).expect("summary serialises");
     let path = dir.join("run.json");
-    checkpoint::write_atomic(&path, (json + "\n").as_bytes()).map_err(io_err(&path))
+    atomic::write_atomic(&path, (json + "\n").as_bytes()).map_err(io_err(&path))
 }
 
 fn new_summary(case: &Case, opts: &RunOptions, choice: &BackendChoice, engine: &Engine) -> RunSummary {

@@ -307,7 +307,7 @@ fn sweep(a: SweepArgs) -> ExitCode {
         }
         let path = dir.join("sweep.sbatch");
         let script = sweep::slurm_script(&plan, &dir, &exe, backend, &o);
-        if let Err(e) = remous::checkpoint::write_atomic(&path, script.as_bytes()) {
+        if let Err(e) = remous::atomic::write_atomic(&path, script.as_bytes()) {
             return fail(&e);
         }
         eprintln!("{} runs; job-array script: {}", plan.runs.len(), path.display());

@@ -506,15 +506,15 @@ pub fn materialise(p: &Plan, dir: &Path) -> Result<(), SweepError> {
         let text = format!("# run {} of sweep {}: {} with {:?}\n{}", r.name, p.name, r.base, r.varied, r.case_text);
         let unchanged = std::fs::read_to_string(&path).is_ok_and(|t| t == text);
         if !unchanged {
-            checkpoint::write_atomic(&path, text.as_bytes()).map_err(io(&path))?;
+            crate::atomic::write_atomic(&path, text.as_bytes()).map_err(io(&path))?;
         }
     }
     let names: String = p.runs.iter().map(|r| format!("{}\n", r.name)).collect();
     let path = dir.join("runs.txt");
-    checkpoint::write_atomic(&path, names.as_bytes()).map_err(io(&path))?;
+    crate::atomic::write_atomic(&path, names.as_bytes()).map_err(io(&path))?;
     let path = dir.join("plan.json");
     let json = serde_json::to_string_pretty(p).expect("plan serialises") + "\n";
-    checkpoint::write_atomic(&path, json.as_bytes()).map_err(io(&path))?;
+    crate::atomic::write_atomic(&path, json.as_bytes()).map_err(io(&path))?;
     Ok(())
 }
 

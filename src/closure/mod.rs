@@ -5,7 +5,74 @@
 //! non-linear model has nu_anti), the production P, and for the k-models the sink of k and the
 //! source terms of eps. A closure is its module, its shader and its line in [`REGISTRY`].
 
-use crate::case::ClosureKind;
+use serde::{Deserialize, Serialize};
+
+/// Turbulence closure selector (docs/physics.md section 4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ClosureKind {
+    /// Molecular viscosity only.
+    #[default]
+    Laminar,
+    /// Constant eddy viscosity `nu_t_m2_s`.
+    Constant,
+    /// nu_T = L_m^2 S.
+    MixingLength,
+    /// k-L model: k transported, eps = C_mu^(3/4) k^(3/2) / L_m.
+    OneEquation,
+    /// k and eps transported, nu_T = C_mu k^2 / eps.
+    KEpsilon,
+    /// Explicit algebraic (tensor) eddy viscosity on k and eps (Wallin & Johansson 2000, 2D).
+    Nonlinear,
+    /// Sub-particle scale (Dalrymple & Rogers 2006): nu_T = (C_s dr)^2 S, k = C_I dr^2 S^2.
+    Sps,
+}
+
+impl ClosureKind {
+    /// Every closure, in the registry's order (crate::closure::REGISTRY).
+    pub const ALL: [ClosureKind; crate::closure::REGISTRY.len()] = {
+        let mut a = [ClosureKind::Laminar; crate::closure::REGISTRY.len()];
+        let mut i = 0;
+        while i < a.len() {
+            a[i] = crate::closure::REGISTRY[i].kind;
+            i += 1;
+        }
+        a
+    };
+
+    pub fn name(self) -> &'static str {
+        crate::closure::registry(self).name
+    }
+
+    /// Closures that transport k (and add the (2/3) rho k pressure).
+    pub fn has_k(self) -> bool {
+        crate::closure::registry(self).has_k
+    }
+
+    /// Closures whose k (transported, or the model's) adds the (2/3) rho k pressure.
+    pub fn k_term(self) -> bool {
+        let e = crate::closure::registry(self);
+        e.has_k || e.k_algebraic
+    }
+
+    /// Closures that transport eps.
+    pub fn has_eps(self) -> bool {
+        crate::closure::registry(self).has_eps
+    }
+
+    /// Closures whose eddy viscosity needs no velocity-gradient pass (one-equation, k-epsilon):
+    /// the step's first forces loop sums the gradient and gives the production
+    /// (shaders/common/forces_pair.wgsl `closure_production_in_forces`, src/cpu/forces.rs).
+    pub fn production_in_forces(self) -> bool {
+        crate::closure::registry(self).production_in_forces
+    }
+
+    /// The code the shaders see (`CLOSURE`): the closure's index in the registry, named there
+    /// by the generated WGSL constants (crate::closure::wgsl).
+    pub fn code(self) -> u32 {
+        crate::closure::REGISTRY.iter().position(|e| e.kind == self).expect("registered") as u32
+    }
+}
 
 /// One closure, one entry: its name (case files, the command line, reports), the GPU pass of
 /// its eddy viscosity, and the flags both solvers and the shaders branch on. `ClosureKind::ALL`,

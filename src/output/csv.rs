@@ -18,7 +18,7 @@ impl SnapshotWriter for SurfaceWriter {
                 let _ = writeln!(f, "{:.6},{:.6}", s.ps.pos[i][0], s.ps.pos[i][1]);
             }
         }
-        crate::checkpoint::write_atomic(&dir.join(format!("surface_{:04}.csv", s.index)), f.as_bytes())
+        crate::atomic::write_atomic(&dir.join(format!("surface_{:04}.csv", s.index)), f.as_bytes())
     }
 }
 

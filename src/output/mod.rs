@@ -24,7 +24,7 @@ pub struct Snapshot<'a> {
 }
 
 /// A writer of each snapshot's files. Errors name the file. Files are written whole or not at
-/// all ([`crate::checkpoint::write_atomic`]), except the series, which grow a row at a time.
+/// all ([`crate::atomic::write_atomic`]), except the series, which grow a row at a time.
 pub trait SnapshotWriter {
     fn write(&mut self, dir: &Path, snap: &Snapshot) -> std::io::Result<()>;
     /// Called once after the last snapshot (and after a failure).

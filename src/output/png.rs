@@ -81,7 +81,7 @@ impl SnapshotWriter for PngWriter {
             wr.write_image_data(&img).map_err(std::io::Error::other)?;
             wr.finish().map_err(std::io::Error::other)?;
         }
-        crate::checkpoint::write_atomic(&dir.join(format!("frame_{:04}.png", s.index)), &bytes)
+        crate::atomic::write_atomic(&dir.join(format!("frame_{:04}.png", s.index)), &bytes)
     }
 }
 

@@ -12,33 +12,12 @@
 
 use super::{Snapshot, SnapshotWriter};
 use crate::geometry::{Particles, OUT};
-use serde::{Deserialize, Serialize};
+
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::Path;
 
-/// How the arrays of a .vtu file are stored.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum VtuEncoding {
-    /// Appended raw binary (little endian): the smallest to write and the fastest to read.
-    #[default]
-    Raw,
-    /// Appended binary, each array zlib-compressed (vtkZLibDataCompressor).
-    Zlib,
-    /// Text, one value per line.
-    Ascii,
-}
-
-impl VtuEncoding {
-    pub fn name(self) -> &'static str {
-        match self {
-            VtuEncoding::Raw => "raw",
-            VtuEncoding::Zlib => "zlib",
-            VtuEncoding::Ascii => "ascii",
-        }
-    }
-}
+pub use crate::case::VtuEncoding;
 
 #[derive(Default)]
 pub struct VtuWriter {
@@ -166,7 +145,7 @@ fn encode(bytes: &[u8], encoding: VtuEncoding) -> Vec<u8> {
 
 /// One snapshot as a VTK XML unstructured grid of vertices (flagged-out particles left out).
 pub fn write_vtu(path: &Path, s: &Snapshot, encoding: VtuEncoding) -> std::io::Result<()> {
-    crate::checkpoint::write_atomic(path, &vtu_bytes(s, encoding))
+    crate::atomic::write_atomic(path, &vtu_bytes(s, encoding))
 }
 
 /// The file [`write_vtu`] writes.
@@ -258,7 +237,7 @@ impl VtuWriter {
             let _ = writeln!(o, "<DataSet timestep=\"{t:.9e}\" group=\"\" part=\"0\" file=\"{name}\"/>");
         }
         o.push_str("</Collection>\n</VTKFile>\n");
-        crate::checkpoint::write_atomic(&dir.join("particles.pvd"), o.as_bytes())
+        crate::atomic::write_atomic(&dir.join("particles.pvd"), o.as_bytes())
     }
 }
 

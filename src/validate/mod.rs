@@ -371,7 +371,7 @@ fn write_record(path: &Path, rec: &Record) -> Result<(), RunError> {
     let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
     e.write_all(json.as_bytes()).expect("in memory");
     let gz = e.finish().expect("in memory");
-    crate::checkpoint::write_atomic(path, &gz).map_err(|e| RunError::Io { path: path.to_path_buf(), err: e })
+    crate::atomic::write_atomic(path, &gz).map_err(|e| RunError::Io { path: path.to_path_buf(), err: e })
 }
 
 /// A simple, stable fingerprint (FNV-1a) of a record's inputs.
@@ -867,10 +867,10 @@ pub fn write_sweep(planned: &[(String, Case)], suite: Suite, file: &Path) -> Res
         let text =
             toml::to_string(case).map_err(|e| RunError::Io { path: dir.clone(), err: std::io::Error::other(e) })?;
         let path = dir.join(format!("{label}.toml"));
-        crate::checkpoint::write_atomic(&path, text.as_bytes()).map_err(io(&path))?;
+        crate::atomic::write_atomic(&path, text.as_bytes()).map_err(io(&path))?;
         out.push_str(&format!("\n[[group]]\nname = \"{label}\"\ncase = \"{stem}-cases/{label}.toml\"\n"));
     }
-    crate::checkpoint::write_atomic(file, out.as_bytes()).map_err(io(file))
+    crate::atomic::write_atomic(file, out.as_bytes()).map_err(io(file))
 }
 
 /// What a validation run keeps of one output state: the time, the fronts, the surface at the

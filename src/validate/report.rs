@@ -955,9 +955,9 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
         );
     }
     let path = o.out_dir.join("report.md");
-    crate::checkpoint::write_atomic(&path, md.as_bytes()).map_err(io(&path))?;
+    crate::atomic::write_atomic(&path, md.as_bytes()).map_err(io(&path))?;
     let cj = o.out_dir.join("checks.json");
-    crate::checkpoint::write_atomic(
+    crate::atomic::write_atomic(
         &cj,
         (serde_json::to_string_pretty(checks).expect("checks serialise") + "\n").as_bytes(),
     )
