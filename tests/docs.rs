@@ -104,6 +104,14 @@ fn the_step_table_lists_the_passes_both_solvers_walk() {
     }
 }
 
+/// The CPU file a shader's twin lives in: the shader's own name (less `_subgroup`, a form of
+/// the same sums), or its family's file.
+fn twin_home(shader: &str) -> String {
+    const FAMILIES: [(&str, &str); 3] = [("bin_", "bin"), ("closure_", "closure"), ("integrate_", "integrate")];
+    let base = shader.strip_suffix("_subgroup").unwrap_or(shader);
+    FAMILIES.iter().find(|(prefix, _)| base.starts_with(prefix)).map_or(base, |f| f.1).to_string()
+}
+
 #[test]
 fn every_shader_is_in_the_architecture_pass_table_with_its_twin_and_test() {
     let text = doc("architecture.md");
@@ -118,6 +126,11 @@ fn every_shader_is_in_the_architecture_pass_table_with_its_twin_and_test() {
         let twin = row[1].split('`').nth(1).unwrap_or_else(|| panic!("{shader}: no twin in `{}`", row[1]));
         let (twin_file, twin_fn) =
             twin.split_once("::").unwrap_or_else(|| panic!("{shader}: twin `{twin}` is not file::function"));
+        assert_eq!(
+            twin_file,
+            format!("src/cpu/{}.rs", twin_home(shader)),
+            "{shader}: its twin is not in the file of its name"
+        );
         let src =
             std::fs::read_to_string(root.join(twin_file)).unwrap_or_else(|e| panic!("{shader}: {twin_file}: {e}"));
         assert!(

@@ -206,7 +206,7 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
         check(&format!("{pass} production"), &col(&gp, 0, n), &prod, 1e-5);
         // wall values
         g.run_pass("wall_turbulence");
-        cpu::turbulence::wall_turbulence(&prm, &grid, &ps.pos, &ps.kind, &mut nu_k);
+        cpu::wall_turbulence::wall_turbulence(&prm, &grid, &ps.pos, &ps.kind, &mut nu_k);
         let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
         let walls: Vec<usize> = (0..n).filter(|&i| ps.kind[i] == WALL).collect();
         for c in 0..4 {
@@ -250,8 +250,8 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
         // term |nu_iso| + |nu_anti| agrees bit for bit (maxima do not depend on order), on the
         // CPU's to its 1e-5; |u|^2 bit for bit; |a|^2 to the forces' 1e-5
         let stage = ad[n..].iter().fold([0f32; 3], |m, p| [m[0].max(p[0]), m[1].max(p[1]), m[2].max(p[2])]);
-        let twin = cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind, &nu_k);
-        let own = cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind, &g.read_buffer::<[f32; 4]>(bind::NU_K));
+        let twin = cpu::dt_final::dt_reduce(&ps.vel, &acc, &ps.kind, &nu_k);
+        let own = cpu::dt_final::dt_reduce(&ps.vel, &acc, &ps.kind, &g.read_buffer::<[f32; 4]>(bind::NU_K));
         assert!(twin[2] > 0.0, "{kind:?}: no eddy viscosity in the time step's terms");
         assert_eq!(stage[2], own[2], "{kind:?}: the eddy viscosity of the time step's first stage");
         check("eddy viscosity of the time step's first stage", &[stage[2]], &[twin[2]], 1e-5);
@@ -329,9 +329,9 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
         // time step with the eddy viscosity: the partials of the forces pass just run
         g.run_pass("dt_final");
         let st = g.state();
-        let (want, _, _) = cpu::dt_reduce::dt_final(
+        let (want, _, _) = cpu::dt_final::dt_final(
             &prm,
-            &[cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind, &nu_k)],
+            &[cpu::dt_final::dt_reduce(&ps.vel, &acc, &ps.kind, &nu_k)],
             st.t_out - st.t_hi - st.t_lo,
             st.t_out,
             cp.sigma_min(),
@@ -340,7 +340,7 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
         // k and eps update over that dt
         if kind.has_k() {
             g.run_pass("turbulence_update");
-            cpu::turbulence::turbulence_update(&cp, st.dt, &ps.kind, &prod, &d, &first_layer, &mut nu_k);
+            cpu::turbulence_update::turbulence_update(&cp, st.dt, &ps.kind, &prod, &d, &first_layer, &mut nu_k);
             let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
             check("k update", &col(&gk, 2, n), &col(&nu_k, 2, n), 1e-5);
             check("eps update", &col(&gk, 3, n), &col(&nu_k, 3, n), 1e-5);

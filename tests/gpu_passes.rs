@@ -376,9 +376,9 @@ fn neighbour_passes(src: &str, seed: u64) {
     // dt reduction: the partials written by the forces pass just run (forces_density)
     g.run_pass("dt_final");
     let st = g.state();
-    let (dt, umax, amax) = cpu::dt_reduce::dt_final(
+    let (dt, umax, amax) = cpu::dt_final::dt_final(
         &prm,
-        &[cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind, &vec![[0.0; 4]; n])],
+        &[cpu::dt_final::dt_reduce(&ps.vel, &acc, &ps.kind, &vec![[0.0; 4]; n])],
         st.t_out - st.t_hi - st.t_lo,
         st.t_out,
         1.0,
@@ -445,7 +445,7 @@ fn dt_final_matches_its_twin_and_formula_whichever_limit_wins() {
         let st = gs.state();
         let partials: Vec<[f32; 3]> = ad[n..].iter().map(|a| [a[0], a[1], a[2]]).collect();
         let remaining = st.t_out - st.t_hi - st.t_lo;
-        let (want, umax, amax) = cpu::dt_reduce::dt_final(&prm, &partials, remaining, st.t_out, cp.sigma_min());
+        let (want, umax, amax) = cpu::dt_final::dt_final(&prm, &partials, remaining, st.t_out, cp.sigma_min());
         // the formula, in f64
         let (h, c0, cfl) = (prm.h as f64, prm.c0 as f64, prm.cfl as f64);
         let terms = [
@@ -551,7 +551,7 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     };
     let t_end = {
         let mut st = st0;
-        cpu::time::time_advance(&mut st);
+        cpu::time_advance::time_advance(&mut st);
         st.t_eval
     };
     assert!(t_end > st0.t_eval);
@@ -608,7 +608,7 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     g.write_state(&st);
     for _ in 0..3 {
         g.run_pass("time_advance");
-        cpu::time::time_advance(&mut st);
+        cpu::time_advance::time_advance(&mut st);
     }
     assert_eq!(g.state(), st, "time_advance");
     // dt_final's variants go on to the step's times: dt_final, then time_half or time_advance
@@ -617,7 +617,7 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     g.upload(&ps);
     let mut with_partials: Vec<[f32; 4]> = g.read_buffer(bind::AD);
     with_partials[n..].fill([0.0; 4]);
-    let m = cpu::dt_reduce::dt_reduce(&ps.vel, &acc, &ps.kind, &vec![[0.0; 4]; n]);
+    let m = cpu::dt_final::dt_reduce(&ps.vel, &acc, &ps.kind, &vec![[0.0; 4]; n]);
     with_partials[n] = [m[0], m[1], m[2], 0.0];
     g.write_buffer(bind::AD, &with_partials);
     let dt0 = st.dt;
@@ -627,9 +627,9 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
         let mut want = g.state();
         assert!(want.dt > 0.0 && want.dt != dt0, "dt_final set dt: {want:?}");
         if pass == "dt_final_half" {
-            cpu::time::time_half(&mut want);
+            cpu::time_advance::time_half(&mut want);
         } else {
-            cpu::time::time_advance(&mut want);
+            cpu::time_advance::time_advance(&mut want);
         }
         g.write_state(&st);
         g.run_pass(pass);

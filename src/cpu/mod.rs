@@ -4,19 +4,20 @@
 pub mod bin;
 pub mod closure;
 pub mod density_rate;
-pub mod dt_reduce;
+pub mod dt_final;
 pub mod flag_out;
 pub mod forces;
 pub mod gate_motion;
 pub mod integrate;
 pub mod nan_check;
 pub mod periodic_wrap;
-pub mod time;
-pub mod turbulence;
+pub mod time_advance;
+pub mod turbulence_update;
 pub mod velocity_gradient;
 pub mod wall_distance;
 pub mod wall_extrapolation;
 pub mod wall_function;
+pub mod wall_turbulence;
 pub mod work;
 
 mod solver;
