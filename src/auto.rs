@@ -9,8 +9,9 @@
 //! The probe times steps from the case's first state and throws them away: the run itself starts
 //! afresh on the path chosen, so its outputs are those of the same run forced onto that path.
 
+use crate::backend::Backend;
 use crate::case::Case;
-use crate::{Backend, BackendChoice, RunError};
+use crate::error::RunError;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -557,5 +558,59 @@ mod tests {
         // other settings do not count
         let other = Figure { settings: "t".into(), ..fig(2000, 1.0, 0.5) };
         assert!(estimate(&[other], &run(2000, 10)).is_none());
+    }
+}
+
+/// The path a run takes and why: what [`Backend::resolve`] makes of a requested backend.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct BackendChoice {
+    /// [`Backend::Cpu`] or [`Backend::Gpu`], never `Auto`.
+    pub backend: Backend,
+    pub requested: Backend,
+    pub reason: String,
+    /// How `auto` weighed a software adapter against the CPU path: the figures it used.
+    pub basis: Option<Basis>,
+}
+
+impl Backend {
+    /// Settle `auto` for `case` ([`choose`]: a real GPU, else the faster of the CPU path
+    /// and a software adapter for this run, from cached figures or, where `may_probe`, a short
+    /// probe); `cpu` and `gpu` stay as asked.
+    pub fn resolve_for(self, case: &Case, may_probe: bool) -> Result<BackendChoice, RunError> {
+        match self {
+            Backend::Auto => choose(case, may_probe),
+            b => Ok(b.resolve()),
+        }
+    }
+
+    /// [`Self::resolve_for`] without a case: `auto` by the adapter's kind alone (a real GPU, else
+    /// the CPU path); `cpu` and `gpu` stay as asked.
+    pub fn resolve(self) -> BackendChoice {
+        match self {
+            Backend::Auto => choose_auto(AdapterFacts::best().as_ref()),
+            b => BackendChoice { backend: b, requested: b, reason: "asked for".into(), basis: None },
+        }
+    }
+}
+
+/// What `auto` picks knowing only the best adapter, if any: the GPU path on a real GPU
+/// (discrete, integrated or virtual), else the CPU path. A run refines this for a software
+/// adapter with figures for its own size ([`choose`]).
+pub fn choose_auto(best: Option<&AdapterFacts>) -> BackendChoice {
+    let run = RunFacts { particles: 0, settings: String::new(), steps_estimate: 0 };
+    match decide(best, None, &run, false) {
+        Decision::Take(c) => {
+            let mut c = *c;
+            if c.basis.is_some() {
+                c.reason = format!(
+                    "only a software adapter found ({}): per run, the faster of it and the CPU path where figures are \
+                     cached or a probe is worth it, else the CPU path",
+                    best.map_or("", |a| a.name.as_str())
+                );
+                c.basis = None;
+            }
+            c
+        }
+        Decision::Probe => unreachable!("no probe without a run"),
     }
 }

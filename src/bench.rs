@@ -1,7 +1,9 @@
 //! `remous bench`: cost per step of a case on a backend, after a warm-up.
 
+use crate::backend::Backend;
 use crate::case::{Case, ClosureKind};
-use crate::{Backend, Engine, RunError};
+use crate::engine::Engine;
+use crate::error::RunError;
 use std::time::Instant;
 
 #[derive(Clone, Debug, serde::Serialize)]

@@ -22,10 +22,10 @@
 //! `remous run cases/<run>.toml --out <run> --continue`: finished runs are skipped, interrupted
 //! ones resume from their checkpoints.
 
+use crate::backend::Backend;
 use crate::case::{Case, Overrides};
 use crate::checkpoint;
 pub use crate::host::{hostname, machine};
-use crate::Backend;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 

@@ -13,9 +13,11 @@ pub mod plot;
 mod report;
 
 use crate::analysis::stoker;
+use crate::backend::Backend;
 use crate::case::{Case, ClosureKind, Overrides, WallType};
 use crate::checkpoint::{Checkpoint, Header};
-use crate::{Backend, Engine, HostState, RunError};
+use crate::engine::{Engine, HostState};
+use crate::error::RunError;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -446,7 +448,7 @@ impl Runner {
         // fingerprint as it was, so that their records serve
         let earlier = case.closure.wall.as_earlier(case.closure.kind);
         let wall_field = format!("\"wall\":{},", serde_json::to_string(&case.closure.wall).expect("an enum"));
-        let key_of = |backend: crate::Backend| {
+        let key_of = |backend: crate::backend::Backend| {
             let mut ident = serde_json::to_string(&(&case, backend, keep, env!("CARGO_PKG_VERSION"), RECORD_FORMAT))
                 .expect("case serialises");
             if earlier {
@@ -457,9 +459,9 @@ impl Runner {
         };
         // `auto` settles per run ([`crate::auto`]): a record of either path serves, and a run
         // not recorded yet takes the path `auto` chooses for it
-        let auto = self.opts.backend == crate::Backend::Auto;
+        let auto = self.opts.backend == crate::backend::Backend::Auto;
         let candidates: Vec<String> = if auto {
-            vec![key_of(crate::Backend::Cpu), key_of(crate::Backend::Gpu)]
+            vec![key_of(crate::backend::Backend::Cpu), key_of(crate::backend::Backend::Gpu)]
         } else {
             vec![key_of(self.opts.backend)]
         };
@@ -531,7 +533,7 @@ impl Runner {
         let backend = match ck_backend {
             Some(b) => b,
             None if auto => {
-                let c = crate::Backend::Auto.resolve_for(&case, true)?;
+                let c = crate::backend::Backend::Auto.resolve_for(&case, true)?;
                 eprintln!("  {label}: backend auto: {} ({})", c.backend.name(), c.reason);
                 c.backend
             }
@@ -877,7 +879,7 @@ pub fn write_sweep(planned: &[(String, Case)], suite: Suite, file: &Path) -> Res
 /// kept times (with its outer outline), the k and eps minima; returns the free-surface flags
 /// and the front for the visitor.
 fn analyse(case: &Case, keep: &[f64], t_out: f64, h: &HostState, rec: &mut Record) -> (Vec<bool>, Option<f64>) {
-    let (surface, front, front_any, bulk) = crate::surface_and_fronts(case, &h.prm, &h.grid, &h.ps);
+    let (surface, front, front_any, bulk) = crate::engine::surface_and_fronts(case, &h.prm, &h.grid, &h.ps);
     rec.times.push(t_out);
     rec.fronts.push(front);
     rec.fronts_any.push(front_any);
@@ -1091,13 +1093,13 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
     // `auto` settles per run where the runs are made here (each record names its path); where
     // none is (--from, --report-only, --emit-sweep) by the adapter's kind, as the runs' keys were
     let here = opts.from.is_none() && !opts.report_only && opts.emit_sweep.is_none();
-    if opts.backend == crate::Backend::Auto && here {
+    if opts.backend == crate::backend::Backend::Auto && here {
         eprintln!(
             "backend auto: per run (a real GPU, else the faster of the CPU path and a software adapter for the run)"
         );
     } else {
         let choice = opts.backend.resolve();
-        if choice.requested == crate::Backend::Auto {
+        if choice.requested == crate::backend::Backend::Auto {
             eprintln!("backend auto: {} ({})", choice.backend.name(), choice.reason);
         }
         opts.backend = choice.backend;

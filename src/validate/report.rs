@@ -4,8 +4,9 @@ use super::experiment::{self, Profile};
 use super::plot::{Plot, BLACK, PALETTE};
 use super::{analytic, mm, shipped, Check, Dam, Kind, Made, Plan, Record, Role, Runner, Visit};
 use crate::case::Overrides;
+use crate::engine::HostState;
+use crate::error::RunError;
 use crate::geometry::FLUID;
-use crate::{HostState, RunError};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -1629,12 +1630,12 @@ pub fn ranking_section(
 
 /// The suite's backend in the report's first line: as the older reports print `cpu` and `gpu`
 /// (`Cpu`, `Gpu`), and `auto` as settled per run.
-struct BackendName(crate::Backend);
+struct BackendName(crate::backend::Backend);
 
 impl std::fmt::Display for BackendName {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self.0 {
-            crate::Backend::Auto => write!(f, "auto, per run (the path of each in the last table)"),
+            crate::backend::Backend::Auto => write!(f, "auto, per run (the path of each in the last table)"),
             b => write!(f, "{b:?}"),
         }
     }
