@@ -1759,21 +1759,25 @@ pub fn sheet_section(gate: &[Record]) -> (String, Vec<Check>) {
 /// The least enclosed air that counts as the jet having closed on the water ahead (m^2): four
 /// cells of 2 mm, an area, so that the measure does not tighten as the spacing shrinks.
 pub const BREAKING_AREA_M2: f64 = 16e-6;
-/// How long that air must stay enclosed (s): the cavity a landed jet traps is carried by the
-/// bore for tens of milliseconds, while the pockets the water folds over by the gate before
-/// the jet lands close and open again within a few outputs.
-pub const BREAKING_HOLD_S: f64 = 0.04;
+/// How long that air must stay enclosed (s), and at what share of the outputs in that time:
+/// the cavity a landed jet traps is carried by the bore for a hundred milliseconds and more,
+/// while the pockets the water folds over by the gate before the jet lands close within 70 ms
+/// (constant viscosity at 1 mm: 0.143-0.213 s); at coarse spacings the cavity flickers by a
+/// cell, so one output in ten may miss it.
+pub const BREAKING_HOLD_S: f64 = 0.08;
+pub const BREAKING_HELD_SHARE: f64 = 0.9;
 
-/// The breaking time: the first output from which at least BREAKING_AREA_M2 of air stays
-/// enclosed at every output for BREAKING_HOLD_S (`times` and `cavity_m2` of one run, in
-/// step). None when no pocket holds that long within the run.
+/// The breaking time: the first output from which at least BREAKING_AREA_M2 of air is
+/// enclosed at BREAKING_HELD_SHARE of the outputs for BREAKING_HOLD_S (`times` and
+/// `cavity_m2` of one run, in step). None when no pocket holds that long within the run.
 pub fn breaking_time(times: &[f64], cavity_m2: &[f64]) -> Option<f64> {
     let n = times.len().min(cavity_m2.len());
-    (0..n).find_map(|i| {
+    (0..n).filter(|&i| cavity_m2[i] >= BREAKING_AREA_M2).find_map(|i| {
         let end = times[i] + BREAKING_HOLD_S;
-        let held = (i..n).take_while(|&j| times[j] <= end + 1e-9).all(|j| cavity_m2[j] >= BREAKING_AREA_M2);
+        let window: Vec<usize> = (i..n).take_while(|&j| times[j] <= end + 1e-9).collect();
+        let held = window.iter().filter(|&&j| cavity_m2[j] >= BREAKING_AREA_M2).count();
         // the run must reach past the hold to confirm it
-        (cavity_m2[i] >= BREAKING_AREA_M2 && held && times[n - 1] > end + 1e-9).then_some(times[i])
+        (times[n - 1] > end + 1e-9 && held as f64 >= BREAKING_HELD_SHARE * window.len() as f64).then_some(times[i])
     })
 }
 
@@ -1843,8 +1847,9 @@ pub fn measures_section(
     let _ = writeln!(
         md,
         "At equal times. Breaking time: the first output (every 4 ms) from which at least {:.0} mm^2 \
-         of air stays enclosed by the water past x = {:.2} m for {:.0} ms (the jet closed on the water \
-         ahead; the pockets folded over by the gate before it close and open within a few outputs). \
+         of air is enclosed by the water past x = {:.2} m at nine outputs in ten for {:.0} ms (the jet \
+         closed on the water ahead; the pockets folded over by the gate before it close within \
+         70 ms). \
          Air under water: past that x, the air with water above it in the same column, the mean over {:?} s (the experiment's outline, the air between its second and third \
          crossings of each vertical: {} cm^2). Upstream level: the mean height of the water over \
          x = {:.2}-{:.2} m from 0.281 to 0.468 s. Peak nu_T / nu0: the largest over the fluid and the \
@@ -1974,8 +1979,8 @@ fn d18_claims(d18: &[Record]) -> (String, Vec<Check>) {
         "\n### The paper's claims on their own bed\n\nThe paper's sections 3.1-3.2 and figures 2-5 are this \
          18 mm bed (only its figure 6 is the 38 mm one). Without data its claims are tested as \
          relative measures between the closures, at equal times: the breaking time (the first \
-         output, every 0.02 s, from which at least {:.0} mm^2 of air stays enclosed past x = {:.2} m \
-         for {:.0} ms), \
+         output, every 0.02 s, from which at least {:.0} mm^2 of air is enclosed past x = {:.2} m at \
+         nine outputs in ten for {:.0} ms), \
          the air under water past there (the mean over {:?} s) and the level of the water over \
          x = {:.2}-{:.2} m (docs/validation.md). There is no round-off run at this spacing: a \
          difference under the 38 mm bed's round-off spreads is not resolved.\n",
@@ -2045,26 +2050,36 @@ mod tests {
 
     #[test]
     fn breaking_time_is_the_first_pocket_that_holds() {
-        // outputs every 4 ms to 0.6 s; a pocket of 20 mm^2 from 0.16 to 0.188 s (closes within
-        // the hold), one of 10 mm^2 held from 0.2 s (too small), the jet's 400 mm^2 from 0.332 s
+        // outputs every 4 ms to 0.6 s; a pocket of 20 mm^2 from 0.14 to 0.2 s (closes within
+        // the hold), one of 10 mm^2 held from 0.22 s (too small), the jet's 400 mm^2 from 0.332 s
+        // with one output in ten missing it
         let times: Vec<f64> = (0..=150).map(|i| i as f64 * 0.004).collect();
         let cavity: Vec<f64> = times
             .iter()
-            .map(|&t| match t {
-                t if (0.16 - 1e-9..=0.188 + 1e-9).contains(&t) => 20e-6,
+            .enumerate()
+            .map(|(i, &t)| match t {
+                t if (0.14 - 1e-9..=0.2 + 1e-9).contains(&t) => 20e-6,
+                t if t >= 0.332 - 1e-9 && i % 10 == 5 => 0.0,
                 t if t >= 0.332 - 1e-9 => 400e-6,
-                t if t >= 0.2 - 1e-9 => 10e-6,
+                t if t >= 0.22 - 1e-9 => 10e-6,
                 _ => 0.0,
             })
             .collect();
         let b = breaking_time(&times, &cavity).unwrap();
         assert!((b - 0.332).abs() < 1e-9, "breaking at {b}");
-        // the first pocket held one output longer than the hold counts
+        // the first pocket held past the hold counts
         let long: Vec<f64> =
-            times.iter().zip(&cavity).map(|(&t, &a)| if (0.16..0.205).contains(&t) { 20e-6 } else { a }).collect();
-        assert!((breaking_time(&times, &long).unwrap() - 0.16).abs() < 1e-9);
+            times.iter().zip(&cavity).map(|(&t, &a)| if (0.14..0.23).contains(&t) { 20e-6 } else { a }).collect();
+        assert!((breaking_time(&times, &long).unwrap() - 0.14).abs() < 1e-9);
+        // the jet's cavity missing at two outputs in ten does not hold
+        let sparse: Vec<f64> = times
+            .iter()
+            .enumerate()
+            .map(|(i, &t)| if t >= 0.332 - 1e-9 && i % 5 == 0 { 0.0 } else { cavity[i] })
+            .collect();
+        assert_eq!(breaking_time(&times, &sparse), None);
         // a pocket the run ends inside cannot be confirmed
-        let end = times.iter().position(|&t| t > 0.35).unwrap();
+        let end = times.iter().position(|&t| t > 0.4).unwrap();
         assert_eq!(breaking_time(&times[..end], &cavity[..end]), None);
         assert_eq!(breaking_time(&[], &[]), None);
     }
