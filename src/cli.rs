@@ -232,6 +232,11 @@ pub struct ValidateArgs {
     /// report names them, for example "wall law,gate 20 m/s2 to 1.5 m/s") beside the baseline.
     #[arg(long, value_name = "LIST")]
     pub choices: Option<String>,
+    /// Run only these of the suite's runs (labels comma-separated, as the report's last table
+    /// names them, for example "d38-sps-2mm-cells4x1,d18-sps-2mm"): every other run is taken
+    /// from its record, or reported as not run.
+    #[arg(long, value_name = "LIST", conflicts_with_all = ["report_only", "emit_sweep", "from"])]
+    pub runs: Option<String>,
     /// Output folder (default validation/<suite>/). Records of an earlier run of the same suite
     /// there are reused.
     #[arg(long, value_name = "DIR")]

@@ -537,7 +537,31 @@ fn validate(a: ValidateArgs) -> ExitCode {
         from: a.from.clone(),
         emit_sweep: a.emit_sweep.clone(),
         choices: a.choices.as_ref().map(|l| l.split(',').map(|x| x.trim().to_string()).collect()),
+        runs: a.runs.as_ref().map(|l| l.split(',').map(|x| x.trim().to_string()).filter(|x| !x.is_empty()).collect()),
     };
+    if let Some(runs) = &opts.runs {
+        let labels: Vec<String> =
+            remous::validate::suite_runs(&remous::validate::Plan::of(a.suite), a.suite, &opts.closures)
+                .into_iter()
+                .map(|p| p.label)
+                .collect();
+        // the sensitivity suite's runs are named once its first stage has run: any `sens-` label
+        let known = |l: &String| {
+            labels.contains(l) || (a.suite == remous::validate::Suite::Sensitivity && l.starts_with("sens-"))
+        };
+        if let Some(bad) = runs.iter().find(|l| !known(l)) {
+            eprintln!(
+                "error: --runs: the {} suite has no run `{bad}` (its runs: {})",
+                a.suite.name(),
+                labels.join(", ")
+            );
+            return ExitCode::from(2);
+        }
+        if runs.is_empty() {
+            eprintln!("error: --runs is empty");
+            return ExitCode::from(2);
+        }
+    }
     if let Some(bad) = opts.choices.iter().flatten().find(|x| !choice_labels.contains(&x.as_str())) {
         eprintln!("error: --choices: no choice `{bad}` (choices: {})", choice_labels.join(", "));
         return ExitCode::from(2);

@@ -363,3 +363,32 @@ fn validate_choices_are_checked() {
         .stderr(predicates::str::contains("--choices is for the sensitivity suite"));
     assert!(!out.join("runs").exists(), "a refused validate ran something");
 }
+
+#[test]
+fn validate_runs_only_the_runs_named() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("v");
+    remous()
+        .args(["validate", "--suite", "quick", "--backend", "cpu", "--runs", "hydrostatic,no-such-run"])
+        .arg("--out")
+        .arg(&out)
+        .timeout(std::time::Duration::from_secs(60))
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("no run `no-such-run`").and(predicates::str::contains("d38-laminar-8mm")));
+    assert!(!out.join("runs").exists(), "a refused validate ran something");
+    let a = remous()
+        .args(["validate", "--suite", "quick", "--backend", "cpu", "-q", "--runs", "hydrostatic"])
+        .arg("--out")
+        .arg(&out)
+        .timeout(std::time::Duration::from_secs(600))
+        .assert();
+    let err = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    assert!(err.contains("d38-laminar-8mm: no record, not run (not in --runs)"), "{err}");
+    let runs: Vec<String> = std::fs::read_dir(out.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(runs, ["hydrostatic.json.gz"], "only the run named was made");
+    assert!(std::fs::read_to_string(out.join("report.md")).unwrap().contains("hydrostatic"));
+}

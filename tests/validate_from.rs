@@ -19,6 +19,7 @@ fn opts(dir: &Path, from: Option<&Path>) -> Options {
         from: from.map(Path::to_path_buf),
         emit_sweep: None,
         choices: None,
+        runs: None,
     }
 }
 

@@ -20,6 +20,7 @@ fn opts(dir: &Path) -> Options {
         from: None,
         emit_sweep: None,
         choices: None,
+        runs: None,
     }
 }
 

@@ -214,6 +214,9 @@ pub struct Options {
     /// The sensitivity suite: only these choices (`sensitivity_choices` labels) beside the
     /// baseline; None: every choice.
     pub choices: Option<Vec<String>>,
+    /// Run only the runs of these labels; the others from their records, or not run. None:
+    /// every run without a record.
+    pub runs: Option<Vec<String>>,
 }
 
 /// How a check's limit is meant.
@@ -505,13 +508,19 @@ impl Runner {
             self.records.push(rec.clone());
             return Ok(rec);
         }
-        if self.opts.report_only || self.opts.emit_sweep.is_some() {
-            if self.opts.emit_sweep.is_some() {
+        let left_out = self.opts.runs.as_ref().is_some_and(|r| !r.iter().any(|l| l == label));
+        if self.opts.report_only || self.opts.emit_sweep.is_some() || left_out {
+            let why = if self.opts.emit_sweep.is_some() {
                 eprintln!("  {label}: into the sweep file");
+                "not run (no record; --emit-sweep)"
+            } else if left_out {
+                eprintln!("  {label}: no record, not run (not in --runs)");
+                "not run (no record; not in --runs)"
             } else {
                 eprintln!("  {label}: no record, not run (--report-only)");
-            }
-            let rec = self.not_run(key, label, &case, "not run (no record; --report-only)");
+                "not run (no record; --report-only)"
+            };
+            let rec = self.not_run(key, label, &case, why);
             self.records.push(rec.clone());
             return Ok(rec);
         }
