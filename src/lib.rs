@@ -1,7 +1,7 @@
 //! remous: 2D weakly-compressible SPH for turbulent free-surface flows, with five RANS
 //! closures, on the GPU (WGSL compute shaders through wgpu) or on the CPU (their Rust twins).
 //!
-//! The library's path is a [`case::Case`] (a TOML case file, checked) -> [`run`] -> the run
+//! The library's path is a [`case::Case`] (a TOML case file, checked) -> [`run()`] -> the run
 //! folder (VTU snapshots with their .pvd index, PNG frames, CSV series and run.json), whose
 //! [`RunSummary`] comes back. [`Engine`] steps either path by hand, [`output::vtu::read_vtu`]
 //! reads a snapshot back, and [`validate::validate`] runs a validation suite.
