@@ -59,7 +59,7 @@ fn physics_constants_and_defaults_are_the_code_s() {
                 "A_PLUS" => remous::cpu::wall_distance::A_PLUS as f64,
                 "K_FLOOR" => remous::closure::K_FLOOR as f64,
                 "EPS_FLOOR" => remous::closure::EPS_FLOOR as f64,
-                "SURFACE_DIV" => remous::analysis::SURFACE_DIV as f64,
+                "SURFACE_DIV" => remous::closure::SURFACE_DIV as f64,
                 "PAPER_MIXING_LENGTH_M" => remous::case::PAPER_MIXING_LENGTH_M,
                 other => panic!("docs/physics.md names a constant the test does not know: {other}"),
             }

@@ -84,7 +84,7 @@ fn the_shared_constants_have_one_value() {
     for (name, rust) in [
         ("K_FLOOR", remous::closure::K_FLOOR as f64),
         ("EPS_FLOOR", remous::closure::EPS_FLOOR as f64),
-        ("SURFACE_DIV", remous::analysis::SURFACE_DIV as f64),
+        ("SURFACE_DIV", remous::closure::SURFACE_DIV as f64),
         ("FLUID", remous::geometry::FLUID as f64),
         ("WALL", remous::geometry::WALL as f64),
         ("OUT", remous::geometry::OUT as f64),

@@ -37,7 +37,7 @@ struct ClosureP {
 
 const EPS_FLOOR: f32 = 1e-10;
 const K_FLOOR: f32 = 1e-10;
-// The free-surface criterion div r < SURFACE_DIV (Lee et al. 2008). Twin: analysis::SURFACE_DIV.
+// The free-surface criterion div r < SURFACE_DIV (Lee et al. 2008). Twin: closure::SURFACE_DIV.
 const SURFACE_DIV: f32 = 1.5;
 
 // (S, Omega, omega12) of G = (G11, G12, G21, G22). Twin: closure::invariants.

@@ -32,8 +32,7 @@ pub fn position_divergence(prm: &SimParams, grid: &Grid, ps: &Particles) -> Vec<
         .collect()
 }
 
-/// Threshold of the free-surface criterion (Lee et al. 2008).
-pub const SURFACE_DIV: f32 = 1.5;
+pub use crate::closure::SURFACE_DIV;
 
 /// Indices of the fluid particles of the largest connected cluster (pairs closer than 1.5 dr),
 /// so that splashes and droplets do not count as the bulk.

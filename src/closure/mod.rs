@@ -268,6 +268,9 @@ pub fn wall_damping(kind: ClosureKind, l: f32, y: f32, u_star: f32, nu0: f32) ->
 /// Floors of k and eps (docs/physics.md 4f).
 pub const K_FLOOR: f32 = 1e-10;
 pub const EPS_FLOOR: f32 = 1e-10;
+/// Threshold of the free-surface criterion div r < SURFACE_DIV (Lee et al. 2008): the closures'
+/// condition at the surface and the surface of every output (crate::analysis).
+pub const SURFACE_DIV: f32 = 1.5;
 
 /// Positivity-preserving update of k (semi-implicit sink, docs/physics.md 4f):
 /// k' = (k + dt (P + D_k)) / (1 + dt eps / k), floored.

@@ -429,7 +429,7 @@ fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
         let (ax, ay, wall_fn) = wall_law_terms(prm, &o, &mut sums, law, dcp);
         // a free-surface particle (not in the first layer): k and eps held at their floors
         let wall_fn = match wall_fn {
-            None if surface_zero && sums.divr < crate::analysis::SURFACE_DIV => {
+            None if surface_zero && sums.divr < crate::closure::SURFACE_DIV => {
                 Some([crate::closure::K_FLOOR, crate::closure::EPS_FLOOR])
             }
             w => w,
