@@ -1774,10 +1774,11 @@ pub fn breaking_time(times: &[f64], cavity_m2: &[f64]) -> Option<f64> {
     let n = times.len().min(cavity_m2.len());
     (0..n).filter(|&i| cavity_m2[i] >= BREAKING_AREA_M2).find_map(|i| {
         let end = times[i] + BREAKING_HOLD_S;
-        let window: Vec<usize> = (i..n).take_while(|&j| times[j] <= end + 1e-9).collect();
-        let held = window.iter().filter(|&&j| cavity_m2[j] >= BREAKING_AREA_M2).count();
+        let (outputs, held) = (i..n)
+            .take_while(|&j| times[j] <= end + 1e-9)
+            .fold((0usize, 0usize), |(o, h), j| (o + 1, h + usize::from(cavity_m2[j] >= BREAKING_AREA_M2)));
         // the run must reach past the hold to confirm it
-        (times[n - 1] > end + 1e-9 && held as f64 >= BREAKING_HELD_SHARE * window.len() as f64).then_some(times[i])
+        (times[n - 1] > end + 1e-9 && held as f64 >= BREAKING_HELD_SHARE * outputs as f64).then_some(times[i])
     })
 }
 
