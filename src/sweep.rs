@@ -648,7 +648,14 @@ pub fn slurm_seconds(t: &str) -> Result<u64, String> {
     if (!minutes_only && m >= 60) || sec >= 60 || (days.is_some() && h >= 24) {
         return bad("minutes and seconds run to 59, hours after a day count to 23");
     }
-    let total = days.unwrap_or(0) * 86_400 + h * 3_600 + m * 60 + sec;
+    // a number too large for a time limit (one that overflows the seconds) is refused
+    let total = days
+        .unwrap_or(0)
+        .checked_mul(86_400)
+        .and_then(|d| d.checked_add(h.checked_mul(3_600)?))
+        .and_then(|t| t.checked_add(m.checked_mul(60)?))
+        .and_then(|t| t.checked_add(sec));
+    let Some(total) = total else { return bad("too long a time") };
     if total == 0 {
         return bad("a time limit of 0");
     }

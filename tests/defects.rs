@@ -440,7 +440,8 @@ fn slurm_options_are_checked_and_the_script_throttles_and_sizes_its_tasks() {
     assert_eq!(secs("1-12"), Ok(129_600));
     assert_eq!(secs("1-00:30"), Ok(88_200));
     assert_eq!(secs("2-01:02:03"), Ok(176_523));
-    for bad in ["abc", "99:99:99", "1:60", "1-24", "0", "", "1::2", "-5", "1:2:3:4"] {
+    // (a number too large for the seconds, as the fuzzed command lines found: refused, no panic)
+    for bad in ["abc", "99:99:99", "1:60", "1-24", "0", "", "1::2", "-5", "1:2:3:4", "18446744073709551616"] {
         assert!(secs(bad).is_err(), "{bad:?}");
     }
     let tmp = tempfile::tempdir().unwrap();
