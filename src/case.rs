@@ -708,10 +708,24 @@ impl Default for Output {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FluidBlock {
-    /// Lower-left corner (m).
+    /// Lower-left corner (m). A polygon block gives none: its bounding box is set here when the
+    /// case is read (the top at `fill_to_m` where that is lower).
+    #[serde(default = "absent_point")]
     pub min_m: [f64; 2],
     /// Upper-right corner (m).
+    #[serde(default = "absent_point")]
     pub max_m: [f64; 2],
+    /// A polygon region instead of the rectangle: its vertices (m), closed back to the first;
+    /// the case's lattice cells whose centres lie inside it are filled.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices_m: Option<Vec<[f64; 2]>>,
+    /// The polygon's vertices from a CSV file of `x, y` lines (m), relative to the case file's
+    /// folder; read into `vertices_m` when the case is read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices_file: Option<String>,
+    /// Fill the polygon up to this height (m): the free surface; absent: the whole polygon.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fill_to_m: Option<f64>,
     /// Initial velocity (m/s).
     #[serde(default)]
     pub velocity_m_s: [f64; 2],
@@ -727,6 +741,23 @@ pub struct FluidBlock {
 
 fn d_true() -> bool {
     true
+}
+
+/// The value of a corner a polygon block leaves out, until the case is read.
+fn absent_point() -> [f64; 2] {
+    [f64::NAN; 2]
+}
+
+/// Which side of a polygon wall the fluid is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FluidSide {
+    /// An open wall: left or right of the direction of travel along its vertices.
+    Left,
+    Right,
+    /// A closed wall: inside (a basin) or outside (an obstacle).
+    Inside,
+    Outside,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -749,6 +780,10 @@ pub enum WallType {
     /// `x_m`. Its two faces get their own Adami pressure, and it is carved out of any fluid
     /// block it crosses.
     Gate,
+    /// An outline of straight sides through `vertices_m`, open (a polyline: a bed, a ramp) or
+    /// `closed` (a basin, an obstacle), with dummy layers laid parallel to it on the side away
+    /// from `fluid_side` (src/polygon.rs).
+    Polygon,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -779,9 +814,70 @@ pub struct Wall {
     /// Prescribed motion; absent: fixed.
     #[serde(default)]
     pub motion: Option<Motion>,
+    /// `polygon` only: the vertices (m) in order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices_m: Option<Vec<[f64; 2]>>,
+    /// `polygon` only: the vertices from a CSV file of `x, y` lines (m), relative to the case
+    /// file's folder; read into `vertices_m` when the case is read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices_file: Option<String>,
+    /// `polygon` only: the last vertex joined back to the first (default false: a polyline).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub closed: Option<bool>,
+    /// `polygon` only: the side of the outline the fluid is on: `left` or `right` of the
+    /// direction of travel for an open outline, `inside` or `outside` for a closed one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fluid_side: Option<FluidSide>,
 }
 
 impl Wall {
+    /// A polygon wall's outline (None for the other types, and for a closed polygon that is a
+    /// rectangle with sides along the axes, which is laid as the box or block it is:
+    /// [`Wall::as_rectangle`]).
+    pub fn outline(&self) -> Option<crate::polygon::Outline> {
+        if self.kind != WallType::Polygon || self.as_rectangle().is_some() {
+            return None;
+        }
+        let pts = self.vertices_m.clone()?;
+        let side = match self.fluid_side? {
+            FluidSide::Left => crate::polygon::Side::Left,
+            FluidSide::Right => crate::polygon::Side::Right,
+            FluidSide::Inside => crate::polygon::Side::Inside,
+            FluidSide::Outside => crate::polygon::Side::Outside,
+        };
+        Some(crate::polygon::Outline::new(pts, self.closed.unwrap_or(false), side))
+    }
+
+    /// A closed polygon wall that is a rectangle with sides along the axes, as the wall of
+    /// today's types it is: a `box` of four faces with the fluid inside, a `block` with the
+    /// fluid outside (so that its particles, and runs, are those of that wall bit for bit).
+    pub fn as_rectangle(&self) -> Option<Wall> {
+        if self.kind != WallType::Polygon || self.closed != Some(true) {
+            return None;
+        }
+        let (lo, hi) = crate::polygon::axis_rectangle(self.vertices_m.as_deref()?)?;
+        let kind = match self.fluid_side? {
+            FluidSide::Inside => WallType::Box,
+            FluidSide::Outside => WallType::Block,
+            _ => return None,
+        };
+        Some(Wall {
+            kind,
+            min_m: Some(lo),
+            max_m: Some(hi),
+            faces: None,
+            x_m: None,
+            y_min_m: None,
+            y_max_m: None,
+            layers: None,
+            motion: self.motion.clone(),
+            vertices_m: None,
+            vertices_file: None,
+            closed: None,
+            fluid_side: None,
+        })
+    }
+
     /// The rectangle the wall's particles fill (block, gate) or surround (box).
     pub fn rect(&self, case: &Case) -> ([f64; 2], [f64; 2]) {
         match self.kind {
@@ -943,6 +1039,12 @@ impl Case {
         if let Some(c) = ov.closure {
             case.closure.kind = c;
         }
+        case.read_polygons(file).map_err(|(key, message)| CaseError::Invalid {
+            file: file.to_string(),
+            line: locate_or_parent(src, &key),
+            key,
+            message,
+        })?;
         case.warnings = case
             .closure
             .unused_keys(src, &case)
@@ -964,17 +1066,114 @@ impl Case {
         Ok(case)
     }
 
+    /// Polygons given by file read into `vertices_m` (the file relative to the case file's
+    /// folder), and each polygon block's corners set to its bounding box (its top at
+    /// `fill_to_m` where that is lower): (key, message) as `check`.
+    fn read_polygons(&mut self, file: &str) -> Result<(), Fault> {
+        let folder = Path::new(file).parent().map(Path::to_path_buf).unwrap_or_default();
+        let read = |key: String, name: &str| -> Result<Vec<[f64; 2]>, Fault> {
+            let path = folder.join(name);
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| (key.clone(), format!("cannot read {}: {e}", path.display())))?;
+            crate::polygon::parse_csv(&text).map_err(|(line, m)| (key, format!("{}:{line}: {m}", path.display())))
+        };
+        let both = |key: String| -> Result<(), Fault> {
+            fault(&key, "give the vertices once: `vertices_m` or `vertices_file`, not both".into())
+        };
+        for (i, w) in self.wall.iter_mut().enumerate() {
+            if let Some(name) = w.vertices_file.take() {
+                if w.vertices_m.is_some() {
+                    return both(format!("wall[{i}].vertices_file"));
+                }
+                w.vertices_m = Some(read(format!("wall[{i}].vertices_file"), &name)?);
+            }
+        }
+        for (i, b) in self.fluid_block.iter_mut().enumerate() {
+            if let Some(name) = b.vertices_file.take() {
+                if b.vertices_m.is_some() {
+                    return both(format!("fluid_block[{i}].vertices_file"));
+                }
+                b.vertices_m = Some(read(format!("fluid_block[{i}].vertices_file"), &name)?);
+            }
+            let Some(pts) = &b.vertices_m else {
+                if b.fill_to_m.is_some() {
+                    return fault(
+                        &format!("fluid_block[{i}].fill_to_m"),
+                        "only a polygon block (`vertices_m`) takes `fill_to_m`; a rectangle's top is its `max_m`"
+                            .into(),
+                    );
+                }
+                for (key, p) in [("min_m", b.min_m), ("max_m", b.max_m)] {
+                    if p[0].is_nan() && p[1].is_nan() {
+                        return fault(
+                            &format!("fluid_block[{i}]"),
+                            format!("a fluid block needs `{key}` (a rectangle) or `vertices_m` (a polygon)"),
+                        );
+                    }
+                }
+                continue;
+            };
+            if pts.len() < 3 {
+                return fault(
+                    &format!("fluid_block[{i}].vertices_m"),
+                    format!("a polygon block needs at least 3 vertices, got {}", pts.len()),
+                );
+            }
+            if pts.iter().flatten().any(|x| !x.is_finite()) {
+                return fault(&format!("fluid_block[{i}].vertices_m"), "must be finite numbers".into());
+            }
+            let (lo, mut hi) = crate::polygon::bounds(pts);
+            if let Some(f) = b.fill_to_m {
+                if f <= lo[1] {
+                    return fault(
+                        &format!("fluid_block[{i}].fill_to_m"),
+                        format!("the fill height {f} m lies at or below the polygon's lowest vertex ({} m)", lo[1]),
+                    );
+                }
+                hi[1] = hi[1].min(f);
+            }
+            // a block written back out (a sweep's case) carries the corners it was given here
+            for (key, given, own) in [("min_m", b.min_m, lo), ("max_m", b.max_m, hi)] {
+                let absent = given[0].is_nan() && given[1].is_nan();
+                if !absent && given != own {
+                    return fault(
+                        &format!("fluid_block[{i}].{key}"),
+                        format!(
+                            "a polygon block takes no `{key}`: its bounding box ({}, {}) is its own",
+                            own[0], own[1]
+                        ),
+                    );
+                }
+            }
+            (b.min_m, b.max_m) = (lo, hi);
+        }
+        Ok(())
+    }
+
     /// The particles the case would have (the fluid lattice and the dummy layers, an upper bound
     /// for the walls), counted without building them.
     pub fn particle_estimate(&self) -> f64 {
         let dr = self.numerics.dr_m;
         let n = |len: f64| (len / dr).abs().round().max(1.0);
-        let fluid: f64 = self.fluid_block.iter().map(|b| n(b.max_m[0] - b.min_m[0]) * n(b.max_m[1] - b.min_m[1])).sum();
+        let fluid: f64 = self
+            .fluid_block
+            .iter()
+            .map(|b| match &b.vertices_m {
+                None => n(b.max_m[0] - b.min_m[0]) * n(b.max_m[1] - b.min_m[1]),
+                // the cells inside, and a row's worth along the outline
+                Some(pts) => {
+                    let o = crate::polygon::Outline::new(pts.clone(), true, crate::polygon::Side::Inside);
+                    crate::polygon::area_below(pts, b.max_m[1]) / (dr * dr) + o.length() / dr + 4.0
+                }
+            })
+            .sum();
         let layers = self.wall_layers() as f64;
         let walls: f64 = self
             .wall
             .iter()
             .map(|w| {
+                let rect = w.as_rectangle();
+                let w = rect.as_ref().unwrap_or(w);
                 let (a, b) = w.rect(self);
                 let (lx, ly) = (n(b[0] - a[0]), n(b[1] - a[1]));
                 match w.kind {
@@ -988,6 +1187,12 @@ impl Case {
                             })
                             .sum::<f64>()
                     }
+                    WallType::Polygon => match w.outline() {
+                        // the layers along the outline and their arcs at the corners, and the
+                        // rounding of each layer's pieces
+                        Some(o) => layers * (o.length() / dr + layers * o.total_turning() + 2.0 * o.pts.len() as f64),
+                        None => (lx + 2.0 * layers) * (ly + 2.0 * layers),
+                    },
                     _ => (lx + 2.0 * layers) * (ly + 2.0 * layers),
                 }
             })
@@ -1064,6 +1269,7 @@ impl Case {
         self.check_domain()?;
         self.check_fluid_blocks()?;
         self.check_walls()?;
+        self.check_fluid_behind_walls()?;
         self.check_closure()?;
         self.check_output()?;
         Ok(())
@@ -1207,11 +1413,78 @@ impl Case {
                     "the block lies (partly) outside the domain box".into(),
                 );
             }
+            if let Some(pts) = &b.vertices_m {
+                self.check_polygon_block(i, b, pts)?;
+            }
             for s in solids.iter() {
-                if overlap(b.min_m, b.max_m, s.0, s.1, 1e-9) {
+                let overlaps = match &b.vertices_m {
+                    None => overlap(b.min_m, b.max_m, s.0, s.1, 1e-9),
+                    Some(pts) => crate::polygon::fill_lattice(b.min_m, b.max_m, self.numerics.dr_m, Some(pts))
+                        .iter()
+                        .any(|p| p[0] > s.0[0] && p[0] < s.1[0] && p[1] > s.0[1] && p[1] < s.1[1]),
+                };
+                if overlaps {
                     return fault(
                         &format!("fluid_block[{i}].min_m"),
                         format!("fluid block {i} overlaps wall {} (wall[{}] with its dummy layers)", s.2, s.2),
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A polygon `[[fluid_block]]`: its vertices inside the domain, no side of zero length or
+    /// crossing another, at least one lattice cell inside it.
+    fn check_polygon_block(&self, i: usize, b: &FluidBlock, pts: &[[f64; 2]]) -> Result<(), Fault> {
+        let key = format!("fluid_block[{i}].vertices_m");
+        if let Some(v) = pts.iter().position(|p| !self.in_domain(*p)) {
+            return fault(&key, format!("vertex {v} ({}, {}) lies outside the domain box", pts[v][0], pts[v][1]));
+        }
+        let n = pts.len();
+        for s in 0..n {
+            let (a, c) = (pts[s], pts[(s + 1) % n]);
+            if (a[0] - c[0]).hypot(a[1] - c[1]) < 1e-9 {
+                return fault(&key, format!("vertices {s} and {} coincide: a side of zero length", (s + 1) % n));
+            }
+        }
+        let o = crate::polygon::Outline::new(pts.to_vec(), true, crate::polygon::Side::Inside);
+        if let Some((a, c)) = o.self_intersection() {
+            return fault(&key, format!("the polygon crosses itself: side {a} meets side {c}"));
+        }
+        if crate::polygon::fill_lattice(b.min_m, b.max_m, self.numerics.dr_m, Some(pts)).is_empty() {
+            return fault(&key, format!("the polygon holds no lattice cell of spacing {} m", self.numerics.dr_m));
+        }
+        Ok(())
+    }
+
+    /// No fluid lattice point behind a polygon wall (on its solid side) deeper than its
+    /// layers: those within the layers are carved out of the fluid (as the gate carves it), and
+    /// an obstacle (a closed wall with the fluid outside) carves all the fluid inside it.
+    fn check_fluid_behind_walls(&self) -> Result<(), Fault> {
+        let dr = self.numerics.dr_m;
+        let depth = self.wall_layers() as f64 * dr;
+        for (j, w) in self.wall.iter().enumerate() {
+            let Some(o) = w.outline() else { continue };
+            if w.closed == Some(true) && w.fluid_side == Some(FluidSide::Outside) {
+                continue;
+            }
+            for (i, b) in self.fluid_block.iter().enumerate() {
+                let pts = crate::polygon::fill_lattice(b.min_m, b.max_m, dr, b.vertices_m.as_deref());
+                let deep: Vec<&[f64; 2]> =
+                    pts.iter().filter(|p| o.signed_distance(**p).is_some_and(|d| d < -depth - 0.5 * dr)).collect();
+                if let Some(p) = deep.first() {
+                    let key = if b.vertices_m.is_some() { "vertices_m" } else { "min_m" };
+                    return fault(
+                        &format!("fluid_block[{i}].{key}"),
+                        format!(
+                            "fluid block {i} overlaps wall {j}: {} of its lattice points lie behind the wall, deeper than its \
+                             {} layers (the first at ({:.4}, {:.4})); shape the block to the wall (`vertices_m`)",
+                            deep.len(),
+                            self.wall_layers(),
+                            p[0],
+                            p[1]
+                        ),
                     );
                 }
             }
@@ -1231,18 +1504,29 @@ impl Case {
                 ("y_max_m", w.y_max_m.is_some()),
                 ("layers", w.layers.is_some()),
             ];
+            let polygon_keys = [
+                ("vertices_m", w.vertices_m.is_some()),
+                ("vertices_file", w.vertices_file.is_some()),
+                ("closed", w.closed.is_some()),
+                ("fluid_side", w.fluid_side.is_some()),
+            ];
+            let given = |keys: &[(&'static str, bool)]| keys.iter().filter(|g| g.1).map(|g| g.0).collect::<Vec<_>>();
             let (need, forbid): (&[&str], Vec<&str>) = match w.kind {
-                WallType::Box => (&["min_m", "max_m"], gate_keys.iter().filter(|g| g.1).map(|g| g.0).collect()),
+                WallType::Box => (&["min_m", "max_m"], given(&[&gate_keys[..], &polygon_keys[..]].concat())),
                 WallType::Block => {
-                    (&["min_m", "max_m"], gate_keys.iter().chain(&box_keys[2..]).filter(|g| g.1).map(|g| g.0).collect())
+                    (&["min_m", "max_m"], given(&[&gate_keys[..], &box_keys[2..], &polygon_keys[..]].concat()))
                 }
-                WallType::Gate => {
-                    (&["x_m", "y_min_m", "y_max_m"], box_keys.iter().filter(|g| g.1).map(|g| g.0).collect())
-                }
+                WallType::Gate => (&["x_m", "y_min_m", "y_max_m"], given(&[&box_keys[..], &polygon_keys[..]].concat())),
+                WallType::Polygon => (&[], given(&[&box_keys[..], &gate_keys[..]].concat())),
             };
             let kind_name = format!("{:?}", w.kind).to_lowercase();
             if let Some(f) = forbid.first() {
                 return fault(&k(f), format!("a `{kind_name}` wall takes no `{f}`"));
+            }
+            if w.kind == WallType::Polygon {
+                self.check_polygon_wall(i, w)?;
+                self.check_motion(i, w)?;
+                continue;
             }
             for key in need {
                 let present = box_keys.iter().chain(&gate_keys).any(|g| g.0 == *key && g.1);
@@ -1270,6 +1554,8 @@ impl Case {
                         return fault(&k("faces"), "a box needs at least one face".into());
                     }
                 }
+                // checked above
+                WallType::Polygon => {}
                 WallType::Gate => {
                     if let Some(l) = w.layers {
                         if (l as usize) < self.gate_layers() {
@@ -1284,26 +1570,112 @@ impl Case {
                     }
                 }
             }
-            if let Some(m) = &w.motion {
-                if let Some(s) = m.stop_after_m {
-                    if s <= 0.0 {
-                        return fault(&format!("wall[{i}].motion.stop_after_m"), "must be > 0 m".into());
-                    }
-                }
-                if let Some(top) = m.top_speed_m_s {
-                    let key = format!("wall[{i}].motion.top_speed_m_s");
-                    let [vx, vy] = m.velocity_m_s;
-                    if top.is_nan() || top <= 0.0 {
-                        return fault(&key, format!("must be > 0 m/s, got {top}"));
-                    }
-                    if m.acceleration_m_s2 == [0.0, 0.0] {
-                        return fault(&key, "a top speed needs an acceleration (`acceleration_m_s2`)".into());
-                    }
-                    if (vx * vx + vy * vy).sqrt() >= top {
-                        return fault(&key, format!("the initial speed already reaches the top speed {top} m/s"));
-                    }
+            self.check_motion(i, w)?;
+        }
+        Ok(())
+    }
+
+    /// A wall's `motion`: a positive stop, a top speed the acceleration reaches.
+    fn check_motion(&self, i: usize, w: &Wall) -> Result<(), Fault> {
+        if let Some(m) = &w.motion {
+            if let Some(s) = m.stop_after_m {
+                if s <= 0.0 {
+                    return fault(&format!("wall[{i}].motion.stop_after_m"), "must be > 0 m".into());
                 }
             }
+            if let Some(top) = m.top_speed_m_s {
+                let key = format!("wall[{i}].motion.top_speed_m_s");
+                let [vx, vy] = m.velocity_m_s;
+                if top.is_nan() || top <= 0.0 {
+                    return fault(&key, format!("must be > 0 m/s, got {top}"));
+                }
+                if m.acceleration_m_s2 == [0.0, 0.0] {
+                    return fault(&key, "a top speed needs an acceleration (`acceleration_m_s2`)".into());
+                }
+                if (vx * vx + vy * vy).sqrt() >= top {
+                    return fault(&key, format!("the initial speed already reaches the top speed {top} m/s"));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A `polygon` wall: its vertices, sides, side of the fluid, place in the domain, no side
+    /// crossing another, and solid at least a kernel support thick behind it.
+    fn check_polygon_wall(&self, i: usize, w: &Wall) -> Result<(), Fault> {
+        let k = |name: &str| format!("wall[{i}].{name}");
+        let Some(pts) = &w.vertices_m else {
+            return fault(&format!("wall[{i}]"), "a `polygon` wall needs `vertices_m` or `vertices_file`".into());
+        };
+        let closed = w.closed.unwrap_or(false);
+        let least = if closed { 3 } else { 2 };
+        if pts.len() < least {
+            let what = if closed { "a closed" } else { "an open" };
+            return fault(
+                &k("vertices_m"),
+                format!("{what} polygon needs at least {least} vertices, got {}", pts.len()),
+            );
+        }
+        let Some(side) = w.fluid_side else {
+            let choices = if closed { "`inside` or `outside`" } else { "`left` or `right`" };
+            return fault(&format!("wall[{i}]"), format!("a `polygon` wall needs `fluid_side` ({choices})"));
+        };
+        match (closed, side) {
+            (true, FluidSide::Left | FluidSide::Right) => {
+                return fault(&k("fluid_side"), "a closed polygon's fluid is `inside` or `outside`".into())
+            }
+            (false, FluidSide::Inside | FluidSide::Outside) => {
+                return fault(
+                    &k("fluid_side"),
+                    "an open polygon's fluid is `left` or `right` of the direction of travel along its vertices".into(),
+                )
+            }
+            _ => {}
+        }
+        if let Some(v) = pts.iter().position(|p| !self.in_domain(*p)) {
+            return fault(
+                &k("vertices_m"),
+                format!("vertex {v} ({}, {}) lies outside the domain box", pts[v][0], pts[v][1]),
+            );
+        }
+        let n = pts.len();
+        let sides = if closed { n } else { n - 1 };
+        for s in 0..sides {
+            let (a, b) = (pts[s], pts[(s + 1) % n]);
+            if (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-9 {
+                return fault(
+                    &k("vertices_m"),
+                    format!("vertices {s} and {} coincide: a side of zero length", (s + 1) % n),
+                );
+            }
+        }
+        if w.as_rectangle().is_some() {
+            if side == FluidSide::Outside {
+                let (lo, hi) = crate::polygon::bounds(pts);
+                let (thin, r) = ((hi[0] - lo[0]).min(hi[1] - lo[1]), self.support_radius());
+                if thin < r - 1e-9 {
+                    return fault(
+                        &k("vertices_m"),
+                        format!("the polygon is thinner ({thin:.4} m) than the kernel support ({r:.4} m)"),
+                    );
+                }
+            }
+            return Ok(());
+        }
+        let o = w.outline().expect("a polygon wall with its vertices and side");
+        if let Some((a, b)) = o.self_intersection() {
+            return fault(&k("vertices_m"), format!("the polygon crosses itself: side {a} meets side {b}"));
+        }
+        let (r, dr) = (self.support_radius(), self.numerics.dr_m);
+        if let Some(p) = o.thin_spot(r, 0.5 * dr) {
+            return fault(
+                &k("vertices_m"),
+                format!(
+                    "the solid behind the polygon is thinner than the kernel support ({r:.4} m) at ({:.4}, {:.4}): \
+                     fluid on one side would see the other's through it",
+                    p[0], p[1]
+                ),
+            );
         }
         Ok(())
     }
@@ -1387,9 +1759,12 @@ impl Case {
         let l = self.wall_layers() as f64 * self.numerics.dr_m;
         let mut v = vec![];
         for (i, w) in self.wall.iter().enumerate() {
+            let rect = w.as_rectangle();
+            let w = rect.as_ref().unwrap_or(w);
             match w.kind {
-                // gates are carved out of the fluid, so they never count as an overlap
-                WallType::Gate => {}
+                // gates are carved out of the fluid, so they never count as an overlap; polygon
+                // walls are checked against the fluid's lattice (`check_fluid_behind_walls`)
+                WallType::Gate | WallType::Polygon => {}
                 WallType::Block => v.push((w.rect(self).0, w.rect(self).1, i)),
                 WallType::Box => {
                     let faces = w.faces.clone().unwrap_or(vec![Face::Left, Face::Right, Face::Bottom, Face::Top]);
@@ -1441,11 +1816,20 @@ impl Case {
         pair(&mut v, "domain.min_m".into(), self.domain.min_m);
         pair(&mut v, "domain.max_m".into(), self.domain.max_m);
         for (i, b) in self.fluid_block.iter().enumerate() {
+            for p in b.vertices_m.iter().flatten() {
+                pair(&mut v, format!("fluid_block[{i}].vertices_m"), *p);
+            }
+            if let Some(f) = b.fill_to_m {
+                v.push((format!("fluid_block[{i}].fill_to_m"), f));
+            }
             pair(&mut v, format!("fluid_block[{i}].min_m"), b.min_m);
             pair(&mut v, format!("fluid_block[{i}].max_m"), b.max_m);
             pair(&mut v, format!("fluid_block[{i}].velocity_m_s"), b.velocity_m_s);
         }
         for (i, w) in self.wall.iter().enumerate() {
+            for p in w.vertices_m.iter().flatten() {
+                pair(&mut v, format!("wall[{i}].vertices_m"), *p);
+            }
             if let Some(p) = w.min_m {
                 pair(&mut v, format!("wall[{i}].min_m"), p);
             }

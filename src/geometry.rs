@@ -1,6 +1,7 @@
 //! Particle generation: fluid blocks on a lattice of spacing dr, dummy-wall layers, the gate.
 
-use crate::case::{Case, Face, WallType};
+use crate::case::{Case, Face, Wall, WallType};
+use crate::polygon::{fill_lattice, lattice, lattice_count as count, Outline};
 
 /// Particle kinds (keep in sync with shaders/common/params.wgsl).
 pub const FLUID: u32 = 0;
@@ -65,15 +66,6 @@ impl Particles {
     }
 }
 
-/// Lattice coordinates of n cells of spacing dr starting at `a` going in direction `dir`.
-fn lattice(a: f64, n: usize, dr: f64, dir: f64) -> impl Iterator<Item = f64> {
-    (0..n).map(move |i| a + dir * (i as f64 + 0.5) * dr)
-}
-
-fn count(len: f64, dr: f64) -> usize {
-    ((len / dr) - 1e-6).round().max(1.0) as usize
-}
-
 /// Build all particles of a (checked) case.
 /// Smooth-wall law of the wall u+(y+): the viscous sublayer u+ = y+ below y+ = 11.06 (where the
 /// two meet), ln(y+)/0.41 + 5.2 above.
@@ -95,22 +87,21 @@ pub fn build(case: &Case) -> Particles {
     let gates: Vec<([f64; 2], [f64; 2])> =
         case.wall.iter().filter(|w| w.kind == WallType::Gate).map(|w| w.rect(case)).collect();
     let carved = |x: f64, y: f64| gates.iter().any(|(a, b)| x > a[0] && x < b[0] && y > a[1] && y < b[1]);
+    // polygon walls carve the fluid within half a spacing of their outline and behind it
+    let outlines: Vec<Outline> = case.wall.iter().filter_map(|w| w.outline()).collect();
+    let behind = |x: f64, y: f64| outlines.iter().any(|o| o.signed_distance([x, y]).is_some_and(|d| d < 0.5 * dr));
     for blk in &case.fluid_block {
-        let nx = count(blk.max_m[0] - blk.min_m[0], dr);
-        let ny = count(blk.max_m[1] - blk.min_m[1], dr);
-        for y in lattice(blk.min_m[1], ny, dr, 1.0) {
-            for x in lattice(blk.min_m[0], nx, dr, 1.0) {
-                if carved(x, y) {
-                    continue;
-                }
-                let p = if blk.hydrostatic { rho0 * g * (blk.max_m[1] - y).max(0.0) } else { 0.0 };
-                let rho = rho0 * (p / b + 1.0).powf(1.0 / gamma);
-                let mut u = blk.velocity_m_s;
-                if let Some(us) = blk.log_law_u_star_m_s {
-                    u[0] += us * log_law_u_plus((y - blk.min_m[1]) * us / case.fluid.nu0_m2_s);
-                }
-                ps.push([x, y], u, rho, p, rho * dr * dr, FLUID, NO_BODY, false);
+        for [x, y] in fill_lattice(blk.min_m, blk.max_m, dr, blk.vertices_m.as_deref()) {
+            if carved(x, y) || behind(x, y) {
+                continue;
             }
+            let p = if blk.hydrostatic { rho0 * g * (blk.max_m[1] - y).max(0.0) } else { 0.0 };
+            let rho = rho0 * (p / b + 1.0).powf(1.0 / gamma);
+            let mut u = blk.velocity_m_s;
+            if let Some(us) = blk.log_law_u_star_m_s {
+                u[0] += us * log_law_u_plus((y - blk.min_m[1]) * us / case.fluid.nu0_m2_s);
+            }
+            ps.push([x, y], u, rho, p, rho * dr * dr, FLUID, NO_BODY, false);
         }
     }
     let layers = case.wall_layers();
@@ -122,8 +113,30 @@ pub fn build(case: &Case) -> Particles {
         } else {
             NO_BODY
         };
-        let mut pts: Vec<[f64; 2]> = vec![];
-        let (a, bb) = w.rect(case);
+        let pts = wall_points(case, &w.as_rectangle().unwrap_or_else(|| w.clone()), layers);
+        let pts = if w.kind == WallType::Polygon && w.as_rectangle().is_none() {
+            // layers of another wall already there keep their place
+            clear_of(pts, &ps, dr)
+        } else {
+            pts
+        };
+        let v0 = match &w.motion {
+            Some(m) if m.start_s <= 0.0 => m.velocity_m_s,
+            _ => [0.0, 0.0],
+        };
+        for p in pts {
+            ps.push(p, v0, rho0, 0.0, rho0 * dr * dr, WALL, bid, w.kind == WallType::Gate);
+        }
+    }
+    ps
+}
+
+/// The points of a wall's dummy particles, `layers` deep.
+fn wall_points(case: &Case, w: &Wall, layers: usize) -> Vec<[f64; 2]> {
+    let dr = case.numerics.dr_m;
+    let mut pts: Vec<[f64; 2]> = vec![];
+    let (a, bb) = w.rect(case);
+    {
         match w.kind {
             WallType::Block | WallType::Gate => {
                 let nx = count(bb[0] - a[0], dr);
@@ -169,16 +182,39 @@ pub fn build(case: &Case) -> Particles {
                     }
                 }
             }
-        }
-        let v0 = match &w.motion {
-            Some(m) if m.start_s <= 0.0 => m.velocity_m_s,
-            _ => [0.0, 0.0],
-        };
-        for p in pts {
-            ps.push(p, v0, rho0, 0.0, rho0 * dr * dr, WALL, bid, w.kind == WallType::Gate);
+            WallType::Polygon => {
+                if let Some(o) = w.outline() {
+                    pts.extend(o.layers(dr, layers).into_iter().flatten());
+                }
+            }
         }
     }
-    ps
+    pts
+}
+
+/// The points at least dr / 2 from every wall particle already in `ps`.
+fn clear_of(pts: Vec<[f64; 2]>, ps: &Particles, dr: f64) -> Vec<[f64; 2]> {
+    use std::collections::HashMap;
+    let cell = |p: [f64; 2]| ((p[0] / dr).floor() as i64, (p[1] / dr).floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<[f64; 2]>> = HashMap::new();
+    for (p, &k) in ps.pos.iter().zip(&ps.kind) {
+        if k == WALL {
+            let q = [p[0] as f64, p[1] as f64];
+            grid.entry(cell(q)).or_default().push(q);
+        }
+    }
+    pts.into_iter()
+        .filter(|&p| {
+            let (cx, cy) = cell(p);
+            !(-1..=1).any(|i| {
+                (-1..=1).any(|j| {
+                    grid.get(&(cx + i, cy + j)).is_some_and(|v| {
+                        v.iter().any(|q| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) < 0.25 * dr * dr)
+                    })
+                })
+            })
+        })
+        .collect()
 }
 
 /// The moving walls of a case in body order.

@@ -66,6 +66,7 @@ pub mod host;
 pub mod kernel;
 pub mod output;
 pub mod params;
+pub mod polygon;
 pub mod run;
 pub mod signals;
 pub mod step;

@@ -38,6 +38,10 @@ fn every_bad_case_fails_with_its_message_and_line() {
 fn every_shipped_case_is_valid() {
     for e in std::fs::read_dir(common::root().join("cases")).unwrap() {
         let p = e.unwrap().path();
+        // the case files (a folder beside them holds the files they name)
+        if p.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
         Case::load(&p, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
     }
 }

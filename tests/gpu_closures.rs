@@ -79,6 +79,22 @@ fn closure_passes_match_their_twins_across_a_periodic_seam() {
     }
 }
 
+/// The closure passes against walls at any angle (a 30 degree bed, a moving cylinder of 16
+/// sides: tests/common SLOPES), every closure with an eddy viscosity under the wall law, whose
+/// normal comes from the wall particles, and mixing length against the no-slip mirror.
+#[test]
+fn closure_passes_match_their_twins_against_polygon_walls() {
+    if common::gpu_context().is_none() {
+        return;
+    }
+    let slopes = common::SLOPES.replace("nu0_m2_s = 1.0e-3", "nu0_m2_s = 1.0e-6");
+    assert!(slopes.contains("1.0e-6"));
+    for kind in ClosureKind::ALL.into_iter().filter(|k| *k != ClosureKind::Laminar) {
+        twins(&slopes, kind, "transport", "law", 91 + kind.code() as u64);
+    }
+    twins(&slopes, ClosureKind::MixingLength, "transport", "mirror", 99);
+}
+
 /// The closure passes with the other two kernels and other cell reaches (the tank's are the
 /// quartic at 2 x 2 cells a support): mixing length with Wendland C2 at 1 x 1 cells, k-epsilon
 /// with the cubic at 3 x 3, the non-linear model with the quartic at 4 x 1.

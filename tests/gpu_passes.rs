@@ -496,6 +496,13 @@ fn neighbour_passes_match_with_the_wendland_and_cubic_kernels_at_reach_1_and_3()
     }
 }
 
+/// Walls at any angle (a 30 degree bed, a moving cylinder of 16 sides): the wall pressure, the
+/// no-slip mirror and the forces take each wall's direction from its particles.
+#[test]
+fn wall_density_force_and_dt_passes_match_against_polygon_walls() {
+    neighbour_passes(common::SLOPES, 31);
+}
+
 #[test]
 fn wall_density_force_and_dt_passes_match_across_a_periodic_seam() {
     neighbour_passes(CHANNEL, 23);

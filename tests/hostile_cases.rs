@@ -102,11 +102,17 @@ fn mutants(src: &[u8], rng: &mut Rng) -> Vec<Vec<u8>> {
     out
 }
 
+/// Where a mutant is read as if it lay: beside the shipped cases, so that the files they name
+/// (a polygon's vertices) are found.
+fn mutant_file() -> String {
+    common::root().join("cases").join("mutant.toml").display().to_string()
+}
+
 /// What the binary does with a case file: its reader first (read_to_string, then parse).
 fn read(bytes: &[u8]) -> Result<Case, CaseError> {
     match std::str::from_utf8(bytes) {
-        Ok(s) => Case::parse(s, "mutant.toml", &Overrides::default()),
-        Err(e) => Err(CaseError::Parse { file: "mutant.toml".into(), message: e.to_string() }),
+        Ok(s) => Case::parse(s, &mutant_file(), &Overrides::default()),
+        Err(e) => Err(CaseError::Parse { file: mutant_file(), message: e.to_string() }),
     }
 }
 
@@ -129,10 +135,11 @@ fn mutated_cases_never_panic_and_are_answered() {
                 Ok(Err(e)) => {
                     refused += 1;
                     let msg = e.to_string();
-                    assert!(msg.starts_with("mutant.toml"), "{name}: {msg}");
+                    let file = mutant_file();
+                    assert!(msg.starts_with(&file), "{name}: {msg}");
                     if let CaseError::Invalid { line, key, .. } = &e {
                         assert!(*line >= 1 && !key.is_empty(), "{name}: {msg}");
-                        assert!(msg.starts_with(&format!("mutant.toml:{line}: `{key}`: ")), "{name}: {msg}");
+                        assert!(msg.starts_with(&format!("{file}:{line}: `{key}`: ")), "{name}: {msg}");
                     }
                 }
             }
@@ -175,7 +182,8 @@ fn mutated_cases_never_panic_and_are_answered() {
 #[test]
 fn particle_estimates_bound_the_built_particles() {
     for (name, src) in cases() {
-        let case = Case::parse(std::str::from_utf8(&src).unwrap(), &name, &Overrides::default()).unwrap();
+        let path = common::root().join("cases").join(&name).display().to_string();
+        let case = Case::parse(std::str::from_utf8(&src).unwrap(), &path, &Overrides::default()).unwrap();
         let built = remous::geometry::build(&case).len() as f64;
         let est = case.particle_estimate();
         assert!(est >= built && est <= 1.6 * built, "{name}: estimate {est} for {built} built");

@@ -276,6 +276,44 @@ y_max_m = 0.4
 motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5], acceleration_m_s2 = [0.0, 2.0], stop_after_m = 1.0 }
 "#;
 
+/// Walls at angles: a bed rising at 30 degrees from x = 0.5 m (a polyline run under the tank's
+/// end wall), a cylinder of 16 sides moving through the water, the water a polygon shaped to the
+/// bed and filled to 0.25 m (the random states of the passes against polygon walls).
+#[allow(dead_code)]
+pub const SLOPES: &str = r#"
+[case]
+version = 1
+name = "random_slopes"
+t_end_s = 1.0
+[domain]
+min_m = [-0.1, -0.1]
+max_m = [1.1, 0.6]
+[fluid]
+c0_m_s = 20.0
+nu0_m2_s = 1.0e-3
+[numerics]
+dr_m = 0.01
+density_diffusion = "fourtakas"
+[[fluid_block]]
+vertices_m = [[0.0, 0.0], [0.5, 0.0], [0.95, 0.2598], [0.0, 0.2598]]
+fill_to_m = 0.25
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [1.0, 0.5]
+faces = ["left", "right"]
+[[wall]]
+type = "polygon"
+fluid_side = "left"
+vertices_m = [[-0.06, 0.0], [0.5, 0.0], [1.06, 0.3233]]
+[[wall]]
+type = "polygon"
+closed = true
+fluid_side = "outside"
+vertices_m = [[0.31000, 0.12000], [0.30543, 0.14296], [0.29243, 0.16243], [0.27296, 0.17543], [0.25000, 0.18000], [0.22704, 0.17543], [0.20757, 0.16243], [0.19457, 0.14296], [0.19000, 0.12000], [0.19457, 0.09704], [0.20757, 0.07757], [0.22704, 0.06457], [0.25000, 0.06000], [0.27296, 0.06457], [0.29243, 0.07757], [0.30543, 0.09704]]
+motion = { start_s = 0.0, velocity_m_s = [0.1, 0.05] }
+"#;
+
 /// Runs the forces pipeline `pipeline`; on a CPU adapter with subgroups (where the solver uses
 /// them) first checks that its `_subgroup` form gives the same ad (with the partials of the time
 /// step that follow the particles' entries) and prod from the same inputs, bit for bit (the same

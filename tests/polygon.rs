@@ -1,0 +1,305 @@
+//! Polygon walls and fluid regions: a polygon that is a rectangle is today's box or block bit
+//! for bit (particles and a run); the dummy layers' spacing and count along sides at several
+//! angles, at convex and concave corners, with no gap and no doubled particle; the checks that
+//! refuse bad polygons.
+
+mod common;
+use remous::case::{Case, Overrides};
+use remous::cpu::CpuSolver;
+use remous::geometry::{build, Particles, FLUID, WALL};
+use remous::polygon::{Outline, Side};
+
+const HEAD: &str = r#"
+[case]
+version = 1
+name = "poly"
+t_end_s = 0.02
+
+[domain]
+min_m = [-0.2, -0.2]
+max_m = [1.2, 1.0]
+
+[fluid]
+c0_m_s = 20.0
+nu0_m2_s = 1.0e-3
+
+[numerics]
+dr_m = 0.02
+density_diffusion = "fourtakas"
+"#;
+
+fn parse(body: &str) -> Case {
+    Case::parse(&format!("{HEAD}{body}"), "poly.toml", &Overrides::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn refusal(body: &str) -> String {
+    match Case::parse(&format!("{HEAD}{body}"), "poly.toml", &Overrides::default()) {
+        Ok(_) => panic!("accepted:\n{body}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn same_particles(a: &Particles, b: &Particles) {
+    assert_eq!(a.len(), b.len(), "particle counts");
+    assert_eq!(a.pos, b.pos);
+    assert_eq!(a.vel, b.vel);
+    assert_eq!(a.rho, b.rho);
+    assert_eq!(a.p, b.p);
+    assert_eq!(a.mass, b.mass);
+    assert_eq!(a.kind, b.kind);
+    assert_eq!(a.body, b.body);
+    assert_eq!(a.two_sided, b.two_sided);
+}
+
+#[test]
+fn a_rectangle_polygon_is_the_box_and_block_it_draws_bit_for_bit() {
+    let boxed = parse(
+        r#"
+[[fluid_block]]
+min_m = [0.0, 0.0]
+max_m = [0.4, 0.3]
+
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [1.0, 0.6]
+
+[[wall]]
+type = "block"
+min_m = [0.6, 0.0]
+max_m = [0.8, 0.2]
+"#,
+    );
+    let poly = parse(
+        r#"
+[[fluid_block]]
+vertices_m = [[0.0, 0.0], [0.4, 0.0], [0.4, 0.3], [0.0, 0.3]]
+
+[[wall]]
+type = "polygon"
+closed = true
+fluid_side = "inside"
+vertices_m = [[0.0, 0.0], [0.0, 0.6], [1.0, 0.6], [1.0, 0.0]]
+
+[[wall]]
+type = "polygon"
+closed = true
+fluid_side = "outside"
+vertices_m = [[0.6, 0.0], [0.8, 0.0], [0.8, 0.2], [0.6, 0.2]]
+"#,
+    );
+    let (a, b) = (build(&boxed), build(&poly));
+    same_particles(&a, &b);
+    // and a run of them: every array after 40 steps
+    let (mut sa, mut sb) = (CpuSolver::new(&boxed), CpuSolver::new(&poly));
+    sa.run_to(0.02);
+    sb.run_to(0.02);
+    let (pa, fa) = sa.snapshot();
+    let (pb, fb) = sb.snapshot();
+    same_particles(&pa, &pb);
+    assert_eq!(fa, fb);
+}
+
+/// The smallest distance between two of the points, and the largest distance from a point of
+/// `probe` to its nearest point.
+fn spacing(pts: &[[f64; 2]], probe: &[[f64; 2]]) -> (f64, f64) {
+    let d = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    let mut min = f64::INFINITY;
+    for i in 0..pts.len() {
+        for j in i + 1..pts.len() {
+            min = min.min(d(pts[i], pts[j]));
+        }
+    }
+    let (mut gap, mut at) = (0.0, [0.0; 2]);
+    for &q in probe {
+        let g = pts.iter().map(|&p| d(p, q)).fold(f64::INFINITY, f64::min);
+        if g > gap {
+            (gap, at) = (g, q);
+        }
+    }
+    if !probe.is_empty() {
+        println!("  largest gap at {at:?}");
+    }
+    (min, gap)
+}
+
+/// Points filling the solid band behind an outline to `depth`, on a fine lattice: where a
+/// layer's particle should be near.
+fn band(o: &Outline, depth: f64, step: f64) -> Vec<[f64; 2]> {
+    let (lo, hi) = remous::polygon::bounds(&o.pts);
+    let mut v = vec![];
+    let (nx, ny) = (((hi[0] - lo[0] + 2.0 * depth) / step) as usize, ((hi[1] - lo[1] + 2.0 * depth) / step) as usize);
+    for i in 0..=nx {
+        for j in 0..=ny {
+            let p = [lo[0] - depth + i as f64 * step, lo[1] - depth + j as f64 * step];
+            if o.signed_distance(p).is_some_and(|d| d <= -0.5 * step && d >= -depth + 0.5 * step) {
+                v.push(p);
+            }
+        }
+    }
+    v
+}
+
+#[test]
+fn layers_are_dr_apart_along_sides_at_any_angle_and_at_both_corner_kinds() {
+    let dr = 0.01;
+    for deg in [0.0f64, 10.0, 30.0, 45.0, 60.0, 85.0] {
+        let (c, s) = (deg.to_radians().cos(), deg.to_radians().sin());
+        // a straight bed at the angle: layer k at (k + 1/2) dr below it, particles dr apart
+        let o = Outline::new(vec![[0.0, 0.0], [0.5 * c, 0.5 * s]], false, Side::Left);
+        let layers = o.layers(dr, 3);
+        assert_eq!(layers.len(), 3);
+        for (k, l) in layers.iter().enumerate() {
+            assert_eq!(l.len(), 50, "{deg} deg layer {k}: 0.5 m at dr");
+            for p in l {
+                // the signed distance of each particle from the bed line: -(k + 1/2) dr
+                let d = p[1] * c - p[0] * s;
+                assert!((d + (k as f64 + 0.5) * dr).abs() < 1e-9, "{deg} deg layer {k}: {d}");
+            }
+            let along: Vec<f64> = l.iter().map(|p| p[0] * c + p[1] * s).collect();
+            for w in along.windows(2) {
+                assert!((w[1] - w[0] - dr).abs() < 1e-9, "{deg} deg layer {k}: spacing {}", w[1] - w[0]);
+            }
+        }
+    }
+    // corners: a basin (fluid inside, convex corners for the layers outside it) and an L-shaped
+    // obstacle (a concave corner for the layers inside it), at corner angles 30 to 150 degrees
+    for (name, pts, side) in [
+        ("trapezoid basin", vec![[0.0, 0.0], [0.6, 0.0], [0.6 + 0.3 / 3f64.sqrt(), 0.3], [-0.3, 0.3]], Side::Inside),
+        ("triangle basin", vec![[0.0, 0.0], [0.6, 0.0], [0.3, 0.5]], Side::Inside),
+        ("30 degree basin", vec![[0.0, 0.0], [0.6, 0.0], [0.6, 0.6 * 30f64.to_radians().tan()]], Side::Inside),
+        ("L obstacle", vec![[0.0, 0.0], [0.4, 0.0], [0.4, 0.1], [0.1, 0.1], [0.1, 0.4], [0.0, 0.4]], Side::Outside),
+        ("spike obstacle", vec![[0.0, 0.0], [0.5, 0.0], [0.25, 0.3]], Side::Outside),
+    ] {
+        let o = Outline::new(pts, true, side);
+        let n_layers = 3;
+        let all: Vec<[f64; 2]> = o.layers(dr, n_layers).into_iter().flatten().collect();
+        let (min, gap) = spacing(&all, &band(&o, n_layers as f64 * dr, 0.25 * dr));
+        println!("{name}: {} particles, closest pair {:.4} dr, largest gap {:.4} dr", all.len(), min / dr, gap / dr);
+        // no doubled particle: no two closer than half a spacing; no gap: no point of the band
+        // a whole spacing from every particle (room for a particle). A square lattice of
+        // spacing dr leaves 0.707 dr at most; so do these layers at right angles, and
+        // measured (this test's output) 0.71 dr at the basins' corners, 0.77 dr at the 50
+        // degree corners of the spike, where the layers' mitres stand dr / sin(25 deg) apart
+        assert!(min > 0.5 * dr, "{name}: two particles {min} m apart");
+        assert!(gap < dr, "{name}: a point of the band {gap} m from every particle");
+        for p in &all {
+            let d = o.signed_distance(*p).expect("a closed outline");
+            assert!(d < 0.0 && d > -(n_layers as f64) * dr, "{name}: particle at {p:?} {d} m from the wall");
+        }
+    }
+}
+
+#[test]
+fn a_sloping_bed_carves_the_fluid_and_keeps_it_in_front() {
+    let case = parse(
+        r#"
+[[fluid_block]]
+vertices_m = [[0.0, 0.0], [0.6, 0.0], [1.0, 0.2], [1.0, 0.4], [0.0, 0.4]]
+fill_to_m = 0.3
+
+[[wall]]
+type = "box"
+min_m = [0.0, 0.0]
+max_m = [1.0, 0.6]
+faces = ["left", "right"]
+
+[[wall]]
+type = "polygon"
+fluid_side = "left"
+vertices_m = [[-0.1, 0.0], [0.6, 0.0], [1.1, 0.25]]
+"#,
+    );
+    assert_eq!(case.fluid_block[0].max_m, [1.0, 0.3], "the block's top is its fill height");
+    let ps = build(&case);
+    let bed = case.wall[1].outline().unwrap();
+    let dr = case.numerics.dr_m;
+    let fluid: Vec<[f64; 2]> =
+        (0..ps.len()).filter(|&i| ps.kind[i] == FLUID).map(|i| [ps.pos[i][0] as f64, ps.pos[i][1] as f64]).collect();
+    assert!(!fluid.is_empty());
+    for p in &fluid {
+        let d = bed.signed_distance(*p).unwrap_or(1.0);
+        assert!(d >= 0.5 * dr - 1e-6, "fluid at {p:?} {d} m in front of the bed");
+        assert!(p[1] < 0.3, "fluid above the fill height at {p:?}");
+    }
+    // the bed's particles keep clear of the box's
+    let walls: Vec<[f64; 2]> =
+        (0..ps.len()).filter(|&i| ps.kind[i] == WALL).map(|i| [ps.pos[i][0] as f64, ps.pos[i][1] as f64]).collect();
+    let (min, _) = spacing(&walls, &[]);
+    assert!(min > 0.49 * dr, "two wall particles {min} m apart");
+}
+
+#[test]
+fn bad_polygons_are_refused_with_the_line_at_fault() {
+    let fluid = "\n[[fluid_block]]\nmin_m = [0.0, 0.0]\nmax_m = [0.2, 0.2]\n";
+    let cases = [
+        // self-intersecting (a bow tie)
+        (
+            "[[wall]]\ntype = \"polygon\"\nclosed = true\nfluid_side = \"outside\"\nvertices_m = [[0.5, 0.0], [0.9, 0.4], [0.9, 0.0], [0.5, 0.4]]\n",
+            "crosses itself",
+        ),
+        // a vertex outside the domain
+        ("[[wall]]\ntype = \"polygon\"\nfluid_side = \"left\"\nvertices_m = [[0.0, -0.1], [2.0, -0.1]]\n", "outside the domain"),
+        // thinner than the kernel support (a sliver 1 cm thick)
+        (
+            "[[wall]]\ntype = \"polygon\"\nclosed = true\nfluid_side = \"outside\"\nvertices_m = [[0.4, 0.3], [0.9, 0.3], [0.9, 0.31], [0.4, 0.31]]\n",
+            "thinner",
+        ),
+        (
+            "[[wall]]\ntype = \"polygon\"\nclosed = true\nfluid_side = \"outside\"\nvertices_m = [[0.4, 0.3], [0.9, 0.3], [0.9, 0.32], [0.4, 0.35]]\n",
+            "thinner",
+        ),
+        // the fluid behind a bed
+        ("[[wall]]\ntype = \"polygon\"\nfluid_side = \"left\"\nvertices_m = [[-0.1, 0.15], [0.5, 0.15]]\n", "overlaps wall 0"),
+        // a closed polygon's fluid left of it, an open one's inside
+        ("[[wall]]\ntype = \"polygon\"\nclosed = true\nfluid_side = \"left\"\nvertices_m = [[0.5, 0.5], [0.9, 0.5], [0.7, 0.8]]\n", "`inside` or `outside`"),
+        ("[[wall]]\ntype = \"polygon\"\nfluid_side = \"inside\"\nvertices_m = [[0.5, 0.5], [0.9, 0.5]]\n", "`left` or `right`"),
+        ("[[wall]]\ntype = \"polygon\"\nfluid_side = \"left\"\nvertices_m = [[0.5, 0.5]]\n", "at least 2 vertices"),
+        ("[[wall]]\ntype = \"polygon\"\nvertices_m = [[0.5, 0.5], [0.9, 0.5]]\n", "needs `fluid_side`"),
+        ("[[wall]]\ntype = \"polygon\"\nfluid_side = \"left\"\n", "needs `vertices_m`"),
+        ("[[wall]]\ntype = \"polygon\"\nfluid_side = \"left\"\nmin_m = [0.0, 0.0]\nvertices_m = [[0.5, 0.5], [0.9, 0.5]]\n", "takes no `min_m`"),
+        ("[[wall]]\ntype = \"box\"\nmin_m = [0.0, 0.0]\nmax_m = [1.0, 0.5]\nclosed = true\n", "takes no `closed`"),
+        ("[[wall]]\ntype = \"polygon\"\nfluid_side = \"left\"\nvertices_m = [[0.5, 0.5], [0.5, 0.5]]\n", "zero length"),
+        ("[[wall]]\ntype = \"polygon\"\nfluid_side = \"left\"\nvertices_file = \"no-such-file.csv\"\n", "cannot read"),
+    ];
+    for (wall, want) in cases {
+        let e = refusal(&format!("{fluid}\n{wall}"));
+        assert!(e.contains(want), "wanted `{want}` in: {e}");
+        assert!(e.starts_with("poly.toml:"), "no file:line in: {e}");
+    }
+    // polygon blocks
+    for (block, want) in [
+        ("[[fluid_block]]\nvertices_m = [[0.0, 0.0], [0.4, 0.4], [0.4, 0.0], [0.0, 0.4]]\n", "crosses itself"),
+        ("[[fluid_block]]\nvertices_m = [[0.0, 0.0], [0.4, 0.0]]\n", "at least 3"),
+        ("[[fluid_block]]\nvertices_m = [[0.0, 0.0], [0.4, 0.0], [0.4, 0.4]]\nfill_to_m = -0.1\n", "at or below"),
+        (
+            "[[fluid_block]]\nvertices_m = [[0.0, 0.0], [0.4, 0.0], [0.4, 0.4]]\nmin_m = [0.1, 0.1]\n",
+            "takes no `min_m`",
+        ),
+        ("[[fluid_block]]\nmin_m = [0.0, 0.0]\nmax_m = [0.4, 0.4]\nfill_to_m = 0.2\n", "only a polygon block"),
+        ("[[fluid_block]]\nmax_m = [0.4, 0.4]\n", "needs `min_m`"),
+        ("[[fluid_block]]\nvertices_m = [[0.0, 0.0], [0.4, 0.0], [0.4, 3.0]]\n", "outside the domain"),
+    ] {
+        let e = refusal(block);
+        assert!(e.contains(want), "wanted `{want}` in: {e}");
+        assert!(e.starts_with("poly.toml:"), "no file:line in: {e}");
+    }
+}
+
+#[test]
+fn vertices_from_a_csv_file_beside_the_case() {
+    let dir = std::env::temp_dir().join(format!("remous-poly-csv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("bed.csv"), "x_m, y_m\n# the bed\n-0.1, 0.0\n0.6, 0.0\n1.1, 0.25\n").unwrap();
+    let body = "\n[[fluid_block]]\nvertices_m = [[0.0, 0.0], [0.6, 0.0], [1.0, 0.2], [1.0, 0.3], [0.0, 0.3]]\n\n[[wall]]\ntype = \"polygon\"\nfluid_side = \"left\"\nvertices_file = \"bed.csv\"\n";
+    let path = dir.join("case.toml");
+    std::fs::write(&path, format!("{HEAD}{body}")).unwrap();
+    let case = Case::load(&path, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(case.wall[0].vertices_m.as_deref(), Some(&[[-0.1, 0.0], [0.6, 0.0], [1.1, 0.25]][..]));
+    assert!(case.wall[0].vertices_file.is_none(), "read into vertices_m, so the case stands on its own");
+    // a bad line is named by the CSV's own line
+    std::fs::write(dir.join("bed.csv"), "-0.1, 0.0\n0.6, zero\n").unwrap();
+    let e = Case::load(&path, &Overrides::default()).unwrap_err().to_string();
+    assert!(e.contains("bed.csv:2:"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
