@@ -1,0 +1,84 @@
+//! Still water against polygon walls, the shipped rest cases at a coarse spacing on the CPU
+//! path: a trapezoidal basin (banks at 30 and 60 degrees) and a tank around a circular obstacle
+//! (48 vertices). After 1 s the water is still at rest, the pressure of the dummy particles
+//! next to the water is hydrostatic, and no fluid particle has passed a wall.
+
+mod common;
+use remous::case::{Case, Overrides};
+use remous::cpu::CpuSolver;
+use remous::geometry::{FLUID, WALL};
+
+/// After the case's 1 s: the largest speed over sqrt(g H), the mean error of the wall
+/// particles' pressure against rho0 g (H - y) over rho0 g H (those within the kernel support of
+/// the water and 2 h or more below its surface), and the fluid particles behind a polygon wall
+/// or outside the tank.
+pub fn rest(case: &Case) -> (f64, f64, usize) {
+    let mut s = CpuSolver::new(case);
+    s.run_to(case.case.t_end_s);
+    let (rho0, g) = (case.fluid.rho0_kg_m3, case.fluid.gravity_m_s2[1].abs());
+    let depth = case.fluid_block.iter().map(|b| b.max_m[1]).fold(0.0, f64::max);
+    let (r, h) = (case.support_radius(), case.h());
+    let ps = &s.ps;
+    let fluid: Vec<usize> = (0..ps.len()).filter(|&i| ps.kind[i] == FLUID).collect();
+    let speed = |i: usize| (ps.vel[i][0] as f64).hypot(ps.vel[i][1] as f64);
+    let fastest = fluid.iter().copied().max_by(|&a, &b| speed(a).total_cmp(&speed(b))).expect("water");
+    let umax = speed(fastest);
+    println!("  the fastest particle at {:?}", ps.pos[fastest]);
+    let (mut err, mut n) = (0.0, 0usize);
+    for w in (0..ps.len()).filter(|&i| ps.kind[i] == WALL) {
+        let [x, y] = [ps.pos[w][0] as f64, ps.pos[w][1] as f64];
+        let wet = fluid.iter().any(|&i| (ps.pos[i][0] as f64 - x).hypot(ps.pos[i][1] as f64 - y) < r);
+        if wet && y < depth - 2.0 * h {
+            err += (ps.p[w] as f64 - rho0 * g * (depth - y)).abs();
+            n += 1;
+        }
+    }
+    let outlines: Vec<_> = case.wall.iter().filter_map(|w| w.outline()).collect();
+    let through = fluid
+        .iter()
+        .filter(|&&i| {
+            let p = [ps.pos[i][0] as f64, ps.pos[i][1] as f64];
+            outlines.iter().any(|o| o.signed_distance(p).is_some_and(|d| d < 0.0)) || s.escaped > 0
+        })
+        .count();
+    assert!(n > 0, "no wall particle next to the water");
+    (umax / (g * depth).sqrt(), err / n as f64 / (rho0 * g * depth), through)
+}
+
+fn check(name: &str, dr: f64) {
+    let case = common::load(name, Overrides { dr_m: Some(dr), ..Default::default() });
+    let (u, p, through) = rest(&case);
+    println!("{name} at dr = {dr} m, 1 s: largest speed {u:.3e} sqrt(g H), wall pressure error {:.3} %, {through} through a wall", 100.0 * p);
+    // the rectangular tank beside it, for scale
+    let mut tank = common::load("hydrostatic", Overrides { dr_m: Some(dr), ..Default::default() });
+    tank.case.t_end_s = 1.0;
+    let (ut, pt, _) = rest(&tank);
+    println!(
+        "hydrostatic (rectangular) at dr = {dr} m, 1 s: largest speed {ut:.3e} sqrt(g H), wall pressure error {:.3} %",
+        100.0 * pt
+    );
+    assert_eq!(through, 0, "{name}: fluid particles behind a wall");
+    assert!(u < U_MAX, "{name}: largest speed {u} sqrt(g H)");
+    assert!(p < P_MAX, "{name}: wall pressure error {p}");
+}
+
+/// Tolerances, wide of what was measured (`cargo test --release --test polygon_rest --
+/// --nocapture`; docs/geometry.md): at dr = 2 cm the basin's largest speed is 0.089 sqrt(g H)
+/// and its wall pressure 2.4 % off, the obstacle's 0.078 and 1.4 % (the rectangular
+/// hydrostatic tank's at the same spacing and time: 0.024 and 0.63 %). The fastest particles
+/// stand next to the inclined walls, where the lattice of the water meets the layers unevenly
+/// and settles. These bound a wall that leaks or pushes (which gives speeds of order sqrt(g H));
+/// they are not the targets of 1e-3 sqrt(g H) and 2 %, which these runs do not meet,
+/// nor does the rectangular tank at 1 s.
+const U_MAX: f64 = 0.15;
+const P_MAX: f64 = 0.04;
+
+#[test]
+fn still_water_in_a_trapezoidal_basin_stays_at_rest() {
+    check("basin_trapezoid", 0.02);
+}
+
+#[test]
+fn still_water_around_a_circular_obstacle_stays_at_rest() {
+    check("cylinder_still", 0.02);
+}
