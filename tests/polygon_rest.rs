@@ -11,7 +11,7 @@ use remous::geometry::{FLUID, WALL};
 /// After the case's 1 s: the largest speed over sqrt(g H), the mean error of the wall
 /// particles' pressure against rho0 g (H - y) over rho0 g H (those within the kernel support of
 /// the water and 2 h or more below its surface), and the fluid particles behind a polygon wall
-/// or outside the tank.
+/// (past its first layer) or out of the domain.
 pub fn rest(case: &Case) -> (f64, f64, usize) {
     let mut s = CpuSolver::new(case);
     s.run_to(case.case.t_end_s);
@@ -38,7 +38,10 @@ pub fn rest(case: &Case) -> (f64, f64, usize) {
         .iter()
         .filter(|&&i| {
             let p = [ps.pos[i][0] as f64, ps.pos[i][1] as f64];
-            outlines.iter().any(|o| o.signed_distance(p).is_some_and(|d| d < 0.0)) || s.escaped > 0
+            // past the first layer of dummy particles, dr/2 behind the outline (a centre may sit a
+            // little past the outline itself, as at any wall)
+            outlines.iter().any(|o| o.signed_distance(p).is_some_and(|d| d < -0.5 * case.numerics.dr_m))
+                || s.escaped > 0
         })
         .count();
     assert!(n > 0, "no wall particle next to the water");
@@ -81,4 +84,31 @@ fn still_water_in_a_trapezoidal_basin_stays_at_rest() {
 #[test]
 fn still_water_around_a_circular_obstacle_stays_at_rest() {
     check("cylinder_still", 0.02);
+}
+
+/// The gate case's bore running up a 1:2 slope (cases/janosi_d38_ramp.toml) at dr = 8 mm,
+/// laminar, to 1.5 s: no water lost, none past the bed's first layer of dummy particles at any
+/// hundredth of a second, and its run-up (the highest water touching the slope) on the slope,
+/// above the still level and below the slope's top at the end wall.
+#[test]
+fn a_bore_runs_up_a_polygon_slope_and_none_of_it_leaks() {
+    let case = common::load("janosi_d38_ramp", Overrides { dr_m: Some(0.008), ..Default::default() });
+    let bed = case.wall.iter().find_map(|w| w.outline()).expect("a polygon bed");
+    let dr = case.numerics.dr_m;
+    let mut s = CpuSolver::new(&case);
+    let fluid0 = s.ps.count(FLUID);
+    let mut best = 0.0f64;
+    for k in 1..=150 {
+        s.run_to(k as f64 * 0.01);
+        best = best.max(remous::analysis::run_up(&s.ps, &bed, 0.9, 1.5 * dr).unwrap_or(0.0));
+        for i in (0..s.ps.len()).filter(|&i| s.ps.kind[i] == FLUID) {
+            let p = [s.ps.pos[i][0] as f64, s.ps.pos[i][1] as f64];
+            let d = bed.signed_distance(p).unwrap_or(1.0);
+            assert!(d >= -0.5 * dr, "t = {:.2} s: fluid particle {i} at {p:?}, {d} m behind the bed", k as f64 * 0.01);
+        }
+    }
+    println!("janosi_d38_ramp at dr = 8 mm, laminar: run-up {best:.4} m");
+    assert_eq!(s.ps.count(FLUID), fluid0, "water left the domain");
+    assert_eq!(s.escaped, 0);
+    assert!(best > 0.038 + 2.0 * dr && best < 0.55 - 2.0 * dr, "run-up {best} m: not on the slope");
 }

@@ -350,6 +350,19 @@ pub fn front_position_any_raised(
     best
 }
 
+/// The run-up on a wall (a slope): the height of the highest fluid particle touching it, within
+/// `touch` of its outline on the fluid side, past x = `x_from` (m); None where no water touches.
+pub fn run_up(ps: &Particles, wall: &crate::polygon::Outline, x_from: f64, touch: f64) -> Option<f64> {
+    (0..ps.len())
+        .filter(|&i| ps.kind[i] == FLUID && ps.pos[i][0] as f64 >= x_from)
+        .filter(|&i| {
+            let p = [ps.pos[i][0] as f64, ps.pos[i][1] as f64];
+            wall.signed_distance(p).is_some_and(|d| d <= touch)
+        })
+        .map(|i| ps.pos[i][1] as f64)
+        .reduce(f64::max)
+}
+
 /// Kinetic energy, potential energy (relative to y = 0 along gravity) and mass of the fluid.
 pub fn energy(prm: &SimParams, ps: &Particles) -> (f64, f64, f64) {
     let (mut ek, mut ep, mut m) = (0f64, 0f64, 0f64);
