@@ -11,7 +11,7 @@
 use remous::analysis::run_up;
 use remous::case::{Case, ClosureKind, Overrides};
 use remous::cpu::CpuSolver;
-use remous::geometry::FLUID;
+use remous::geometry::{FLUID, OUT};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -42,22 +42,16 @@ fn main() {
                     (best, at) = (r, t);
                 }
             }
-            let under: Vec<usize> = (0..s.ps.len())
-                .filter(|&i| s.ps.kind[i] == FLUID)
-                .filter(|&i| {
-                    // past the first layer of dummy particles (a centre may sit a little past the
-                    // bed's line itself, as at any wall)
-                    let p = [s.ps.pos[i][0] as f64, s.ps.pos[i][1] as f64];
-                    bed.signed_distance(p).is_some_and(|d| d < -0.5 * dr)
-                })
-                .collect();
-            if behind == 0 && !under.is_empty() {
-                eprintln!("{}: fluid behind the bed first at t = {t:.2} s, at {:?}", kind.name(), s.ps.pos[under[0]]);
+            // past the bed's first layer of dummy particles (a centre may sit a little past
+            // its outline itself, as at any wall)
+            let under = remous::validate::analytic::behind(&s.ps, &bed, dr);
+            if behind == 0 && under > 0 {
+                eprintln!("{}: fluid behind the bed first at t = {t:.2} s", kind.name());
             }
-            behind = behind.max(under.len());
+            behind = behind.max(under);
         }
         let lost = fluid0 - s.ps.count(FLUID);
-        for i in (0..s.ps.len()).filter(|&i| s.ps.kind[i] == remous::geometry::OUT) {
+        for i in (0..s.ps.len()).filter(|&i| s.ps.kind[i] == OUT) {
             eprintln!("{}: a particle left the domain, last at {:?}", kind.name(), s.ps.pos[i]);
         }
         println!("| {} | {best:.4} | {at:.2} | {:.4} | {lost} | {behind} |", kind.name(), best - 0.038);

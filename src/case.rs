@@ -1014,6 +1014,17 @@ impl Case {
     }
 
     pub fn parse(src: &str, file: &str, ov: &Overrides) -> Result<Case, CaseError> {
+        Case::parse_with(src, file, ov, &|path| std::fs::read_to_string(path))
+    }
+
+    /// As [`Case::parse`], the files the case names (a polygon's vertices) read by `read`, given
+    /// their path (relative to the case file's folder, joined to it).
+    pub fn parse_with(
+        src: &str,
+        file: &str,
+        ov: &Overrides,
+        read: &dyn Fn(&Path) -> std::io::Result<String>,
+    ) -> Result<Case, CaseError> {
         let mut case: Case = toml::from_str(src).map_err(|e| CaseError::Parse {
             file: file.to_string(),
             message: e.to_string().trim_end().replace('\n', "\n  "),
@@ -1039,7 +1050,7 @@ impl Case {
         if let Some(c) = ov.closure {
             case.closure.kind = c;
         }
-        case.read_polygons(file).map_err(|(key, message)| CaseError::Invalid {
+        case.read_polygons(file, read).map_err(|(key, message)| CaseError::Invalid {
             file: file.to_string(),
             line: locate_or_parent(src, &key),
             key,
@@ -1069,12 +1080,11 @@ impl Case {
     /// Polygons given by file read into `vertices_m` (the file relative to the case file's
     /// folder), and each polygon block's corners set to its bounding box (its top at
     /// `fill_to_m` where that is lower): (key, message) as `check`.
-    fn read_polygons(&mut self, file: &str) -> Result<(), Fault> {
+    fn read_polygons(&mut self, file: &str, read_file: &dyn Fn(&Path) -> std::io::Result<String>) -> Result<(), Fault> {
         let folder = Path::new(file).parent().map(Path::to_path_buf).unwrap_or_default();
         let read = |key: String, name: &str| -> Result<Vec<[f64; 2]>, Fault> {
             let path = folder.join(name);
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| (key.clone(), format!("cannot read {}: {e}", path.display())))?;
+            let text = read_file(&path).map_err(|e| (key.clone(), format!("cannot read {}: {e}", path.display())))?;
             crate::polygon::parse_csv(&text).map_err(|(line, m)| (key, format!("{}:{line}: {m}", path.display())))
         };
         let both = |key: String| -> Result<(), Fault> {

@@ -303,3 +303,48 @@ fn vertices_from_a_csv_file_beside_the_case() {
     assert!(e.contains("bed.csv:2:"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The geometry suite plans the two rest cases and a ramp run per closure, and its section
+/// reads their measures: a leak fails it, the rest targets are reported.
+#[test]
+fn the_geometry_suite_plans_its_runs_and_holds_their_measures() {
+    use remous::validate::{geometry::geometry_section, suite_runs, Kind, Made, Plan, Record, Suite};
+    let closures = [remous::case::ClosureKind::Laminar, remous::case::ClosureKind::KEpsilon];
+    let plan = Plan::of(Suite::Geometry);
+    let runs = suite_runs(&plan, Suite::Geometry, &closures);
+    let labels: Vec<&str> = runs.iter().map(|p| p.label.as_str()).collect();
+    assert_eq!(labels, ["basin-trapezoid", "cylinder-still", "ramp-laminar-8mm", "ramp-k-epsilon-8mm"]);
+    assert!(runs[2].case.wall.iter().any(|w| w.outline().is_some()), "the ramp's bed is a polygon");
+    assert_eq!(runs[2].times.len(), 150, "the run-up sampled every 0.01 s to 1.5 s");
+    let rec = |label: &str, closure: &str, m: &[(&str, f64)]| Record {
+        label: label.into(),
+        closure: closure.into(),
+        status: "completed".into(),
+        escaped: Some(0),
+        measures: m.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
+        ..Record::default()
+    };
+    let made = |through: f64, behind: f64| Made {
+        runs: vec![
+            (
+                runs[0].clone(),
+                rec("basin-trapezoid", "laminar", &[("speed", 0.06), ("wall pressure", 0.03), ("through", through)]),
+            ),
+            (
+                runs[2].clone(),
+                rec("ramp-laminar-8mm", "laminar", &[("run-up", 0.25), ("run-up at", 1.07), ("behind", behind)]),
+            ),
+        ],
+    };
+    let failed = |m: &Made, kind: Kind| {
+        geometry_section(m).1.iter().filter(|c| c.kind == kind && c.passed() == Some(false)).count()
+    };
+    let (md, _) = geometry_section(&made(0.0, 0.0));
+    assert!(md.contains("| laminar | 0.2500 | 1.07 | 0.2120 | 0 | 0 |"), "{md}");
+    assert!(md.contains("| basin-trapezoid |"), "{md}");
+    assert_eq!(failed(&made(0.0, 0.0), Kind::Tolerance), 0);
+    // the rest targets (1e-3 sqrt(g H), 2 %) are not met by these measures
+    assert_eq!(failed(&made(0.0, 0.0), Kind::Target), 2);
+    assert_eq!(failed(&made(1.0, 0.0), Kind::Tolerance), 1, "a particle through a wall fails the suite");
+    assert_eq!(failed(&made(0.0, 2.0), Kind::Target), 3, "water behind the slope is a target missed");
+}

@@ -6,46 +6,15 @@
 mod common;
 use remous::case::{Case, Overrides};
 use remous::cpu::CpuSolver;
-use remous::geometry::{FLUID, WALL};
+use remous::geometry::FLUID;
 
-/// After the case's 1 s: the largest speed over sqrt(g H), the mean error of the wall
-/// particles' pressure against rho0 g (H - y) over rho0 g H (those within the kernel support of
-/// the water and 2 h or more below its surface), and the fluid particles behind a polygon wall
-/// (past its first layer) or out of the domain.
+/// After the case's 1 s: `remous::validate::analytic::rest_errors` of the state (the largest
+/// speed over sqrt(g H), the wall pressure's error, the fluid past a wall or out of the domain).
 pub fn rest(case: &Case) -> (f64, f64, usize) {
     let mut s = CpuSolver::new(case);
     s.run_to(case.case.t_end_s);
-    let (rho0, g) = (case.fluid.rho0_kg_m3, case.fluid.gravity_m_s2[1].abs());
-    let depth = case.fluid_block.iter().map(|b| b.max_m[1]).fold(0.0, f64::max);
-    let (r, h) = (case.support_radius(), case.h());
-    let ps = &s.ps;
-    let fluid: Vec<usize> = (0..ps.len()).filter(|&i| ps.kind[i] == FLUID).collect();
-    let speed = |i: usize| (ps.vel[i][0] as f64).hypot(ps.vel[i][1] as f64);
-    let fastest = fluid.iter().copied().max_by(|&a, &b| speed(a).total_cmp(&speed(b))).expect("water");
-    let umax = speed(fastest);
-    println!("  the fastest particle at {:?}", ps.pos[fastest]);
-    let (mut err, mut n) = (0.0, 0usize);
-    for w in (0..ps.len()).filter(|&i| ps.kind[i] == WALL) {
-        let [x, y] = [ps.pos[w][0] as f64, ps.pos[w][1] as f64];
-        let wet = fluid.iter().any(|&i| (ps.pos[i][0] as f64 - x).hypot(ps.pos[i][1] as f64 - y) < r);
-        if wet && y < depth - 2.0 * h {
-            err += (ps.p[w] as f64 - rho0 * g * (depth - y)).abs();
-            n += 1;
-        }
-    }
-    let outlines: Vec<_> = case.wall.iter().filter_map(|w| w.outline()).collect();
-    let through = fluid
-        .iter()
-        .filter(|&&i| {
-            let p = [ps.pos[i][0] as f64, ps.pos[i][1] as f64];
-            // past the first layer of dummy particles, dr/2 behind the outline (a centre may sit a
-            // little past the outline itself, as at any wall)
-            outlines.iter().any(|o| o.signed_distance(p).is_some_and(|d| d < -0.5 * case.numerics.dr_m))
-                || s.escaped > 0
-        })
-        .count();
-    assert!(n > 0, "no wall particle next to the water");
-    (umax / (g * depth).sqrt(), err / n as f64 / (rho0 * g * depth), through)
+    let (u, p, through) = remous::validate::analytic::rest_errors(case, &s.ps);
+    (u, p, through + s.escaped)
 }
 
 fn check(name: &str, dr: f64) {
@@ -101,11 +70,8 @@ fn a_bore_runs_up_a_polygon_slope_and_none_of_it_leaks() {
     for k in 1..=150 {
         s.run_to(k as f64 * 0.01);
         best = best.max(remous::analysis::run_up(&s.ps, &bed, 0.9, 1.5 * dr).unwrap_or(0.0));
-        for i in (0..s.ps.len()).filter(|&i| s.ps.kind[i] == FLUID) {
-            let p = [s.ps.pos[i][0] as f64, s.ps.pos[i][1] as f64];
-            let d = bed.signed_distance(p).unwrap_or(1.0);
-            assert!(d >= -0.5 * dr, "t = {:.2} s: fluid particle {i} at {p:?}, {d} m behind the bed", k as f64 * 0.01);
-        }
+        let behind = remous::validate::analytic::behind(&s.ps, &bed, dr);
+        assert_eq!(behind, 0, "t = {:.2} s: fluid behind the bed", k as f64 * 0.01);
     }
     println!("janosi_d38_ramp at dr = 8 mm, laminar: run-up {best:.4} m");
     assert_eq!(s.ps.count(FLUID), fluid0, "water left the domain");

@@ -2,7 +2,7 @@
 //! suite (tests/analytic.rs, tests/closures.rs) and `remous validate` share these.
 
 use crate::closure::{invariants, k_epsilon::k_epsilon, update_eps, update_k, Production};
-use crate::geometry::{Particles, FLUID};
+use crate::geometry::{Particles, FLUID, OUT, WALL};
 use std::f64::consts::PI;
 
 /// Poiseuille start-up between plates y = 0, L driven by a body force F (Morris et al. 1997).
@@ -57,6 +57,41 @@ pub fn hydrostatic_errors(ps: &Particles, rho0: f64, g: f64, depth: f64, h: f64)
         }
     }
     (err / n.max(1) as f64 / (rho0 * g * depth), umax / (g * depth).sqrt())
+}
+
+/// Still water against walls (the geometry suite's rest cases, tests/polygon_rest.rs): the
+/// largest speed over sqrt(g H), the mean error of the wall particles' pressure against
+/// rho0 g (H - y) over rho0 g H (those within the kernel support of the water and 2 h or more
+/// below its surface, H the highest block's top), and the fluid particles past a polygon wall's
+/// first layer of dummy particles or out of the domain.
+pub fn rest_errors(case: &crate::case::Case, ps: &Particles) -> (f64, f64, usize) {
+    let (rho0, g) = (case.fluid.rho0_kg_m3, case.fluid.gravity_m_s2[1].abs());
+    let depth = case.fluid_block.iter().map(|b| b.max_m[1]).fold(0.0, f64::max);
+    let (r, h) = (case.support_radius(), case.h());
+    let fluid: Vec<usize> = (0..ps.len()).filter(|&i| ps.kind[i] == FLUID).collect();
+    let umax = fluid.iter().map(|&i| (ps.vel[i][0] as f64).hypot(ps.vel[i][1] as f64)).fold(0.0, f64::max);
+    let (mut err, mut n) = (0.0, 0usize);
+    for w in (0..ps.len()).filter(|&i| ps.kind[i] == WALL) {
+        let [x, y] = [ps.pos[w][0] as f64, ps.pos[w][1] as f64];
+        let wet = fluid.iter().any(|&i| (ps.pos[i][0] as f64 - x).hypot(ps.pos[i][1] as f64 - y) < r);
+        if wet && y < depth - 2.0 * h {
+            err += (ps.p[w] as f64 - rho0 * g * (depth - y)).abs();
+            n += 1;
+        }
+    }
+    let dr = case.numerics.dr_m;
+    let through: usize = case.wall.iter().filter_map(|w| w.outline()).map(|o| behind(ps, &o, dr)).sum::<usize>()
+        + ps.kind.iter().filter(|&&k| k == OUT).count();
+    (umax / (g * depth).sqrt(), err / n.max(1) as f64 / (rho0 * g * depth), through)
+}
+
+/// The fluid particles past a wall's first layer of dummy particles (dr/2 behind its outline:
+/// a particle's centre may sit a little past the outline itself, as at any wall).
+pub fn behind(ps: &Particles, wall: &crate::polygon::Outline, dr: f64) -> usize {
+    (0..ps.len())
+        .filter(|&i| ps.kind[i] == FLUID)
+        .filter(|&i| wall.signed_distance([ps.pos[i][0] as f64, ps.pos[i][1] as f64]).is_some_and(|d| d < -0.5 * dr))
+        .count()
 }
 
 /// Decaying homogeneous turbulence through the k-epsilon closure (no velocity gradient) and the

@@ -9,6 +9,7 @@
 pub mod align;
 pub mod analytic;
 pub mod experiment;
+pub mod geometry;
 pub mod plot;
 mod report;
 
@@ -39,6 +40,10 @@ pub enum Suite {
     /// at a time (kernel, h/dr, c0, density diffusion, integrator, gate, wall treatment), and at
     /// 2 mm the choices that moved the front beyond the round-off spread.
     Sensitivity,
+    /// Polygon walls (docs/geometry.md): still water in the trapezoidal basin and around the
+    /// cylinder after 1 s at 1 cm, and the gate case's bore running up a 1:2 slope at 8 mm for
+    /// every closure (its run-up, the water lost and behind the bed).
+    Geometry,
 }
 
 impl Suite {
@@ -49,6 +54,7 @@ impl Suite {
             Suite::Full => "full",
             Suite::Closures => "closures",
             Suite::Sensitivity => "sensitivity",
+            Suite::Geometry => "geometry",
         }
     }
 }
@@ -117,6 +123,8 @@ impl Plan {
                 roundoff_dr: Some(0.008),
                 rank_drs: vec![],
             },
+            // the ramp's runs at gate_dr (its other fields unused)
+            Suite::Geometry => Plan { gate_dr: 0.008, d18_dr: 0.008, instant_dr: 0.008, ..Plan::of(Suite::Closures) },
             Suite::Closures => Plan {
                 gate_dr: 0.004,
                 d18_dr: 0.004,
@@ -178,8 +186,11 @@ pub const QUICK_E_BEST_M: f64 = 0.0165;
 pub const QUICK_FRONT_M: f64 = 0.19;
 
 /// The shipped case files, compiled in so that validate runs from any folder.
-pub const CASES: [(&str, &str); 7] = [
+pub const CASES: [(&str, &str); 10] = [
     ("janosi_d38", include_str!("../../cases/janosi_d38.toml")),
+    ("janosi_d38_ramp", include_str!("../../cases/janosi_d38_ramp.toml")),
+    ("basin_trapezoid", include_str!("../../cases/basin_trapezoid.toml")),
+    ("cylinder_still", include_str!("../../cases/cylinder_still.toml")),
     ("janosi_d18", include_str!("../../cases/janosi_d18.toml")),
     ("hydrostatic", include_str!("../../cases/hydrostatic.toml")),
     ("poiseuille", include_str!("../../cases/poiseuille.toml")),
@@ -188,10 +199,22 @@ pub const CASES: [(&str, &str); 7] = [
     ("open_channel", include_str!("../../cases/open_channel.toml")),
 ];
 
+/// The files the shipped cases name (relative to cases/), compiled in with them.
+pub const CASE_FILES: [(&str, &str); 1] =
+    [("geometry/cylinder.csv", include_str!("../../cases/geometry/cylinder.csv"))];
+
 /// A shipped case with overrides.
 pub fn shipped(name: &str, ov: &Overrides) -> Case {
     let (_, src) = CASES.iter().find(|c| c.0 == name).expect("a shipped case");
-    Case::parse(src, &format!("cases/{name}.toml"), ov).expect("shipped cases are valid")
+    let read = |path: &Path| {
+        let rel = path.strip_prefix("cases").unwrap_or(path);
+        CASE_FILES
+            .iter()
+            .find(|f| Path::new(f.0) == rel)
+            .map(|f| f.1.to_string())
+            .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::NotFound, "not a file the shipped cases name"))
+    };
+    Case::parse_with(src, &format!("cases/{name}.toml"), ov, &read).expect("shipped cases are valid")
 }
 
 #[derive(Clone, Debug)]
@@ -751,6 +774,34 @@ impl Runner {
                 let t_avg = case.case.t_end_s - report::CHANNEL_AVERAGE_S;
                 self.simulate(label, case, times, keep, |v: Visit| report::channel_visit(v, dr, depth, t_avg))
             }
+            Role::Rest => {
+                let t_end = case.case.t_end_s;
+                let c = case.clone();
+                self.simulate(label, case, times, keep, |v: Visit| {
+                    if (v.h.t - t_end).abs() < 1e-9 {
+                        let (u, p, through) = analytic::rest_errors(&c, &v.h.ps);
+                        v.rec.measures =
+                            vec![("speed".into(), u), ("wall pressure".into(), p), ("through".into(), through as f64)];
+                    }
+                })
+            }
+            Role::RunUp => {
+                let bed = case.wall.iter().find_map(|w| w.outline());
+                let dr = case.numerics.dr_m;
+                self.simulate(label, case, times, keep, |v: Visit| {
+                    let Some(bed) = &bed else { return };
+                    let r = crate::analysis::run_up(&v.h.ps, bed, 0.9, 1.5 * dr).unwrap_or(0.0);
+                    let behind = analytic::behind(&v.h.ps, bed, dr);
+                    let m = &mut v.rec.measures;
+                    if m.is_empty() {
+                        *m = vec![("run-up".into(), 0.0), ("run-up at".into(), 0.0), ("behind".into(), 0.0)];
+                    }
+                    if r > m[0].1 {
+                        (m[0].1, m[1].1) = (r, v.h.t);
+                    }
+                    m[2].1 = m[2].1.max(behind as f64);
+                })
+            }
             _ => self.simulate(label, case, times, keep, |_| {}),
         }
     }
@@ -970,6 +1021,10 @@ pub enum Role {
     Poiseuille,
     Couette,
     Channel,
+    /// Still water against polygon walls: its largest speed, wall pressure and leaks at the end.
+    Rest,
+    /// A bore running up a polygon slope: its run-up, water lost and behind the slope.
+    RunUp,
 }
 
 /// A planned run: its label (its record's name), its case with the output times, the times
@@ -996,6 +1051,9 @@ pub fn suite_runs(plan: &Plan, suite: Suite, closures: &[ClosureKind]) -> Vec<Pl
         let times = gate_times(&keep, case.case.t_end_s);
         Planned { label, case, times, keep: keep.clone(), role }
     };
+    if suite == Suite::Geometry {
+        return geometry_runs(plan, closures);
+    }
     let mut v = vec![];
     for &c in closures {
         let label = format!("d38-{}-{}mm", c.name(), plan.gate_dr * 1e3);
@@ -1072,6 +1130,26 @@ pub fn suite_runs(plan: &Plan, suite: Suite, closures: &[ClosureKind]) -> Vec<Pl
     v
 }
 
+/// The geometry suite's runs: the two rest cases at their own spacing, the ramp at the plan's
+/// for each closure, with outputs every 0.01 s (the run-up is taken at each).
+fn geometry_runs(plan: &Plan, closures: &[ClosureKind]) -> Vec<Planned> {
+    let mut v = vec![];
+    for name in ["basin_trapezoid", "cylinder_still"] {
+        let case = shipped(name, &Overrides::default());
+        let times = vec![case.case.t_end_s];
+        v.push(Planned { label: name.replace('_', "-"), case, times, keep: vec![], role: Role::Rest });
+    }
+    for &c in closures {
+        let ov = Overrides { dr_m: Some(plan.gate_dr), closure: Some(c), ..Default::default() };
+        let case = shipped("janosi_d38_ramp", &ov);
+        let n = (case.case.t_end_s / 0.01).round() as usize;
+        let times = (1..=n).map(|i| i as f64 * 0.01).collect();
+        let label = format!("ramp-{}-{}mm", c.name(), plan.gate_dr * 1e3);
+        v.push(Planned { label, case, times, keep: vec![], role: Role::RunUp });
+    }
+    v
+}
+
 /// The closure of the grid-convergence study: k-epsilon where the suite has it.
 fn grid_closure(closures: &[ClosureKind]) -> ClosureKind {
     if closures.contains(&ClosureKind::KEpsilon) {
@@ -1133,6 +1211,8 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
             Role::Gate => Some(format!("gate case d = 38 mm at dr = {} mm", plan.gate_dr * 1e3)),
             Role::D18 => Some(format!("gate case d = 18 mm at dr = {} mm", plan.d18_dr * 1e3)),
             Role::Hydrostatic => Some("analytic cases".to_string()),
+            Role::Rest => Some("still water against polygon walls".to_string()),
+            Role::RunUp => Some(format!("the bore up a 1:2 slope at dr = {} mm", plan.gate_dr * 1e3)),
             _ => None,
         };
         if line.is_some() && line != heading {
@@ -1147,6 +1227,10 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
     }
     let profiles = experiment::janosi_d38();
     let gate = made.of(Role::Gate);
+    if suite == Suite::Geometry {
+        let (s, c) = geometry::geometry_section(&made);
+        return finish(&r, &plan, &[s], c);
+    }
     if suite == Suite::Sensitivity {
         // its second stage runs what the first results call for
         let (s, c) = sensitivity(&mut r, &plan, &profiles, &gate)?;

@@ -72,7 +72,7 @@ fn max_of(v: impl Iterator<Item = Option<f64>>) -> Option<f64> {
 }
 
 /// Checks every run shares: it completed; k and eps stayed finite and positive (k-models).
-fn integrity(rec: &Record, item: &str) -> Vec<Check> {
+pub(crate) fn integrity(rec: &Record, item: &str) -> Vec<Check> {
     let mut v = vec![Check::new(
         item,
         "run completed (0 = yes)",
