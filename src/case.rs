@@ -737,6 +737,39 @@ pub struct FluidBlock {
     /// Start from hydrostatic pressure below this block's top (true) or at rest pressure 0.
     #[serde(default = "d_true")]
     pub hydrostatic: bool,
+    /// A solitary wave on the block's still water (its top, `max_m[1]`, the still level d):
+    /// the surface raised to d + eta(x), the water moving at u = +-sqrt(g / d) eta (Synolakis
+    /// 1987, the initial wave of his eq. 2.x: eta = H sech^2(gamma (x - X1) / d),
+    /// gamma = sqrt(3 H / (4 d))), hydrostatic below that surface.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solitary_wave: Option<SolitaryWave>,
+}
+
+/// A solitary wave laid on a block's still water (`[[fluid_block]] solitary_wave`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SolitaryWave {
+    /// Its height H above the still level (m).
+    pub height_m: f64,
+    /// Where its crest stands at t = 0 (x, m).
+    pub crest_x_m: f64,
+    /// Travelling towards +x (true) or -x.
+    #[serde(default = "d_true")]
+    pub to_right: bool,
+}
+
+impl SolitaryWave {
+    /// The surface's rise eta(x) above a still depth d (m).
+    pub fn eta(&self, x: f64, d: f64) -> f64 {
+        let gamma = (3.0 * self.height_m / (4.0 * d)).sqrt();
+        self.height_m / ((gamma * (x - self.crest_x_m) / d).cosh()).powi(2)
+    }
+
+    /// The horizontal velocity under the surface at x (m/s): +-sqrt(g / d) eta.
+    pub fn u(&self, x: f64, d: f64, g: f64) -> f64 {
+        let s = if self.to_right { 1.0 } else { -1.0 };
+        s * (g / d).sqrt() * self.eta(x, d)
+    }
 }
 
 fn d_true() -> bool {
@@ -1426,6 +1459,26 @@ impl Case {
             if let Some(pts) = &b.vertices_m {
                 self.check_polygon_block(i, b, pts)?;
             }
+            if let Some(w) = &b.solitary_wave {
+                let key = format!("fluid_block[{i}].solitary_wave.height_m");
+                let d = b.max_m[1] - b.min_m[1];
+                // the bed under it: the block's bottom (a wave over a sloping bed starts offshore)
+                if !(w.height_m > 0.0 && w.height_m <= 0.8 * d) {
+                    return fault(
+                        &key,
+                        format!(
+                            "the wave's height must lie in (0, 0.8 d], d = {d} m the block's depth; got {}",
+                            w.height_m
+                        ),
+                    );
+                }
+                if !(w.crest_x_m >= self.domain.min_m[0] && w.crest_x_m <= self.domain.max_m[0]) {
+                    return fault(
+                        &format!("fluid_block[{i}].solitary_wave.crest_x_m"),
+                        "the crest lies outside the domain".into(),
+                    );
+                }
+            }
             for s in solids.iter() {
                 let overlaps = match &b.vertices_m {
                     None => overlap(b.min_m, b.max_m, s.0, s.1, 1e-9),
@@ -1831,6 +1884,10 @@ impl Case {
             }
             if let Some(f) = b.fill_to_m {
                 v.push((format!("fluid_block[{i}].fill_to_m"), f));
+            }
+            if let Some(w) = &b.solitary_wave {
+                v.push((format!("fluid_block[{i}].solitary_wave.height_m"), w.height_m));
+                v.push((format!("fluid_block[{i}].solitary_wave.crest_x_m"), w.crest_x_m));
             }
             pair(&mut v, format!("fluid_block[{i}].min_m"), b.min_m);
             pair(&mut v, format!("fluid_block[{i}].max_m"), b.max_m);

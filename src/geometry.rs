@@ -91,13 +91,21 @@ pub fn build(case: &Case) -> Particles {
     let outlines: Vec<Outline> = case.wall.iter().filter_map(|w| w.outline()).collect();
     let behind = |x: f64, y: f64| outlines.iter().any(|o| o.signed_distance([x, y]).is_some_and(|d| d < 0.5 * dr));
     for blk in &case.fluid_block {
-        for [x, y] in fill_lattice(blk.min_m, blk.max_m, dr, blk.vertices_m.as_deref()) {
-            if carved(x, y) || behind(x, y) {
+        // a solitary wave raises the surface above the block's top, the still level
+        let depth = blk.max_m[1] - blk.min_m[1];
+        let wave = blk.solitary_wave.as_ref();
+        let top = wave.map_or(blk.max_m, |w| [blk.max_m[0], blk.max_m[1] + w.height_m]);
+        for [x, y] in fill_lattice(blk.min_m, top, dr, blk.vertices_m.as_deref()) {
+            let surface = blk.max_m[1] + wave.map_or(0.0, |w| w.eta(x, depth));
+            if carved(x, y) || behind(x, y) || y >= surface {
                 continue;
             }
-            let p = if blk.hydrostatic { rho0 * g * (blk.max_m[1] - y).max(0.0) } else { 0.0 };
+            let p = if blk.hydrostatic { rho0 * g * (surface - y).max(0.0) } else { 0.0 };
             let rho = rho0 * (p / b + 1.0).powf(1.0 / gamma);
             let mut u = blk.velocity_m_s;
+            if let Some(w) = wave {
+                u[0] += w.u(x, depth, g);
+            }
             if let Some(us) = blk.log_law_u_star_m_s {
                 u[0] += us * log_law_u_plus((y - blk.min_m[1]) * us / case.fluid.nu0_m2_s);
             }

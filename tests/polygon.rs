@@ -313,7 +313,10 @@ fn the_geometry_suite_plans_its_runs_and_holds_their_measures() {
     let plan = Plan::of(Suite::Geometry);
     let runs = suite_runs(&plan, Suite::Geometry, &closures);
     let labels: Vec<&str> = runs.iter().map(|p| p.label.as_str()).collect();
-    assert_eq!(labels, ["basin-trapezoid", "cylinder-still", "ramp-laminar-8mm", "ramp-k-epsilon-8mm"]);
+    assert_eq!(
+        labels,
+        ["basin-trapezoid", "cylinder-still", "ramp-laminar-8mm", "ramp-k-epsilon-8mm", "solitary-beach"]
+    );
     assert!(runs[2].case.wall.iter().any(|w| w.outline().is_some()), "the ramp's bed is a polygon");
     assert_eq!(runs[2].times.len(), 150, "the run-up sampled every 0.01 s to 1.5 s");
     let rec = |label: &str, closure: &str, m: &[(&str, f64)]| Record {
@@ -347,4 +350,42 @@ fn the_geometry_suite_plans_its_runs_and_holds_their_measures() {
     assert_eq!(failed(&made(0.0, 0.0), Kind::Target), 2);
     assert_eq!(failed(&made(1.0, 0.0), Kind::Tolerance), 1, "a particle through a wall fails the suite");
     assert_eq!(failed(&made(0.0, 2.0), Kind::Target), 3, "water behind the slope is a target missed");
+}
+
+/// A solitary wave laid on still water: the surface at d + H sech^2(gamma (x - X1) / d), the
+/// water under it at sqrt(g / d) eta, hydrostatic below the surface; the shipped beach case's
+/// depth and height are those the geometry suite holds against Synolakis's law.
+#[test]
+fn a_solitary_wave_starts_as_its_profile_says() {
+    let case = common::load("solitary_beach", Overrides { dr_m: Some(0.01), ..Default::default() });
+    let b = &case.fluid_block[0];
+    let w = b.solitary_wave.as_ref().expect("a wave");
+    let d = b.max_m[1] - b.min_m[1];
+    assert_eq!(
+        (d, w.height_m),
+        (remous::validate::geometry::SOLITARY_DEPTH_M, remous::validate::geometry::SOLITARY_HEIGHT_M)
+    );
+    let ps = build(&case);
+    let g = 9.81;
+    let dr = case.numerics.dr_m;
+    let mut top_at_crest = 0.0f64;
+    for i in (0..ps.len()).filter(|&i| ps.kind[i] == FLUID) {
+        let [x, y] = [ps.pos[i][0] as f64, ps.pos[i][1] as f64];
+        let eta = w.eta(x, d);
+        assert!(y < d + eta, "a particle above the wave's surface at ({x}, {y})");
+        let u = ps.vel[i][0] as f64;
+        assert!((u - (g / d).sqrt() * eta).abs() < 1e-6, "u = {u} at x = {x}");
+        let p = ps.p[i] as f64;
+        assert!((p - 1000.0 * g * (d + eta - y)).abs() < 1e-2 * 1000.0 * g * d, "p = {p} at ({x}, {y})");
+        if (x - w.crest_x_m).abs() < dr {
+            top_at_crest = top_at_crest.max(y);
+        }
+    }
+    assert!(top_at_crest > d + w.height_m - dr, "the crest's water reaches {top_at_crest} m");
+    assert!((w.eta(w.crest_x_m, d) - w.height_m).abs() < 1e-12);
+    assert!((synolakis() - 1.109 * 0.3f64.powf(0.582)).abs() < 1e-12);
+}
+
+fn synolakis() -> f64 {
+    remous::validate::geometry::synolakis_breaking_run_up(0.3)
 }

@@ -48,7 +48,8 @@ pub fn geometry_section(made: &Made) -> (String, Vec<Check>) {
             checks.push(Check::new(&item, "wall pressure error after 1 s", 100.0 * p, "%", Some(100.0 * lp), kind));
         }
     }
-    let ramp = made.of(Role::RunUp);
+    let (beach, ramp): (Vec<Record>, Vec<Record>) =
+        made.of(Role::RunUp).into_iter().partition(|r| r.case == "solitary_beach");
     if let Some(first) = ramp.first() {
         let _ = writeln!(
             md,
@@ -76,5 +77,50 @@ pub fn geometry_section(made: &Made) -> (String, Vec<Check>) {
         checks.push(Check::new(&item, "run-up", r, "m", None, Kind::Info));
         checks.push(Check::new(&item, "fluid behind the slope (most at once)", behind, "", Some(0.0), Kind::Target));
     }
+    for rec in &beach {
+        let item = "solitary wave on a 1:19.85 beach";
+        checks.extend(integrity(rec, item));
+        let (d, h) = (SOLITARY_DEPTH_M, SOLITARY_HEIGHT_M);
+        let r = num(rec, "run-up") - d;
+        let law = synolakis_breaking_run_up(h / d);
+        let _ = writeln!(
+            md,
+            "\nA solitary wave of H/d = {:.2} on d = {d} m breaking on a beach of slope 1:19.85 \
+             (cases/solitary_beach.toml, laminar, dr = {:.0} mm, to {:.1} s): its run-up R (the highest water within \
+             1.5 dr of the beach, above the still level) against Synolakis's (1987) law for breaking waves \
+             measured on that beach, R/d = 1.109 (H/d)^0.582.\n\n\
+             | R/d measured | at t (s) | R/d, Synolakis | difference | behind the beach | wall time (s) |\n\
+             |---|---|---|---|---|---|\n\
+             | {:.3} | {:.2} | {law:.3} | {:+.1} % | {:.0} | {:.0} |",
+            h / d,
+            rec.dr_m * 1e3,
+            rec.times.last().copied().unwrap_or(0.0),
+            r / d,
+            num(rec, "run-up at"),
+            100.0 * (r / d - law) / law,
+            num(rec, "behind"),
+            rec.wall_time_s
+        );
+        let mut c = Check::new(
+            item,
+            "|R/d - Synolakis| / Synolakis",
+            100.0 * ((r / d - law) / law).abs(),
+            "%",
+            Some(10.0),
+            Kind::Target,
+        );
+        c.at_least = false;
+        checks.push(c);
+    }
     (md, checks)
+}
+
+/// cases/solitary_beach.toml's still depth and wave height (m).
+pub const SOLITARY_DEPTH_M: f64 = 0.2;
+pub const SOLITARY_HEIGHT_M: f64 = 0.06;
+
+/// Synolakis's (1987, J. Fluid Mech. 185) run-up of breaking solitary waves on a 1:19.85
+/// beach, fitted to his measurements: R/d = 1.109 (H/d)^0.582.
+pub fn synolakis_breaking_run_up(h_over_d: f64) -> f64 {
+    1.109 * h_over_d.powf(0.582)
 }

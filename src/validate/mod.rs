@@ -186,11 +186,12 @@ pub const QUICK_E_BEST_M: f64 = 0.0165;
 pub const QUICK_FRONT_M: f64 = 0.19;
 
 /// The shipped case files, compiled in so that validate runs from any folder.
-pub const CASES: [(&str, &str); 10] = [
+pub const CASES: [(&str, &str); 11] = [
     ("janosi_d38", include_str!("../../cases/janosi_d38.toml")),
     ("janosi_d38_ramp", include_str!("../../cases/janosi_d38_ramp.toml")),
     ("basin_trapezoid", include_str!("../../cases/basin_trapezoid.toml")),
     ("cylinder_still", include_str!("../../cases/cylinder_still.toml")),
+    ("solitary_beach", include_str!("../../cases/solitary_beach.toml")),
     ("janosi_d18", include_str!("../../cases/janosi_d18.toml")),
     ("hydrostatic", include_str!("../../cases/hydrostatic.toml")),
     ("poiseuille", include_str!("../../cases/poiseuille.toml")),
@@ -790,7 +791,9 @@ impl Runner {
                 let dr = case.numerics.dr_m;
                 self.simulate(label, case, times, keep, |v: Visit| {
                     let Some(bed) = &bed else { return };
-                    let r = crate::analysis::run_up(&v.h.ps, bed, 0.9, 1.5 * dr).unwrap_or(0.0);
+                    // on the slope: past the vertex where the bed starts to rise
+                    let x_from = bed.pts.get(1).map_or(0.0, |p| p[0]);
+                    let r = crate::analysis::run_up(&v.h.ps, bed, x_from, 1.5 * dr).unwrap_or(0.0);
                     let behind = analytic::behind(&v.h.ps, bed, dr);
                     let m = &mut v.rec.measures;
                     if m.is_empty() {
@@ -1147,6 +1150,11 @@ fn geometry_runs(plan: &Plan, closures: &[ClosureKind]) -> Vec<Planned> {
         let label = format!("ramp-{}-{}mm", c.name(), plan.gate_dr * 1e3);
         v.push(Planned { label, case, times, keep: vec![], role: Role::RunUp });
     }
+    // a solitary wave breaking on a 1:19.85 beach, laminar, at the case's spacing
+    let case = shipped("solitary_beach", &Overrides::default());
+    let n = (case.case.t_end_s / 0.02).round() as usize;
+    let times = (1..=n).map(|i| i as f64 * 0.02).collect();
+    v.push(Planned { label: "solitary-beach".into(), case, times, keep: vec![], role: Role::RunUp });
     v
 }
 
