@@ -889,7 +889,7 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
     let _ = writeln!(md, "# remous validation report: suite `{}`\n", o.suite.name());
     let _ = writeln!(
         md,
-        "remous {}; backend {} ({}){}; closures {}; gate case at dr = {}. The runs of the suite \
+        "remous {}; backend {} ({}){}; closures {}; {} at dr = {}. The runs of the suite \
          took {:.0} s of wall time in all (each run's own time and machine are in the last \
          table); this invocation took {:.0} s, reusing {} of {} runs recorded earlier.\n",
         env!("CARGO_PKG_VERSION"),
@@ -897,6 +897,7 @@ pub fn write(r: &Runner, plan: &Plan, sections: &[String], checks: &[Check], wal
         adapters.join(", "),
         if machines.is_empty() { String::new() } else { format!(" on {}", machines.join("; ")) },
         o.closures.iter().map(|c| c.name()).collect::<Vec<_>>().join(", "),
+        if o.suite == super::Suite::Geometry { "the ramp's runs" } else { "gate case" },
         mm(plan.gate_dr),
         r.records.iter().map(|x| x.wall_time_s).sum::<f64>(),
         wall,
