@@ -121,8 +121,9 @@ pub fn build(case: &Case) -> Particles {
         } else {
             NO_BODY
         };
-        let pts = wall_points(case, &w.as_rectangle().unwrap_or_else(|| w.clone()), layers);
-        let pts = if w.kind == WallType::Polygon && w.as_rectangle().is_none() {
+        let rect = w.as_rectangle();
+        let pts = wall_points(case, rect.as_ref().unwrap_or(w), layers);
+        let pts = if w.kind == WallType::Polygon && rect.is_none() {
             // layers of another wall already there keep their place
             clear_of(pts, &ps, dr)
         } else {
