@@ -168,10 +168,10 @@ pub fn rounds(
         let mut rows: Vec<BenchRow> = vec![];
         let paired = closures.contains(&ClosureKind::Laminar);
         let mut lam = case.clone();
-        lam.closure.kind = ClosureKind::Laminar;
+        lam.closure.set_kind(ClosureKind::Laminar);
         for &c in closures {
             let mut cc = case.clone();
-            cc.closure.kind = c;
+            cc.closure.set_kind(c);
             for b in backends {
                 let reference = if paired && c != ClosureKind::Laminar {
                     Some(bench(&lam, *b, steps, warmup)?.ms_per_step)

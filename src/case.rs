@@ -298,6 +298,10 @@ pub struct Closure {
     pub c_s: f64,
     #[serde(default = "d_c_i")]
     pub c_i: f64,
+    /// The shared k-model constants the case file gives (the others take the closure's own
+    /// defaults, [`Closure::set_kind`]).
+    #[serde(skip)]
+    pub given: Vec<String>,
 }
 
 fn d_c_s() -> f64 {
@@ -411,7 +415,7 @@ impl WallTreatment {
     /// `wall_function = "none"`).
     pub fn law_for(self, kind: ClosureKind) -> bool {
         match self {
-            WallTreatment::Law => kind != ClosureKind::Laminar,
+            WallTreatment::Law => kind.turbulent(),
             WallTreatment::KModels => kind.has_k(),
             WallTreatment::Mirror | WallTreatment::Damped => false,
         }
@@ -425,7 +429,7 @@ impl WallTreatment {
 
     /// Whether a closure of `kind` has its eddy viscosity damped towards walls.
     pub fn damps(self, kind: ClosureKind) -> bool {
-        self == WallTreatment::Damped && kind != ClosureKind::Laminar
+        self == WallTreatment::Damped && kind.turbulent()
     }
 }
 
@@ -452,19 +456,19 @@ fn d_production() -> crate::closure::Production {
     crate::closure::Production::Limited
 }
 fn d_c_mu() -> f64 {
-    0.09
+    crate::closure::STANDARD.c_mu
 }
 fn d_sigma_k() -> f64 {
-    1.0
+    crate::closure::STANDARD.sigma_k
 }
 fn d_sigma_eps() -> f64 {
-    1.3
+    crate::closure::STANDARD.sigma_eps
 }
 fn d_c_eps1() -> f64 {
-    1.44
+    crate::closure::STANDARD.c_eps1
 }
 fn d_c_eps2() -> f64 {
-    1.92
+    crate::closure::STANDARD.c_eps2
 }
 fn d_b0() -> f64 {
     0.8
@@ -474,6 +478,12 @@ fn d_b1() -> f64 {
 }
 fn d_b3() -> f64 {
     8.0 / 15.0
+}
+
+/// The keys of the source's `[closure]` table.
+fn given_closure_keys(src: &str) -> Vec<String> {
+    let Ok(doc) = toml::from_str::<toml::Table>(src) else { return vec![] };
+    doc.get("closure").and_then(|c| c.as_table()).map(|t| t.keys().cloned().collect()).unwrap_or_default()
 }
 
 impl Default for Closure {
@@ -491,20 +501,47 @@ impl Closure {
         }
     }
 
-    /// The C_mu of the initial eps: the non-linear model's own at rest, else `c_mu`.
+    /// The C_mu of the initial eps: the model's own at rest where it has one (nonlinear), else
+    /// `c_mu`.
     pub fn c_mu_initial(&self) -> f64 {
-        match self.kind {
-            ClosureKind::Nonlinear => crate::closure::nonlinear::c_mu_at_rest(self.b0, self.b3),
-            _ => self.c_mu,
+        (self.kind.entry().c_mu_at_rest)(self.c_mu, self.b0, self.b1, self.b3)
+    }
+
+    /// The C_mu of the wall function's k = u*^2/sqrt(C_mu): the model's own in equilibrium
+    /// shear where it has one (nonlinear), else `c_mu`.
+    pub fn c_mu_wall(&self) -> f64 {
+        (self.kind.entry().c_mu_in_shear)(self.c_mu, self.b0, self.b1, self.b3)
+    }
+
+    /// The closure set to `kind`, with `kind`'s own defaults of the shared k-model constants
+    /// (`closure::Entry::defaults`) for those the case file does not give (`given`).
+    pub fn set_kind(&mut self, kind: ClosureKind) {
+        self.kind = kind;
+        let d = kind.entry().defaults;
+        for (key, slot, v) in [
+            ("c_mu", &mut self.c_mu, d.c_mu),
+            ("sigma_k", &mut self.sigma_k, d.sigma_k),
+            ("sigma_eps", &mut self.sigma_eps, d.sigma_eps),
+            ("c_eps1", &mut self.c_eps1, d.c_eps1),
+            ("c_eps2", &mut self.c_eps2, d.c_eps2),
+        ] {
+            if !self.given.iter().any(|g| g == key) {
+                *slot = v;
+            }
         }
     }
 
-    /// The C_mu of the wall function's k = u*^2/sqrt(C_mu): the non-linear model's own in
-    /// equilibrium shear, else `c_mu`.
-    pub fn c_mu_wall(&self) -> f64 {
-        match self.kind {
-            ClosureKind::Nonlinear => crate::closure::nonlinear::c_mu_equilibrium(self.b0, self.b1, self.b3),
-            _ => self.c_mu,
+    /// The value of one of a closure's own keys (`closure::Entry::keys`), as run.json records it.
+    fn own_key(&self, key: &str, dr: f64) -> serde_json::Value {
+        match key {
+            "nu_t_m2_s" => self.nu_t_m2_s.into(),
+            "c_s" => self.c_s.into(),
+            "c_i" => self.c_i.into(),
+            "filter_width_m" => dr.into(),
+            "b0" => self.b0.into(),
+            "b1" => self.b1.into(),
+            "b3" => self.b3.into(),
+            _ => unreachable!("closure key `{key}` has no value: add it to Closure::own_key"),
         }
     }
 
@@ -516,10 +553,11 @@ impl Closure {
             m.insert(k.to_string(), v);
         };
         let kind = self.kind;
-        if kind == ClosureKind::Constant {
-            put("nu_t_m2_s", self.nu_t_m2_s.into());
+        let entry = kind.entry();
+        for key in entry.keys {
+            put(key, self.own_key(key, dr));
         }
-        if matches!(kind, ClosureKind::MixingLength | ClosureKind::OneEquation) {
+        if entry.length == crate::closure::Length::Mixing {
             put("l_m_m", self.l_m(dr).into());
             put("l_m_rule", (if self.l_m.is_some() { "dr" } else { "physical" }).into());
         }
@@ -540,7 +578,7 @@ impl Closure {
             put("k_floor", (crate::closure::K_FLOOR as f64).into());
             put("eps_floor", (crate::closure::EPS_FLOOR as f64).into());
         }
-        if kind != ClosureKind::Laminar {
+        if kind.turbulent() {
             put("wall", serde_json::to_value(self.wall).expect("an enum"));
         }
         // the law of the wall stress, or of the damping's friction velocity
@@ -560,16 +598,6 @@ impl Closure {
             put("sigma_eps", self.sigma_eps.into());
             put("c_eps1", self.c_eps1.into());
             put("c_eps2", self.c_eps2.into());
-        }
-        if kind == ClosureKind::Sps {
-            put("c_s", self.c_s.into());
-            put("c_i", self.c_i.into());
-            put("filter_width_m", dr.into());
-        }
-        if kind == ClosureKind::Nonlinear {
-            put("b0", self.b0.into());
-            put("b1", self.b1.into());
-            put("b3", self.b3.into());
         }
         m
     }
@@ -592,12 +620,14 @@ impl Closure {
         self.k0_m2_s2.unwrap_or((0.002 * c0) * (0.002 * c0))
     }
 
-    /// eps0: given, else from eq. 9 (one-equation) or nu_T0 = 10 nu0 (k-epsilon, nonlinear).
+    /// eps0: given, else from eq. 9 (one-equation: eps of its length) or nu_T0 = 10 nu0
+    /// (k-epsilon, nonlinear).
     pub fn eps0(&self, c0: f64, nu0: f64, dr: f64) -> f64 {
         let k0 = self.k0(c0);
-        self.eps0_m2_s3.unwrap_or(match self.kind {
-            ClosureKind::OneEquation => self.c_mu.powf(0.75) * k0.powf(1.5) / self.l_m(dr),
-            _ => self.c_mu_initial() * k0 * k0 / (10.0 * nu0.max(1e-12)),
+        self.eps0_m2_s3.unwrap_or(if self.kind.entry().eps_of_length {
+            self.c_mu.powf(0.75) * k0.powf(1.5) / self.l_m(dr)
+        } else {
+            self.c_mu_initial() * k0 * k0 / (10.0 * nu0.max(1e-12))
         })
     }
 }
@@ -1080,9 +1110,8 @@ impl Case {
         if let Some(i) = ov.integrator {
             case.numerics.integrator = i;
         }
-        if let Some(c) = ov.closure {
-            case.closure.kind = c;
-        }
+        case.closure.given = given_closure_keys(src);
+        case.closure.set_kind(ov.closure.unwrap_or(case.closure.kind));
         case.read_polygons(file, read).map_err(|(key, message)| CaseError::Invalid {
             file: file.to_string(),
             line: locate_or_parent(src, &key),

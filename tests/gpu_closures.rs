@@ -356,7 +356,9 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
         // k and eps update over that dt
         if kind.has_k() {
             g.run_pass("turbulence_update");
-            cpu::turbulence_update::turbulence_update(&cp, st.dt, &ps.kind, &prod, &d, &first_layer, &mut nu_k);
+            let src =
+                cpu::turbulence_update::Sources { production: &prod, grad: &grad, d: &d, first_layer: &first_layer };
+            cpu::turbulence_update::turbulence_update(&cp, st.dt, &ps.kind, src, &mut nu_k);
             let gk: Vec<[f32; 4]> = g.read_buffer(bind::NU_K);
             check("k update", &col(&gk, 2, n), &col(&nu_k, 2, n), 1e-5);
             check("eps update", &col(&gk, 3, n), &col(&nu_k, 3, n), 1e-5);

@@ -122,14 +122,14 @@ fn wall_damping(l: f32, y: f32, u_star: f32, nu0: f32) -> f32 {
         return 1.0;
     }
     let d = 1.0 - exp(-y * u_star / (nu0 * A_PLUS));
-    if (CLOSURE == CLOSURE_MIXING_LENGTH || CLOSURE == CLOSURE_SPS) {
+    if (closure_damped_length_squared()) {
         let r = min(KAPPA * y, l) / l * d;
         return r * r;
     }
-    if (CLOSURE == CLOSURE_ONE_EQUATION) {
+    if (closure_damped_length()) {
         return min(KAPPA * y, l) / l * d;
     }
-    if (CLOSURE == CLOSURE_LAMINAR) {
+    if (closure_undamped()) {
         return 1.0;
     }
     return d * d;

@@ -228,8 +228,8 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
         let iso = cc * (ra * ta.x + rb * tb.x);
         var fx = iso * ux;
         var fy = iso * uy;
-        // the antisymmetric part: the non-linear model's only (nu_anti = 0 in the others)
-        if (CLOSURE == CLOSURE_NONLINEAR) {
+        // the antisymmetric part: a tensor eddy viscosity's only (nu_anti = 0 in the others)
+        if (closure_tensor()) {
             let anti = cc * (ra * ta.y + rb * tb.y);
             fx = iso * ux + anti * uy;
             fy = iso * uy - anti * ux;
@@ -297,7 +297,7 @@ fn forces_finish(o: FOwn, acc_in: FAcc) -> vec3<f32> {
                 first_layer = true;
                 kw = max(u_star * u_star / sqrt(cp.c_mu_wall), K_FLOOR);
                 ew = o.ta.w;
-                if (cp.kind == 4u || cp.kind == 5u) {
+                if (closure_has_eps()) {
                     ew = max(u_star * u_star * u_star / (KAPPA * y), EPS_FLOOR);
                 }
             }

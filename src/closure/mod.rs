@@ -7,77 +7,178 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Turbulence closure selector (docs/physics.md section 4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum ClosureKind {
+/// The closures, in the registry's order: one line each, `Variant => module`. The line gives
+/// the [`ClosureKind`] variant (its doc comment is the command line's help; its kebab-case name
+/// the case files' and the command line's) and puts the module's [`Entry`] (`module::ENTRY`) in
+/// [`REGISTRY`]. A closure is its module, its shader and its line here (docs/architecture.md).
+macro_rules! closures {
+    ($($(#[$doc:meta])* $variant:ident => $module:ident,)*) => {
+        $(pub mod $module;)*
+
+        /// Turbulence closure selector (docs/physics.md section 4), one per line of the
+        /// registry (`closures!` in src/closure/mod.rs).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+        #[serde(rename_all = "kebab-case")]
+        pub enum ClosureKind {
+            $($(#[$doc])* $variant,)*
+        }
+
+        /// Every closure's entry, in the order of the lines of `closures!`.
+        pub const REGISTRY: [Entry; [$(stringify!($variant)),*].len()] = [$($module::ENTRY,)*];
+    };
+}
+
+closures! {
     /// Molecular viscosity only.
-    #[default]
-    Laminar,
+    Laminar => laminar,
     /// Constant eddy viscosity `nu_t_m2_s`.
-    Constant,
+    Constant => constant,
     /// nu_T = L_m^2 S.
-    MixingLength,
+    MixingLength => mixing_length,
     /// k-L model: k transported, eps = C_mu^(3/4) k^(3/2) / L_m.
-    OneEquation,
+    OneEquation => one_equation,
     /// k and eps transported, nu_T = C_mu k^2 / eps.
-    KEpsilon,
+    KEpsilon => k_epsilon,
     /// Explicit algebraic (tensor) eddy viscosity on k and eps (Wallin & Johansson 2000, 2D).
-    Nonlinear,
+    Nonlinear => nonlinear,
     /// Sub-particle scale (Dalrymple & Rogers 2006): nu_T = (C_s dr)^2 S, k = C_I dr^2 S^2.
-    Sps,
+    Sps => sps,
+}
+
+impl Default for ClosureKind {
+    /// The registry's first line: laminar.
+    fn default() -> Self {
+        REGISTRY[0].kind
+    }
 }
 
 impl ClosureKind {
     /// Every closure, in the registry's order (crate::closure::REGISTRY).
-    pub const ALL: [ClosureKind; crate::closure::REGISTRY.len()] = {
-        let mut a = [ClosureKind::Laminar; crate::closure::REGISTRY.len()];
+    pub const ALL: [ClosureKind; REGISTRY.len()] = {
+        let mut a = [REGISTRY[0].kind; REGISTRY.len()];
         let mut i = 0;
         while i < a.len() {
-            a[i] = crate::closure::REGISTRY[i].kind;
+            a[i] = REGISTRY[i].kind;
             i += 1;
         }
         a
     };
 
+    /// The closure's registry entry.
+    pub fn entry(self) -> &'static Entry {
+        registry(self)
+    }
+
     pub fn name(self) -> &'static str {
-        crate::closure::registry(self).name
+        registry(self).name
+    }
+
+    /// Closures with an eddy viscosity (every closure but laminar): their own pass.
+    pub fn turbulent(self) -> bool {
+        registry(self).pass.is_some()
     }
 
     /// Closures that transport k (and add the (2/3) rho k pressure).
     pub fn has_k(self) -> bool {
-        crate::closure::registry(self).has_k
+        registry(self).has_k
     }
 
     /// Closures whose k (transported, or the model's) adds the (2/3) rho k pressure.
     pub fn k_term(self) -> bool {
-        let e = crate::closure::registry(self);
+        let e = registry(self);
         e.has_k || e.k_algebraic
     }
 
     /// Closures that transport eps.
     pub fn has_eps(self) -> bool {
-        crate::closure::registry(self).has_eps
+        registry(self).has_eps
+    }
+
+    /// Closures whose eddy viscosity has an antisymmetric part (`Entry::tensor`).
+    pub fn tensor(self) -> bool {
+        registry(self).tensor
     }
 
     /// Closures whose eddy viscosity needs no velocity-gradient pass (one-equation, k-epsilon):
     /// the step's first forces loop sums the gradient and gives the production
     /// (shaders/common/forces_pair.wgsl `closure_production_in_forces`, src/cpu/forces.rs).
     pub fn production_in_forces(self) -> bool {
-        crate::closure::registry(self).production_in_forces
+        registry(self).production_in_forces
     }
 
     /// The code the shaders see (`CLOSURE`): the closure's index in the registry, named there
     /// by the generated WGSL constants (crate::closure::wgsl).
     pub fn code(self) -> u32 {
-        crate::closure::REGISTRY.iter().position(|e| e.kind == self).expect("registered") as u32
+        REGISTRY.iter().position(|e| e.kind == self).expect("registered") as u32
     }
 }
 
-/// One closure, one entry: its name (case files, the command line, reports), the GPU pass of
-/// its eddy viscosity, and the flags both solvers and the shaders branch on. `ClosureKind::ALL`,
-/// `name()`, the flags, the code the shaders see (the entry's index) and the WGSL constants and
-/// predicates ([`wgsl`]) all come from [`REGISTRY`].
+/// The constants shared by the k-models, each closure with its own defaults
+/// (`[closure]` keys c_mu, sigma_k, sigma_eps, c_eps1, c_eps2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Defaults {
+    pub c_mu: f64,
+    pub sigma_k: f64,
+    pub sigma_eps: f64,
+    pub c_eps1: f64,
+    pub c_eps2: f64,
+}
+
+/// The standard k-epsilon constants (Launder & Spalding 1974), the defaults of every closure
+/// that does not give its own.
+pub const STANDARD: Defaults = Defaults { c_mu: 0.09, sigma_k: 1.0, sigma_eps: 1.3, c_eps1: 1.44, c_eps2: 1.92 };
+
+/// How the eddy viscosity is damped towards walls (`closure.wall = "damped"`, [`wall_damping`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Damping {
+    /// No eddy viscosity to damp (laminar).
+    None,
+    /// nu_T ~ L^2 (mixing-length, sps): L -> min(kappa y, L) D, the factor its square.
+    LengthSquared,
+    /// nu_T ~ L (one-equation): the factor min(kappa y, L) D / L.
+    Length,
+    /// Van Driest's D^2, the factor his damped length puts on a mixing-length viscosity.
+    VanDriest,
+}
+
+/// The length of a closure's model (`Constants::l_m`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Length {
+    /// None of its own (the mixing length's value is carried, unused).
+    None,
+    /// The mixing length L_m (`l_m_m`, or `l_m = "dr"`).
+    Mixing,
+    /// Smagorinsky's C_s dr (`c_s`).
+    Filter,
+}
+
+/// A closure's eps-equation coefficient C_eps1 where it varies from particle to particle
+/// (RNG k-epsilon), in both languages: C_eps1 from the constant c1 (`c_eps1`), S, k and eps.
+#[derive(Clone, Copy, Debug)]
+pub struct EpsSource {
+    pub cpu: fn(c1: f32, s: f32, k: f32, eps: f32) -> f32,
+    /// The WGSL body of `fn(c1: f32, s: f32, k: f32, eps: f32) -> f32`, twin of `cpu`.
+    pub wgsl: &'static str,
+}
+
+/// The constants a closure's model reads, in f32 (`crate::cpu::closure::ClosureParams`).
+#[derive(Clone, Copy, Debug)]
+pub struct Constants {
+    pub nu_t: f32,
+    /// The model's length ([`Length`]): L_m, or C_s dr.
+    pub l_m: f32,
+    pub c_mu: f32,
+    pub production: Production,
+    pub nonlinear: nonlinear::Constants,
+    /// sps: C_I dr^2.
+    pub c_i_dr2: f32,
+}
+
+/// One closure, one entry, in its own module (`ENTRY`): its name (case files, the command line,
+/// reports), the GPU pass of its eddy viscosity, the flags both solvers and the shaders branch
+/// on, its constants' defaults and its CPU model. `ClosureKind`, `ClosureKind::ALL`, the flags,
+/// the code the shaders see (the entry's index) and the WGSL constants and predicates
+/// ([`wgsl`]) all come from [`REGISTRY`].
 #[derive(Clone, Copy, Debug)]
 pub struct Entry {
     pub kind: ClosureKind,
@@ -100,9 +201,42 @@ pub struct Entry {
     /// k given by the model from the gradient (not transported); with the transported k, the
     /// isotropic stress (2/3) rho k enters the forces.
     pub k_algebraic: bool,
+    /// eps given by the model from k and its length (one-equation): the initial eps too.
+    pub eps_of_length: bool,
+    /// Its eddy viscosity has an antisymmetric part nu_anti (a tensor eddy viscosity): the
+    /// forces take it, the outputs carry `nu_t_anti`.
+    pub tensor: bool,
+    /// Its length, and how its eddy viscosity is damped towards walls.
+    pub length: Length,
+    pub damping: Damping,
+    /// Defaults of the shared k-model constants.
+    pub defaults: Defaults,
+    /// The `[closure]` keys of its own constants (recorded in run.json as in force).
+    pub keys: &'static [&'static str],
+    /// C_mu of the initial eps (nu_T0 = C_mu k0^2/eps0) and of the wall function's
+    /// k = u*^2/sqrt(C_mu), from (c_mu, b0, b1, b3); `c_mu` where the model has no C_mu of its
+    /// own there.
+    pub c_mu_at_rest: fn(f64, f64, f64, f64) -> f64,
+    pub c_mu_in_shear: fn(f64, f64, f64, f64) -> f64,
+    /// The model of one particle: from its velocity-gradient invariants, k and eps.
+    pub eval: fn(&Constants, Invariants, f32, f32) -> ClosureOut,
+    /// Its eps equation's C_eps1 where it varies (None: the constant `c_eps1`).
+    pub eps_source: Option<EpsSource>,
 }
 
-const fn entry(kind: ClosureKind, name: &'static str, wgsl: &'static str, pass: Option<&'static str>) -> Entry {
+/// `c_mu` itself: a model without a C_mu of its own at rest or in shear.
+pub const fn given_c_mu(c_mu: f64, _b0: f64, _b1: f64, _b3: f64) -> f64 {
+    c_mu
+}
+
+/// An entry with every flag off, the standard constants and no constants of its own.
+pub const fn entry(
+    kind: ClosureKind,
+    name: &'static str,
+    wgsl: &'static str,
+    pass: Option<&'static str>,
+    eval: fn(&Constants, Invariants, f32, f32) -> ClosureOut,
+) -> Entry {
     Entry {
         kind,
         name,
@@ -113,41 +247,18 @@ const fn entry(kind: ClosureKind, name: &'static str, wgsl: &'static str, pass: 
         production_in_forces: false,
         needs_gradient: false,
         k_algebraic: false,
+        eps_of_length: false,
+        tensor: false,
+        length: Length::None,
+        damping: Damping::VanDriest,
+        defaults: STANDARD,
+        keys: &[],
+        c_mu_at_rest: given_c_mu,
+        c_mu_in_shear: given_c_mu,
+        eval,
+        eps_source: None,
     }
 }
-
-pub const REGISTRY: [Entry; 7] = [
-    entry(ClosureKind::Laminar, "laminar", "CLOSURE_LAMINAR", None),
-    entry(ClosureKind::Constant, "constant", "CLOSURE_CONSTANT", Some("closure_constant")),
-    Entry {
-        needs_gradient: true,
-        ..entry(ClosureKind::MixingLength, "mixing-length", "CLOSURE_MIXING_LENGTH", Some("closure_mixing_length"))
-    },
-    Entry {
-        has_k: true,
-        production_in_forces: true,
-        needs_gradient: true,
-        ..entry(ClosureKind::OneEquation, "one-equation", "CLOSURE_ONE_EQUATION", Some("closure_one_equation"))
-    },
-    Entry {
-        has_k: true,
-        has_eps: true,
-        production_in_forces: true,
-        needs_gradient: true,
-        ..entry(ClosureKind::KEpsilon, "k-epsilon", "CLOSURE_K_EPSILON", Some("closure_k_epsilon"))
-    },
-    Entry {
-        has_k: true,
-        has_eps: true,
-        needs_gradient: true,
-        ..entry(ClosureKind::Nonlinear, "nonlinear", "CLOSURE_NONLINEAR", Some("closure_nonlinear"))
-    },
-    Entry {
-        needs_gradient: true,
-        k_algebraic: true,
-        ..entry(ClosureKind::Sps, "sps", "CLOSURE_SPS", Some("closure_sps"))
-    },
-];
 
 /// The registry's entry of a closure.
 pub fn registry(kind: ClosureKind) -> &'static Entry {
@@ -171,15 +282,21 @@ pub fn wgsl() -> String {
     s.push_str(&pred("closure_production_in_forces", &|e| e.production_in_forces));
     s.push_str(&pred("closure_turbulent", &|e| e.pass.is_some()));
     s.push_str(&pred("closure_k_term", &|e| e.has_k || e.k_algebraic));
+    s.push_str(&pred("closure_tensor", &|e| e.tensor));
+    s.push_str(&pred("closure_damped_length_squared", &|e| e.damping == Damping::LengthSquared));
+    s.push_str(&pred("closure_damped_length", &|e| e.damping == Damping::Length));
+    s.push_str(&pred("closure_undamped", &|e| e.damping == Damping::None));
+    s.push_str(&pred("closure_eps_source", &|e| e.eps_source.is_some()));
+    // the eps equation's C_eps1 at a particle: the closure's own where it varies
+    s.push_str("fn closure_c_eps1(c1: f32, s: f32, k: f32, eps: f32) -> f32 {\n");
+    for e in REGISTRY.iter() {
+        if let Some(src) = e.eps_source {
+            s.push_str(&format!("    if (CLOSURE == {}) {{\n{}\n    }}\n", e.wgsl, src.wgsl.trim_end()));
+        }
+    }
+    s.push_str("    return c1;\n}\n");
     s
 }
-
-pub mod constant;
-pub mod k_epsilon;
-pub mod mixing_length;
-pub mod nonlinear;
-pub mod one_equation;
-pub mod sps;
 
 /// Velocity-gradient invariants: S = sqrt(2 S:S), Omega = sqrt(2 Omega:Omega), and the
 /// antisymmetric component omega12 = (G12 - G21)/2.
@@ -254,14 +371,14 @@ pub fn wall_damping(kind: ClosureKind, l: f32, y: f32, u_star: f32, nu0: f32) ->
         return 1.0;
     }
     let d = 1.0 - (-y * u_star / (nu0 * A_PLUS)).exp();
-    match kind {
-        ClosureKind::MixingLength | ClosureKind::Sps => {
+    match registry(kind).damping {
+        Damping::LengthSquared => {
             let r = (KAPPA * y).min(l) / l * d;
             r * r
         }
-        ClosureKind::OneEquation => (KAPPA * y).min(l) / l * d,
-        ClosureKind::Laminar => 1.0,
-        _ => d * d,
+        Damping::Length => (KAPPA * y).min(l) / l * d,
+        Damping::None => 1.0,
+        Damping::VanDriest => d * d,
     }
 }
 

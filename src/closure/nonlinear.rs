@@ -6,7 +6,23 @@
 //! and P' the positive root of P' = C_mu tau^2 S^2:
 //!   P'^3 + 2 B0 P'^2 + (B0^2 + B1^2 tau^2 Omega^2 - B3 tau^2 S^2 / 2) P' - B3 B0 tau^2 S^2 / 2 = 0.
 
-use super::{ClosureOut, Invariants};
+use super::{entry, ClosureKind, ClosureOut, Entry, Invariants};
+
+pub const ENTRY: Entry = Entry {
+    has_k: true,
+    has_eps: true,
+    needs_gradient: true,
+    tensor: true,
+    keys: &["b0", "b1", "b3"],
+    c_mu_at_rest: |_, b0, _, b3| c_mu_at_rest(b0, b3),
+    c_mu_in_shear: |_, b0, b1, b3| c_mu_equilibrium(b0, b1, b3),
+    ..entry(ClosureKind::Nonlinear, "nonlinear", "CLOSURE_NONLINEAR", Some("closure_nonlinear"), eval)
+};
+
+fn eval(c: &super::Constants, inv: Invariants, k: f32, eps: f32) -> ClosureOut {
+    nonlinear(inv, k, eps, c.nonlinear)
+}
+
 
 #[derive(Clone, Copy, Debug)]
 pub struct Constants {

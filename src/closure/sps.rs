@@ -4,7 +4,21 @@
 //! equation as the k-models' (2/3) rho k does, with k = C_I dr^2 S^2 algebraic (not
 //! transported).
 
-use super::{ClosureOut, Invariants};
+use super::{entry, ClosureKind, ClosureOut, Constants, Damping, Entry, Invariants, Length};
+
+pub const ENTRY: Entry = Entry {
+    needs_gradient: true,
+    k_algebraic: true,
+    length: Length::Filter,
+    damping: Damping::LengthSquared,
+    keys: &["c_s", "c_i", "filter_width_m"],
+    ..entry(ClosureKind::Sps, "sps", "CLOSURE_SPS", Some("closure_sps"), eval)
+};
+
+fn eval(c: &Constants, inv: Invariants, _: f32, _: f32) -> ClosureOut {
+    sps(inv, c.l_m, c.c_i_dr2)
+}
+
 
 /// (C_s dr)^2 S, C_I dr^2 S^2 as k, production nu_T S^2; `l_s` = C_s dr, `c_i_dr2` = C_I dr^2.
 pub fn sps(inv: Invariants, l_s: f32, c_i_dr2: f32) -> ClosureOut {

@@ -98,8 +98,11 @@ impl ClosureParams {
         ClosureParams {
             kind: c.kind,
             nu_t: c.nu_t_m2_s as f32,
-            // sps: Smagorinsky's length C_s dr in the mixing length's place
-            l_m: if c.kind == ClosureKind::Sps { c.c_s * dr } else { c.l_m(dr) } as f32,
+            // Smagorinsky's length C_s dr in the mixing length's place (sps)
+            l_m: match c.kind.entry().length {
+                closure::Length::Filter => c.c_s * dr,
+                closure::Length::Mixing | closure::Length::None => c.l_m(dr),
+            } as f32,
             c_mu: c.c_mu as f32,
             sigma_k: c.sigma_k as f32,
             sigma_eps: c.sigma_eps as f32,
@@ -170,19 +173,29 @@ impl ClosureParams {
         self.sigma_k.min(self.sigma_eps).min(1.0)
     }
 
-    /// The model for one particle.
+    /// The constants the closure's model reads.
+    pub fn constants(&self) -> closure::Constants {
+        closure::Constants {
+            nu_t: self.nu_t,
+            l_m: self.l_m,
+            c_mu: self.c_mu,
+            production: self.production,
+            nonlinear: self.nonlinear,
+            c_i_dr2: self.c_i_dr2,
+        }
+    }
+
+    /// The model for one particle (the closure's `Entry::eval`).
     pub fn eval(&self, g: [f32; 4], k: f32, eps: f32) -> ClosureOut {
-        let inv = invariants(g);
-        match self.kind {
-            ClosureKind::Laminar => ClosureOut::default(),
-            ClosureKind::Constant => closure::constant::constant(self.nu_t),
-            ClosureKind::MixingLength => closure::mixing_length::mixing_length(inv, self.l_m),
-            ClosureKind::OneEquation => {
-                closure::one_equation::one_equation(inv, k, self.l_m, self.c_mu, self.production)
-            }
-            ClosureKind::KEpsilon => closure::k_epsilon::k_epsilon(inv, k, eps, self.c_mu, self.production),
-            ClosureKind::Nonlinear => closure::nonlinear::nonlinear(inv, k, eps, self.nonlinear),
-            ClosureKind::Sps => closure::sps::sps(inv, self.l_m, self.c_i_dr2),
+        (self.kind.entry().eval)(&self.constants(), invariants(g), k, eps)
+    }
+
+    /// The eps equation's C_eps1 at a particle of velocity gradient `g`: the closure's own where
+    /// it varies (`Entry::eps_source`), else `c_eps1`. Twin of closure_c_eps1 (generated WGSL).
+    pub fn c_eps1_at(&self, g: [f32; 4], k: f32, eps: f32) -> f32 {
+        match self.kind.entry().eps_source {
+            Some(src) => (src.cpu)(self.c_eps1, invariants(g).s, k, eps),
+            None => self.c_eps1,
         }
     }
 }
@@ -197,33 +210,15 @@ pub struct Inputs<'a> {
 }
 
 /// Per fluid particle: nu_k = (nu_iso, nu_anti, k, eps) and the production; eps is the model's
-/// (algebraic for one-equation, transported otherwise). Dispatches to the pass of the model.
+/// (algebraic for one-equation, transported otherwise). The twin of every closure's pass
+/// (shaders/closure_<name>.wgsl, `closure::Entry::pass`): the shared loop with the model of
+/// `cp.kind` (`closure::Entry::eval`).
 pub fn closure(cp: &ClosureParams, inp: Inputs, nu_k: &mut [[f32; 4]], production: &mut [f32]) {
     // every registered model's pass is this loop with its formula (`cp.kind`)
     if crate::closure::registry(cp.kind).pass.is_some() {
         closure_pass(cp, inp, nu_k, production)
     }
 }
-
-/// The closure passes, twins of shaders/closure_<model>.wgsl: each runs the shared loop
-/// below with its model (`cp.kind` selects the formulas of `crate::closure`).
-macro_rules! closure_passes {
-    ($($name:ident),* $(,)?) => {$(
-        #[doc = concat!("Twin of shaders/", stringify!($name), ".wgsl.")]
-        pub fn $name(cp: &ClosureParams, inp: Inputs, nu_k: &mut [[f32; 4]], production: &mut [f32]) {
-            closure_pass(cp, inp, nu_k, production)
-        }
-    )*};
-}
-
-closure_passes!(
-    closure_constant,
-    closure_mixing_length,
-    closure_one_equation,
-    closure_k_epsilon,
-    closure_nonlinear,
-    closure_sps,
-);
 
 /// The loop every closure pass shares: the model of `cp.kind` at each fluid particle; production
 /// 0 elsewhere. With `inp.wall_y`, nu_T (both parts) and the model's production are multiplied

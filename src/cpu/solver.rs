@@ -9,14 +9,14 @@ use super::forces::{forces, Also, Continuity, Diffusion, Fields, Turbulence};
 use super::gate_motion::{gate_motion, GpuMotion};
 use super::integrate::{integrate_corrector, integrate_euler_position, integrate_euler_velocity, integrate_predictor};
 use super::periodic_wrap::periodic_wrap;
-use super::turbulence_update::turbulence_update;
+use super::turbulence_update::{turbulence_update, Sources};
 use super::velocity_gradient::velocity_gradient;
 use super::wall_distance::wall_distance;
 use super::wall_extrapolation::{wall_extrapolation, WallValues};
 use super::wall_turbulence::wall_turbulence;
 use super::work;
 use super::Grid;
-use crate::case::{Case, ClosureKind};
+use crate::case::Case;
 use crate::geometry::{self, Particles, FLUID, WALL};
 use crate::params::SimParams;
 use crate::step::{self, Pass};
@@ -239,9 +239,12 @@ impl CpuSolver {
                     &self.cp,
                     dt,
                     &self.ps.kind,
-                    &self.production,
-                    &self.dturb,
-                    &self.first_layer,
+                    Sources {
+                        production: &self.production,
+                        grad: &self.grad,
+                        d: &self.dturb,
+                        first_layer: &self.first_layer
+                    },
                     &mut self.nu_k
                 )
             );
@@ -253,10 +256,10 @@ impl CpuSolver {
     /// gradient and production of one-equation and k-epsilon); the GPU's forces pipelines.
     pub fn rates(&mut self, with_density: bool, with_diffusion: bool) {
         let ps = &self.ps;
-        let turb = (self.cp.kind != ClosureKind::Laminar).then_some(Turbulence {
+        let turb = (self.cp.kind.turbulent()).then_some(Turbulence {
             nu_k: &self.nu_k,
             k_term: self.cp.kind.k_term(),
-            nonlinear: self.cp.kind == ClosureKind::Nonlinear,
+            nonlinear: self.cp.kind.tensor(),
             wall_law: self.cp.wall_law(),
             vel: &ps.vel,
         });
@@ -286,9 +289,9 @@ impl CpuSolver {
             let diffusion = with_diffusion && kind.has_k();
             let shape = work::ForcesShape {
                 continuity: with_density,
-                turbulence: kind != ClosureKind::Laminar,
+                turbulence: kind.turbulent(),
                 k_term: kind.k_term(),
-                nonlinear: kind == ClosureKind::Nonlinear,
+                nonlinear: kind.tensor(),
                 diffusion,
                 gradient: diffusion && kind.production_in_forces(),
                 surface_zero: diffusion && s.cp.surface_zero(),
@@ -507,12 +510,12 @@ impl CpuSolver {
 
     /// Per-particle closure fields for the outputs (empty for laminar).
     pub fn closure_fields(&self) -> Vec<(&'static str, Vec<f32>)> {
-        if self.cp.kind == ClosureKind::Laminar {
+        if !self.cp.kind.turbulent() {
             return vec![];
         }
         let col = |c: usize| self.nu_k.iter().map(|t| t[c]).collect::<Vec<f32>>();
         let mut v = vec![("nu_t", col(0))];
-        if self.cp.kind == ClosureKind::Nonlinear {
+        if self.cp.kind.tensor() {
             v.push(("nu_t_anti", col(1)));
         }
         if self.cp.kind.has_k() {

@@ -1,44 +1,9 @@
 //! The WGSL sources, compiled into the binary, and the small include step: a line
 //! `#include "common/x.wgsl"` is replaced by that file, once per shader.
 
-/// (name, source) of every compute shader: one entry point `main` per file.
-pub const SHADERS: &[(&str, &str)] = &[
-    ("periodic_wrap", include_str!("../../shaders/periodic_wrap.wgsl")),
-    ("gate_motion", include_str!("../../shaders/gate_motion.wgsl")),
-    ("bin_count", include_str!("../../shaders/bin_count.wgsl")),
-    ("bin_count_subgroup", include_str!("../../shaders/bin_count_subgroup.wgsl")),
-    ("bin_scan_local", include_str!("../../shaders/bin_scan_local.wgsl")),
-    ("bin_scan_add", include_str!("../../shaders/bin_scan_add.wgsl")),
-    ("bin_scan_subgroup", include_str!("../../shaders/bin_scan_subgroup.wgsl")),
-    ("bin_scatter", include_str!("../../shaders/bin_scatter.wgsl")),
-    ("bin_scatter_subgroup", include_str!("../../shaders/bin_scatter_subgroup.wgsl")),
-    ("bin_sort_cells", include_str!("../../shaders/bin_sort_cells.wgsl")),
-    ("bin_reorder", include_str!("../../shaders/bin_reorder.wgsl")),
-    ("wall_extrapolation", include_str!("../../shaders/wall_extrapolation.wgsl")),
-    ("wall_extrapolation_subgroup", include_str!("../../shaders/wall_extrapolation_subgroup.wgsl")),
-    ("density_rate", include_str!("../../shaders/density_rate.wgsl")),
-    ("density_rate_subgroup", include_str!("../../shaders/density_rate_subgroup.wgsl")),
-    ("forces", include_str!("../../shaders/forces.wgsl")),
-    ("forces_subgroup", include_str!("../../shaders/forces_subgroup.wgsl")),
-    ("dt_final", include_str!("../../shaders/dt_final.wgsl")),
-    ("integrate_euler_velocity", include_str!("../../shaders/integrate_euler_velocity.wgsl")),
-    ("integrate_euler_position", include_str!("../../shaders/integrate_euler_position.wgsl")),
-    ("integrate_predictor", include_str!("../../shaders/integrate_predictor.wgsl")),
-    ("integrate_corrector", include_str!("../../shaders/integrate_corrector.wgsl")),
-    ("time_advance", include_str!("../../shaders/time_advance.wgsl")),
-    ("nan_check", include_str!("../../shaders/nan_check.wgsl")),
-    ("velocity_gradient", include_str!("../../shaders/velocity_gradient.wgsl")),
-    ("velocity_gradient_subgroup", include_str!("../../shaders/velocity_gradient_subgroup.wgsl")),
-    ("closure_constant", include_str!("../../shaders/closure_constant.wgsl")),
-    ("closure_mixing_length", include_str!("../../shaders/closure_mixing_length.wgsl")),
-    ("closure_one_equation", include_str!("../../shaders/closure_one_equation.wgsl")),
-    ("closure_k_epsilon", include_str!("../../shaders/closure_k_epsilon.wgsl")),
-    ("closure_nonlinear", include_str!("../../shaders/closure_nonlinear.wgsl")),
-    ("closure_sps", include_str!("../../shaders/closure_sps.wgsl")),
-    ("wall_distance", include_str!("../../shaders/wall_distance.wgsl")),
-    ("wall_turbulence", include_str!("../../shaders/wall_turbulence.wgsl")),
-    ("turbulence_update", include_str!("../../shaders/turbulence_update.wgsl")),
-];
+// SHADERS (every compute shader of shaders/) and COMMON (every include of shaders/common),
+// listed by build.rs from the folder
+include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 
 /// Shaders that use subgroup operations: built only on adapters with the SUBGROUP feature,
 /// where they replace the pass of the same name without the suffix.
@@ -77,28 +42,6 @@ pub const VARIANTS: &[Variant] = &[
 pub fn shader_of(pipeline: &str) -> &str {
     VARIANTS.iter().find(|v| v.0 == pipeline).map_or(pipeline, |v| v.1)
 }
-
-const COMMON: &[(&str, &str)] = &[
-    ("common/params.wgsl", include_str!("../../shaders/common/params.wgsl")),
-    ("common/state.wgsl", include_str!("../../shaders/common/state.wgsl")),
-    ("common/move_wall.wgsl", include_str!("../../shaders/common/move_wall.wgsl")),
-    ("common/per_particle.wgsl", include_str!("../../shaders/common/per_particle.wgsl")),
-    ("common/scan.wgsl", include_str!("../../shaders/common/scan.wgsl")),
-    ("common/kernel.wgsl", include_str!("../../shaders/common/kernel.wgsl")),
-    ("common/closure.wgsl", include_str!("../../shaders/common/closure.wgsl")),
-    ("common/closure_pass.wgsl", include_str!("../../shaders/common/closure_pass.wgsl")),
-    ("common/cell_order.wgsl", include_str!("../../shaders/common/cell_order.wgsl")),
-    ("common/forces_pair.wgsl", include_str!("../../shaders/common/forces_pair.wgsl")),
-    ("common/dt_partial.wgsl", include_str!("../../shaders/common/dt_partial.wgsl")),
-    ("common/dt_partial_subgroup.wgsl", include_str!("../../shaders/common/dt_partial_subgroup.wgsl")),
-    ("common/subgroup_batch.wgsl", include_str!("../../shaders/common/subgroup_batch.wgsl")),
-    ("common/subgroup_runs.wgsl", include_str!("../../shaders/common/subgroup_runs.wgsl")),
-    ("common/per_particle_subgroup.wgsl", include_str!("../../shaders/common/per_particle_subgroup.wgsl")),
-    ("common/bin_cell.wgsl", include_str!("../../shaders/common/bin_cell.wgsl")),
-    ("common/wall_pair.wgsl", include_str!("../../shaders/common/wall_pair.wgsl")),
-    ("common/density_pair.wgsl", include_str!("../../shaders/common/density_pair.wgsl")),
-    ("common/velocity_gradient_pair.wgsl", include_str!("../../shaders/common/velocity_gradient_pair.wgsl")),
-];
 
 /// The text of a shared file of shaders/common ("common/params.wgsl"), without its includes.
 pub fn common(name: &str) -> Option<&'static str> {

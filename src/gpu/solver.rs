@@ -4,7 +4,7 @@
 
 use super::context::{GpuContext, GpuError};
 use super::shaders;
-use crate::case::{Case, ClosureKind, Integrator};
+use crate::case::{Case, Integrator};
 use crate::cpu::bin::SCAN_BLOCK;
 use crate::cpu::closure::ClosureParams;
 use crate::cpu::gate_motion::GpuMotion;
@@ -534,7 +534,7 @@ impl GpuSolver {
         // particle out of the domain keeps its last)
         let n16 = 16 * self.n as u64;
         let mut fields = vec![(bind::PV, bind::UW, 0), (bind::RPM, bind::UW, n16), (bind::P0, bind::AD, 0)];
-        if self.cp.kind != ClosureKind::Laminar {
+        if self.cp.kind.turbulent() {
             fields.push((bind::NU_K, bind::SN, 0));
         }
         let mut reorder = vec![];
@@ -998,7 +998,7 @@ impl GpuSolver {
     /// closure fields with a closure.
     fn snapshot_bindings(&self) -> Vec<u32> {
         let mut v = vec![bind::PV, bind::RPM, bind::P0];
-        if self.cp.kind != ClosureKind::Laminar {
+        if self.cp.kind.turbulent() {
             v.extend([bind::NU_K, bind::PROD, bind::AD]);
         }
         v
@@ -1081,7 +1081,7 @@ impl GpuSolver {
         let read = |b: u32| -> Vec<[f32; 4]> { bytemuck::pod_collect_to_vec(&raw[&b]) };
         let ids = Self::ids_of(&read(bind::P0), self.n);
         let ps = self.unpack(&read(bind::PV), &read(bind::RPM), &ids);
-        let fields = if self.cp.kind == ClosureKind::Laminar {
+        let fields = if !self.cp.kind.turbulent() {
             vec![]
         } else {
             self.fields_of(&read(bind::NU_K), &read(bind::PROD), &read(bind::AD), &ids)
@@ -1128,7 +1128,7 @@ impl GpuSolver {
 
     /// The closure fields for the outputs, as the CPU solver names them (empty for laminar).
     pub fn closure_fields(&self) -> Vec<(&'static str, Vec<f32>)> {
-        if self.cp.kind == ClosureKind::Laminar {
+        if !self.cp.kind.turbulent() {
             return vec![];
         }
         let nu_k: Vec<[f32; 4]> = self.read_buffer(bind::NU_K);
@@ -1151,7 +1151,7 @@ impl GpuSolver {
             out
         };
         let mut v = vec![("nu_t", col(nu_k, 0))];
-        if self.cp.kind == ClosureKind::Nonlinear {
+        if self.cp.kind.tensor() {
             v.push(("nu_t_anti", col(nu_k, 1)));
         }
         if self.cp.kind.has_k() {

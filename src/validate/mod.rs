@@ -1296,7 +1296,7 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
 pub struct Choice {
     pub label: &'static str,
     /// The closures it applies to (None: every closure of the suite).
-    pub only: Option<&'static [ClosureKind]>,
+    pub only: Option<fn(ClosureKind) -> bool>,
     pub apply: fn(&mut Case),
 }
 
@@ -1307,16 +1307,9 @@ pub fn sensitivity_choices() -> Vec<Choice> {
     use crate::case::WallTreatment;
     use crate::case::{DensityDiffusion, FreeSurfaceTurbulence, Integrator, WallFunction};
     use crate::kernel::KernelKind;
-    const K: &[ClosureKind] = &[ClosureKind::OneEquation, ClosureKind::KEpsilon, ClosureKind::Nonlinear];
-    // the closures with an eddy viscosity
-    const T: &[ClosureKind] = &[
-        ClosureKind::Constant,
-        ClosureKind::MixingLength,
-        ClosureKind::OneEquation,
-        ClosureKind::KEpsilon,
-        ClosureKind::Nonlinear,
-        ClosureKind::Sps,
-    ];
+    // the k-models, and the closures with an eddy viscosity
+    let k: fn(ClosureKind) -> bool = ClosureKind::has_k;
+    let t: fn(ClosureKind) -> bool = ClosureKind::turbulent;
     vec![
         Choice { label: "baseline", only: None, apply: |_| {} },
         Choice { label: "kernel wendland-c2", only: None, apply: |c| c.numerics.kernel = KernelKind::WendlandC2 },
@@ -1341,16 +1334,16 @@ pub fn sensitivity_choices() -> Vec<Choice> {
             apply: |c| c.numerics.integrator = Integrator::SymplecticEuler,
         },
         Choice { label: "gate removed at once", only: None, apply: |c| c.wall.retain(|w| w.kind != WallType::Gate) },
-        Choice { label: "wall function none", only: Some(K), apply: |c| c.closure.wall_function = WallFunction::None },
+        Choice { label: "wall function none", only: Some(k), apply: |c| c.closure.wall_function = WallFunction::None },
         Choice {
             label: "k, eps zero at the surface",
-            only: Some(K),
+            only: Some(k),
             apply: |c| c.closure.free_surface_turbulence = FreeSurfaceTurbulence::Zero,
         },
-        Choice { label: "wall law", only: Some(T), apply: |c| c.closure.wall = WallTreatment::Law },
-        Choice { label: "wall damped", only: Some(T), apply: |c| c.closure.wall = WallTreatment::Damped },
-        Choice { label: "wall mirror", only: Some(T), apply: |c| c.closure.wall = WallTreatment::Mirror },
-        Choice { label: "wall k-models", only: Some(T), apply: |c| c.closure.wall = WallTreatment::KModels },
+        Choice { label: "wall law", only: Some(t), apply: |c| c.closure.wall = WallTreatment::Law },
+        Choice { label: "wall damped", only: Some(t), apply: |c| c.closure.wall = WallTreatment::Damped },
+        Choice { label: "wall mirror", only: Some(t), apply: |c| c.closure.wall = WallTreatment::Mirror },
+        Choice { label: "wall k-models", only: Some(t), apply: |c| c.closure.wall = WallTreatment::KModels },
         Choice { label: "gate 10 m/s2 to 1.5 m/s", only: None, apply: |c| gate_accelerated(c, 10.0) },
         Choice { label: "gate 20 m/s2 to 1.5 m/s", only: None, apply: |c| gate_accelerated(c, 20.0) },
         Choice { label: "gate 40 m/s2 to 1.5 m/s", only: None, apply: |c| gate_accelerated(c, 40.0) },
@@ -1420,7 +1413,7 @@ fn sensitivity(
         .filter(|ch| ch.label == "baseline" || r.opts.choices.as_ref().is_none_or(|l| l.iter().any(|x| x == ch.label)))
         .collect();
     for &c in &closures {
-        for ch in choices.iter().filter(|ch| ch.only.is_none_or(|o| o.contains(&c))) {
+        for ch in choices.iter().filter(|ch| ch.only.is_none_or(|o| o(c))) {
             let rec = run_at(r, c, ch, plan.gate_dr)?;
             rows.push(report::SensitivityRow::new(c, ch.label, plan.gate_dr, rec, profiles));
         }
