@@ -50,7 +50,29 @@ fn physics_constants_and_defaults_are_the_code_s() {
     let rows = table_rows(&text, "## Constants and defaults");
     assert!(rows.len() >= 15, "{} rows", rows.len());
     let case = defaults();
+    let mut own_rows = vec![];
     for row in rows {
+        // a closure's own default: "`closure.c_mu` of `rng-k-epsilon`"
+        if let Some((key, closure)) = row[0].split_once(" of ") {
+            let (key, closure) = (key.trim_matches('`'), closure.trim_matches('`'));
+            let e = remous::closure::REGISTRY.iter().find(|e| e.name == closure).unwrap_or_else(|| panic!("{closure}"));
+            let d = e.defaults;
+            let code = match key {
+                "closure.c_mu" => d.c_mu,
+                "closure.sigma_k" => d.sigma_k,
+                "closure.sigma_eps" => d.sigma_eps,
+                "closure.c_eps1" => d.c_eps1,
+                "closure.c_eps2" => d.c_eps2,
+                other => panic!("docs/physics.md names a closure default the test does not know: {other}"),
+            };
+            let doc_value: f64 = row[1].parse().unwrap_or_else(|_| panic!("{key}: `{}` is not a number", row[1]));
+            assert!(
+                (doc_value - code).abs() <= 1e-6 * code.abs(),
+                "docs/physics.md says {key} of {closure} = {doc_value}, the code has {code}"
+            );
+            own_rows.push((key.to_string(), closure.to_string()));
+            continue;
+        }
         let key = row[0].trim_matches('`');
         let doc_value: f64 = row[1].parse().unwrap_or_else(|_| panic!("{key}: `{}` is not a number", row[1]));
         let code = if let Some(name) = key.strip_prefix("const ") {
@@ -75,6 +97,24 @@ fn physics_constants_and_defaults_are_the_code_s() {
             (doc_value - code).abs() <= 1e-6 * code.abs(),
             "docs/physics.md says {key} = {doc_value}, the code has {code}"
         );
+    }
+    // every closure default that is not the standard one has its row
+    let s = remous::closure::STANDARD;
+    for e in remous::closure::REGISTRY {
+        let d = e.defaults;
+        for (key, v, std) in [
+            ("closure.c_mu", d.c_mu, s.c_mu),
+            ("closure.sigma_k", d.sigma_k, s.sigma_k),
+            ("closure.sigma_eps", d.sigma_eps, s.sigma_eps),
+            ("closure.c_eps1", d.c_eps1, s.c_eps1),
+            ("closure.c_eps2", d.c_eps2, s.c_eps2),
+        ] {
+            assert!(
+                v == std || own_rows.contains(&(key.to_string(), e.name.to_string())),
+                "docs/physics.md has no row for {key} of {}",
+                e.name
+            );
+        }
     }
 }
 

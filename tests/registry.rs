@@ -101,6 +101,13 @@ fn no_shader_branches_on_a_bare_closure_code() {
         for (n, line) in text.lines().enumerate() {
             let code = line.split("//").next().unwrap();
             assert!(!compares_closure_with_a_number(code), "{}:{}: a bare closure code: {line}", p.display(), n + 1);
+            // the closure parameters' code is for the host: the shaders branch on CLOSURE
+            assert!(
+                !code.contains("cp.kind") && !code.contains("cp_u.kind"),
+                "{}:{}: a branch on the uniform's closure code: {line}",
+                p.display(),
+                n + 1
+            );
         }
     }
 }
