@@ -443,3 +443,62 @@ fn wall_damping_has_its_closed_form_and_vanishes_far_from_walls() {
     let f = wall_damping(ClosureKind::MixingLength, l, 0.0005, 10.0, nu0);
     assert!((f - (0.41f32 * 0.0005 / l).powi(2)).abs() < 1e-6, "{f}");
 }
+
+/// RNG k-epsilon (Yakhot, Orszag, Thangam, Gatski & Speziale 1992): C_eps1* = C_eps1 at eta = 0
+/// and eta = eta0, below it between and above it beyond; on P = nu_T S^2 the eps source it
+/// gives is their C_eps1 eps P/k - R, R = C_mu eta^3 (1 - eta/eta0)/(1 + beta eta^3) eps^2/k;
+/// finite for any eta f32 can hold.
+#[test]
+fn rng_c_eps1_is_yakhot_et_al_s_r_term_on_the_production() {
+    use remous::closure::rng_k_epsilon::{c_eps1, BETA, ETA0};
+    assert_eq!((ETA0, BETA), (4.38, 0.012));
+    assert_eq!(c_eps1(1.42, 0.0, 1.0, 1.0), 1.42);
+    let (k, eps, c_mu) = (0.01f64, 0.002f64, 0.0845f64);
+    for eta in [0.25f64, 1.0, 2.0, 3.0, 4.38, 6.0, 10.0, 100.0] {
+        let s = eta * eps / k;
+        let want = 1.42 - eta * (1.0 - eta / 4.38) / (1.0 + 0.012 * eta.powi(3));
+        let got = c_eps1(1.42, s as f32, k as f32, eps as f32) as f64;
+        assert!((got - want).abs() < 2e-6, "eta {eta}: {got} against {want}");
+        assert_eq!(got < 1.42 - 1e-6, eta < 4.38 - 1e-6, "eta {eta}: {got}");
+        let p = c_mu * k * k / eps * s * s;
+        let r = c_mu * eta.powi(3) * (1.0 - eta / 4.38) / (1.0 + 0.012 * eta.powi(3)) * eps * eps / k;
+        let source = 1.42 * eps * p / k;
+        assert!(((source - r) - want * eps * p / k).abs() <= 1e-12 * source, "eta {eta}");
+    }
+    // the deepest dip, 0.43 near eta = 2, stays positive; a huge eta stays finite
+    assert!((0.0..1.42).contains(&c_eps1(1.42, 2.0, 1.0, 1.0)));
+    assert!(c_eps1(1.42, 1e30, 1.0, 1e-10).is_finite());
+}
+
+/// RNG k-epsilon takes its own constants unless the case file gives them, shares k-epsilon's
+/// eddy viscosity and production, and alone among the closures varies C_eps1.
+#[test]
+fn rng_k_epsilon_takes_its_own_constants_and_k_epsilon_s_viscosity() {
+    use remous::case::{Case, Overrides};
+    use remous::cpu::closure::ClosureParams;
+    let ov = Overrides { closure: Some(ClosureKind::RngKEpsilon), ..Default::default() };
+    let rng = common::load("janosi_d38", ov.clone());
+    let c = &rng.closure;
+    assert_eq!((c.c_mu, c.sigma_k, c.sigma_eps, c.c_eps1, c.c_eps2), (0.0845, 0.7194, 0.7194, 1.42, 1.68));
+    let ke = common::load("janosi_d38", Overrides { closure: Some(ClosureKind::KEpsilon), ..Default::default() });
+    let c = &ke.closure;
+    assert_eq!((c.c_mu, c.sigma_k, c.sigma_eps, c.c_eps1, c.c_eps2), (0.09, 1.0, 1.3, 1.44, 1.92));
+    // a given constant holds, the others are the closure's own
+    let src = std::fs::read_to_string(common::root().join("cases/janosi_d38.toml"))
+        .unwrap()
+        .replace("[closure]\n", "[closure]\nc_mu = 0.09\n");
+    let given = Case::parse(&src, "janosi_d38.toml", &ov).unwrap();
+    assert_eq!((given.closure.c_mu, given.closure.c_eps2), (0.09, 1.68));
+    assert!(given.warnings.is_empty(), "{:?}", given.warnings);
+    // the same nu_T and P as k-epsilon's with the same constants; C_eps1* only in its own
+    let (mut a, mut b) = (ClosureParams::new(&rng), ClosureParams::new(&ke));
+    (a.c_mu, b.c_mu) = (0.09, 0.09);
+    let g = [0.3, 2.0, -0.5, -0.3];
+    assert_eq!(a.eval(g, 0.01, 0.002), b.eval(g, 0.01, 0.002));
+    assert_eq!(b.c_eps1_at(g, 0.01, 0.002), 1.44);
+    let s = invariants(g).s;
+    assert_eq!(a.c_eps1_at(g, 0.01, 0.002), remous::closure::rng_k_epsilon::c_eps1(1.42, s, 0.01, 0.002));
+    for e in remous::closure::REGISTRY {
+        assert_eq!(e.eps_source.is_some(), e.kind == ClosureKind::RngKEpsilon, "{}", e.name);
+    }
+}

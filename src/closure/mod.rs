@@ -43,6 +43,8 @@ closures! {
     Nonlinear => nonlinear,
     /// Sub-particle scale (Dalrymple & Rogers 2006): nu_T = (C_s dr)^2 S, k = C_I dr^2 S^2.
     Sps => sps,
+    /// RNG k-epsilon (Yakhot et al. 1992): k-epsilon's nu_T with C_eps1 from the strain rate.
+    RngKEpsilon => rng_k_epsilon,
 }
 
 impl Default for ClosureKind {
