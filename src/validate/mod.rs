@@ -1130,6 +1130,20 @@ pub fn suite_runs(plan: &Plan, suite: Suite, closures: &[ClosureKind]) -> Vec<Pl
             role: Role::Channel,
         });
     }
+    // the log law with every other closure of the suite that transports eps, at the channel's
+    // spacing (the case's own closure runs at every spacing above)
+    let own = shipped("open_channel", &Overrides::default()).closure.kind;
+    for &c in closures.iter().filter(|c| c.has_eps() && **c != own) {
+        let case = shipped("open_channel", &at(plan.channel_dr, c));
+        let times: Vec<f64> = (1..=((case.case.t_end_s / 0.25).round() as usize)).map(|i| i as f64 * 0.25).collect();
+        v.push(Planned {
+            label: format!("open-channel-{}-{}mm", c.name(), plan.channel_dr * 1e3),
+            case,
+            times,
+            keep: vec![],
+            role: Role::Channel,
+        });
+    }
     v
 }
 

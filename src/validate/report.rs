@@ -745,10 +745,11 @@ pub fn analytic_section(r: &Runner, plan: &Plan, made: &Made) -> (String, Vec<Ch
     let t_end = case.case.t_end_s;
     let t_avg = t_end - CHANNEL_AVERAGE_S;
     let dr = plan.channel_dr;
+    let own = case.closure.kind.name();
     let channel = |d: f64| {
         made.runs
             .iter()
-            .find(|(p, rec)| p.role == Role::Channel && (rec.dr_m - d).abs() < 1e-12)
+            .find(|(p, rec)| p.role == Role::Channel && (rec.dr_m - d).abs() < 1e-12 && rec.closure == own)
             .map(|x| x.1.clone())
             .unwrap_or_else(|| missing(&format!("open-channel-{}mm", d * 1e3)))
     };
@@ -773,6 +774,27 @@ pub fn analytic_section(r: &Runner, plan: &Plan, made: &Made) -> (String, Vec<Ch
         Some(10.0),
         Kind::Target,
     ));
+    // the other two-equation closures of the suite at the same spacing
+    for (_, rec) in made.runs.iter().filter(|(p, rec)| p.role == Role::Channel && rec.closure != own) {
+        let p = channel_profile(rec, u_star, nu);
+        checks.extend(integrity(rec, &format!("open channel {} {}", mm(dr), rec.closure)));
+        let range: Vec<&(f64, f64)> = p.iter().filter(|q| q.0 > 30.0 && q.0 < 0.2 * h_plus).collect();
+        let worst = range
+            .iter()
+            .map(|(yp, up)| {
+                let l = crate::geometry::log_law_u_plus(*yp);
+                (up - l).abs() / l
+            })
+            .fold(f64::NAN, f64::max);
+        checks.push(Check::new(
+            &format!("open channel {} {}", mm(dr), rec.closure),
+            &format!("max |u+ - log law| / log law, 30 < y+ < {:.0} ({} bins)", 0.2 * h_plus, range.len()),
+            worst * 100.0,
+            "%",
+            Some(10.0),
+            Kind::Target,
+        ));
+    }
     let mut plot = Plot::new(
         &format!("open channel, k-epsilon + wall function, dr = {}", mm(dr)),
         "log10(y+)",
@@ -863,7 +885,9 @@ pub fn analytic_section(r: &Runner, plan: &Plan, made: &Made) -> (String, Vec<Ch
     let _ = writeln!(
         md,
         "\nOpen channel: periodic, H = {depth} m, u* = sqrt(g S0 H) = {u_star} m/s (h+ = {h_plus:.0}), \
-         started on the log law and averaged over its last 2 s; bins of one dr from the bed.\n"
+         started on the log law and averaged over its last 2 s; bins of one dr from the bed. Its own closure \
+         ({own}) runs at every spacing; every other closure of the suite that transports eps at {}.\n",
+        mm(dr)
     );
     md.push_str(&channel_md);
     for f in ["open_channel_profile.png", "k_epsilon_decay.png"] {
