@@ -244,8 +244,8 @@ pub struct Closure {
     /// default the paper's 1 mm, which `--dr` does not rescale.
     #[serde(default)]
     pub l_m_m: Option<f64>,
-    /// `l_m = "dr"`: L_m is the particle spacing instead, rescaled with `--dr` (the behaviour of
-    /// earlier versions). Excludes `l_m_m`.
+    /// `l_m = "dr"`: L_m is the particle spacing instead, rescaled with `--dr`. Excludes
+    /// `l_m_m`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub l_m: Option<MixingLengthRule>,
     /// k and eps at the free surface (k-models): "transport" (the default: no condition, the
@@ -286,7 +286,7 @@ pub struct Closure {
     /// by `wall_function`, for every such closure), "mirror" (nu0 + nu_T against the no-slip
     /// mirror; the k-models without their wall function), "damped" (the mirror with nu_T
     /// damped towards walls) or "k-models" (the law for the k-models, the mirror for the
-    /// others: the behaviour of earlier versions).
+    /// others).
     #[serde(default)]
     pub wall: WallTreatment,
     /// Roughness height k_s (m) of the `rough` wall function.
@@ -405,8 +405,7 @@ pub enum WallTreatment {
     Mirror,
     /// The no-slip mirror, with nu_T damped towards walls (min(kappa y, L) and van Driest).
     Damped,
-    /// The wall law for the k-models, the no-slip mirror for the other closures (the behaviour
-    /// of earlier versions).
+    /// The wall law for the k-models, the no-slip mirror for the other closures.
     KModels,
 }
 
@@ -421,8 +420,8 @@ impl WallTreatment {
         }
     }
 
-    /// Whether a closure of `kind` runs under it as under `KModels`, the behaviour of earlier
-    /// versions (the same terms, the same bits).
+    /// Whether a closure of `kind` runs under it as under `KModels` (the same terms, the same
+    /// bits).
     pub fn as_earlier(self, kind: ClosureKind) -> bool {
         self.law_for(kind) == WallTreatment::KModels.law_for(kind) && !self.damps(kind)
     }

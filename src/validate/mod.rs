@@ -380,7 +380,7 @@ impl Record {
 const RECORD_FORMAT: u32 = 4;
 
 /// A record of a run as the runs folder keeps it: `<label>.json.gz` (gzip, which the records'
-/// surfaces at 1 mm need: a few MB of JSON a run), or `<label>.json` as earlier versions wrote it.
+/// surfaces at 1 mm need: a few MB of JSON a run), or `<label>.json` (uncompressed), which it reads too.
 fn read_record(dir: &Path, label: &str) -> Option<(PathBuf, String)> {
     let gz = dir.join(format!("{label}.json.gz"));
     if let Ok(bytes) = std::fs::read(&gz) {
@@ -471,8 +471,8 @@ impl Runner {
     ) -> Result<Record, RunError> {
         case.output.times_s = times.to_vec();
         case.output.interval_s = None;
-        // a wall treatment that runs as earlier versions did for this closure leaves the
-        // fingerprint as it was, so that their records serve
+        // a wall treatment that runs this closure as `k-models` does leaves `wall` out of the
+        // fingerprint, so that the records of cases without the key serve
         let earlier = case.closure.wall.as_earlier(case.closure.kind);
         let wall_field = format!("\"wall\":{},", serde_json::to_string(&case.closure.wall).expect("an enum"));
         let key_of = |backend: crate::backend::Backend| {
