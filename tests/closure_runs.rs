@@ -43,7 +43,7 @@ fn every_closure_runs_the_gate_case() {
         assert!(s.escaped <= 1, "{}: {} particles escaped", kind.name(), s.escaped);
         assert!(out.iter().all(|p| p[1] > 0.3), "{}: a particle left below the walls' top: {out:?}", kind.name());
         // the speed measured for each closure (`cargo test --release --test closure_runs --
-        // --nocapture`, solver of f51a849, CPU path), within the round-off spread of the toe speeds (the
+        // --nocapture`, solver of f51a849, CPU path; rng-k-epsilon's with the solver of dfea24e), within the round-off spread of the toe speeds (the
         // most a change that only reorders sums moved them: -0.14 to +0.09 m/s,
         // docs/validation.md), rounded up
         let measured = match kind {
@@ -54,6 +54,7 @@ fn every_closure_runs_the_gate_case() {
             ClosureKind::KEpsilon => 1.235,
             ClosureKind::Nonlinear => 1.174,
             ClosureKind::Sps => 1.321,
+            ClosureKind::RngKEpsilon => 1.263,
         };
         assert!(
             (speed - measured).abs() <= ROUNDOFF_M_S,
