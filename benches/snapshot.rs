@@ -22,7 +22,7 @@ fn main() {
         let ov = Overrides { dr_m: Some(dr), closure: Some(ClosureKind::KEpsilon), ..Default::default() };
         let case = Case::load(path.as_ref(), &ov).expect("the gate case");
         let mut ps = remous::geometry::build(&case);
-        let prm = remous::params::SimParams::new(&case, ps.len(), 0.15);
+        let prm = remous::layout::SimParams::new(&case, ps.len(), 0.15);
         let n = ps.len();
         // a state as a run leaves it: every float with a full mantissa (a fresh lattice at rest
         // compresses ten times better than any later snapshot)

@@ -6,7 +6,7 @@ use crate::case::Case;
 use crate::cpu::{CpuSolver, Grid};
 use crate::error::RunError;
 use crate::gpu::solver::GpuSolver;
-use crate::params::SimParams;
+use crate::layout::SimParams;
 use crate::{analysis, checkpoint, cpu, geometry, gpu};
 use std::path::PathBuf;
 

@@ -3,13 +3,7 @@
 use crate::case::{Case, Face, Wall, WallType};
 use crate::polygon::{fill_lattice, lattice, lattice_count as count, Outline};
 
-/// Particle kinds (keep in sync with shaders/common/params.wgsl).
-pub const FLUID: u32 = 0;
-pub const WALL: u32 = 1;
-/// A fluid particle that left the domain box: excluded from every pass from then on.
-pub const OUT: u32 = 2;
-/// Body index of a fixed wall (or of a fluid particle).
-pub const NO_BODY: u32 = u32::MAX;
+pub use crate::layout::{FLUID, NO_BODY, OUT, WALL};
 
 /// Particle arrays (structure of arrays, f32 as on the GPU).
 #[derive(Clone, Debug, Default)]

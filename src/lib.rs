@@ -64,6 +64,7 @@ pub mod geometry;
 pub mod gpu;
 pub mod host;
 pub mod kernel;
+pub mod layout;
 pub mod output;
 pub mod params;
 pub mod polygon;

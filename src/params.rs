@@ -1,71 +1,8 @@
-//! The uniform block every pass reads. Keep in sync with shaders/common/params.wgsl (GPU path):
-//! `#[repr(C)]`, 4-byte fields only, size a multiple of 16.
+//! The uniform block every pass reads (`SimParams` of crate::layout) from the case.
 
 use crate::case::{Case, DensityDiffusion, MAX_CELL_REACH};
 use crate::kernel::Kernel;
-use bytemuck::{Pod, Zeroable};
-
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
-pub struct SimParams {
-    pub h: f32,
-    pub inv_h: f32,
-    /// Kernel support radius R.
-    pub radius: f32,
-    /// KernelKind::code().
-    pub kernel: u32,
-
-    pub rho0: f32,
-    /// Tait B = rho0 c0^2 / gamma.
-    pub b_eos: f32,
-    pub gamma: f32,
-    pub c0: f32,
-
-    pub gx: f32,
-    pub gy: f32,
-    pub nu0: f32,
-    /// eta^2 = 0.01 h^2 (regularisation of F_ab).
-    pub eta2: f32,
-
-    pub dr: f32,
-    /// delta h c0 (density-diffusion coefficient), 0 when off.
-    pub diff_coef: f32,
-    /// 0 none, 1 molteni, 2 fourtakas.
-    pub diffusion: u32,
-    /// Reference level of the hydrostatic density for fourtakas (initial top of the fluid).
-    pub y_ref: f32,
-
-    pub domain_min: [f32; 2],
-    pub domain_max: [f32; 2],
-
-    pub cell_size: [f32; 2],
-    pub ncell: [u32; 2],
-
-    pub periodic: u32,
-    pub n_particles: u32,
-    pub cfl: f32,
-    pub dt_max: f32,
-
-    /// Number of moving walls (GpuMotion entries).
-    pub n_bodies: u32,
-    /// Largest total kinematic viscosity (viscous time-step limit).
-    pub nu_max: f32,
-    pub n_cells: u32,
-    /// ClosureKind::code().
-    pub closure: u32,
-
-    /// Cells per support radius along x (numerics.cell_reach): a row's run around a cell holds
-    /// 2 reach + 1 cells.
-    pub reach: u32,
-    /// The kernel's 2D normalisation (Kernel::sigma), so that the shaders do not divide for it
-    /// at every pair.
-    pub sigma: f32,
-    /// Wendland C2's gradient constant (Kernel::grad_c; 0 for the other kernels).
-    pub grad_c: f32,
-    /// Cells per support radius along y (numerics.cell_reach_y, else cell_reach): neighbour
-    /// passes visit rows -reach_y..=reach_y.
-    pub reach_y: u32,
-}
+use crate::layout::SimParams;
 
 impl SimParams {
     pub fn new(case: &Case, n_particles: usize, y_ref: f64) -> SimParams {
@@ -166,37 +103,6 @@ impl SimParams {
     #[inline]
     pub fn rho_hydro(&self, y: f32) -> f32 {
         self.eos_inv(self.rho0 * self.gy.abs() * (self.y_ref - y))
-    }
-}
-
-/// The GPU's status block. Keep in sync with shaders/common/state.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq, Default)]
-pub struct GpuState {
-    pub t_hi: f32,
-    pub t_lo: f32,
-    pub dt: f32,
-    pub t_out: f32,
-    pub t_eval: f32,
-    pub step: u32,
-    pub escaped: u32,
-    /// nan_check result: u32::MAX when every field is finite.
-    pub nan: u32,
-    pub umax: f32,
-    pub amax: f32,
-    /// Smallest and largest dt taken so far.
-    pub dt_min: f32,
-    pub dt_max: f32,
-}
-
-impl GpuState {
-    /// The state a run starts from.
-    pub fn initial() -> GpuState {
-        GpuState { nan: u32::MAX, dt_min: f32::MAX, ..Default::default() }
-    }
-
-    pub fn t(&self) -> f64 {
-        self.t_hi as f64 + self.t_lo as f64
     }
 }
 

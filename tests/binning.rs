@@ -8,7 +8,7 @@ use remous::case::{Case, Overrides};
 use remous::cpu::bin::{bin, bin_scan, cell_of};
 use remous::cpu::{min_image, Grid};
 use remous::geometry::{FLUID, OUT};
-use remous::params::SimParams;
+use remous::layout::SimParams;
 
 fn params(periodic: bool) -> SimParams {
     params_reach(periodic, 2)

@@ -98,7 +98,7 @@ fn same<T: PartialEq + std::fmt::Debug>(what: &str, got: &[T], want: &[T]) {
 /// D_k, D_eps of every fluid particle by their formula, over all pairs closer than the support
 /// radius (fluid and wall neighbours; a wall's own density): the reference for the loop.
 fn diffusion_all_pairs(
-    prm: &remous::params::SimParams,
+    prm: &remous::layout::SimParams,
     cp: &remous::cpu::closure::ClosureParams,
     ps: &remous::geometry::Particles,
     nu_k: &[[f32; 4]],

@@ -53,7 +53,7 @@ fn janosi_d38_front_speed_and_no_leak() {
 #[test]
 fn a_gate_accelerated_to_its_top_speed_is_where_the_kinematics_put_it() {
     use remous::case::Motion;
-    use remous::cpu::gate_motion::GpuMotion;
+    use remous::layout::GpuMotion;
     let (t0, a, top, stop) = (1.0 / 32.0, 20.0, 1.5, 0.3);
     let m = Motion {
         start_s: t0,
@@ -125,7 +125,7 @@ fn enclosed_air_level_and_peak_on_known_shapes() {
             put(x, 0.04 + j as f32 * dr, FLUID, &mut ps);
         }
     }
-    let prm = remous::params::SimParams::new(&case, ps.len(), 0.15);
+    let prm = remous::layout::SimParams::new(&case, ps.len(), 0.15);
     let area = enclosed_air(&prm, &ps, 0.39);
     // between the layer's top (0.04) and the jet's underside (0.08), x 0.50-0.70: at most 0.2 x
     // 0.04 = 8e-3; the water grown by a cell each side leaves about 0.19 x 0.024

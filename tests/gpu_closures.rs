@@ -12,7 +12,7 @@ use remous::cpu::closure::ClosureParams;
 use remous::geometry::{FLUID, WALL};
 use remous::gpu::context::GpuContext;
 use remous::gpu::solver::{bind, GpuSolver};
-use remous::params::GpuState;
+use remous::layout::GpuState;
 
 const TANK: &str = r#"
 [case]

@@ -10,12 +10,12 @@ mod common;
 use common::{assert_close, col, Rng, CHANNEL, TANK};
 use remous::case::{Case, Integrator, Overrides};
 use remous::cpu::bin::{bin, bin_scan};
-use remous::cpu::gate_motion::GpuMotion;
 use remous::cpu::{self, Grid};
 use remous::geometry::{Particles, FLUID, OUT, WALL};
 use remous::gpu::context::GpuContext;
 use remous::gpu::solver::{bind, GpuSolver};
-use remous::params::{GpuState, SimParams};
+use remous::layout::GpuMotion;
+use remous::layout::{GpuState, SimParams};
 
 fn context() -> Option<GpuContext> {
     common::gpu_context()

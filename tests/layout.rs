@@ -3,9 +3,7 @@
 //! the struct's size against `offset_of!` and `size_of`, and the shared constants' values. A
 //! field added to one side only fails here.
 
-use remous::cpu::closure::GpuClosure;
-use remous::cpu::gate_motion::GpuMotion;
-use remous::params::{GpuState, SimParams};
+use remous::layout::{GpuClosure, GpuMotion, GpuState, SimParams};
 
 /// (member name, offset) of a WGSL struct and its size, from a shader that declares it.
 fn wgsl_layout(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
@@ -82,14 +80,15 @@ fn the_shared_constants_have_one_value() {
     let m = module();
     let forces = naga::front::wgsl::parse_str(&remous::gpu::shaders::source("forces").unwrap()).unwrap();
     for (name, rust) in [
-        ("K_FLOOR", remous::closure::K_FLOOR as f64),
-        ("EPS_FLOOR", remous::closure::EPS_FLOOR as f64),
-        ("SURFACE_DIV", remous::closure::SURFACE_DIV as f64),
-        ("FLUID", remous::geometry::FLUID as f64),
-        ("WALL", remous::geometry::WALL as f64),
-        ("OUT", remous::geometry::OUT as f64),
+        ("K_FLOOR", remous::layout::K_FLOOR as f64),
+        ("EPS_FLOOR", remous::layout::EPS_FLOOR as f64),
+        ("SURFACE_DIV", remous::layout::SURFACE_DIV as f64),
+        ("FLUID", remous::layout::FLUID as f64),
+        ("WALL", remous::layout::WALL as f64),
+        ("OUT", remous::layout::OUT as f64),
+        ("A_PLUS", remous::layout::A_PLUS as f64),
     ] {
         assert_eq!(constant(&m, name), rust, "{name}");
     }
-    assert_eq!(constant(&forces, "KAPPA"), remous::cpu::wall_function::KAPPA as f64, "KAPPA");
+    assert_eq!(constant(&forces, "KAPPA"), remous::layout::KAPPA as f64, "KAPPA");
 }

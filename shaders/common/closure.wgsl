@@ -110,7 +110,7 @@ fn along_wall(u: vec2<f32>, n: vec2<f32>) -> vec2<f32> {
     return vec2<f32>(u.x - un * n.x, u.y - un * n.y);
 }
 
-// Van Driest's A+ (twin: cpu::wall_distance::A_PLUS).
+// Van Driest's A+ (twin: layout::A_PLUS).
 const A_PLUS: f32 = 26.0;
 
 // The factor on nu_T at distance y from the wall whose friction velocity there is u*

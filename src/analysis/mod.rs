@@ -5,7 +5,7 @@ pub mod stoker;
 
 use crate::cpu::Grid;
 use crate::geometry::{Particles, FLUID, WALL};
-use crate::params::SimParams;
+use crate::layout::SimParams;
 use rayon::prelude::*;
 
 /// Position divergence div r_a = -sum_b V_b r_ab . grad_a w_ab over fluid and wall neighbours

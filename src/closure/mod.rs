@@ -352,10 +352,7 @@ pub fn production(form: Production, c_mu: f32, nu_t: f32, k: f32, eps: f32, s: f
     }
 }
 
-/// The von Karman constant of the wall law and of the damped length kappa y.
-pub const KAPPA: f32 = 0.41;
-/// Van Driest's constant A+ of the damping 1 - exp(-y+/A+) (van Driest 1956).
-pub const A_PLUS: f32 = 26.0;
+pub use crate::layout::{A_PLUS, EPS_FLOOR, KAPPA, K_FLOOR, SURFACE_DIV};
 
 /// The factor on the eddy viscosity of a particle at distance y from the wall whose friction
 /// velocity there is u* (`closure.wall = "damped"`, docs/physics.md 4.1), with van Driest's
@@ -383,13 +380,6 @@ pub fn wall_damping(kind: ClosureKind, l: f32, y: f32, u_star: f32, nu0: f32) ->
         Damping::VanDriest => d * d,
     }
 }
-
-/// Floors of k and eps (docs/physics.md 4f).
-pub const K_FLOOR: f32 = 1e-10;
-pub const EPS_FLOOR: f32 = 1e-10;
-/// Threshold of the free-surface criterion div r < SURFACE_DIV (Lee et al. 2008): the closures'
-/// condition at the surface and the surface of every output (crate::analysis).
-pub const SURFACE_DIV: f32 = 1.5;
 
 /// Positivity-preserving update of k (semi-implicit sink, docs/physics.md 4f):
 /// k' = (k + dt (P + D_k)) / (1 + dt eps / k), floored.

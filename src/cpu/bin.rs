@@ -5,7 +5,7 @@
 
 use super::Grid;
 use crate::geometry::OUT;
-use crate::params::SimParams;
+use crate::layout::SimParams;
 
 /// Cell of a position, or u32::MAX outside the cell grid.
 #[inline]

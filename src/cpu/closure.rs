@@ -8,42 +8,7 @@ use crate::closure::{self, invariants, nonlinear::Constants, ClosureOut, Product
 use crate::geometry::FLUID;
 use rayon::prelude::*;
 
-/// The closure constants as the shaders get them. Keep in sync with shaders/common/closure.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct GpuClosure {
-    pub kind: u32,
-    pub nu_t: f32,
-    pub l_m: f32,
-    pub c_mu: f32,
-    pub sigma_k: f32,
-    pub sigma_eps: f32,
-    pub c_eps1: f32,
-    pub c_eps2: f32,
-    pub production: u32,
-    pub b0: f32,
-    pub b1: f32,
-    pub b3: f32,
-    pub k0: f32,
-    pub eps0: f32,
-    /// 0 smooth, 1 rough, 2 none
-    pub wall_function: u32,
-    pub k_s: f32,
-    /// 1 / sigma_k and 1 / sigma_eps in f32, taken once on the host, so that both paths'
-    /// per-pair diffusivities multiply by the same numbers
-    pub inv_sigma_k: f32,
-    pub inv_sigma_eps: f32,
-    /// C_mu of the wall function's k (Closure::c_mu_wall)
-    pub c_mu_wall: f32,
-    /// 0 transport, 1 zero: k and eps held at their floors on free-surface particles
-    pub free_surface: u32,
-    /// sps: C_I dr^2 (k = C_I dr^2 S^2)
-    pub c_i_dr2: f32,
-    /// 1: walls act through the wall law's stress (ClosureParams::wall_law)
-    pub wall_law: u32,
-    /// 1: nu_T damped towards walls (ClosureParams::damped)
-    pub damped: u32,
-}
+use crate::layout::GpuClosure;
 
 /// A closure with its constants, in f32.
 #[derive(Clone, Copy, Debug)]

@@ -3,7 +3,7 @@
 
 use super::Grid;
 use crate::geometry::{Particles, FLUID};
-use crate::params::SimParams;
+use crate::layout::SimParams;
 use rayon::prelude::*;
 
 /// drho/dt of every fluid particle (0 for the others). Walls enter with their own (prescribed)

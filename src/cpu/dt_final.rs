@@ -3,7 +3,7 @@
 //! section 2.2, dt = min(C h/(c0 + max|u|), 0.25 sqrt(h/max|a|), 0.125 h^2/max nu, dt_max).
 
 use crate::geometry::FLUID;
-use crate::params::SimParams;
+use crate::layout::SimParams;
 
 /// First stage: (max |u|^2, max |a|^2, max |nu_iso| + |nu_anti|) over the fluid particles of a
 /// range; `nu_k` holds (nu_iso, nu_anti, k, eps) per particle.

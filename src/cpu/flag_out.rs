@@ -2,7 +2,7 @@
 //! excluded from every later pass. A non-finite position is left alone for the NaN check.
 
 use crate::geometry::{FLUID, OUT};
-use crate::params::SimParams;
+use crate::layout::SimParams;
 
 /// Returns how many particles were flagged by this call.
 pub fn flag_out(prm: &SimParams, pos: &[[f32; 2]], kind: &mut [u32]) -> usize {

@@ -23,7 +23,7 @@ use super::wall_function::{along_wall, friction_velocity, wall_function};
 use super::Grid;
 use crate::cpu::closure::ClosureParams;
 use crate::geometry::{FLUID, OUT, WALL};
-use crate::params::SimParams;
+use crate::layout::SimParams;
 use rayon::prelude::*;
 
 /// The closure's state as forces reads it: per particle (nu_iso, nu_anti, k, eps), and whether

@@ -6,23 +6,9 @@
 
 use crate::case::Motion;
 use crate::geometry::{NO_BODY, WALL};
-use crate::params::SimParams;
-use bytemuck::{Pod, Zeroable};
+use crate::layout::SimParams;
 
-/// A moving wall's motion as the shaders get it. Keep in sync with shaders/common/params.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
-pub struct GpuMotion {
-    pub start: f32,
-    /// Time the wall stops (its lift height reached); f32::MAX when it never does.
-    pub t_stop: f32,
-    pub v0: [f32; 2],
-    pub a: [f32; 2],
-    /// Time after the start at which the acceleration ends (the top speed reached); f32::MAX
-    /// when it never does.
-    pub t_top: f32,
-    pub _pad: f32,
-}
+use crate::layout::GpuMotion;
 
 impl GpuMotion {
     pub fn from_case(m: &Motion) -> GpuMotion {

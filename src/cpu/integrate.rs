@@ -3,7 +3,7 @@
 //! move the walls (gate_motion's twin, src/cpu/gate_motion.rs, after these).
 
 use crate::geometry::FLUID;
-use crate::params::SimParams;
+use crate::layout::SimParams;
 
 /// Symplectic Euler, first half: u^{n+1} = u^n + dt a^n.
 pub fn integrate_euler_velocity(dt: f32, kind: &[u32], acc: &[[f32; 2]], vel: &mut [[f32; 2]]) {

@@ -23,7 +23,7 @@ pub mod work;
 mod solver;
 pub use solver::CpuSolver;
 
-use crate::params::SimParams;
+use crate::layout::SimParams;
 
 /// Cell list built by the counting sort of `bin`: particle indices grouped by cell, ascending
 /// index inside a cell (deterministic).

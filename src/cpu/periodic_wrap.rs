@@ -1,6 +1,6 @@
 //! Twin of shaders/periodic_wrap.wgsl: wrap x into the period (all particles, moving walls too).
 
-use crate::params::SimParams;
+use crate::layout::SimParams;
 
 pub fn periodic_wrap(prm: &SimParams, pos: &mut [[f32; 2]]) {
     if prm.periodic == 0 {

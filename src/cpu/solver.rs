@@ -6,7 +6,7 @@ use super::density_rate::density_rate;
 use super::dt_final::dt_step;
 use super::flag_out::flag_out;
 use super::forces::{forces, Also, Continuity, Diffusion, Fields, Turbulence};
-use super::gate_motion::{gate_motion, GpuMotion};
+use super::gate_motion::gate_motion;
 use super::integrate::{integrate_corrector, integrate_euler_position, integrate_euler_velocity, integrate_predictor};
 use super::periodic_wrap::periodic_wrap;
 use super::turbulence_update::{turbulence_update, Sources};
@@ -18,7 +18,8 @@ use super::work;
 use super::Grid;
 use crate::case::Case;
 use crate::geometry::{self, Particles, FLUID, WALL};
-use crate::params::SimParams;
+use crate::layout::GpuMotion;
+use crate::layout::SimParams;
 use crate::step::{self, Pass};
 
 /// Steps between reorders of the CPU path's particle arrays (the GPU path reorders at the first

@@ -2,7 +2,7 @@
 //! dt_final_half (shaders/dt_final.wgsl, ADVANCE): the GPU keeps simulated time as a
 //! compensated f32 pair in its status block (the CPU solver itself keeps f64).
 
-use crate::params::GpuState;
+use crate::layout::GpuState;
 
 /// t_eval = t + dt/2 (where the corrector's rates are evaluated).
 pub fn time_half(st: &mut GpuState) {

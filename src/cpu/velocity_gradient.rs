@@ -12,7 +12,7 @@
 
 use super::Grid;
 use crate::geometry::{Particles, FLUID, WALL};
-use crate::params::SimParams;
+use crate::layout::SimParams;
 use rayon::prelude::*;
 
 /// [G11, G12, G21, G22] of every fluid particle (zeros elsewhere). `slip`: with the wall law

@@ -14,7 +14,7 @@ use super::wall_function::{along_wall, friction_velocity};
 use super::Grid;
 use crate::cpu::closure::ClosureParams;
 use crate::geometry::{Particles, FLUID, WALL};
-use crate::params::SimParams;
+use crate::layout::SimParams;
 use rayon::prelude::*;
 
 pub use crate::closure::A_PLUS;

@@ -7,9 +7,10 @@
 //! faces of a thin plate do not mix; a fluid particle then sees the value of its own side.
 
 use super::Grid;
-use crate::cpu::gate_motion::{body_acc, GpuMotion};
+use crate::cpu::gate_motion::body_acc;
 use crate::geometry::{Particles, FLUID, WALL};
-use crate::params::SimParams;
+use crate::layout::GpuMotion;
+use crate::layout::SimParams;
 use rayon::prelude::*;
 
 /// Per-side sums.

@@ -3,7 +3,7 @@
 
 use super::Grid;
 use crate::geometry::{FLUID, WALL};
-use crate::params::SimParams;
+use crate::layout::SimParams;
 use rayon::prelude::*;
 
 /// Walls: Shepard average of the fluid's (nu_iso, nu_anti, k, eps); no fluid near: zeros with

@@ -7,7 +7,7 @@
 use super::Grid;
 use crate::geometry::{FLUID, WALL};
 use crate::kernel::KernelKind;
-use crate::params::SimParams;
+use crate::layout::SimParams;
 
 /// Separation and distance of a candidate: dx, dy, dx^2 + dy^2.
 pub const WALK: f64 = 5.0;

@@ -7,11 +7,12 @@ use super::shaders;
 use crate::case::{Case, Integrator};
 use crate::cpu::bin::SCAN_BLOCK;
 use crate::cpu::closure::ClosureParams;
-use crate::cpu::gate_motion::GpuMotion;
 use crate::geometry::{self, Particles, NO_BODY};
-use crate::params::{GpuState, SimParams};
+use crate::layout::Count4;
+use crate::layout::GpuMotion;
+use crate::layout::{GpuState, SimParams};
 use crate::step::{self, Pass as StepPass};
-use bytemuck::{Pod, Zeroable};
+use bytemuck::Pod;
 use std::collections::HashMap;
 use wgpu::util::DeviceExt;
 
@@ -79,13 +80,6 @@ const WG: u32 = 128;
 /// Particles per invocation of the simple per-particle passes (= PER_INVOCATION of
 /// shaders/common/params.wgsl, which says why).
 pub const PER_INVOCATION: u32 = 4;
-
-#[repr(C)]
-#[derive(Clone, Copy, Pod, Zeroable)]
-struct Count4 {
-    n: u32,
-    _p: [u32; 3],
-}
 
 /// Particle flags as the shaders read them from rpm.w: kind + 4 two_sided + 8 (body + 1), an
 /// integer-valued float (exact below 2^24, so up to 2^21 - 1 moving walls).

@@ -6,7 +6,7 @@ pub mod png;
 pub mod vtu;
 
 use crate::geometry::Particles;
-use crate::params::SimParams;
+use crate::layout::SimParams;
 use std::path::Path;
 
 /// What a writer gets at an output time.

@@ -857,7 +857,7 @@ impl Runner {
         eprintln!("  {label}: from {}", dir.display());
         let template = crate::geometry::build(case);
         let y_ref = case.fluid_block.iter().map(|b| b.max_m[1]).fold(f64::MIN, f64::max);
-        let prm = crate::params::SimParams::new(case, template.len(), y_ref);
+        let prm = crate::layout::SimParams::new(case, template.len(), y_ref);
         let mut rec = Record {
             key,
             label: label.into(),

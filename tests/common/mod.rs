@@ -99,8 +99,8 @@ pub struct Prepared {
 }
 
 pub fn cpu_prepare(
-    prm: &remous::params::SimParams,
-    motions: &[remous::cpu::gate_motion::GpuMotion],
+    prm: &remous::layout::SimParams,
+    motions: &[remous::layout::GpuMotion],
     t: f32,
     ps: &mut remous::geometry::Particles,
 ) -> Prepared {
@@ -171,18 +171,13 @@ pub fn gpu_context() -> Option<remous::gpu::context::GpuContext> {
 pub fn random_state(
     src: &str,
     seed: u64,
-) -> (
-    remous::case::Case,
-    remous::params::SimParams,
-    remous::geometry::Particles,
-    Vec<remous::cpu::gate_motion::GpuMotion>,
-) {
+) -> (remous::case::Case, remous::layout::SimParams, remous::geometry::Particles, Vec<remous::layout::GpuMotion>) {
     use remous::geometry;
     let case = remous::case::Case::parse(src, "random.toml", &remous::case::Overrides::default()).unwrap();
     let mut ps = geometry::build(&case);
     let mut rng = Rng(seed);
     let dr = case.numerics.dr_m as f32;
-    let prm = remous::params::SimParams::new(&case, ps.len(), 0.3);
+    let prm = remous::layout::SimParams::new(&case, ps.len(), 0.3);
     for i in 0..ps.len() {
         if ps.kind[i] == geometry::FLUID {
             ps.pos[i][0] += 0.3 * dr * rng.sym();
@@ -206,7 +201,7 @@ pub fn random_state(
             ps.pos[i][1] = border(ps.pos[i][1], 1);
         }
     }
-    let motions = geometry::moving_walls(&case).iter().map(remous::cpu::gate_motion::GpuMotion::from_case).collect();
+    let motions = geometry::moving_walls(&case).iter().map(remous::layout::GpuMotion::from_case).collect();
     (case, prm, ps, motions)
 }
 
