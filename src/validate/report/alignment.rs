@@ -35,14 +35,58 @@ pub fn splash_heights(rec: Option<&Record>, profiles: &[Profile]) -> Vec<Option<
 /// alignment and at its best single shift; E with d2 over the outer outline; the splash-up;
 /// the profiles overlaid at the paper's alignment.
 pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[Record]) -> (String, Vec<Check>) {
-    use crate::validate::align::{align, mean, PAPER_SHIFT_S};
+    use crate::validate::align::align;
     let lim = plan.gate_limits;
     // the quick suite's coarse runs report these figures without holding them
     let kind = if lim.kind == Kind::Tolerance { Kind::Info } else { Kind::Target };
     let mut md = String::new();
     let mut checks = vec![];
-    let paper_ms = (PAPER_SHIFT_S * 1e3).round();
     let aligned: Vec<crate::validate::align::Alignment> = gate.iter().map(|g| align(g, profiles)).collect();
+    let x = Aligned { plan, profiles, gate, aligned: &aligned, lim, kind };
+    alignment_tables(&x, &mut md);
+    alignment_toes(&x, &mut md, &mut checks);
+    alignment_splash(&x, &mut md, &mut checks);
+    alignment_figures(r, &x, &mut md);
+    (md, checks)
+}
+
+/// What the parts of the alignment section read: the runs, their alignments and the limits.
+#[derive(Clone, Copy)]
+pub(crate) struct Aligned<'a> {
+    pub(crate) plan: &'a Plan,
+    pub(crate) profiles: &'a [Profile],
+    pub(crate) gate: &'a [Record],
+    pub(crate) aligned: &'a [crate::validate::align::Alignment],
+    pub(crate) lim: crate::validate::GateLimits,
+    /// Target, or Info where the suite's coarse runs report the figures without holding them.
+    pub(crate) kind: Kind,
+}
+
+impl Aligned<'_> {
+    /// The largest E up to the early time.
+    pub(crate) fn early(&self, e: &[Option<f64>]) -> Option<f64> {
+        let v: Vec<Option<f64>> =
+            self.profiles.iter().zip(e).filter(|(p, _)| p.t <= self.lim.early_t_s + 1e-9).map(|(_, x)| *x).collect();
+        max_of(v.into_iter())
+    }
+
+    /// The head and rule of a table with a column per experimental time.
+    pub(crate) fn header(&self) -> (String, String) {
+        let mut head = "| closure |".to_string();
+        let mut rule = "|---|".to_string();
+        for p in self.profiles {
+            let _ = write!(head, " {:.3} s |", p.t);
+            rule.push_str("---|");
+        }
+        (head, rule)
+    }
+}
+
+/// The mean E on each basis, and E(t) at the paper's alignment and at each closure's Delta*.
+pub(crate) fn alignment_tables(x: &Aligned, md: &mut String) {
+    use crate::validate::align::PAPER_SHIFT_S;
+    let Aligned { gate, aligned, lim, .. } = *x;
+    let paper_ms = (PAPER_SHIFT_S * 1e3).round();
     let _ = writeln!(
         md,
         "### Timing and shape\n\nE at equal times mixes the bore's timing with its shape. Each run keeps its \
@@ -57,7 +101,7 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
         md,
         "| closure | equal times | aligned (-{paper_ms} ms) | Delta* (ms) | at Delta* | outer, equal | outer, aligned | outer, at Delta* |\n|---|---|---|---|---|---|---|---|"
     );
-    for (g, a) in gate.iter().zip(&aligned) {
+    for (g, a) in gate.iter().zip(aligned) {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {} | {} |",
@@ -71,19 +115,9 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
             fmt(a.best.mean_e_outer(), 100.0, 2)
         );
     }
-    let mut head = "| closure |".to_string();
-    let mut rule = "|---|".to_string();
-    for p in profiles {
-        let _ = write!(head, " {:.3} s |", p.t);
-        rule.push_str("---|");
-    }
+    let (head, rule) = x.header();
     let _ = writeln!(md, "\nE(t) in cm at the paper's alignment, and at each closure's Delta*:\n\n{head} max t <= {} s | max |\n{rule}---|---|", lim.early_t_s);
-    let early = |e: &[Option<f64>]| {
-        let v: Vec<Option<f64>> =
-            profiles.iter().zip(e).filter(|(p, _)| p.t <= lim.early_t_s + 1e-9).map(|(_, x)| *x).collect();
-        max_of(v.into_iter())
-    };
-    for (g, a) in gate.iter().zip(&aligned) {
+    for (g, a) in gate.iter().zip(aligned) {
         for (label, b) in [("aligned", &a.paper), ("Delta*", &a.best)] {
             let cells: Vec<String> = b.e.iter().map(|x| fmt(*x, 100.0, 2)).collect();
             let _ = writeln!(
@@ -91,11 +125,18 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
                 "| {} {label} | {} | {} | {} |",
                 g.closure,
                 cells.join(" | "),
-                fmt(early(&b.e), 100.0, 2),
+                fmt(x.early(&b.e), 100.0, 2),
                 fmt(max_of(b.e.iter().copied()), 100.0, 2)
             );
         }
     }
+}
+
+/// The toe on the three bases, with the best closure by its aligned E held to the data's error.
+pub(crate) fn alignment_toes(x: &Aligned, md: &mut String, checks: &mut Vec<Check>) {
+    let Aligned { profiles, gate, aligned, lim, .. } = *x;
+    let kind = x.kind;
+    let (head, rule) = x.header();
     // the toe on the three bases
     let bed = Dam::shipped("janosi_d38").bed_m;
     let toes: Vec<Option<f64>> = profiles.iter().map(|p| experiment::toe(p, bed)).collect();
@@ -116,7 +157,7 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
         SPEED_WINDOW[0],
         fmt(exp_speed, 1.0, 3)
     );
-    for (g, a) in gate.iter().zip(&aligned) {
+    for (g, a) in gate.iter().zip(aligned) {
         let d: Vec<Option<f64>> = a
             .paper
             .toe
@@ -150,7 +191,7 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
         checks.push(Check::new(
             &item,
             &format!("max aligned E(t), t <= {} s", lim.early_t_s),
-            early(&a.paper.e).map_or(f64::NAN, |x| x * 100.0),
+            x.early(&a.paper.e).map_or(f64::NAN, |x| x * 100.0),
             "cm",
             Some(1.0),
             kind,
@@ -186,6 +227,11 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
             kind,
         ));
     }
+}
+
+/// The splash-up against the experiment's, at the paper's alignment.
+pub(crate) fn alignment_splash(x: &Aligned, md: &mut String, checks: &mut Vec<Check>) {
+    let Aligned { profiles, gate, kind, .. } = *x;
     // the splash-up
     let exp_splash = splash_heights(None, profiles);
     let _ = writeln!(
@@ -224,7 +270,7 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
             Some(1.0),
             kind,
         ));
-        if let Some(m) = mean(&d) {
+        if let Some(m) = crate::validate::align::mean(&d) {
             checks.push(Check::new(
                 &item,
                 "mean splash-up height - experiment's, aligned",
@@ -235,7 +281,12 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
             ));
         }
     }
-    // figures: the profiles at the paper's alignment, E against the shift
+}
+
+/// The figures: the profiles at the paper's alignment, E against the shift.
+pub(crate) fn alignment_figures(r: &Runner, x: &Aligned, md: &mut String) {
+    use crate::validate::align::PAPER_SHIFT_S;
+    let Aligned { plan, profiles, gate, aligned, .. } = *x;
     let dir = &r.figures_dir;
     let _ = writeln!(md);
     for (k, p) in profiles.iter().enumerate() {
@@ -269,7 +320,7 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
         [0.0, 100.0],
         [0.0, 4.0],
     );
-    for (i, (g, a)) in gate.iter().zip(&aligned).enumerate() {
+    for (i, (g, a)) in gate.iter().zip(aligned).enumerate() {
         let pts: Vec<[f64; 2]> =
             a.curve.iter().filter_map(|(s, e)| e.map(|e| [s * 1e3, (e * 100.0).min(4.0)])).collect();
         sp.line(Some(&g.closure), pts, colour(i), 2);
@@ -277,5 +328,4 @@ pub fn alignment_section(r: &Runner, plan: &Plan, profiles: &[Profile], gate: &[
     if sp.save(&dir.join("d38_shift.png")).is_ok() {
         let _ = writeln!(md, "![d38_shift.png](figures/d38_shift.png)\n");
     }
-    (md, checks)
 }

@@ -54,7 +54,30 @@ pub fn analytic_section(r: &Runner, plan: &Plan, made: &Made) -> (String, Vec<Ch
     let mut md =
         String::from("## Analytic cases\n\n| case | quantity | value | limit | result |\n|---|---|---|---|---|\n");
     let mut checks = vec![];
-    let missing = |name: &str| Record { label: name.into(), status: "not planned".into(), ..Record::default() };
+    still_and_start_up(r, made, &mut checks);
+    let (note, channel_md) = open_channel(r, plan, made, &mut checks);
+    for c in &checks {
+        let _ =
+            writeln!(md, "| {} | {} | {} | {} | {} |", c.item, c.quantity, c.value_text(), c.limit_text(), c.verdict());
+    }
+    md.push_str(&note);
+    md.push_str(&channel_md);
+    for f in ["open_channel_profile.png", "k_epsilon_decay.png"] {
+        if r.figures_dir.join(f).exists() {
+            let _ = writeln!(md, "![{f}](figures/{f})\n");
+        }
+    }
+    (md, checks)
+}
+
+/// A record for a run the suite did not plan.
+pub(crate) fn missing(name: &str) -> Record {
+    Record { label: name.into(), status: "not planned".into(), ..Record::default() }
+}
+
+/// The hydrostatic tank, Poiseuille's and Couette's start-up, and the homogeneous decay of
+/// k-epsilon (with its figure).
+pub(crate) fn still_and_start_up(r: &Runner, made: &Made, checks: &mut Vec<Check>) {
     // hydrostatic tank
     let rec = made.first(Role::Hydrostatic).cloned().unwrap_or_else(|| missing("hydrostatic"));
     checks.extend(integrity(&rec, "hydrostatic"));
@@ -108,7 +131,12 @@ pub fn analytic_section(r: &Runner, plan: &Plan, made: &Made) -> (String, Vec<Ch
         4,
     );
     let _ = plot.save(&r.figures_dir.join("k_epsilon_decay.png"));
-    // open channel
+}
+
+/// The open channel against the log law: the checks of the case's own closure at its spacings
+/// and of the other two-equation closures at the channel's spacing, its figure, and the
+/// section's note and table of the departure by layer (note, table).
+pub(crate) fn open_channel(r: &Runner, plan: &Plan, made: &Made, checks: &mut Vec<Check>) -> (String, String) {
     let case = shipped("open_channel", &Overrides { dr_m: Some(plan.channel_dr), ..Default::default() });
     let depth = case.fluid_block[0].max_m[1];
     let nu = case.fluid.nu0_m2_s;
@@ -249,22 +277,13 @@ pub fn analytic_section(r: &Runner, plan: &Plan, made: &Made) -> (String, Vec<Ch
             }
         }
     }
-    for c in &checks {
-        let _ =
-            writeln!(md, "| {} | {} | {} | {} | {} |", c.item, c.quantity, c.value_text(), c.limit_text(), c.verdict());
-    }
+    let mut note = String::new();
     let _ = writeln!(
-        md,
+        note,
         "\nOpen channel: periodic, H = {depth} m, u* = sqrt(g S0 H) = {u_star} m/s (h+ = {h_plus:.0}), \
          started on the log law and averaged over its last 2 s; bins of one dr from the bed. Its own closure \
          ({own}) runs at every spacing; every other closure of the suite that transports eps at {}.\n",
         mm(dr)
     );
-    md.push_str(&channel_md);
-    for f in ["open_channel_profile.png", "k_epsilon_decay.png"] {
-        if r.figures_dir.join(f).exists() {
-            let _ = writeln!(md, "![{f}](figures/{f})\n");
-        }
-    }
-    (md, checks)
+    (note, channel_md)
 }

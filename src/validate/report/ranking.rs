@@ -13,18 +13,37 @@ pub fn ranking_section(
     roundoff: &[Record],
     grids: &[Record],
 ) -> (String, Vec<Check>) {
-    use crate::validate::align::{align, PAPER_SHIFT_S};
     let mut md = String::new();
     let mut checks = vec![];
-    let e_of = |r: &Record| align(r, profiles).paper.mean_e();
-    struct Row {
-        closure: String,
-        e: Option<f64>,
-        roundoff: Option<f64>,
-        grid: Option<f64>,
+    let rows = rank_rows(profiles, gate, roundoff, grids);
+    let mut order: Vec<&RankRow> = rows.iter().filter(|r| r.e.is_some()).collect();
+    order.sort_by(|a, b| a.e.unwrap().total_cmp(&b.e.unwrap()));
+    ranking_table(plan, profiles, (roundoff, grids), &order, &mut md, &mut checks);
+    paper_claims(plan, profiles, gate, &order, &mut md, &mut checks);
+    (md, checks)
+}
+
+/// A closure's mean aligned E with its spreads over the round-off and the grids.
+pub(crate) struct RankRow {
+    pub(crate) closure: String,
+    pub(crate) e: Option<f64>,
+    pub(crate) roundoff: Option<f64>,
+    pub(crate) grid: Option<f64>,
+}
+
+impl RankRow {
+    /// The larger of its two spreads (0 where neither was run).
+    pub(crate) fn spread(&self) -> f64 {
+        self.roundoff.into_iter().chain(self.grid).fold(0.0f64, f64::max)
     }
-    let rows: Vec<Row> = gate
-        .iter()
+}
+
+/// Each gate run's row: its mean aligned E, the 4 x 1 run against the 2 x 2 run of its own
+/// spacing, and the largest difference to its other spacings.
+pub(crate) fn rank_rows(profiles: &[Profile], gate: &[Record], roundoff: &[Record], grids: &[Record]) -> Vec<RankRow> {
+    use crate::validate::align::align;
+    let e_of = |r: &Record| align(r, profiles).paper.mean_e();
+    gate.iter()
         .map(|g| {
             let e = e_of(g);
             let spread = |a: Option<f64>, b: Option<f64>| a.zip(b).map(|(a, b)| (a - b).abs());
@@ -42,12 +61,23 @@ pub fn ranking_section(
                 (None, x) => x,
                 (m, None) => m,
             });
-            Row { closure: g.closure.clone(), e, roundoff: ro, grid }
+            RankRow { closure: g.closure.clone(), e, roundoff: ro, grid }
         })
-        .collect();
-    let spread = |r: &Row| r.roundoff.into_iter().chain(r.grid).fold(0.0f64, f64::max);
-    let mut order: Vec<&Row> = rows.iter().filter(|r| r.e.is_some()).collect();
-    order.sort_by(|a, b| a.e.unwrap().total_cmp(&b.e.unwrap()));
+        .collect()
+}
+
+/// The ranking's table, best first, with the data's floor, and the pairs apart beyond their
+/// spreads; `others` the round-off runs and the grid runs.
+pub(crate) fn ranking_table(
+    plan: &Plan,
+    profiles: &[Profile],
+    others: (&[Record], &[Record]),
+    order: &[&RankRow],
+    md: &mut String,
+    checks: &mut Vec<Check>,
+) {
+    use crate::validate::align::PAPER_SHIFT_S;
+    let (roundoff, grids) = others;
     let other_drs: Vec<String> = {
         let mut v: Vec<f64> = grids.iter().map(|g| g.dr_m).collect();
         v.sort_by(|a, b| a.total_cmp(b));
@@ -79,7 +109,7 @@ pub fn ranking_section(
         "| closure | mean aligned E | above the data's floor ({} cm) | round-off spread | grid spread |\n|---|---|---|---|---|",
         fmt(floor, 100.0, 2)
     );
-    for r in &order {
+    for r in order {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} |",
@@ -103,7 +133,7 @@ pub fn ranking_section(
     for (i, a) in order.iter().enumerate() {
         for b in &order[i + 1..] {
             let d = b.e.unwrap() - a.e.unwrap();
-            if d > spread(a).max(spread(b)) {
+            if d > a.spread().max(b.spread()) {
                 apart.push(format!("{} < {} (by {:.2})", a.closure, b.closure, d * 100.0));
             }
         }
@@ -113,13 +143,26 @@ pub fn ranking_section(
         "\nClosures apart beyond the larger spread of the two: {}.\n",
         if apart.is_empty() { "none".to_string() } else { apart.join("; ") }
     );
+}
+
+/// The paper's claims on the closures it compared, as measured here: its figure 6 on this bed,
+/// and its conclusions of the 18 mm bed.
+pub(crate) fn paper_claims(
+    plan: &Plan,
+    profiles: &[Profile],
+    gate: &[Record],
+    order: &[&RankRow],
+    md: &mut String,
+    checks: &mut Vec<Check>,
+) {
+    use crate::validate::align::PAPER_SHIFT_S;
     // the paper's conclusions
     let find = |name: &str| order.iter().find(|r| r.closure == name).copied();
-    let k_models: Vec<&Row> = ["one-equation", "k-epsilon", "nonlinear"].iter().filter_map(|n| find(n)).collect();
-    let simple: Vec<&Row> = ["constant", "mixing-length"].iter().filter_map(|n| find(n)).collect();
+    let k_models: Vec<&RankRow> = ["one-equation", "k-epsilon", "nonlinear"].iter().filter_map(|n| find(n)).collect();
+    let simple: Vec<&RankRow> = ["constant", "mixing-length"].iter().filter_map(|n| find(n)).collect();
     let better = !k_models.is_empty()
         && !simple.is_empty()
-        && k_models.iter().all(|k| simple.iter().all(|s| s.e.unwrap() - k.e.unwrap() > spread(k).max(spread(s))));
+        && k_models.iter().all(|k| simple.iter().all(|s| s.e.unwrap() - k.e.unwrap() > k.spread().max(s.spread())));
     // breaking too early: the aligned toe at 0.343 s ahead of the experiment's
     let t_break = 0.343;
     let bed = Dam::shipped("janosi_d38").bed_m;
@@ -234,7 +277,6 @@ pub fn ranking_section(
     ] {
         checks.push(Check::new(&format!("ranking {}", mm(plan.gate_dr)), q, b as u8 as f64, "", None, Kind::Info));
     }
-    (md, checks)
 }
 
 /// The suite's backend in the report's first line: as the older reports print `cpu` and `gpu`
