@@ -197,7 +197,7 @@ fn the_shipped_sweep_files_plan_and_run() {
     assert_eq!(closures.runs.len(), remous::case::ClosureKind::ALL.len());
     assert!(closures.runs.iter().all(|r| r.case.as_ref().unwrap().numerics.dr_m == 0.004));
     let full = remous::sweep::plan(&root.join("sweeps/full.toml")).unwrap();
-    assert_eq!(full.runs.len(), 44);
+    assert_eq!(full.runs.len(), 51);
     // emitted afresh: the same file and cases
     let d = tempfile::tempdir().unwrap();
     let o = remous()
@@ -226,5 +226,5 @@ fn the_shipped_sweep_files_plan_and_run() {
         remous().arg("sweep").arg(&f).args(["--jobs", "2", "-q", "--out"]).arg(d.path().join("c")).output().unwrap();
     let table = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{table}{}", String::from_utf8_lossy(&o.stderr));
-    assert!(table.contains("7 runs: 7 completed"), "{table}");
+    assert!(table.contains("8 runs: 8 completed"), "{table}");
 }

@@ -120,7 +120,7 @@ fn the_full_suite_emits_a_sweep_file_that_reads() {
     let text = String::from_utf8_lossy(&plan.stdout);
     assert!(plan.status.success(), "{}{}", text, String::from_utf8_lossy(&plan.stderr));
     assert!(text.contains("d38-k-epsilon-4mm-grid") && text.contains("d38-sps-1mm"), "{text}");
-    assert!(text.contains("44 runs"), "{text}");
+    assert!(text.contains("51 runs"), "{text}");
 }
 
 #[test]
