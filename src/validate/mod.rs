@@ -379,6 +379,32 @@ impl Record {
 /// 4: surfaces carry their outer-outline flags.
 const RECORD_FORMAT: u32 = 4;
 
+/// The key of a record: the fingerprint of the run's inputs (the case as the suite sets it, the
+/// path, the kept times, the version and the record format). A wall treatment that runs the
+/// closure as `k-models` does leaves `wall` out, so that the records of cases without the key
+/// serve.
+fn record_key(case: &Case, backend: crate::backend::Backend, keep: &[f64]) -> String {
+    let mut ident = serde_json::to_string(&(case, backend, keep, env!("CARGO_PKG_VERSION"), RECORD_FORMAT))
+        .expect("case serialises");
+    if case.closure.wall.as_earlier(case.closure.kind) {
+        // the closure's field, the one string field named "wall" (the walls are a list)
+        let wall_field = format!("\"wall\":{},", serde_json::to_string(&case.closure.wall).expect("an enum"));
+        ident = ident.replacen(&wall_field, "", 1);
+    }
+    fingerprint(&ident)
+}
+
+/// A run set off ([`Runner::start`]): its engine, its record so far, the first output to make,
+/// the wall time spent before, its path and its record's key.
+struct Started {
+    engine: Engine,
+    rec: Record,
+    first: usize,
+    wall_before: f64,
+    backend: crate::backend::Backend,
+    key: String,
+}
+
 /// A record of a run as the runs folder keeps it: `<label>.json.gz` (gzip, which the records'
 /// surfaces at 1 mm need: a few MB of JSON a run), or `<label>.json` (uncompressed), which it reads too.
 fn read_record(dir: &Path, label: &str) -> Option<(PathBuf, String)> {
@@ -471,19 +497,7 @@ impl Runner {
     ) -> Result<Record, RunError> {
         case.output.times_s = times.to_vec();
         case.output.interval_s = None;
-        // a wall treatment that runs this closure as `k-models` does leaves `wall` out of the
-        // fingerprint, so that the records of cases without the key serve
-        let earlier = case.closure.wall.as_earlier(case.closure.kind);
-        let wall_field = format!("\"wall\":{},", serde_json::to_string(&case.closure.wall).expect("an enum"));
-        let key_of = |backend: crate::backend::Backend| {
-            let mut ident = serde_json::to_string(&(&case, backend, keep, env!("CARGO_PKG_VERSION"), RECORD_FORMAT))
-                .expect("case serialises");
-            if earlier {
-                // the closure's field, the one string field named "wall" (the walls are a list)
-                ident = ident.replacen(&wall_field, "", 1);
-            }
-            fingerprint(&ident)
-        };
+        let key_of = |backend: crate::backend::Backend| record_key(&case, backend, keep);
         // `auto` settles per run ([`crate::auto`]): a record of either path serves, and a run
         // not recorded yet takes the path `auto` chooses for it
         let auto = self.opts.backend == crate::backend::Backend::Auto;
@@ -492,60 +506,10 @@ impl Runner {
         } else {
             vec![key_of(self.opts.backend)]
         };
-        // a run that a suite's sections share (the grid study takes the gate runs it has)
-        if let Some(r) = self.records.iter().find(|r| r.label == label && candidates.contains(&r.key)) {
-            let r = r.clone();
-            self.records.push(r.clone());
+        if let Some(r) = self.recorded(label, &candidates) {
             return Ok(r);
         }
-        let path = self.runs_dir.join(format!("{label}.json.gz"));
-        if !self.opts.fresh {
-            if let Some((from, text)) = read_record(&self.runs_dir, label) {
-                if let Ok(r) = serde_json::from_str::<Record>(&text) {
-                    if candidates.contains(&r.key) && r.ok() {
-                        eprintln!("  {label}: reused from {}", from.display());
-                        self.reused += 1;
-                        self.records.push(r.clone());
-                        return Ok(r);
-                    }
-                }
-            }
-        }
-        let mut key = candidates[0].clone();
-        if self.opts.emit_sweep.is_some() {
-            let run = sweep_case(&case);
-            match self.planned.iter().find(|(l, _)| l == label) {
-                Some((_, c)) if crate::checkpoint::case_hash(c) == crate::checkpoint::case_hash(&run) => {}
-                Some(_) => panic!("two runs of the suite are labelled {label} with other inputs"),
-                None => self.planned.push((label.to_string(), run)),
-            }
-        }
-        if let Some(from) = self.opts.from.clone() {
-            let rec = match self.record_of_sweep_run(&from, key.clone(), label, &case, keep, visit)? {
-                Some(rec) => {
-                    write_record(&path, &rec)?;
-                    rec
-                }
-                // a sweep still under way: its report so far
-                None => self.not_run(key, label, &case, "not run (the sweep has not completed it)"),
-            };
-            self.records.push(rec.clone());
-            return Ok(rec);
-        }
-        let left_out = self.opts.runs.as_ref().is_some_and(|r| !r.iter().any(|l| l == label));
-        if self.opts.report_only || self.opts.emit_sweep.is_some() || left_out {
-            let why = if self.opts.emit_sweep.is_some() {
-                eprintln!("  {label}: into the sweep file");
-                "not run (no record; --emit-sweep)"
-            } else if left_out {
-                eprintln!("  {label}: no record, not run (not in --runs)");
-                "not run (no record; not in --runs)"
-            } else {
-                eprintln!("  {label}: no record, not run (--report-only)");
-                "not run (no record; --report-only)"
-            };
-            let rec = self.not_run(key, label, &case, why);
-            self.records.push(rec.clone());
+        if let Some(rec) = self.unmade(candidates[0].clone(), label, &case, keep, &mut visit)? {
             return Ok(rec);
         }
         eprintln!(
@@ -559,71 +523,9 @@ impl Runner {
         // an interrupted run of the same inputs goes on from its checkpoint
         let ck_path = self.runs_dir.join(format!("{label}.checkpoint"));
         let case_hash = crate::checkpoint::case_hash(&case);
-        // under auto, a checkpoint left by an interrupted run keeps that run on its path
-        let ck_backend = (auto && !self.opts.fresh && ck_path.exists())
-            .then(|| Checkpoint::read(&ck_path).ok().map(|ck| ck.header.backend))
-            .flatten();
-        let backend = match ck_backend {
-            Some(b) => b,
-            None if auto => {
-                let c = crate::backend::Backend::Auto.resolve_for(&case, true)?;
-                eprintln!("  {label}: backend auto: {} ({})", c.backend.name(), c.reason);
-                c.backend
-            }
-            None => self.opts.backend,
-        };
-        key = key_of(backend);
-        let mut resumed = None;
-        if ck_path.exists() && !self.opts.fresh {
-            match Checkpoint::read(&ck_path) {
-                Ok(ck)
-                    if ck.header.driver["key"] == key.as_str()
-                        && ck.header.case_hash == case_hash
-                        && ck.header.backend == backend
-                        && ck.header.version == env!("CARGO_PKG_VERSION") =>
-                {
-                    resumed = Some(ck)
-                }
-                Ok(_) => eprintln!("  {label}: the checkpoint there is of other inputs; starting afresh"),
-                Err(e) => eprintln!("  {label}: {e}; starting afresh"),
-            }
-        }
-        let restored = match &resumed {
-            Some(ck) => match serde_json::from_value::<Record>(ck.header.driver["record"].clone()) {
-                Ok(rec) => Some((Engine::restore(&case, ck)?, rec, ck.header.next_output, ck.header.wall_time_s)),
-                Err(e) => {
-                    eprintln!("  {label}: the checkpoint's record does not parse ({e}); starting afresh");
-                    None
-                }
-            },
-            None => None,
-        };
-        let (mut engine, mut rec, first, wall_before) = match restored {
-            Some((engine, rec, first, wall)) => {
-                let (t, step, ..) = engine.status();
-                eprintln!("  {label}: resumed from its checkpoint at step {step}, t = {t:.6} s");
-                self.resumed += 1;
-                (engine, rec, first, wall)
-            }
-            None => {
-                let engine = Engine::new(&case, backend)?;
-                let mut rec = self.fresh_record(&key, label, &case, &engine);
-                rec.backend = backend;
-                (engine, rec, 0, 0.0)
-            }
-        };
-        let t_end = case.case.t_end_s;
-        let pb = if self.opts.progress {
-            indicatif::ProgressBar::with_draw_target(
-                Some((t_end * 1e6) as u64),
-                indicatif::ProgressDrawTarget::stderr(),
-            )
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
-        pb.set_style(
-            indicatif::ProgressStyle::with_template("  {bar:30} {percent:>3}% {msg} ETA {eta}").expect("template"),
-        );
+        let Started { mut engine, mut rec, first, wall_before, backend, key } =
+            self.start(label, &case, keep, &ck_path, &case_hash)?;
+        let pb = self.progress_bar(case.case.t_end_s);
         let mut progress = |t: f64, step: u64| {
             pb.set_position((t * 1e6) as u64);
             pb.set_message(format!("t = {t:.4} s, step {step}"));
@@ -712,16 +614,179 @@ impl Runner {
         rec.steps = engine.status().1;
         rec.escaped = Some(engine.status().2);
         rec.wall_time_s = wall_before + start.elapsed().as_secs_f64();
+        self.finish(label, rec, &ck_path)
+    }
+
+    /// A run's progress bar to `t_end` (hidden without `--progress`).
+    fn progress_bar(&self, t_end: f64) -> indicatif::ProgressBar {
+        let pb = if self.opts.progress {
+            indicatif::ProgressBar::with_draw_target(
+                Some((t_end * 1e6) as u64),
+                indicatif::ProgressDrawTarget::stderr(),
+            )
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        pb.set_style(
+            indicatif::ProgressStyle::with_template("  {bar:30} {percent:>3}% {msg} ETA {eta}").expect("template"),
+        );
+        pb
+    }
+
+    /// A run made: its record written to the runs folder, its checkpoint removed.
+    fn finish(&mut self, label: &str, rec: Record, ck_path: &Path) -> Result<Record, RunError> {
         eprintln!(
             "  {label}: {} in {:.1} s ({} particles, {} steps)",
             rec.status, rec.wall_time_s, rec.particles, rec.steps
         );
-        write_record(&path, &rec)?;
+        write_record(&self.runs_dir.join(format!("{label}.json.gz")), &rec)?;
         if ck_path.exists() {
-            std::fs::remove_file(&ck_path).map_err(|e| RunError::Io { path: ck_path.clone(), err: e })?;
+            std::fs::remove_file(ck_path).map_err(|e| RunError::Io { path: ck_path.to_path_buf(), err: e })?;
         }
         self.records.push(rec.clone());
         Ok(rec)
+    }
+
+    /// A record that serves for the run `label` of one of the keys `candidates`: one the suite
+    /// made already (a run its sections share), or the runs folder's (not with `--fresh`).
+    fn recorded(&mut self, label: &str, candidates: &[String]) -> Option<Record> {
+        // a run that a suite's sections share (the grid study takes the gate runs it has)
+        if let Some(r) = self.records.iter().find(|r| r.label == label && candidates.contains(&r.key)) {
+            let r = r.clone();
+            self.records.push(r.clone());
+            return Some(r);
+        }
+        if !self.opts.fresh {
+            if let Some((from, text)) = read_record(&self.runs_dir, label) {
+                if let Ok(r) = serde_json::from_str::<Record>(&text) {
+                    if candidates.contains(&r.key) && r.ok() {
+                        eprintln!("  {label}: reused from {}", from.display());
+                        self.reused += 1;
+                        self.records.push(r.clone());
+                        return Some(r);
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// The record of a run that is not made here: its sweep run's (`--from`), or not run
+    /// (`--report-only`, `--emit-sweep`, not in `--runs`); None where it is to be made.
+    fn unmade(
+        &mut self,
+        key: String,
+        label: &str,
+        case: &Case,
+        keep: &[f64],
+        visit: &mut impl FnMut(Visit),
+    ) -> Result<Option<Record>, RunError> {
+        let path = self.runs_dir.join(format!("{label}.json.gz"));
+        if self.opts.emit_sweep.is_some() {
+            let run = sweep_case(case);
+            match self.planned.iter().find(|(l, _)| l == label) {
+                Some((_, c)) if crate::checkpoint::case_hash(c) == crate::checkpoint::case_hash(&run) => {}
+                Some(_) => panic!("two runs of the suite are labelled {label} with other inputs"),
+                None => self.planned.push((label.to_string(), run)),
+            }
+        }
+        if let Some(from) = self.opts.from.clone() {
+            let rec = match self.record_of_sweep_run(&from, key.clone(), label, case, keep, visit)? {
+                Some(rec) => {
+                    write_record(&path, &rec)?;
+                    rec
+                }
+                // a sweep still under way: its report so far
+                None => self.not_run(key, label, case, "not run (the sweep has not completed it)"),
+            };
+            self.records.push(rec.clone());
+            return Ok(Some(rec));
+        }
+        let left_out = self.opts.runs.as_ref().is_some_and(|r| !r.iter().any(|l| l == label));
+        if self.opts.report_only || self.opts.emit_sweep.is_some() || left_out {
+            let why = if self.opts.emit_sweep.is_some() {
+                eprintln!("  {label}: into the sweep file");
+                "not run (no record; --emit-sweep)"
+            } else if left_out {
+                eprintln!("  {label}: no record, not run (not in --runs)");
+                "not run (no record; not in --runs)"
+            } else {
+                eprintln!("  {label}: no record, not run (--report-only)");
+                "not run (no record; --report-only)"
+            };
+            let rec = self.not_run(key, label, case, why);
+            self.records.push(rec.clone());
+            return Ok(Some(rec));
+        }
+        Ok(None)
+    }
+
+    /// The engine of a run that is to be made, on the path the options give (under `auto`,
+    /// the path of a checkpoint left there, or the one `auto` chooses for it): resumed from its
+    /// checkpoint where that is of the same inputs, else new.
+    fn start(
+        &mut self,
+        label: &str,
+        case: &Case,
+        keep: &[f64],
+        ck_path: &Path,
+        case_hash: &str,
+    ) -> Result<Started, RunError> {
+        let auto = self.opts.backend == crate::backend::Backend::Auto;
+        // under auto, a checkpoint left by an interrupted run keeps that run on its path
+        let ck_backend = (auto && !self.opts.fresh && ck_path.exists())
+            .then(|| Checkpoint::read(ck_path).ok().map(|ck| ck.header.backend))
+            .flatten();
+        let backend = match ck_backend {
+            Some(b) => b,
+            None if auto => {
+                let c = crate::backend::Backend::Auto.resolve_for(case, true)?;
+                eprintln!("  {label}: backend auto: {} ({})", c.backend.name(), c.reason);
+                c.backend
+            }
+            None => self.opts.backend,
+        };
+        let key = record_key(case, backend, keep);
+        let mut resumed = None;
+        if ck_path.exists() && !self.opts.fresh {
+            match Checkpoint::read(ck_path) {
+                Ok(ck)
+                    if ck.header.driver["key"] == key.as_str()
+                        && ck.header.case_hash == case_hash
+                        && ck.header.backend == backend
+                        && ck.header.version == env!("CARGO_PKG_VERSION") =>
+                {
+                    resumed = Some(ck)
+                }
+                Ok(_) => eprintln!("  {label}: the checkpoint there is of other inputs; starting afresh"),
+                Err(e) => eprintln!("  {label}: {e}; starting afresh"),
+            }
+        }
+        let restored = match &resumed {
+            Some(ck) => match serde_json::from_value::<Record>(ck.header.driver["record"].clone()) {
+                Ok(rec) => Some((Engine::restore(case, ck)?, rec, ck.header.next_output, ck.header.wall_time_s)),
+                Err(e) => {
+                    eprintln!("  {label}: the checkpoint's record does not parse ({e}); starting afresh");
+                    None
+                }
+            },
+            None => None,
+        };
+        let (engine, rec, first, wall_before) = match restored {
+            Some((engine, rec, first, wall)) => {
+                let (t, step, ..) = engine.status();
+                eprintln!("  {label}: resumed from its checkpoint at step {step}, t = {t:.6} s");
+                self.resumed += 1;
+                (engine, rec, first, wall)
+            }
+            None => {
+                let engine = Engine::new(case, backend)?;
+                let mut rec = self.fresh_record(&key, label, case, &engine);
+                rec.backend = backend;
+                (engine, rec, 0, 0.0)
+            }
+        };
+        Ok(Started { engine, rec, first, wall_before, backend, key })
     }
 
     /// Make a planned run (or take its record): [`Self::simulate`] with what its role measures
