@@ -70,6 +70,27 @@ pub fn analytic_section(r: &Runner, plan: &Plan, made: &Made) -> (String, Vec<Ch
     (md, checks)
 }
 
+/// The open channel's largest departure from the log law over 30 < y+ < 0.2 h+ of the profile
+/// (y+, u+), a target of 10 %.
+pub(crate) fn log_law_check(item: &str, prof: &[(f64, f64)], h_plus: f64) -> Check {
+    let range: Vec<&(f64, f64)> = prof.iter().filter(|q| q.0 > 30.0 && q.0 < 0.2 * h_plus).collect();
+    let worst = range
+        .iter()
+        .map(|(yp, up)| {
+            let l = crate::geometry::log_law_u_plus(*yp);
+            (up - l).abs() / l
+        })
+        .fold(f64::NAN, f64::max);
+    Check::new(
+        item,
+        &format!("max |u+ - log law| / log law, 30 < y+ < {:.0} ({} bins)", 0.2 * h_plus, range.len()),
+        worst * 100.0,
+        "%",
+        Some(10.0),
+        Kind::Target,
+    )
+}
+
 /// A record for a run the suite did not plan.
 pub(crate) fn missing(name: &str) -> Record {
     Record { label: name.into(), status: "not planned".into(), ..Record::default() }
@@ -156,43 +177,12 @@ pub(crate) fn open_channel(r: &Runner, plan: &Plan, made: &Made, checks: &mut Ve
     let prof = channel_profile(&rec, u_star, nu);
     checks.extend(integrity(&rec, "open channel"));
     let h_plus = u_star * depth / nu;
-    let in_range: Vec<&(f64, f64)> = prof.iter().filter(|p| p.0 > 30.0 && p.0 < 0.2 * h_plus).collect();
-    let worst = in_range
-        .iter()
-        .map(|(yp, up)| {
-            let l = crate::geometry::log_law_u_plus(*yp);
-            (up - l).abs() / l
-        })
-        .fold(f64::NAN, f64::max);
-    let item = format!("open channel {}", mm(dr));
-    checks.push(Check::new(
-        &item,
-        &format!("max |u+ - log law| / log law, 30 < y+ < {:.0} ({} bins)", 0.2 * h_plus, in_range.len()),
-        worst * 100.0,
-        "%",
-        Some(10.0),
-        Kind::Target,
-    ));
+    checks.push(log_law_check(&format!("open channel {}", mm(dr)), &prof, h_plus));
     // the other two-equation closures of the suite at the same spacing
     for (_, rec) in made.runs.iter().filter(|(p, rec)| p.role == Role::Channel && rec.closure != own) {
-        let p = channel_profile(rec, u_star, nu);
-        checks.extend(integrity(rec, &format!("open channel {} {}", mm(dr), rec.closure)));
-        let range: Vec<&(f64, f64)> = p.iter().filter(|q| q.0 > 30.0 && q.0 < 0.2 * h_plus).collect();
-        let worst = range
-            .iter()
-            .map(|(yp, up)| {
-                let l = crate::geometry::log_law_u_plus(*yp);
-                (up - l).abs() / l
-            })
-            .fold(f64::NAN, f64::max);
-        checks.push(Check::new(
-            &format!("open channel {} {}", mm(dr), rec.closure),
-            &format!("max |u+ - log law| / log law, 30 < y+ < {:.0} ({} bins)", 0.2 * h_plus, range.len()),
-            worst * 100.0,
-            "%",
-            Some(10.0),
-            Kind::Target,
-        ));
+        let item = format!("open channel {} {}", mm(dr), rec.closure);
+        checks.extend(integrity(rec, &item));
+        checks.push(log_law_check(&item, &channel_profile(rec, u_star, nu), h_plus));
     }
     let mut plot = Plot::new(
         &format!("open channel, k-epsilon + wall function, dr = {}", mm(dr)),
