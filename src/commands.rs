@@ -433,7 +433,7 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
     // emitting a sweep file renders no report: its scratch folder is a temporary one
     let scratch =
         a.emit_sweep.as_ref().map(|_| std::env::temp_dir().join(format!("remous-emit-{}", std::process::id())));
-    let out = scratch.clone().or(a.out).unwrap_or_else(|| PathBuf::from("validation").join(a.suite.name()));
+    let out = scratch.clone().or(a.out.clone()).unwrap_or_else(|| PathBuf::from("validation").join(a.suite.name()));
     if let Some(code) = not_a_folder(&out) {
         return code;
     }
@@ -454,31 +454,8 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
         choices: a.choices.as_ref().map(|l| l.split(',').map(|x| x.trim().to_string()).collect()),
         runs: a.runs.as_ref().map(|l| l.split(',').map(|x| x.trim().to_string()).filter(|x| !x.is_empty()).collect()),
     };
-    if let Some(runs) = &opts.runs {
-        let labels: Vec<String> =
-            remous::validate::suite_runs(&remous::validate::Plan::of(a.suite), a.suite, &opts.closures)
-                .into_iter()
-                .map(|p| p.label)
-                .collect();
-        // the sensitivity suite's runs are named once its first stage has run: any `sens-` label
-        let known = |l: &String| {
-            labels.contains(l) || (a.suite == remous::validate::Suite::Sensitivity && l.starts_with("sens-"))
-        };
-        if let Some(bad) = runs.iter().find(|l| !known(l)) {
-            eprintln!(
-                "error: --runs: the {} suite has no run `{bad}` (its runs: {})",
-                a.suite.name(),
-                labels.join(", ")
-            );
-            return ExitCode::from(2);
-        }
-        if runs.is_empty() {
-            eprintln!("error: --runs is empty");
-            return ExitCode::from(2);
-        }
-    }
-    if let Some(bad) = opts.choices.iter().flatten().find(|x| !choice_labels.contains(&x.as_str())) {
-        eprintln!("error: --choices: no choice `{bad}` (choices: {})", choice_labels.join(", "));
+    if let Err(e) = check_selection(&a, &opts, &choice_labels) {
+        eprintln!("error: {e}");
         return ExitCode::from(2);
     }
     if let Some(file) = &a.emit_sweep {
@@ -499,7 +476,42 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
     }
     remous::signals::install();
     eprintln!("remous validate --suite {} into {}", a.suite.name(), out.display());
-    match remous::validate::validate(opts) {
+    outcome(remous::validate::validate(opts))
+}
+
+/// `--runs` and `--choices` against the suite's runs and choices.
+fn check_selection(a: &ValidateArgs, opts: &remous::validate::Options, choice_labels: &[&str]) -> Result<(), String> {
+    if let Some(runs) = &opts.runs {
+        let labels: Vec<String> =
+            remous::validate::suite_runs(&remous::validate::Plan::of(a.suite), a.suite, &opts.closures)
+                .into_iter()
+                .map(|p| p.label)
+                .collect();
+        // the sensitivity suite's runs are named once its first stage has run: any `sens-` label
+        let known = |l: &String| {
+            labels.contains(l) || (a.suite == remous::validate::Suite::Sensitivity && l.starts_with("sens-"))
+        };
+        if let Some(bad) = runs.iter().find(|l| !known(l)) {
+            return Err(format!(
+                "--runs: the {} suite has no run `{bad}` (its runs: {})",
+                a.suite.name(),
+                labels.join(", ")
+            ));
+        }
+        if runs.is_empty() {
+            return Err("--runs is empty".into());
+        }
+    }
+    if let Some(bad) = opts.choices.iter().flatten().find(|x| !choice_labels.contains(&x.as_str())) {
+        return Err(format!("--choices: no choice `{bad}` (choices: {})", choice_labels.join(", ")));
+    }
+    Ok(())
+}
+
+/// The suite's checks on stdout and the exit status: 1 when a tolerance fails, the error's
+/// status when it stopped (130 or 143 when interrupted, its checkpoint written).
+fn outcome(result: Result<remous::validate::Outcome, remous::RunError>) -> ExitCode {
+    match result {
         Ok(o) => {
             println!("{:<36} {:<60} {:>14} {:>11} result", "item", "quantity", "value", "limit");
             for c in &o.checks {
