@@ -1,5 +1,5 @@
 // Closure constants and the shared formulas of the closures. Keep in sync with
-// src/cpu/closure.rs (GpuClosure) and src/closure/*.rs.
+// src/layout.rs (GpuClosure) and src/closure/*.rs.
 
 struct ClosureP {
     kind: u32,

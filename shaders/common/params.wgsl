@@ -1,5 +1,5 @@
-// Shared declarations. Keep in sync with src/params.rs (SimParams, GpuState),
-// src/cpu/gate_motion.rs (GpuMotion) and src/geometry.rs (kinds): tests/layout.rs compares them.
+// Shared declarations. Keep in sync with src/layout.rs (SimParams, GpuState, GpuMotion, the
+// kinds): tests/layout.rs compares them.
 
 // The neighbour passes bind the uniform as prm_u and copy it into a private `prm` (and `cp`)
 // at main's start: lavapipe reads a uniform's field in a loop as a bounds-checked scalar load

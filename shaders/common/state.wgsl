@@ -1,5 +1,5 @@
 // The small status block every step reads and a few passes write. Keep in sync with
-// src/params.rs (GpuState; tests/layout.rs compares the two). `escaped` and `nan` are atomics
+// src/layout.rs (GpuState; tests/layout.rs compares the two). `escaped` and `nan` are atomics
 // in the passes that add to them (bin_count, nan_check); the others bind the same bytes through
 // this plain view.
 
