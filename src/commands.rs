@@ -135,23 +135,28 @@ pub fn bench(a: BenchArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+/// `remous sweep status DIR`: where each run of a sweep stands; 0 when every run completed.
+fn sweep_status(dir: &std::path::Path) -> ExitCode {
+    match remous::sweep::status(dir) {
+        Ok(states) => {
+            print!("{}", remous::sweep::status_table(&states));
+            if states.iter().all(|s| s.status == "completed") {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
 pub fn sweep(a: SweepArgs) -> ExitCode {
     use remous::sweep;
     if let Some(SweepCmd::Status { dir }) = &a.cmd {
-        return match sweep::status(dir) {
-            Ok(states) => {
-                print!("{}", sweep::status_table(&states));
-                if states.iter().all(|s| s.status == "completed") {
-                    ExitCode::SUCCESS
-                } else {
-                    ExitCode::from(1)
-                }
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(2)
-            }
-        };
+        return sweep_status(dir);
     }
     let file = a.file.clone().expect("clap requires the sweep file");
     let plan = match sweep::plan(&file) {
