@@ -38,7 +38,7 @@ fn eval(c: &Constants, inv: Invariants, k: f32, eps: f32) -> ClosureOut {
     ClosureOut { nu_iso: nu, production: production(c.production, c.c_mu, nu, k, eps, inv.s), eps, ..Default::default() }
 }
 
-/// C_eps1* from C_eps1 = `c1`, S, k and eps. Twin of [`C_EPS1_WGSL`].
+/// C_eps1* from C_eps1 = `c1`, S, k and eps. Twin of its WGSL, `C_EPS1_WGSL`.
 pub fn c_eps1(c1: f32, s: f32, k: f32, eps: f32) -> f32 {
     let eta = (s * k / eps).min(ETA_MAX);
     c1 - eta * (1.0 - eta / ETA0) / (1.0 + BETA * eta * eta * eta)

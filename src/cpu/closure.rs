@@ -176,7 +176,7 @@ pub struct Inputs<'a> {
 
 /// Per fluid particle: nu_k = (nu_iso, nu_anti, k, eps) and the production; eps is the model's
 /// (algebraic for one-equation, transported otherwise). The twin of every closure's pass
-/// (shaders/closure_<name>.wgsl, `closure::Entry::pass`): the shared loop with the model of
+/// (`shaders/closure_<name>.wgsl`, `closure::Entry::pass`): the shared loop with the model of
 /// `cp.kind` (`closure::Entry::eval`).
 pub fn closure(cp: &ClosureParams, inp: Inputs, nu_k: &mut [[f32; 4]], production: &mut [f32]) {
     // every registered model's pass is this loop with its formula (`cp.kind`)
