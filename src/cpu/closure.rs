@@ -190,26 +190,29 @@ pub fn closure(cp: &ClosureParams, inp: Inputs, nu_k: &mut [[f32; 4]], productio
 /// by [`closure::wall_damping`].
 fn closure_pass(cp: &ClosureParams, inp: Inputs, nu_k: &mut [[f32; 4]], production: &mut [f32]) {
     let Inputs { grad, kind, wall_y } = inp;
+    // the closure's entry and constants, looked up once for every particle
+    let entry = cp.kind.entry();
+    let constants = cp.constants();
     nu_k.par_iter_mut().zip(production.par_iter_mut()).enumerate().for_each(|(a, (t, p))| {
         if kind[a] != FLUID {
             // no production off the fluid (walls, particles out of the domain)
             *p = 0.0;
             return;
         }
-        let mut o = cp.eval(grad[a], t[2], t[3]);
+        let mut o = (entry.eval)(&constants, invariants(grad[a]), t[2], t[3]);
         if let Some((wy, nu0)) = wall_y {
             let f = closure::wall_damping(cp.kind, cp.l_m, wy[a][0], wy[a][1], nu0);
             o.nu_iso *= f;
             o.nu_anti *= f;
             o.production *= f;
         }
-        let eps = if cp.kind.has_k() { o.eps.max(closure::EPS_FLOOR) } else { t[3] };
+        let eps = if entry.has_k { o.eps.max(closure::EPS_FLOOR) } else { t[3] };
         // sps: the model's k (the isotropic stress), not a transported one
-        let k = if crate::closure::registry(cp.kind).k_algebraic { o.k } else { t[2] };
+        let k = if entry.k_algebraic { o.k } else { t[2] };
         *t = [o.nu_iso, o.nu_anti, k, eps];
         // one-equation and k-epsilon: nu_T needs no gradient, and the production comes from
         // the forces loop, which sums the gradient (src/cpu/forces.rs `Diffusion`)
-        if !cp.kind.production_in_forces() {
+        if !entry.production_in_forces {
             *p = o.production;
         }
     });

@@ -24,7 +24,7 @@ pub struct Sources<'a> {
 /// `Diffusion`). Twin of shaders/turbulence_update.wgsl.
 pub fn turbulence_update(cp: &ClosureParams, dt: f32, kind: &[u32], src: Sources, nu_k: &mut [[f32; 4]]) {
     let Sources { production, grad, d, first_layer } = src;
-    let eps_source = cp.kind.entry().eps_source.is_some();
+    let (has_eps, eps_source) = (cp.kind.has_eps(), cp.kind.entry().eps_source.is_some());
     nu_k.par_iter_mut().enumerate().for_each(|(a, t)| {
         if kind[a] != FLUID {
             return;
@@ -36,7 +36,7 @@ pub fn turbulence_update(cp: &ClosureParams, dt: f32, kind: &[u32], src: Sources
         }
         let (k, eps) = (t[2], t[3]);
         t[2] = crate::closure::update_k(k, eps, production[a], d[a][0], dt);
-        if cp.kind.has_eps() {
+        if has_eps {
             // the closure's C_eps1 where it varies (its gradient's S), else the constant
             let c1 = if eps_source { cp.c_eps1_at(grad[a], k, eps) } else { cp.c_eps1 };
             t[3] = crate::closure::update_eps(k, eps, production[a], d[a][1], dt, c1, cp.c_eps2);
