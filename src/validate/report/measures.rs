@@ -87,12 +87,6 @@ pub fn measures_section(
 ) -> (String, Vec<Check>) {
     let mut md = String::new();
     let mut checks = vec![];
-    const NAMES: [(&str, &str, f64, usize); 4] = [
-        ("breaking time", "s", 1.0, 3),
-        ("air under water, 0.343-0.468 s", "cm^2", 1e4, 2),
-        ("upstream level, 0.281-0.468 s", "cm", 100.0, 2),
-        ("peak nu_T / nu0", "", 1.0, 0),
-    ];
     let _ = writeln!(md, "## Measures that may tell the closures apart\n");
     let exp_air: Vec<Option<f64>> = CAVITY_TIMES
         .iter()
@@ -122,32 +116,11 @@ pub fn measures_section(
         md,
         "| closure | dr | breaking time (s) | air under water (cm^2) | upstream level (cm) | peak nu_T / nu0 | at (x, y) m | spreads (round-off; grid) |\n|---|---|---|---|---|---|---|---|"
     );
-    struct Row {
-        closure: String,
-        m: [Option<f64>; 4],
-        spread: [Option<f64>; 4],
-    }
     let mut rows = vec![];
     for g in gate.iter().filter(|g| g.ok()) {
         let m = Measures::of(g);
         let v = m.values();
-        let same_dr = |x: &Record| {
-            std::iter::once(g).chain(grids.iter()).find(|y| y.closure == x.closure && (y.dr_m - x.dr_m).abs() < 1e-12)
-        };
-        let ro = roundoff.iter().find(|x| x.closure == g.closure && x.ok()).map(|x| {
-            let (a, b) = (Measures::of(x).values(), same_dr(x).map(|y| Measures::of(y).values()).unwrap_or_default());
-            [0, 1, 2, 3].map(|k| a[k].zip(b[k]).map(|(a, b)| (a - b).abs()))
-        });
-        let gr = grids.iter().filter(|x| x.closure == g.closure && x.ok() && (x.dr_m - g.dr_m).abs() > 1e-12).fold(
-            [None; 4],
-            |acc: [Option<f64>; 4], x| {
-                let o = Measures::of(x).values();
-                [0, 1, 2, 3].map(|k| match (acc[k], v[k].zip(o[k]).map(|(a, b)| (a - b).abs())) {
-                    (Some(a), Some(b)) => Some(a.max(b)),
-                    (a, b) => a.or(b),
-                })
-            },
-        );
+        let (ro, gr) = measure_spreads(g, &v, roundoff, grids);
         let spread = [0, 1, 2, 3].map(|k| match (ro.and_then(|r| r[k]), gr[k]) {
             (Some(a), Some(b)) => Some(a.max(b)),
             (a, b) => a.or(b),
@@ -156,8 +129,8 @@ pub fn measures_section(
             .map(|k| {
                 format!(
                     "{}; {}",
-                    fmt(ro.and_then(|r| r[k]), NAMES[k].2, NAMES[k].3),
-                    fmt(gr[k], NAMES[k].2, NAMES[k].3)
+                    fmt(ro.and_then(|r| r[k]), MEASURE_NAMES[k].2, MEASURE_NAMES[k].3),
+                    fmt(gr[k], MEASURE_NAMES[k].2, MEASURE_NAMES[k].3)
                 )
             })
             .collect();
@@ -174,14 +147,65 @@ pub fn measures_section(
             place,
             sp.join(" / ")
         );
-        for (k, (name, unit, scale, _)) in NAMES.iter().enumerate() {
+        for (k, (name, unit, scale, _)) in MEASURE_NAMES.iter().enumerate() {
             let item = format!("measures {} {}", g.closure, mm(g.dr_m));
             checks.push(Check::new(&item, name, v[k].map_or(f64::NAN, |x| x * scale), unit, None, Kind::Info));
         }
-        rows.push(Row { closure: g.closure.clone(), m: v, spread });
+        rows.push(MeasureRow { closure: g.closure.clone(), m: v, spread });
     }
     let _ = writeln!(md);
-    for (k, (name, _, _, _)) in NAMES.iter().enumerate() {
+    separations(&rows, &mut md);
+    let _ = writeln!(md);
+    (md, checks)
+}
+
+/// The measures of the section, (name, unit, scale, decimals).
+pub(crate) const MEASURE_NAMES: [(&str, &str, f64, usize); 4] = [
+    ("breaking time", "s", 1.0, 3),
+    ("air under water, 0.343-0.468 s", "cm^2", 1e4, 2),
+    ("upstream level, 0.281-0.468 s", "cm", 100.0, 2),
+    ("peak nu_T / nu0", "", 1.0, 0),
+];
+
+/// A closure's measures and their spreads (the larger of round-off and grid).
+pub(crate) struct MeasureRow {
+    pub(crate) closure: String,
+    pub(crate) m: [Option<f64>; 4],
+    pub(crate) spread: [Option<f64>; 4],
+}
+
+/// The round-off spread (the 4 x 1 run against the 2 x 2 run of its spacing) and the grid spread
+/// (the largest difference to its other spacings) of each measure of the gate run `g`, whose
+/// measures are `v`.
+pub(crate) fn measure_spreads(
+    g: &Record,
+    v: &[Option<f64>; 4],
+    roundoff: &[Record],
+    grids: &[Record],
+) -> (Option<[Option<f64>; 4]>, [Option<f64>; 4]) {
+    let same_dr = |x: &Record| {
+        std::iter::once(g).chain(grids.iter()).find(|y| y.closure == x.closure && (y.dr_m - x.dr_m).abs() < 1e-12)
+    };
+    let ro = roundoff.iter().find(|x| x.closure == g.closure && x.ok()).map(|x| {
+        let (a, b) = (Measures::of(x).values(), same_dr(x).map(|y| Measures::of(y).values()).unwrap_or_default());
+        [0, 1, 2, 3].map(|k| a[k].zip(b[k]).map(|(a, b)| (a - b).abs()))
+    });
+    let gr = grids.iter().filter(|x| x.closure == g.closure && x.ok() && (x.dr_m - g.dr_m).abs() > 1e-12).fold(
+        [None; 4],
+        |acc: [Option<f64>; 4], x| {
+            let o = Measures::of(x).values();
+            [0, 1, 2, 3].map(|k| match (acc[k], v[k].zip(o[k]).map(|(a, b)| (a - b).abs())) {
+                (Some(a), Some(b)) => Some(a.max(b)),
+                (a, b) => a.or(b),
+            })
+        },
+    );
+    (ro, gr)
+}
+
+/// Which pairs of closures each measure separates beyond the larger spread of the two.
+pub(crate) fn separations(rows: &[MeasureRow], md: &mut String) {
+    for (k, (name, _, _, _)) in MEASURE_NAMES.iter().enumerate() {
         let mut pairs = vec![];
         for (i, a) in rows.iter().enumerate() {
             for b in &rows[i + 1..] {
@@ -202,8 +226,6 @@ pub fn measures_section(
         };
         let _ = writeln!(md, "- {name}: {what}.");
     }
-    let _ = writeln!(md);
-    (md, checks)
 }
 
 /// The index of a record's output nearest to `t`, within 0.011 s (the 18 mm runs' outputs are
