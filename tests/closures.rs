@@ -425,22 +425,22 @@ fn wall_damping_has_its_closed_form_and_vanishes_far_from_walls() {
         (ClosureKind::OneEquation, r),
         (ClosureKind::Laminar, 1.0),
     ] {
-        let f = wall_damping(kind, l, y, u_star, nu0);
+        let f = wall_damping(kind.entry().damping, l, y, u_star, nu0);
         assert!((f - want).abs() <= 1e-6 * want, "{kind:?} at y+ = 26: {f} against {want}");
         // no wall in the support, and far from the wall: undamped
-        assert_eq!(wall_damping(kind, l, -1.0, u_star, nu0), 1.0, "{kind:?} with no wall");
-        let far = wall_damping(kind, l, 0.05, u_star, nu0);
+        assert_eq!(wall_damping(kind.entry().damping, l, -1.0, u_star, nu0), 1.0, "{kind:?} with no wall");
+        let far = wall_damping(kind.entry().damping, l, 0.05, u_star, nu0);
         assert!((far - 1.0).abs() < 1e-6, "{kind:?} 5 cm from the wall: {far}");
         // it grows with the distance
         let mut last = 0.0;
         for i in 1..200 {
-            let f = wall_damping(kind, l, i as f32 * 1e-5, u_star, nu0);
+            let f = wall_damping(kind.entry().damping, l, i as f32 * 1e-5, u_star, nu0);
             assert!(f >= last && f <= 1.0, "{kind:?}: {f} after {last} at y = {} m", i as f32 * 1e-5);
             last = f;
         }
     }
     // the clipped length alone where van Driest's factor is 1: (kappa y / L)^2 below L/kappa
-    let f = wall_damping(ClosureKind::MixingLength, l, 0.0005, 10.0, nu0);
+    let f = wall_damping(ClosureKind::MixingLength.entry().damping, l, 0.0005, 10.0, nu0);
     assert!((f - (0.41f32 * 0.0005 / l).powi(2)).abs() < 1e-6, "{f}");
 }
 

@@ -355,7 +355,7 @@ pub fn production(form: Production, c_mu: f32, nu_t: f32, k: f32, eps: f32, s: f
 pub use crate::layout::{A_PLUS, EPS_FLOOR, KAPPA, K_FLOOR, SURFACE_DIV};
 
 /// The factor on the eddy viscosity of a particle at distance y from the wall whose friction
-/// velocity there is u* (`closure.wall = "damped"`, docs/physics.md 4.1), with van Driest's
+/// velocity there is u*, for a closure of `damping` (`closure.wall = "damped"`, docs/physics.md 4.1), with van Driest's
 /// D = 1 - exp(-y u*/(nu0 A+)) (van Driest 1956, A+ = 26):
 /// - the length-based models (mixing-length, sps: nu_T = L^2 S; one-equation: nu_T ~ L), their
 ///   length L clipped to kappa y and damped, L -> min(kappa y, L) D: the factor
@@ -365,12 +365,12 @@ pub use crate::layout::{A_PLUS, EPS_FLOOR, KAPPA, K_FLOOR, SURFACE_DIV};
 ///
 /// 1 where no wall is within the kernel support (y < 0, src/cpu/wall_distance.rs) and off the
 /// fluid; it tends to 1 as y grows. Twin of wall_damping in shaders/common/closure.wgsl.
-pub fn wall_damping(kind: ClosureKind, l: f32, y: f32, u_star: f32, nu0: f32) -> f32 {
+pub fn wall_damping(damping: Damping, l: f32, y: f32, u_star: f32, nu0: f32) -> f32 {
     if y <= 0.0 {
         return 1.0;
     }
     let d = 1.0 - (-y * u_star / (nu0 * A_PLUS)).exp();
-    match registry(kind).damping {
+    match damping {
         Damping::LengthSquared => {
             let r = (KAPPA * y).min(l) / l * d;
             r * r

@@ -201,7 +201,7 @@ fn closure_pass(cp: &ClosureParams, inp: Inputs, nu_k: &mut [[f32; 4]], producti
         }
         let mut o = (entry.eval)(&constants, invariants(grad[a]), t[2], t[3]);
         if let Some((wy, nu0)) = wall_y {
-            let f = closure::wall_damping(cp.kind, cp.l_m, wy[a][0], wy[a][1], nu0);
+            let f = closure::wall_damping(entry.damping, cp.l_m, wy[a][0], wy[a][1], nu0);
             o.nu_iso *= f;
             o.nu_anti *= f;
             o.production *= f;
