@@ -13,40 +13,17 @@
 // Twin: src/cpu/forces.rs (its `Also` for the variants; density_rate.rs for the continuity terms;
 // dt_reduce.rs dt_reduce for the partials)
 #include "common/params.wgsl"
+#include "common/particles_read.wgsl"
 #include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
 #include "common/closure.wgsl"
 #include "common/dt_partial.wgsl"
 #include "common/forces_pair.wgsl"
 
-@group(0) @binding(0) var<uniform> prm_u: Params;
-// prm and cp in invocation-private memory, copied at main's start (common/params.wgsl)
-var<private> prm: Params;
-@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
-// uw[a]: (u_w, v_w, 0, 0) of a wall, (-, -, rho_h, -) of a fluid particle; uw[n + a]: the
-// right side (p, rho, u_w, v_w) of a two-sided wall
-@group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
-@group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
-@group(0) @binding(11) var<storage, read> start: array<u32>;
-@group(0) @binding(13) var<storage, read> sorted: array<u32>;
-@group(0) @binding(20) var<storage, read> nu_k: array<vec4<f32>>;
-@group(0) @binding(22) var<uniform> cp_u: ClosureP;
-var<private> cp: ClosureP;
-
-// also the continuity equation in the same loop (see density_rate.wgsl for its terms)
-override WITH_DENSITY: bool = false;
-// also the diffusion of k and eps (k-models) into prod.yz:
-// D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
-// D_eps likewise with sigma_eps, over fluid and wall neighbours (a wall's own rho)
-override WITH_TURB_DIFFUSION: bool = false;
-@group(0) @binding(21) var<storage, read_write> prod: array<vec4<f32>>;
-
 @compute @workgroup_size(128)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32) {
-    prm = prm_u;
-    cp = cp_u;
+    walk_uniforms();
     let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
     if (a < prm.n_particles) {
         dt_partial_add(forces_particle(a));
@@ -63,20 +40,6 @@ fn forces_particle(a: u32) -> vec3<f32> {
     }
     let o = forces_own(a, ra4);
     var acc = forces_acc();
-    let none = FNb(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
-    let c = cell_of(prm, o.pa.xy);
-    if (c != NONE) {
-        let cxy = cell_xy(prm, c);
-        for (var oy = -i32(prm.reach_y); oy <= i32(prm.reach_y); oy = oy + 1) {
-            let runs = row_runs(prm, cxy, oy);
-            for (var g = 0; g < 2; g = g + 1) {
-                let kend = start[runs[g].y];
-                for (var k = start[runs[g].x]; k < kend; k = k + 1u) {
-                    let b = sorted[k];
-                    forces_pair(o, b, pv[b], vec4<f32>(0.0), none, false, &acc);
-                }
-            }
-        }
-    }
+    neighbour_walk(o, o.pa.xy, &acc);
     return forces_finish(o, acc);
 }

@@ -5,14 +5,10 @@
 #include "common/params.wgsl"
 #include "common/state.wgsl"
 
-@group(0) @binding(0) var<uniform> prm: Params;
 @group(0) @binding(1) var<storage, read> st: State;
-@group(0) @binding(2) var<storage, read> motions: array<Motion>;
-@group(0) @binding(3) var<storage, read_write> pv: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read> ad: array<vec4<f32>>;
 @group(0) @binding(8) var<storage, read> sn: array<vec4<f32>>;
-@group(0) @binding(9) var<storage, read> p0: array<vec4<f32>>;
 
 #include "common/move_wall.wgsl"
 

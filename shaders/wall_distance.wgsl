@@ -7,73 +7,74 @@
 // closure pass turns them into the factor on nu_T (wall_damping, common/closure.wgsl).
 // Twin: src/cpu/wall_distance.rs
 #include "common/params.wgsl"
+#include "common/particles_read.wgsl"
 #include "common/cell_order.wgsl"
 #include "common/kernel.wgsl"
 #include "common/closure.wgsl"
+#include "common/neighbour_walk.wgsl"
 
-@group(0) @binding(0) var<uniform> prm_u: Params;
-// prm and cp in invocation-private memory, copied at main's start (common/params.wgsl)
-var<private> prm: Params;
-@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> rpm: array<vec4<f32>>;
-@group(0) @binding(11) var<storage, read> start: array<u32>;
-@group(0) @binding(13) var<storage, read> sorted: array<u32>;
+// cp in invocation-private memory, copied at main's start, as prm is (common/params.wgsl)
 @group(0) @binding(22) var<uniform> cp_u: ClosureP;
 var<private> cp: ClosureP;
-@group(0) @binding(26) var<storage, read_write> wall_y: array<vec2<f32>>;
 
-@compute @workgroup_size(128)
-fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
+// the pass's uniforms into invocation-private memory, at its entry point's start
+fn walk_uniforms() {
     prm = prm_u;
     cp = cp_u;
-    let a = particle_in_cell_order(flat_index(wg, nwg, lid, 128u));
-    if (a >= prm.n_particles) {
+}
+@group(0) @binding(26) var<storage, read_write> wall_y: array<vec2<f32>>;
+
+// particle a and its position as the walk sees them
+struct WdOwn {
+    a: u32,
+    pa: vec2<f32>,
+}
+
+// the nearest wall particle's squared distance and velocity, and the sum for the wall normal
+struct WdAcc {
+    r2min: f32,
+    wall_u: vec2<f32>,
+    n: vec2<f32>,
+}
+
+alias WalkOwn = WdOwn;
+alias WalkAcc = WdAcc;
+
+// wall neighbours only
+fn walk_pair(o: WdOwn, b: u32, acc: ptr<function, WdAcc>) {
+    let pb = pv[b];
+    let sep = pair_in_reach(o.a, o.pa, b, pb.xy);
+    if (sep.z < 0.0) {
         return;
     }
+    let d = sep.xy;
+    let r2 = sep.z;
+    let rb4 = rpm[b];
+    if (kind_of(rb4.w) != WALL) {
+        return;
+    }
+    let gf = kernel_grad_factor(prm, sqrt(r2));
+    let vb = rb4.z / rb4.x;
+    (*acc).n.x -= vb * gf * d.x;
+    (*acc).n.y -= vb * gf * d.y;
+    if (r2 < (*acc).r2min) {
+        (*acc).r2min = r2;
+        (*acc).wall_u = pb.zw;
+    }
+}
+
+// particle a's wall distance and friction velocity (the entry point is common/walk_entry.wgsl)
+fn walk_particle(a: u32) {
     if (kind_of(rpm[a].w) != FLUID) {
         wall_y[a] = vec2<f32>(0.0);
         return;
     }
     let pa = pv[a];
-    var r2min = 3.4e38;
-    var wall_u = vec2<f32>(0.0);
-    var n = vec2<f32>(0.0);
-    let r2max = prm.radius * prm.radius;
-    let c = cell_of(prm, pa.xy);
-    if (c != NONE) {
-        let cxy = cell_xy(prm, c);
-        for (var oy = -i32(prm.reach_y); oy <= i32(prm.reach_y); oy = oy + 1) {
-            let runs = row_runs(prm, cxy, oy);
-            for (var q = 0; q < 2; q = q + 1) {
-                let kend = start[runs[q].y];
-                for (var k = start[runs[q].x]; k < kend; k = k + 1u) {
-                    let b = sorted[k];
-                    if (b == a) {
-                        continue;
-                    }
-                    let pb = pv[b];
-                    let d = separation(prm, pa.xy, pb.xy);
-                    let r2 = dot(d, d);
-                    if (r2 >= r2max) {
-                        continue;
-                    }
-                    let rb4 = rpm[b];
-                    if (kind_of(rb4.w) != WALL) {
-                        continue;
-                    }
-                    let gf = kernel_grad_factor(prm, sqrt(r2));
-                    let vb = rb4.z / rb4.x;
-                    n.x -= vb * gf * d.x;
-                    n.y -= vb * gf * d.y;
-                    if (r2 < r2min) {
-                        r2min = r2;
-                        wall_u = pb.zw;
-                    }
-                }
-            }
-        }
-    }
+    var acc = WdAcc(3.4e38, vec2<f32>(0.0), vec2<f32>(0.0));
+    neighbour_walk(WdOwn(a, pa.xy), pa.xy, &acc);
+    let r2min = acc.r2min;
+    let wall_u = acc.wall_u;
+    let n = acc.n;
     if (r2min == 3.4e38) {
         wall_y[a] = vec2<f32>(-1.0, 0.0);
         return;
@@ -92,3 +93,5 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(num_workgroups) nwg: vec3
     }
     wall_y[a] = vec2<f32>(y, friction_velocity(law, u_t, y, prm.nu0));
 }
+
+#include "common/walk_entry.wgsl"

@@ -1,6 +1,27 @@
 // The pair of the continuity loop, shared by density_rate.wgsl (one lane, one particle) and
 // density_rate_subgroup.wgsl (neighbour loads shared by a subgroup). See density_rate.wgsl for
-// the terms. Needs its bindings, params.wgsl and kernel.wgsl.
+// the terms. Declares the pass's own bindings (particles_read.wgsl the shared ones); needs
+// params.wgsl and kernel.wgsl; gives the walk its pair
+// (neighbour_walk.wgsl).
+#include "common/neighbour_walk.wgsl"
+
+// the bindings of the pass, the same in its two forms
+// uw.z: hydrostatic density of fluid particles (wall_extrapolation)
+@group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
+
+alias WalkOwn = DrOwn;
+alias WalkAcc = vec2<f32>;
+
+// the pass's uniforms into invocation-private memory, at its entry point's start
+fn walk_uniforms() {
+    prm = prm_u;
+}
+
+// the one-lane loop's pair: b's rpm and hydrostatic density loaded where the pair needs them
+fn walk_pair(o: DrOwn, b: u32, acc: ptr<function, vec2<f32>>) {
+    dr_pair(o, b, pv[b], vec4<f32>(0.0), 0.0, false, acc);
+}
 
 // particle a, as the loop sees it: its index, pv, rho and hydrostatic density (uw.z)
 struct DrOwn {
@@ -17,18 +38,13 @@ struct DrOwn {
 // division, so the same bits
 fn dr_pair(o: DrOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, rhb_in: f32, loaded: bool,
            acc: ptr<function, vec2<f32>>) {
-    if (b == o.a) {
+    let sep = pair_in_reach(o.a, o.pa.xy, b, pb.xy);
+    if (sep.z < 0.0) {
         return;
     }
-    let d = separation(prm, o.pa.xy, pb.xy);
-    let r2 = dot(d, d);
-    if (r2 >= prm.radius * prm.radius) {
-        return;
-    }
-    var rb4 = rb4_in;
-    if (!loaded) {
-        rb4 = rpm[b];
-    }
+    let d = sep.xy;
+    let r2 = sep.z;
+    let rb4 = rpm_of(b, rb4_in, loaded);
     let gf = kernel_grad_factor(prm, sqrt(r2));
     let gx = gf * d.x;
     let gy = gf * d.y;

@@ -1,8 +1,9 @@
 // The body of the forces loop, shared by forces.wgsl (one lane, one particle) and
 // forces_subgroup.wgsl (neighbour loads shared by a subgroup): what particle a brings
 // (forces_own), one pair (forces_pair), and what follows the loop (forces_finish). See
-// forces.wgsl for the terms. Needs the bindings of forces.wgsl, its overrides WITH_DENSITY and
-// WITH_TURB_DIFFUSION, params.wgsl, kernel.wgsl and closure.wgsl.
+// forces.wgsl for the terms. Declares the pass's own bindings (particles_read.wgsl the shared
+// ones) and its overrides WITH_DENSITY and WITH_TURB_DIFFUSION; needs params.wgsl, kernel.wgsl
+// and closure.wgsl; gives the walk its pair (neighbour_walk.wgsl).
 //
 // With WITH_TURB_DIFFUSION (the step's first evaluation, k-models) the loop also gives what k
 // and eps need from the neighbours: their diffusion; the wall function of first-layer
@@ -14,6 +15,40 @@
 // turbulence_update sets to the wall function's. With free_surface_turbulence = "zero" the loop
 // also sums div r, and a free-surface particle (div r < SURFACE_DIV) outside the first layer
 // gets (P, K_FLOOR, EPS_FLOOR, 1): k and eps held at their floors.
+
+// the bindings of the pass, the same in its two forms
+// uw[a]: (u_w, v_w, 0, 0) of a wall, (-, -, rho_h, -) of a fluid particle; uw[n + a]: the
+// right side (p, rho, u_w, v_w) of a two-sided wall
+@group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> ad: array<vec4<f32>>;
+@group(0) @binding(20) var<storage, read> nu_k: array<vec4<f32>>;
+// cp in invocation-private memory, copied at main's start, as prm is (common/params.wgsl)
+@group(0) @binding(22) var<uniform> cp_u: ClosureP;
+var<private> cp: ClosureP;
+
+// the pass's uniforms into invocation-private memory, at its entry point's start
+fn walk_uniforms() {
+    prm = prm_u;
+    cp = cp_u;
+}
+
+// also the continuity equation in the same loop (see density_rate.wgsl for its terms)
+override WITH_DENSITY: bool = false;
+// also the diffusion of k and eps (k-models) into prod.yz:
+// D_k = sum_b m_b (mu_k,a + mu_k,b)/(rho_a rho_b) (k_a - k_b) F_ab, mu_k = rho (nu0 + nu_T/sigma_k),
+// D_eps likewise with sigma_eps, over fluid and wall neighbours (a wall's own rho)
+override WITH_TURB_DIFFUSION: bool = false;
+@group(0) @binding(21) var<storage, read_write> prod: array<vec4<f32>>;
+
+#include "common/neighbour_walk.wgsl"
+
+alias WalkOwn = FOwn;
+alias WalkAcc = FAcc;
+
+// the one-lane loop's pair: what forces_pair reads of b beyond pv loaded where it needs it
+fn walk_pair(o: FOwn, b: u32, acc: ptr<function, FAcc>) {
+    forces_pair(o, b, pv[b], vec4<f32>(0.0), FNb(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0)), false, acc);
+}
 
 // the velocity gradient and the production in the forces loop (see above)
 fn production_in_forces() -> bool {
@@ -104,18 +139,13 @@ fn forces_acc() -> FAcc {
 }
 
 fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, loaded: bool, acc: ptr<function, FAcc>) {
-    if (b == o.a) {
+    let sep = pair_in_reach(o.a, o.pa.xy, b, pb4.xy);
+    if (sep.z < 0.0) {
         return;
     }
-    let d = separation(prm, o.pa.xy, pb4.xy);
-    let r2 = dot(d, d);
-    if (r2 >= prm.radius * prm.radius) {
-        return;
-    }
-    var rb4 = rb4_in;
-    if (!loaded) {
-        rb4 = rpm[b];
-    }
+    let d = sep.xy;
+    let r2 = sep.z;
+    let rb4 = rpm_of(b, rb4_in, loaded);
     if (kind_of(rb4.w) == OUT) {
         return;
     }

@@ -1,7 +1,13 @@
 // A moving wall particle follows its prescribed motion: pos = pos0 + d(t), vel = v(t), x taken
 // back into the periodic domain. gate_motion, and the integrators at the time their step leaves
-// the walls at. Needs params.wgsl and the bindings prm, motions, p0 and pv (read_write).
+// the walls at. Needs params.wgsl; declares the bindings it reads and writes (prm, motions,
+// pv, p0), the same in every pass that moves walls.
 // Twin: src/cpu/gate_motion.rs gate_motion
+
+@group(0) @binding(0) var<uniform> prm: Params;
+@group(0) @binding(2) var<storage, read> motions: array<Motion>;
+@group(0) @binding(3) var<storage, read_write> pv: array<vec4<f32>>;
+@group(0) @binding(9) var<storage, read> p0: array<vec4<f32>>;
 
 // particle i with flags f: moved when it is a wall of a moving body
 fn move_wall(i: u32, f: f32, t: f32) {

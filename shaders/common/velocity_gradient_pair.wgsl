@@ -1,7 +1,31 @@
 // The body of the velocity-gradient loop, shared by velocity_gradient.wgsl (one lane, one
 // particle) and velocity_gradient_subgroup.wgsl (neighbour loads shared by a subgroup): one pair
 // (vg_pair) and what follows the loop (vg_finish). See velocity_gradient.wgsl for the terms.
-// Needs its bindings, params.wgsl, kernel.wgsl and closure.wgsl.
+// Declares the pass's own bindings (particles_read.wgsl the shared ones); needs params.wgsl,
+// kernel.wgsl and closure.wgsl; gives the walk its pair
+// (neighbour_walk.wgsl).
+#include "common/neighbour_walk.wgsl"
+
+// the bindings of the pass, the same in its two forms
+@group(0) @binding(5) var<storage, read> uw: array<vec4<f32>>;
+@group(0) @binding(19) var<storage, read_write> grad: array<vec4<f32>>;
+// cp in invocation-private memory, copied at main's start, as prm is (common/params.wgsl)
+@group(0) @binding(22) var<uniform> cp_u: ClosureP;
+var<private> cp: ClosureP;
+
+// the pass's uniforms into invocation-private memory, at its entry point's start
+fn walk_uniforms() {
+    prm = prm_u;
+    cp = cp_u;
+}
+
+alias WalkOwn = VgOwn;
+alias WalkAcc = VgAcc;
+
+// the one-lane loop's pair: b's rpm and u_w loaded where the pair needs them
+fn walk_pair(o: VgOwn, b: u32, acc: ptr<function, VgAcc>) {
+    vg_pair(o, b, pv[b], vec4<f32>(0.0), vec2<f32>(0.0), false, acc);
+}
 
 // particle a, as the loop sees it
 struct VgOwn {
@@ -31,18 +55,13 @@ fn vg_acc() -> VgAcc {
 // where it needs them, as the one-lane loop does
 fn vg_pair(o: VgOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, uwb: vec2<f32>, loaded: bool,
            acc: ptr<function, VgAcc>) {
-    if (b == o.a) {
+    let sep = pair_in_reach(o.a, o.pa.xy, b, pb.xy);
+    if (sep.z < 0.0) {
         return;
     }
-    let d = separation(prm, o.pa.xy, pb.xy);
-    let r2 = dot(d, d);
-    if (r2 >= prm.radius * prm.radius) {
-        return;
-    }
-    var rb4 = rb4_in;
-    if (!loaded) {
-        rb4 = rpm[b];
-    }
+    let d = sep.xy;
+    let r2 = sep.z;
+    let rb4 = rpm_of(b, rb4_in, loaded);
     let kb = kind_of(rb4.w);
     if (!(kb == FLUID || kb == WALL)) {
         return;

@@ -2,7 +2,21 @@
 // wall_extrapolation_subgroup.wgsl (neighbour loads shared by a subgroup): a fluid particle's
 // hydrostatic density, a wall particle's sums over its fluid neighbours (a two-sided one's left
 // and right of it apart), and what the wall writes from them. See wall_extrapolation.wgsl for
-// the terms. Needs its bindings, params.wgsl, state.wgsl and kernel.wgsl.
+// the terms. Declares the pass's bindings; needs params.wgsl, state.wgsl and kernel.wgsl;
+// gives the walk its pair (neighbour_walk.wgsl).
+#include "common/neighbour_walk.wgsl"
+
+// the bindings of the pass, the same in its two forms
+@group(0) @binding(0) var<uniform> prm_u: Params;
+// prm in invocation-private memory, copied at main's start (common/params.wgsl)
+var<private> prm: Params;
+@group(0) @binding(1) var<storage, read> st: State;
+@group(0) @binding(2) var<storage, read> motions: array<Motion>;
+@group(0) @binding(3) var<storage, read> pv: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> rpm: array<vec4<f32>>;
+// uw[a]: (u_w, v_w, 0, 0) of a wall, (-, -, rho_h, -) of a fluid particle; uw[n + a]: the
+// right side (p, rho, u_w, v_w) of a two-sided wall
+@group(0) @binding(5) var<storage, read_write> uw: array<vec4<f32>>;
 
 // w, p w, rho dx w, rho dy w, u w, v w
 struct Sums {
@@ -37,31 +51,55 @@ fn fluid_rho_h(w: u32, y: f32) {
     uw[w].z = rh;
 }
 
-// the pair (wall at pw, fluid neighbour with pv pf and rpm rf); a two-sided wall (`split`) sums
-// the fluid right of it (x_f > x_w) into sr, the rest into sl
-fn wall_pair(pw: vec2<f32>, split: bool, pf: vec4<f32>, rf: vec2<f32>, sl: ptr<function, Sums>,
-             sr: ptr<function, Sums>) {
-    let d = separation(prm, pw, pf.xy);
+// the wall as the walk sees it: its position, and whether it is two-sided
+struct WallOwn {
+    pw: vec2<f32>,
+    split: bool,
+}
+
+// the sums left (or of a one-sided wall) and right of the wall
+struct WallAcc {
+    l: Sums,
+    r: Sums,
+}
+
+alias WalkOwn = WallOwn;
+alias WalkAcc = WallAcc;
+
+// the pass's uniforms into invocation-private memory, at its entry point's start
+fn walk_uniforms() {
+    prm = prm_u;
+}
+
+// the pair (wall, fluid neighbour with pv pf and rpm rf); a two-sided wall sums the fluid right
+// of it (x_f > x_w) into acc.r, the rest into acc.l
+fn wall_pair(o: WallOwn, pf: vec4<f32>, rf: vec2<f32>, acc: ptr<function, WallAcc>) {
+    let d = separation(prm, o.pw, pf.xy);
     let r2 = dot(d, d);
     if (r2 >= prm.radius * prm.radius) {
         return;
     }
     let wf = kernel_w(prm, sqrt(r2));
-    if (split && d.x < 0.0) {
-        sums_add(sr, wf, d, pf, rf);
+    if (o.split && d.x < 0.0) {
+        (*acc).r = sums_plus((*acc).r, wf, d, pf, rf);
     } else {
-        sums_add(sl, wf, d, pf, rf);
+        (*acc).l = sums_plus((*acc).l, wf, d, pf, rf);
     }
 }
 
-// one fluid neighbour's terms (kernel value wf, separation d, pv pf, rho and p rf) into s
-fn sums_add(s: ptr<function, Sums>, wf: f32, d: vec2<f32>, pf: vec4<f32>, rf: vec2<f32>) {
-    (*s).w += wf;
-    (*s).pw += rf.y * wf;
-    (*s).rx += rf.x * d.x * wf;
-    (*s).ry += rf.x * d.y * wf;
-    (*s).ux += pf.z * wf;
-    (*s).uy += pf.w * wf;
+// the one-lane loop's pair: fluid neighbours only
+fn walk_pair(o: WallOwn, f: u32, acc: ptr<function, WallAcc>) {
+    let rf = rpm[f];
+    if (kind_of(rf.w) != FLUID) {
+        return;
+    }
+    wall_pair(o, pv[f], rf.xy, acc);
+}
+
+// s with one fluid neighbour's terms (kernel value wf, separation d, pv pf, rho and p rf)
+fn sums_plus(s: Sums, wf: f32, d: vec2<f32>, pf: vec4<f32>, rf: vec2<f32>) -> Sums {
+    return Sums(s.w + wf, s.pw + rf.y * wf, s.rx + rf.x * d.x * wf, s.ry + rf.x * d.y * wf, s.ux + pf.z * wf,
+                s.uy + pf.w * wf);
 }
 
 // gravity less the wall's acceleration (a moving body's at st.t_eval)
@@ -76,12 +114,12 @@ fn wall_g(flags: f32) -> vec2<f32> {
 
 // wall w (flags rpm.w, pv pw4) from its sums: p and rho (the components of rpm that change:
 // through lavapipe every component stored costs per lane), u_w, the right side
-fn wall_write(w: u32, flags: f32, pw4: vec4<f32>, split: bool, sl: Sums, sr: Sums) {
+fn wall_write(w: u32, flags: f32, pw4: vec4<f32>, split: bool, acc: WallAcc) {
     let g = wall_g(flags);
-    let l = finish(sl, g, pw4.zw);
+    let l = finish(acc.l, g, pw4.zw);
     var r = l;
     if (split) {
-        r = finish(sr, g, pw4.zw);
+        r = finish(acc.r, g, pw4.zw);
     }
     rpm[w].x = l.y;
     rpm[w].y = l.x;
