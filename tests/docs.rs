@@ -24,23 +24,9 @@ fn table_rows(text: &str, heading: &str) -> Vec<Vec<String>> {
 
 /// A case with every default left to the code.
 fn defaults() -> serde_json::Value {
-    let src = r#"
-[case]
-version = 1
-name = "defaults"
-t_end_s = 0.1
-[domain]
-min_m = [-0.1, -0.1]
-max_m = [0.5, 0.5]
-[fluid]
-c0_m_s = 20.0
-[numerics]
-dr_m = 0.01
-[[fluid_block]]
-min_m = [0.0, 0.0]
-max_m = [0.1, 0.1]
-"#;
-    let case = Case::parse(src, "defaults.toml", &Overrides::default()).unwrap();
+    let src = common::case_head("defaults", 0.1, [-0.1, -0.1], [0.5, 0.5])
+        + "[fluid]\nc0_m_s = 20.0\n[numerics]\ndr_m = 0.01\n[[fluid_block]]\nmin_m = [0.0, 0.0]\nmax_m = [0.1, 0.1]\n";
+    let case = Case::parse(&src, "defaults.toml", &Overrides::default()).unwrap();
     serde_json::to_value(&case).unwrap()
 }
 

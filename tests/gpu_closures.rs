@@ -14,34 +14,16 @@ use remous::gpu::context::GpuContext;
 use remous::gpu::solver::{bind, GpuSolver};
 use remous::layout::GpuState;
 
-const TANK: &str = r#"
-[case]
-version = 1
-name = "random"
-t_end_s = 1.0
-[domain]
-min_m = [-0.05, -0.05]
-max_m = [1.05, 0.6]
-[fluid]
-c0_m_s = 20.0
-nu0_m2_s = 1.0e-6
-[numerics]
-dr_m = 0.01
-[[fluid_block]]
-min_m = [0.0, 0.0]
-max_m = [0.8, 0.3]
-[[wall]]
-type = "box"
-min_m = [0.0, 0.0]
-max_m = [1.0, 0.5]
-faces = ["left", "right", "bottom"]
-[[wall]]
-type = "gate"
-x_m = 0.4
-y_min_m = 0.02
-y_max_m = 0.4
-motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5] }
-"#;
+/// The random states' tank (tests/common TANK) with the closures' molecular viscosity, no
+/// density diffusion, and the gate at constant speed.
+fn tank() -> String {
+    let tank = common::TANK
+        .replace("nu0_m2_s = 1.0e-3", "nu0_m2_s = 1.0e-6")
+        .replace("density_diffusion = \"fourtakas\"\n", "")
+        .replace(", acceleration_m_s2 = [0.0, 2.0], stop_after_m = 1.0", "");
+    assert!(!tank.contains("fourtakas") && !tank.contains("acceleration") && tank.contains("1.0e-6"));
+    tank
+}
 
 #[test]
 fn every_closure_pass_matches_its_cpu_twin() {
@@ -59,7 +41,7 @@ fn every_closure_pass_matches_its_cpu_twin() {
     let damped = turbulent().map(|k| (k, "transport", "damped"));
     let zero = turbulent().filter(|k| k.has_k()).map(|k| (k, "zero", "k-models"));
     for (kind, surface, wall) in runs.chain(law).chain(mirror).chain(damped).chain(zero) {
-        twins(TANK, kind, surface, wall, 42 + kind.code() as u64);
+        twins(&tank(), kind, surface, wall, 42 + kind.code() as u64);
     }
 }
 
@@ -109,7 +91,7 @@ fn closure_passes_match_their_twins_with_other_kernels_and_reaches() {
         ("quartic", 4, 1, ClosureKind::Nonlinear),
     ];
     for (i, (kernel, reach, reach_y, kind)) in grids.into_iter().enumerate() {
-        let tank = TANK.replace(
+        let tank = tank().replace(
             "[numerics]\n",
             &format!("[numerics]\nkernel = \"{kernel}\"\ncell_reach = {reach}\ncell_reach_y = {reach_y}\n"),
         );

@@ -9,31 +9,18 @@ use remous::cpu::CpuSolver;
 use remous::geometry::{build, Particles, FLUID, WALL};
 use remous::polygon::{Outline, Side};
 
-const HEAD: &str = r#"
-[case]
-version = 1
-name = "poly"
-t_end_s = 0.02
-
-[domain]
-min_m = [-0.2, -0.2]
-max_m = [1.2, 1.0]
-
-[fluid]
-c0_m_s = 20.0
-nu0_m2_s = 1.0e-3
-
-[numerics]
-dr_m = 0.02
-density_diffusion = "fourtakas"
-"#;
+/// The cases' sections but their walls and fluid.
+fn head() -> String {
+    common::case_head("poly", 0.02, [-0.2, -0.2], [1.2, 1.0])
+        + "[fluid]\nc0_m_s = 20.0\nnu0_m2_s = 1.0e-3\n[numerics]\ndr_m = 0.02\ndensity_diffusion = \"fourtakas\"\n"
+}
 
 fn parse(body: &str) -> Case {
-    Case::parse(&format!("{HEAD}{body}"), "poly.toml", &Overrides::default()).unwrap_or_else(|e| panic!("{e}"))
+    Case::parse(&format!("{}{body}", head()), "poly.toml", &Overrides::default()).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn refusal(body: &str) -> String {
-    match Case::parse(&format!("{HEAD}{body}"), "poly.toml", &Overrides::default()) {
+    match Case::parse(&format!("{}{body}", head()), "poly.toml", &Overrides::default()) {
         Ok(_) => panic!("accepted:\n{body}"),
         Err(e) => e.to_string(),
     }
@@ -293,7 +280,7 @@ fn vertices_from_a_csv_file_beside_the_case() {
     std::fs::write(dir.join("bed.csv"), "x_m, y_m\n# the bed\n-0.1, 0.0\n0.6, 0.0\n1.1, 0.25\n").unwrap();
     let body = "\n[[fluid_block]]\nvertices_m = [[0.0, 0.0], [0.6, 0.0], [1.0, 0.2], [1.0, 0.3], [0.0, 0.3]]\n\n[[wall]]\ntype = \"polygon\"\nfluid_side = \"left\"\nvertices_file = \"bed.csv\"\n";
     let path = dir.join("case.toml");
-    std::fs::write(&path, format!("{HEAD}{body}")).unwrap();
+    std::fs::write(&path, format!("{}{body}", head())).unwrap();
     let case = Case::load(&path, &Overrides::default()).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(case.wall[0].vertices_m.as_deref(), Some(&[[-0.1, 0.0], [0.6, 0.0], [1.1, 0.25]][..]));
     assert!(case.wall[0].vertices_file.is_none(), "read into vertices_m, so the case stands on its own");
