@@ -2,7 +2,7 @@
 //! buffers, and has a CPU twin of the same name in src/cpu/.
 
 mod common;
-use remous::gpu::shaders::{bindings, source, SHADERS, SUBGROUP_SHADERS};
+use remous::gpu::shaders::{self, bindings, source, SHADERS, SUBGROUP_SHADERS};
 
 #[test]
 fn every_shader_parses_and_validates() {
@@ -121,4 +121,24 @@ fn the_host_and_the_shaders_agree_on_particles_per_invocation() {
     let params = remous::gpu::shaders::common("common/params.wgsl").unwrap();
     let want = format!("const PER_INVOCATION: u32 = {}u;", remous::gpu::solver::PER_INVOCATION);
     assert!(params.contains(&want), "common/params.wgsl lacks `{want}`");
+}
+
+/// The solver holds its pipelines by typed handle (gpu::pipe::Pipe): every shader and every
+/// variant is the pipeline of exactly one handle, every handle's pipeline is one of them, and a
+/// handle needs subgroups exactly where its shader is a subgroup form.
+#[test]
+fn every_pipeline_has_one_typed_handle() {
+    use remous::gpu::pipe::Pipe;
+    let pipes = Pipe::every();
+    let names: Vec<&str> = pipes.iter().map(|p| p.name()).collect();
+    let listed: Vec<&str> = shaders::SHADERS.iter().map(|s| s.0).chain(shaders::VARIANTS.iter().map(|v| v.0)).collect();
+    for n in &listed {
+        assert_eq!(names.iter().filter(|m| *m == n).count(), 1, "pipeline {n}: one handle");
+    }
+    for (p, n) in pipes.iter().zip(&names) {
+        assert!(listed.contains(n), "{p:?}: {n} is no shader or variant");
+        assert_eq!(Pipe::named(n), Some(*p));
+        assert_eq!(p.needs_subgroups(), shaders::SUBGROUP_SHADERS.contains(&shaders::shader_of(n)), "{n}");
+    }
+    assert_eq!(names.len(), listed.len());
 }

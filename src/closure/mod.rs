@@ -17,7 +17,7 @@ macro_rules! closures {
 
         /// Turbulence closure selector (docs/physics.md section 4), one per line of the
         /// registry (`closures!` in src/closure/mod.rs).
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
         #[serde(rename_all = "kebab-case")]
         pub enum ClosureKind {
             $($(#[$doc])* $variant,)*

@@ -3,6 +3,7 @@
 //! per batch and reads particles back only at output times.
 
 use super::context::{GpuContext, GpuError};
+use super::pipe::{Pipe, Size};
 use super::shaders;
 use crate::case::{Case, Integrator};
 use crate::cpu::bin::SCAN_BLOCK;
@@ -93,17 +94,6 @@ pub fn kind_of_flags(f: f32) -> u32 {
     (f as u32) & 3
 }
 
-/// One dispatch of the step list.
-#[derive(Clone, Copy)]
-enum Size {
-    /// One invocation per particle (the neighbour passes)
-    Particles,
-    /// PER_INVOCATION particles per invocation (the simple per-particle passes)
-    Simple,
-    Groups(u32),
-    One,
-}
-
 /// The workgroups (x, y) of a dispatch of `size` over n particles: a second dimension past the
 /// adapter's limit per dimension.
 fn groups_for(size: Size, n: usize, limits: &wgpu::Limits) -> (u32, u32) {
@@ -133,12 +123,11 @@ struct Prof {
 /// where asked, or mid-step), or dispatches in one compute pass.
 enum Segment {
     Prepare { start: bool },
-    Dispatch(Vec<&'static str>),
+    Dispatch(Vec<Pipe>),
 }
 
 struct Pass {
-    name: &'static str,
-    pipeline: usize,
+    pipe: Pipe,
     bind_group: wgpu::BindGroup,
     size: Size,
 }
@@ -164,8 +153,8 @@ pub struct GpuSolver {
     pub cp: ClosureParams,
     buffers: HashMap<u32, wgpu::Buffer>,
     scan_levels: Vec<(wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, u32)>,
-    pipelines: Vec<(String, wgpu::ComputePipeline)>,
-    passes: HashMap<String, Pass>,
+    pipelines: HashMap<Pipe, wgpu::ComputePipeline>,
+    passes: HashMap<Pipe, Pass>,
     scan_passes: Vec<Pass>,
     /// bin_reorder once per field, and the copies of its scratch back: (pass, scratch
     /// binding, byte offset there, field binding)
@@ -197,6 +186,199 @@ fn storage(device: &wgpu::Device, label: &str, data: &[u8], min: u64) -> wgpu::B
     }
 }
 
+/// A uniform buffer holding `bytes`.
+fn uniform(device: &wgpu::Device, label: &str, bytes: &[u8]) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: bytes,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+    })
+}
+
+/// Whether n particles on the case's grid fit the adapter: refused before any allocation.
+fn fits(ctx: &GpuContext, prm: &SimParams, n: usize) -> Result<(), GpuError> {
+    let ncell = prm.n_cells as usize;
+    // fit check before any allocation: the largest binding is uw, 2n vec4 entries
+    let max_bind = ctx.limits.max_storage_buffer_binding_size.min(ctx.limits.max_buffer_size);
+    let need = 32 * n as u64;
+    if n as u64 > MAX_PARTICLES {
+        return Err(GpuError::TooLarge {
+            adapter: ctx.adapter_name(),
+            what: format!("{n} particles: the index carried through the reorder is exact below 2^24"),
+            fits: MAX_PARTICLES,
+        });
+    }
+    if need > max_bind {
+        return Err(GpuError::TooLarge {
+            adapter: ctx.adapter_name(),
+            what: format!("{n} particles need a {need}-byte storage binding, the adapter allows {max_bind}"),
+            fits: max_bind / 32,
+        });
+    }
+    if 4 * (ncell as u64 + 1) > max_bind {
+        return Err(GpuError::TooLarge {
+            adapter: ctx.adapter_name(),
+            what: format!("{ncell} cells exceed the largest storage binding"),
+            fits: n as u64 * max_bind / (4 * (ncell as u64 + 1)),
+        });
+    }
+    // the shaders' cell_of takes a column or row below 2^23 (params.wgsl small_u32)
+    if prm.ncell.iter().any(|&c| c >= 1 << 23) {
+        return Err(GpuError::GridTooWide { ncx: prm.ncell[0], ncy: prm.ncell[1] });
+    }
+    let groups = (n as u64).div_ceil(WG as u64);
+    let max_dim = ctx.limits.max_compute_workgroups_per_dimension as u64;
+    if groups > max_dim * max_dim {
+        return Err(GpuError::TooLarge {
+            adapter: ctx.adapter_name(),
+            what: "the dispatch is larger than the adapter's workgroup grid".into(),
+            fits: max_dim * max_dim * WG as u64,
+        });
+    }
+    Ok(())
+}
+
+/// The solver's buffers by binding, their sizes from n particles and the case's grid.
+fn make_buffers(
+    ctx: &GpuContext,
+    prm: &SimParams,
+    motions: &[GpuMotion],
+    cp: &ClosureParams,
+) -> HashMap<u32, wgpu::Buffer> {
+    let dev = &ctx.device;
+    let n = prm.n_particles as usize;
+    let ncell = prm.n_cells as usize;
+    let mut buffers = HashMap::new();
+    buffers.insert(bind::PARAMS, uniform(dev, "params", bytemuck::bytes_of(prm)));
+    let st = GpuState::initial();
+    buffers.insert(bind::STATE, storage(dev, "state", bytemuck::bytes_of(&st), 0));
+    let mut mot = motions.to_vec();
+    if mot.is_empty() {
+        mot.push(GpuMotion::default()); // zero-size bindings are errors
+    }
+    buffers.insert(bind::MOTIONS, storage(dev, "motions", bytemuck::cast_slice(&mot), 0));
+    let v4 = 16 * n as u64;
+    // the forces pass writes one partial of the time step per workgroup after the n
+    // particles' ad (shaders/common/dt_partial.wgsl), its subgroup form one per subgroup,
+    // DT_PARTIALS_PER_GROUP slots a workgroup; dt_final reduces them
+    let per_group = dt_partials_per_group(ctx);
+    let n_partial = {
+        let (x, y) = groups_for(Size::Particles, n, &ctx.limits);
+        x * y * per_group
+    };
+    buffers.insert(bind::AD, storage(dev, "ad", &[], v4 + 16 * n_partial as u64));
+    for (b, label) in [
+        (bind::PV, "pv"),
+        (bind::RPM, "rpm"),
+        (bind::SN, "sn"),
+        (bind::P0, "p0"),
+        (bind::GRAD, "grad"),
+        (bind::PROD, "prod"),
+    ] {
+        buffers.insert(b, storage(dev, label, &[], v4));
+    }
+    buffers.insert(bind::UW, storage(dev, "uw", &[], 2 * v4));
+    let wall_y = if cp.damped() { 8 * n.max(1) as u64 } else { 8 };
+    buffers.insert(bind::WALL_Y, storage(dev, "wall_y", &[], wall_y));
+    let (k0, eps0) = if cp.kind.has_k() { (cp.k0, cp.eps0) } else { (0.0, 0.0) };
+    let nu_k: Vec<[f32; 4]> = vec![[0.0, 0.0, k0, eps0]; n.max(1)];
+    buffers.insert(bind::NU_K, storage(dev, "nu_k", bytemuck::cast_slice(&nu_k), v4));
+    buffers.insert(bind::CLOSURE, uniform(dev, "closure", bytemuck::bytes_of(&cp.gpu())));
+    buffers.insert(bind::CELL, storage(dev, "cell", &[], 4 * n as u64));
+    buffers.insert(bind::SORTED, storage(dev, "sorted", &[], 4 * n as u64));
+    buffers.insert(bind::START, storage(dev, "start", &[], 4 * (ncell as u64 + 1)));
+    buffers.insert(bind::CURSOR, storage(dev, "cursor", &[], 4 * (ncell as u64 + 1)));
+    buffers.insert(
+        bind::REDUCE_PARAMS,
+        uniform(dev, "reduce params", bytemuck::bytes_of(&Count4 { n: n_partial, _p: [0; 3] })),
+    );
+    buffers
+}
+
+/// The scan's levels: (data, block sums, params, length); level 0 scans START in place.
+fn make_scan_levels(
+    ctx: &GpuContext,
+    buffers: &HashMap<u32, wgpu::Buffer>,
+    ncell: usize,
+) -> Vec<(wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, u32)> {
+    let dev = &ctx.device;
+    // scan levels: level 0 scans START in place (ncell + 1 values), each level's block totals
+    // the next
+    let mut scan_levels = vec![];
+    let mut len = ncell as u32 + 1;
+    loop {
+        let nb = len.div_ceil(SCAN_BLOCK as u32);
+        let sums = storage(dev, "scan sums", &[], 4 * nb as u64);
+        let sp = uniform(dev, "scan params", bytemuck::bytes_of(&Count4 { n: len, _p: [0; 3] }));
+        let data = if scan_levels.is_empty() {
+            buffers[&bind::START].clone()
+        } else {
+            let prev: &(wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, u32) = scan_levels.last().unwrap();
+            prev.1.clone()
+        };
+        scan_levels.push((data, sums, sp, len));
+        // the subgroup scan (ctx.subgroup_scan) takes level 0 only: each block sums the totals
+        // before it
+        if nb <= 1 || ctx.subgroup_scan() {
+            break;
+        }
+        len = nb;
+    }
+    scan_levels
+}
+
+/// Every pipeline the adapter takes (subgroup forms where it has subgroups), with the case's
+/// switches as pipeline constants.
+fn make_pipelines(ctx: &GpuContext, prm: &SimParams) -> HashMap<Pipe, wgpu::ComputePipeline> {
+    let dev = &ctx.device;
+    let mut pipelines = HashMap::new();
+    let subgroups = ctx.shared_neighbour_loads();
+    let runtime_checks = wgpu::ShaderRuntimeChecks {
+        force_loop_bounding: std::env::var_os("REMOUS_LOOP_BOUNDING").is_some_and(|v| v == "1"),
+        ..wgpu::ShaderRuntimeChecks::checked()
+    };
+    for pipe in Pipe::every() {
+        if pipe.needs_subgroups() && !subgroups {
+            continue;
+        }
+        let name = pipe.name();
+        let shader = shaders::shader_of(name);
+        let constants = shaders::VARIANTS.iter().find(|v| v.0 == name).map_or(&[][..], |v| v.2);
+        let src = shaders::source_for(shader, ctx.subgroup_ids()).expect("listed shader");
+        // the case's switches as pipeline constants where the shader has them
+        // (common/params.wgsl, common/kernel.wgsl)
+        let mut constants = constants.to_vec();
+        for (name, value) in [
+            ("KERNEL", prm.kernel),
+            ("PERIODIC", prm.periodic),
+            ("DIFFUSION", prm.diffusion),
+            ("CLOSURE", prm.closure),
+            ("DT_PARTIALS_PER_GROUP", dt_partials_per_group(ctx)),
+        ] {
+            if src.contains(&format!("override {name}:")) {
+                constants.push((name, value as f64));
+            }
+        }
+        let desc = wgpu::ShaderModuleDescriptor { label: Some(name), source: wgpu::ShaderSource::Wgsl(src.into()) };
+        // SAFETY: naga's loop guard (a counter in every loop) is left out: every loop in
+        // shaders/ ends (counted loops over cell runs, scan levels and cells, whose bounds
+        // come from the binning). Bounds checks stay. REMOUS_LOOP_BOUNDING=1 puts the guard
+        // back (a hang to debug). Through lavapipe a step then takes 3.7 % fewer
+        // instructions (callgrind); in wall time the gain is within a shared machine's noise.
+        let module = unsafe { dev.create_shader_module_trusted(desc, runtime_checks) };
+        let pipeline = dev.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(name),
+            layout: None,
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
+            cache: None,
+        });
+        pipelines.insert(pipe, pipeline);
+    }
+    pipelines
+}
+
 impl GpuSolver {
     /// Build the solver for a case on the best adapter.
     pub fn new(case: &Case) -> Result<GpuSolver, GpuError> {
@@ -207,7 +389,7 @@ impl GpuSolver {
         let ctx = GpuContext::new()?;
         let cp = ClosureParams::new(case);
         let mut s = GpuSolver::with_context(ctx, prm, &ps, &motions, case.numerics.integrator, cp)?;
-        s.run_pass("gate_motion");
+        s.run_pipe(Pipe::GateMotion);
         Ok(s)
     }
 
@@ -221,165 +403,13 @@ impl GpuSolver {
         cp: ClosureParams,
     ) -> Result<GpuSolver, GpuError> {
         let n = ps.len();
-        let ncell = prm.n_cells as usize;
-        // fit check before any allocation: the largest binding is uw, 2n vec4 entries
-        let max_bind = ctx.limits.max_storage_buffer_binding_size.min(ctx.limits.max_buffer_size);
-        let need = 32 * n as u64;
-        if n as u64 > MAX_PARTICLES {
-            return Err(GpuError::TooLarge {
-                adapter: ctx.adapter_name(),
-                what: format!("{n} particles: the index carried through the reorder is exact below 2^24"),
-                fits: MAX_PARTICLES,
-            });
-        }
-        if need > max_bind {
-            return Err(GpuError::TooLarge {
-                adapter: ctx.adapter_name(),
-                what: format!("{n} particles need a {need}-byte storage binding, the adapter allows {max_bind}"),
-                fits: max_bind / 32,
-            });
-        }
-        if 4 * (ncell as u64 + 1) > max_bind {
-            return Err(GpuError::TooLarge {
-                adapter: ctx.adapter_name(),
-                what: format!("{ncell} cells exceed the largest storage binding"),
-                fits: n as u64 * max_bind / (4 * (ncell as u64 + 1)),
-            });
-        }
-        // the shaders' cell_of takes a column or row below 2^23 (params.wgsl small_u32)
-        if prm.ncell.iter().any(|&c| c >= 1 << 23) {
-            return Err(GpuError::GridTooWide { ncx: prm.ncell[0], ncy: prm.ncell[1] });
-        }
-        let groups = (n as u64).div_ceil(WG as u64);
-        let max_dim = ctx.limits.max_compute_workgroups_per_dimension as u64;
-        if groups > max_dim * max_dim {
-            return Err(GpuError::TooLarge {
-                adapter: ctx.adapter_name(),
-                what: "the dispatch is larger than the adapter's workgroup grid".into(),
-                fits: max_dim * max_dim * WG as u64,
-            });
-        }
-        let dev = &ctx.device;
+        fits(&ctx, &prm, n)?;
         let mut prm = prm;
         prm.n_particles = n as u32;
         prm.n_bodies = motions.len() as u32;
-        let mut buffers = HashMap::new();
-        let uniform = |label: &str, bytes: &[u8]| {
-            dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: bytes,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            })
-        };
-        buffers.insert(bind::PARAMS, uniform("params", bytemuck::bytes_of(&prm)));
-        let st = GpuState::initial();
-        buffers.insert(bind::STATE, storage(dev, "state", bytemuck::bytes_of(&st), 0));
-        let mut mot = motions.to_vec();
-        if mot.is_empty() {
-            mot.push(GpuMotion::default()); // zero-size bindings are errors
-        }
-        buffers.insert(bind::MOTIONS, storage(dev, "motions", bytemuck::cast_slice(&mot), 0));
-        let v4 = 16 * n as u64;
-        // the forces pass writes one partial of the time step per workgroup after the n
-        // particles' ad (shaders/common/dt_partial.wgsl), its subgroup form one per subgroup,
-        // DT_PARTIALS_PER_GROUP slots a workgroup; dt_final reduces them
-        let per_group = dt_partials_per_group(&ctx);
-        let n_partial = {
-            let (x, y) = groups_for(Size::Particles, n, &ctx.limits);
-            x * y * per_group
-        };
-        buffers.insert(bind::AD, storage(dev, "ad", &[], v4 + 16 * n_partial as u64));
-        for (b, label) in [
-            (bind::PV, "pv"),
-            (bind::RPM, "rpm"),
-            (bind::SN, "sn"),
-            (bind::P0, "p0"),
-            (bind::GRAD, "grad"),
-            (bind::PROD, "prod"),
-        ] {
-            buffers.insert(b, storage(dev, label, &[], v4));
-        }
-        buffers.insert(bind::UW, storage(dev, "uw", &[], 2 * v4));
-        let wall_y = if cp.damped() { 8 * n.max(1) as u64 } else { 8 };
-        buffers.insert(bind::WALL_Y, storage(dev, "wall_y", &[], wall_y));
-        let (k0, eps0) = if cp.kind.has_k() { (cp.k0, cp.eps0) } else { (0.0, 0.0) };
-        let nu_k: Vec<[f32; 4]> = vec![[0.0, 0.0, k0, eps0]; n.max(1)];
-        buffers.insert(bind::NU_K, storage(dev, "nu_k", bytemuck::cast_slice(&nu_k), v4));
-        buffers.insert(bind::CLOSURE, uniform("closure", bytemuck::bytes_of(&cp.gpu())));
-        buffers.insert(bind::CELL, storage(dev, "cell", &[], 4 * n as u64));
-        buffers.insert(bind::SORTED, storage(dev, "sorted", &[], 4 * n as u64));
-        buffers.insert(bind::START, storage(dev, "start", &[], 4 * (ncell as u64 + 1)));
-        buffers.insert(bind::CURSOR, storage(dev, "cursor", &[], 4 * (ncell as u64 + 1)));
-        buffers.insert(
-            bind::REDUCE_PARAMS,
-            uniform("reduce params", bytemuck::bytes_of(&Count4 { n: n_partial, _p: [0; 3] })),
-        );
-        // scan levels: level 0 scans START in place (ncell + 1 values), each level's block totals
-        // the next
-        let mut scan_levels = vec![];
-        let mut len = ncell as u32 + 1;
-        loop {
-            let nb = len.div_ceil(SCAN_BLOCK as u32);
-            let sums = storage(dev, "scan sums", &[], 4 * nb as u64);
-            let sp = uniform("scan params", bytemuck::bytes_of(&Count4 { n: len, _p: [0; 3] }));
-            let data = if scan_levels.is_empty() {
-                buffers[&bind::START].clone()
-            } else {
-                let prev: &(wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, u32) = scan_levels.last().unwrap();
-                prev.1.clone()
-            };
-            scan_levels.push((data, sums, sp, len));
-            // the subgroup scan (ctx.subgroup_scan) takes level 0 only: each block sums the totals
-            // before it
-            if nb <= 1 || ctx.subgroup_scan() {
-                break;
-            }
-            len = nb;
-        }
-        // pipelines
-        let mut pipelines = vec![];
-        let plain = shaders::SHADERS.iter().map(|s| (s.0, s.0, &[][..]));
-        let subgroups = ctx.shared_neighbour_loads();
-        let runtime_checks = wgpu::ShaderRuntimeChecks {
-            force_loop_bounding: std::env::var_os("REMOUS_LOOP_BOUNDING").is_some_and(|v| v == "1"),
-            ..wgpu::ShaderRuntimeChecks::checked()
-        };
-        for (name, shader, constants) in plain.chain(shaders::VARIANTS.iter().copied()) {
-            if shaders::SUBGROUP_SHADERS.contains(&shader) && !subgroups {
-                continue;
-            }
-            let src = shaders::source_for(shader, ctx.subgroup_ids()).expect("listed shader");
-            // the case's switches as pipeline constants where the shader has them
-            // (common/params.wgsl, common/kernel.wgsl)
-            let mut constants = constants.to_vec();
-            for (name, value) in [
-                ("KERNEL", prm.kernel),
-                ("PERIODIC", prm.periodic),
-                ("DIFFUSION", prm.diffusion),
-                ("CLOSURE", prm.closure),
-                ("DT_PARTIALS_PER_GROUP", dt_partials_per_group(&ctx)),
-            ] {
-                if src.contains(&format!("override {name}:")) {
-                    constants.push((name, value as f64));
-                }
-            }
-            let desc = wgpu::ShaderModuleDescriptor { label: Some(name), source: wgpu::ShaderSource::Wgsl(src.into()) };
-            // SAFETY: naga's loop guard (a counter in every loop) is left out: every loop in
-            // shaders/ ends (counted loops over cell runs, scan levels and cells, whose bounds
-            // come from the binning). Bounds checks stay. REMOUS_LOOP_BOUNDING=1 puts the guard
-            // back (a hang to debug). Through lavapipe a step then takes 3.7 % fewer
-            // instructions (callgrind); in wall time the gain is within a shared machine's noise.
-            let module = unsafe { dev.create_shader_module_trusted(desc, runtime_checks) };
-            let pipeline = dev.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(name),
-                layout: None,
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
-                cache: None,
-            });
-            pipelines.push((name.to_string(), pipeline));
-        }
+        let buffers = make_buffers(&ctx, &prm, motions, &cp);
+        let scan_levels = make_scan_levels(&ctx, &buffers, prm.n_cells as usize);
+        let pipelines = make_pipelines(&ctx, &prm);
         let bytes =
             buffers.values().map(|b| b.size()).sum::<u64>() + scan_levels.iter().map(|l| l.1.size()).sum::<u64>();
         let mut s = GpuSolver {
@@ -409,12 +439,12 @@ impl GpuSolver {
         Ok(s)
     }
 
-    fn pipeline_index(&self, name: &str) -> usize {
-        self.pipelines.iter().position(|p| p.0 == name).unwrap_or_else(|| panic!("no shader {name}"))
+    fn pipeline(&self, pipe: Pipe) -> &wgpu::ComputePipeline {
+        self.pipelines.get(&pipe).unwrap_or_else(|| panic!("pipeline {} not built", pipe.name()))
     }
 
-    fn bind_group(&self, name: &str, over: &[(u32, &wgpu::Buffer)]) -> wgpu::BindGroup {
-        let k = self.pipeline_index(name);
+    fn bind_group(&self, pipe: Pipe, over: &[(u32, &wgpu::Buffer)]) -> wgpu::BindGroup {
+        let name = pipe.name();
         let src = shaders::source(shaders::shader_of(name)).unwrap();
         let entries: Vec<wgpu::BindGroupEntry> = shaders::bindings(&src)
             .into_iter()
@@ -425,59 +455,18 @@ impl GpuSolver {
             .collect();
         self.ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some(name),
-            layout: &self.pipelines[k].1.get_bind_group_layout(0),
+            layout: &self.pipeline(pipe).get_bind_group_layout(0),
             entries: &entries,
         })
     }
 
     fn build_passes(&mut self) {
-        let mut sizes: Vec<(&'static str, Size)> = vec![
-            ("periodic_wrap", Size::Simple),
-            ("gate_motion", Size::Simple),
-            ("bin_count", Size::Simple),
-            ("bin_cells", Size::Simple),
-            ("bin_scatter", Size::Simple),
-            ("bin_sort_cells", Size::Simple),
-            ("wall_extrapolation", Size::Particles),
-            ("density_rate", Size::Particles),
-            ("forces", Size::Particles),
-            ("forces_density", Size::Particles),
-            ("forces_diffusion", Size::Particles),
-            ("forces_density_diffusion", Size::Particles),
-            ("dt_final", Size::One),
-            ("dt_final_advance", Size::One),
-            ("dt_final_half", Size::One),
-            ("integrate_euler_velocity", Size::Simple),
-            ("integrate_euler_position", Size::Simple),
-            ("integrate_predictor", Size::Simple),
-            ("integrate_corrector", Size::Simple),
-            ("time_advance", Size::One),
-            ("nan_check", Size::Simple),
-            ("velocity_gradient", Size::Particles),
-            ("wall_distance", Size::Particles),
-            ("wall_turbulence", Size::Particles),
-            ("turbulence_update", Size::Simple),
-        ];
-        // each registered closure's eddy-viscosity pass, one thread a particle
-        sizes.extend(crate::closure::REGISTRY.iter().filter_map(|e| e.pass).map(|p| (p, Size::Simple)));
-        // the subgroup shaders and their variants
-        let subgroup_variants =
-            shaders::VARIANTS.iter().filter(|v| shaders::SUBGROUP_SHADERS.contains(&v.1)).map(|v| v.0);
-        // (the scan's subgroup passes are built with the scan below)
-        let subgroup_passes =
-            shaders::SUBGROUP_SHADERS.iter().copied().chain(subgroup_variants).filter(|s| !s.starts_with("bin_scan"));
-        // a subgroup form is dispatched as its plain pass is (name without the suffix)
-        let size = |s: &str| {
-            let plain = s.strip_suffix("_subgroup").expect("subgroup forms end in _subgroup");
-            sizes.iter().find(|p| p.0 == plain).unwrap_or_else(|| panic!("no plain pass for {s}")).1
-        };
-        let subgroup_passes: Vec<(&'static str, Size)> =
-            subgroup_passes.map(|s| (s, size(s))).filter(|_| self.ctx.shared_neighbour_loads()).collect();
-        for (name, size) in sizes.iter().copied().chain(subgroup_passes) {
+        // every pipeline built but the scan's and the reorder's (below, one per level and field)
+        let step_pipes = Pipe::every().into_iter().filter(|p| self.pipelines.contains_key(p) && *p != Pipe::BinReorder);
+        for (pipe, size) in step_pipes.filter_map(|p| Some((p, p.size()?))).collect::<Vec<_>>() {
             // bin_count (and its bin_cells) sums the block totals into the scan's first level
-            let bg = self.bind_group(name, &[(bind::SCAN_SUMS, &self.scan_levels[0].1)]);
-            let p = Pass { name, pipeline: self.pipeline_index(name), bind_group: bg, size };
-            self.passes.insert(name.to_string(), p);
+            let bg = self.bind_group(pipe, &[(bind::SCAN_SUMS, &self.scan_levels[0].1)]);
+            self.passes.insert(pipe, Pass { pipe, bind_group: bg, size });
         }
         // scan: on lavapipe the subgroup pass over level 0, from bin_count's block totals (writing
         // the cursors too);
@@ -486,39 +475,27 @@ impl GpuSolver {
         if self.ctx.subgroup_scan() {
             let l = &self.scan_levels[0];
             let groups = l.3.div_ceil(SCAN_BLOCK as u32);
-            let name = "bin_scan_subgroup";
+            let pipe = Pipe::BinScanSubgroup;
             let bg =
-                self.bind_group(name, &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)]);
-            scan.push(Pass { name, pipeline: self.pipeline_index(name), bind_group: bg, size: Size::Groups(groups) });
+                self.bind_group(pipe, &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)]);
+            scan.push(Pass { pipe, bind_group: bg, size: Size::Groups(groups) });
         } else {
             for l in &self.scan_levels {
-                let bg = self.bind_group(
-                    "bin_scan_local",
-                    &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)],
-                );
+                let pipe = Pipe::BinScanLocal;
+                let bg = self
+                    .bind_group(pipe, &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)]);
                 let groups = l.3.div_ceil(SCAN_BLOCK as u32);
-                scan.push(Pass {
-                    name: "bin_scan_local",
-                    pipeline: self.pipeline_index("bin_scan_local"),
-                    bind_group: bg,
-                    size: Size::Groups(groups),
-                });
+                scan.push(Pass { pipe, bind_group: bg, size: Size::Groups(groups) });
             }
             for l in self.scan_levels.iter().rev() {
                 if l.3.div_ceil(SCAN_BLOCK as u32) <= 1 {
                     continue;
                 }
                 let groups = l.3.div_ceil(SCAN_BLOCK as u32);
-                let bg = self.bind_group(
-                    "bin_scan_add",
-                    &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)],
-                );
-                scan.push(Pass {
-                    name: "bin_scan_add",
-                    pipeline: self.pipeline_index("bin_scan_add"),
-                    bind_group: bg,
-                    size: Size::Groups(groups),
-                });
+                let pipe = Pipe::BinScanAdd;
+                let bg = self
+                    .bind_group(pipe, &[(bind::SCAN_DATA, &l.0), (bind::SCAN_SUMS, &l.1), (bind::SCAN_PARAMS, &l.2)]);
+                scan.push(Pass { pipe, bind_group: bg, size: Size::Groups(groups) });
             }
         }
         self.scan_passes = scan;
@@ -539,16 +516,10 @@ impl GpuSolver {
                 usage: wgpu::BufferUsages::UNIFORM,
             });
             let (src, dst) = (&self.buffers[&field], &self.buffers[&scratch]);
-            let bg = self.bind_group(
-                "bin_reorder",
-                &[(bind::REORDER_SRC, src), (bind::REORDER_DST, dst), (bind::REORDER_PARAMS, &rp)],
-            );
-            let p = Pass {
-                name: "bin_reorder",
-                pipeline: self.pipeline_index("bin_reorder"),
-                bind_group: bg,
-                size: Size::Simple,
-            };
+            let pipe = Pipe::BinReorder;
+            let bg = self
+                .bind_group(pipe, &[(bind::REORDER_SRC, src), (bind::REORDER_DST, dst), (bind::REORDER_PARAMS, &rp)]);
+            let p = Pass { pipe, bind_group: bg, size: Size::Simple };
             reorder.push((p, scratch, offset, field));
         }
         self.reorder_passes = reorder;
@@ -559,7 +530,7 @@ impl GpuSolver {
     }
 
     fn dispatch(&self, cp: &mut wgpu::ComputePass, p: &Pass) {
-        cp.set_pipeline(&self.pipelines[p.pipeline].1);
+        cp.set_pipeline(self.pipeline(p.pipe));
         cp.set_bind_group(0, &p.bind_group, &[]);
         let (x, y) = self.groups(p.size);
         let mut prof = self.prof.borrow_mut();
@@ -569,7 +540,7 @@ impl GpuSolver {
                 cp.write_timestamp(&pr.qs, k);
                 cp.dispatch_workgroups(x, y, 1);
                 cp.write_timestamp(&pr.qs, k + 1);
-                pr.labels.push(p.name);
+                pr.labels.push(p.pipe.name());
             }
             _ => cp.dispatch_workgroups(x, y, 1),
         }
@@ -615,12 +586,11 @@ impl GpuSolver {
         Some(out)
     }
 
-    fn dispatch_names(&self, enc: &mut wgpu::CommandEncoder, names: &[&str]) {
+    fn dispatch_all(&self, enc: &mut wgpu::CommandEncoder, pipes: &[Pipe]) {
         let mut cp = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: None, timestamp_writes: None });
-        for n in names {
-            let p = &self.passes[*n];
-            debug_assert_eq!(p.name, *n);
-            self.dispatch(&mut cp, p);
+        for p in pipes {
+            let pass = self.passes.get(p).unwrap_or_else(|| panic!("pass {} not built", p.name()));
+            self.dispatch(&mut cp, pass);
         }
     }
 
@@ -634,7 +604,7 @@ impl GpuSolver {
         {
             let mut cp =
                 enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("bin"), timestamp_writes: None });
-            self.dispatch(&mut cp, &self.passes[self.bin_form("bin_count")]);
+            self.dispatch(&mut cp, &self.passes[&Pipe::BinCount { shared: self.subgroup_binning }]);
             for p in &self.scan_passes {
                 self.dispatch(&mut cp, p);
             }
@@ -644,26 +614,14 @@ impl GpuSolver {
             let size = self.buffers[&bind::START].size();
             enc.copy_buffer_to_buffer(&self.buffers[&bind::START], 0, &self.buffers[&bind::CURSOR], 0, size);
         }
-        self.dispatch_names(enc, &[self.bin_form("bin_scatter"), "bin_sort_cells"]);
+        self.dispatch_all(enc, &[Pipe::BinScatter { shared: self.subgroup_binning }, Pipe::BinSortCells]);
     }
 
-    /// A binning pass, or on a CPU adapter with subgroups its subgroup form (one atomic per run
-    /// of lanes in one cell: the same counts and cell lists), unless set_subgroup_binning(false).
-    fn bin_form(&self, plain: &'static str) -> &'static str {
-        if !self.subgroup_binning {
-            return plain;
-        }
-        match plain {
-            "bin_count" => "bin_count_subgroup",
-            "bin_scatter" => "bin_scatter_subgroup",
-            _ => plain,
-        }
-    }
-
-    /// Whether the binning takes its subgroup forms (bin_count_subgroup, bin_scatter_subgroup),
-    /// where they are built (a CPU adapter with subgroups, as the
-    /// other subgroup forms): on by default there; off for the plain passes, which tests and
-    /// comparisons run on the same adapter. Returns whether they are on.
+    /// Whether the binning takes its subgroup forms (bin_count_subgroup, bin_scatter_subgroup:
+    /// one atomic per run of lanes in one cell, the same counts and cell lists), where they are
+    /// built (a CPU adapter with subgroups, as the other subgroup forms): on by default there;
+    /// off for the plain passes, which tests and comparisons run on the same adapter. Returns
+    /// whether they are on.
     pub fn set_subgroup_binning(&mut self, on: bool) -> bool {
         self.subgroup_binning = on && self.ctx.shared_neighbour_loads();
         self.subgroup_binning
@@ -683,7 +641,7 @@ impl GpuSolver {
         for (_, scratch, offset, field) in &self.reorder_passes {
             enc.copy_buffer_to_buffer(&self.buffers[scratch], *offset, &self.buffers[field], 0, n16);
         }
-        self.dispatch_names(enc, &["bin_cells"]);
+        self.dispatch_all(enc, &[Pipe::BinCells]);
     }
 
     /// periodic_wrap, binning (its first pass flags the particles out of the domain box), (with `reorder`, the reorder of the particle arrays
@@ -693,36 +651,26 @@ impl GpuSolver {
         // periodic_wrap leaves a case without a periodic seam as it is: not dispatched there
         // (a dispatch costs about 0.1 ms through lavapipe however little it does)
         if self.prm.periodic != 0 {
-            self.dispatch_names(enc, &["periodic_wrap"]);
+            self.dispatch_all(enc, &[Pipe::PeriodicWrap]);
         }
         self.encode_bin(enc);
         if reorder {
             self.encode_reorder(enc);
         }
-        self.dispatch_names(enc, &[self.form("wall_extrapolation", "wall_extrapolation_subgroup")]);
+        self.dispatch_all(enc, &[Pipe::WallExtrapolation { shared: self.shared() }]);
     }
 
-    /// A neighbour pass, or on a CPU adapter with subgroups its form with shared neighbour
-    /// loads (the same sums in the same order; gpu::shaders::SUBGROUP_SHADERS).
-    fn form(&self, plain: &'static str, shared: &'static str) -> &'static str {
-        if self.ctx.shared_neighbour_loads() {
-            shared
-        } else {
-            plain
-        }
+    /// Whether the neighbour passes take their forms with shared neighbour loads (a CPU adapter
+    /// with subgroups: the same sums in the same order; gpu::shaders::SUBGROUP_SHADERS).
+    fn shared(&self) -> bool {
+        self.ctx.shared_neighbour_loads()
     }
 
     /// The forces pipeline of an evaluation: with the continuity equation (the
     /// predictor-corrector step) and with the diffusion of k and eps (a k-model's first
     /// evaluation of the step).
-    fn forces_pipeline(&self, density: bool, diffusion: bool) -> &'static str {
-        let (plain, shared) = match (density, diffusion && self.cp.kind.has_k()) {
-            (false, false) => ("forces", "forces_subgroup"),
-            (false, true) => ("forces_diffusion", "forces_diffusion_subgroup"),
-            (true, false) => ("forces_density", "forces_density_subgroup"),
-            (true, true) => ("forces_density_diffusion", "forces_density_diffusion_subgroup"),
-        };
-        self.form(plain, shared)
+    fn forces_pipeline(&self, density: bool, diffusion: bool) -> Pipe {
+        Pipe::Forces { density, diffusion: diffusion && self.cp.kind.has_k(), shared: self.shared() }
     }
 
     /// One time step: the passes of [`step::passes`]; with `reorder`, the particle arrays are
@@ -736,7 +684,7 @@ impl GpuSolver {
         for seg in &self.step_plan {
             match seg {
                 Segment::Prepare { start } => self.encode_prepare(enc, reorder && *start),
-                Segment::Dispatch(names) => self.dispatch_names(enc, names),
+                Segment::Dispatch(pipes) => self.dispatch_all(enc, pipes),
             }
         }
     }
@@ -745,7 +693,7 @@ impl GpuSolver {
     /// pipelines of the passes between them in one compute pass each.
     fn build_step_plan(&self) -> Vec<Segment> {
         let mut plan = vec![];
-        let mut run: Vec<&'static str> = vec![];
+        let mut run: Vec<Pipe> = vec![];
         for p in step::passes(self.integrator, self.cp.kind, self.cp.damped()) {
             match p {
                 StepPass::Prepare | StepPass::Midpoint => {
@@ -764,26 +712,37 @@ impl GpuSolver {
     }
 
     /// The pipelines of a pass of the step other than Prepare and Midpoint, in order.
-    fn pipelines_of(&self, p: StepPass) -> Vec<&'static str> {
+    fn pipelines_of(&self, p: StepPass) -> Vec<Pipe> {
         let euler = self.integrator == Integrator::SymplecticEuler;
+        let shared = self.shared();
         match p {
             StepPass::Prepare | StepPass::Midpoint => unreachable!("encode_prepare"),
-            StepPass::VelocityGradient => vec![self.form("velocity_gradient", "velocity_gradient_subgroup")],
-            StepPass::WallDistance => vec!["wall_distance"],
-            StepPass::Closure => crate::closure::registry(self.cp.kind).pass.into_iter().collect(),
-            StepPass::WallTurbulence => vec!["wall_turbulence"],
+            StepPass::VelocityGradient => vec![Pipe::VelocityGradient { shared }],
+            StepPass::WallDistance => vec![Pipe::WallDistance],
+            StepPass::Closure => {
+                crate::closure::registry(self.cp.kind).pass.map(|_| Pipe::Closure(self.cp.kind)).into_iter().collect()
+            }
+            StepPass::WallTurbulence => vec![Pipe::WallTurbulence],
             StepPass::Forces { density, diffusion } => vec![self.forces_pipeline(density, diffusion)],
-            StepPass::Dt => vec![if euler { "dt_final_advance" } else { "dt_final_half" }],
-            StepPass::TurbulenceUpdate => vec!["turbulence_update"],
-            StepPass::EulerVelocity => vec!["integrate_euler_velocity"],
-            StepPass::DensityRate => vec![self.form("density_rate", "density_rate_subgroup")],
-            StepPass::EulerPosition => vec!["integrate_euler_position"],
-            StepPass::Predictor => vec!["integrate_predictor"],
-            StepPass::Corrector => vec!["integrate_corrector", "time_advance"],
+            StepPass::Dt => vec![if euler { Pipe::DtFinalAdvance } else { Pipe::DtFinalHalf }],
+            StepPass::TurbulenceUpdate => vec![Pipe::TurbulenceUpdate],
+            StepPass::EulerVelocity => vec![Pipe::EulerVelocity],
+            StepPass::DensityRate => vec![Pipe::DensityRate { shared }],
+            StepPass::EulerPosition => vec![Pipe::EulerPosition],
+            StepPass::Predictor => vec![Pipe::Predictor],
+            StepPass::Corrector => vec![Pipe::Corrector, Pipe::TimeAdvance],
         }
     }
 
-    /// Run one named pass (or, for "bin", the whole binning) on the current buffers.
+    /// Run one pipeline on the current buffers.
+    pub fn run_pipe(&mut self, pipe: Pipe) {
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        self.dispatch_all(&mut enc, &[pipe]);
+        self.ctx.queue.submit([enc.finish()]);
+    }
+
+    /// Run one pass by its pipeline's name (tests), or one of the step's groups: "bin" (the
+    /// whole binning), "bin_scan", "prepare", "reorder", "step".
     pub fn run_pass(&mut self, name: &str) {
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
         match name {
@@ -797,7 +756,10 @@ impl GpuSolver {
             "prepare" => self.encode_prepare(&mut enc, false),
             "reorder" => self.encode_reorder(&mut enc),
             "step" => self.encode_step(&mut enc, true),
-            _ => self.dispatch_names(&mut enc, &[name]),
+            _ => {
+                let pipe = Pipe::named(name).unwrap_or_else(|| panic!("no pipeline {name}"));
+                self.dispatch_all(&mut enc, &[pipe]);
+            }
         }
         self.ctx.queue.submit([enc.finish()]);
     }
@@ -808,7 +770,7 @@ impl GpuSolver {
         for k in 0..steps {
             self.encode_step(&mut enc, k == 0);
         }
-        self.dispatch_names(&mut enc, &["nan_check"]);
+        self.dispatch_all(&mut enc, &[Pipe::NanCheck]);
         self.ctx.queue.submit([enc.finish()]);
         self.state()
     }
@@ -912,7 +874,7 @@ impl GpuSolver {
         for k in 0..steps {
             self.encode_step(&mut enc, k == 0);
         }
-        self.dispatch_names(&mut enc, &["nan_check"]);
+        self.dispatch_all(&mut enc, &[Pipe::NanCheck]);
         self.ctx.queue.submit([enc.finish()]);
     }
 
