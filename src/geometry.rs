@@ -22,6 +22,18 @@ pub struct Particles {
     pub two_sided: Vec<u32>,
 }
 
+/// One particle as the geometry lays it, in the case's f64 (Particles::push).
+struct Seed {
+    pos: [f64; 2],
+    vel: [f64; 2],
+    rho: f64,
+    p: f64,
+    mass: f64,
+    kind: u32,
+    body: u32,
+    two_sided: bool,
+}
+
 impl Particles {
     pub fn len(&self) -> usize {
         self.pos.len()
@@ -31,28 +43,17 @@ impl Particles {
         self.pos.is_empty()
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn push(
-        &mut self,
-        pos: [f64; 2],
-        vel: [f64; 2],
-        rho: f64,
-        p: f64,
-        mass: f64,
-        kind: u32,
-        body: u32,
-        two_sided: bool,
-    ) {
-        let p2 = [pos[0] as f32, pos[1] as f32];
+    fn push(&mut self, s: Seed) {
+        let p2 = [s.pos[0] as f32, s.pos[1] as f32];
         self.pos.push(p2);
         self.pos0.push(p2);
-        self.vel.push([vel[0] as f32, vel[1] as f32]);
-        self.rho.push(rho as f32);
-        self.p.push(p as f32);
-        self.mass.push(mass as f32);
-        self.kind.push(kind);
-        self.body.push(body);
-        self.two_sided.push(two_sided as u32);
+        self.vel.push([s.vel[0] as f32, s.vel[1] as f32]);
+        self.rho.push(s.rho as f32);
+        self.p.push(s.p as f32);
+        self.mass.push(s.mass as f32);
+        self.kind.push(s.kind);
+        self.body.push(s.body);
+        self.two_sided.push(s.two_sided as u32);
     }
 
     pub fn count(&self, kind: u32) -> usize {
@@ -103,7 +104,16 @@ pub fn build(case: &Case) -> Particles {
             if let Some(us) = blk.log_law_u_star_m_s {
                 u[0] += us * log_law_u_plus((y - blk.min_m[1]) * us / case.fluid.nu0_m2_s);
             }
-            ps.push([x, y], u, rho, p, rho * dr * dr, FLUID, NO_BODY, false);
+            ps.push(Seed {
+                pos: [x, y],
+                vel: u,
+                rho,
+                p,
+                mass: rho * dr * dr,
+                kind: FLUID,
+                body: NO_BODY,
+                two_sided: false,
+            });
         }
     }
     let layers = case.wall_layers();
@@ -128,7 +138,17 @@ pub fn build(case: &Case) -> Particles {
             _ => [0.0, 0.0],
         };
         for p in pts {
-            ps.push(p, v0, rho0, 0.0, rho0 * dr * dr, WALL, bid, w.kind == WallType::Gate);
+            let two_sided = w.kind == WallType::Gate;
+            ps.push(Seed {
+                pos: p,
+                vel: v0,
+                rho: rho0,
+                p: 0.0,
+                mass: rho0 * dr * dr,
+                kind: WALL,
+                body: bid,
+                two_sided,
+            });
         }
     }
     ps

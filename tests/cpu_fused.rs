@@ -15,7 +15,7 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
     let mut cp = remous::cpu::closure::ClosureParams::new(&case);
     cp.kind = remous::case::ClosureKind::KEpsilon;
     let t = 0.05f32;
-    cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
+    cpu::gate_motion::gate_motion(&prm, &motions, t, &mut ps);
     let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
     let n = ps.len();
     let mut rng = common::Rng(3);

@@ -131,7 +131,7 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
         g.write_state(&GpuState { t_hi: t, t_eval: t, dt, t_out: 10.0, ..GpuState::initial() });
         // walls to t, bins, wall extrapolation on both sides
         g.run_pass("gate_motion");
-        cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
+        cpu::gate_motion::gate_motion(&prm, &motions, t, &mut ps);
         // uw is the reorder's scratch between steps: NaN wherever wall_extrapolation writes
         // nothing, so that a pass reading what it did not write fails here
         g.write_buffer(bind::UW, &vec![[f32::NAN; 4]; 2 * n]);

@@ -284,7 +284,7 @@ fn neighbour_passes(src: &str, seed: u64) {
     let mut g = solver(ctx, prm, &ps, &motions);
     g.write_state(&state_with_time(t, 1e-4));
     g.run_pass("gate_motion");
-    cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
+    cpu::gate_motion::gate_motion(&prm, &motions, t, &mut ps);
     let pv: Vec<[f32; 4]> = g.read_buffer(bind::PV);
     let n = ps.len();
     assert_close("gate_motion x", &col(&pv, 0, n), &ps.pos.iter().map(|p| p[0]).collect::<Vec<_>>(), 1e-6);
@@ -553,9 +553,7 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     // the integrators also move the walls (the moving top wall, across the seam): to t_eval, and
     // the corrector to the step's end as time_advance sums it
     let st0 = state_with_time(0.1, dt);
-    let move_walls = |c: &mut Particles, t: f32| {
-        cpu::gate_motion::gate_motion(&prm, &motions, t, &c.pos0, &c.kind, &c.body, &mut c.pos, &mut c.vel)
-    };
+    let move_walls = |c: &mut Particles, t: f32| cpu::gate_motion::gate_motion(&prm, &motions, t, c);
     let t_end = {
         let mut st = st0;
         cpu::time_advance::time_advance(&mut st);
@@ -570,7 +568,7 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     g.run_pass("integrate_euler_velocity");
     g.run_pass("integrate_euler_position");
     integrate_euler_velocity(dt, &c.kind, &acc, &mut c.vel);
-    integrate_euler_position(&prm, dt, &c.kind, &c.vel, &drho, &mut c.pos, &mut c.rho, &mut c.p);
+    integrate_euler_position(&prm, dt, &drho, &mut c);
     move_walls(&mut c, st0.t_eval);
     assert!(c.pos != ps.pos, "the walls moved");
     compare("symplectic Euler", &g, &c);
@@ -579,11 +577,11 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     g.upload(&ps);
     g.run_pass("integrate_predictor");
     let (vel_n, rho_n) = (c.vel.clone(), c.rho.clone());
-    integrate_predictor(&prm, dt, &c.kind, &acc, &drho, &mut c.pos, &mut c.vel, &mut c.rho, &mut c.p);
+    integrate_predictor(&prm, dt, &acc, &drho, &mut c);
     move_walls(&mut c, st0.t_eval);
     compare("predictor", &g, &c);
     g.run_pass("integrate_corrector");
-    integrate_corrector(&prm, dt, &c.kind, &acc, &drho, &vel_n, &rho_n, &mut c.pos, &mut c.vel, &mut c.rho, &mut c.p);
+    integrate_corrector(&prm, dt, &acc, &drho, (&vel_n, &rho_n), &mut c);
     move_walls(&mut c, t_end);
     compare("corrector", &g, &c);
     // periodic wrap and the out-of-domain flag, on particles pushed across the seam and out
@@ -879,7 +877,7 @@ fn gate_motion_with_a_top_speed_matches_its_twin() {
     for t in [0.02f32, 0.07, 0.2, 0.4] {
         g.write_state(&state_with_time(t, 1e-4));
         g.run_pass("gate_motion");
-        cpu::gate_motion::gate_motion(&prm, &motions, t, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel);
+        cpu::gate_motion::gate_motion(&prm, &motions, t, &mut ps);
         let pv: Vec<[f32; 4]> = g.read_buffer(bind::PV);
         assert_close(
             &format!("t = {t}: gate y"),

@@ -236,6 +236,15 @@ struct Sums {
     we: [f32; 2],
 }
 
+/// What the momentum terms of a pair hand the closure's: the pressure part, the relative
+/// velocity, and whether it is a wall pair under a wall law.
+#[derive(Clone, Copy)]
+struct PairMomentum {
+    pt: f32,
+    u: [f32; 2],
+    wall_pair: bool,
+}
+
 impl Sums {
     /// d rho/dt's terms, as in density_rate.
     #[inline(always)]
@@ -268,14 +277,7 @@ impl Sums {
     /// The pressure and laminar viscous terms; the viscous one of a wall pair under a wall law
     /// kept apart (with the wall normal and the nearest wall particle).
     #[inline(always)]
-    fn momentum(
-        &mut self,
-        f: &Fields,
-        o: &Own,
-        q: &Pair,
-        turb: Option<Turbulence>,
-        wall_pair: bool,
-    ) -> (f32, [f32; 2]) {
+    fn momentum(&mut self, f: &Fields, o: &Own, q: &Pair, turb: Option<Turbulence>, wall_pair: bool) -> PairMomentum {
         let b = q.b;
         let [gx, gy] = q.g;
         let pt = f.mass[b] * (o.pa + q.pb / (q.rb * q.rb));
@@ -297,13 +299,12 @@ impl Sums {
             self.a[0] += -pt * gx + vis * ux;
             self.a[1] += -pt * gy + vis * uy;
         }
-        (pt, [ux, uy])
+        PairMomentum { pt, u: [ux, uy], wall_pair }
     }
 
     /// The closure's terms: k and eps diffusion, the eddy-viscous force (its wall-pair part kept
     /// apart under a wall law), the (2/3) rho k term; and the pressure part for the ratio.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     fn closure<const NONLINEAR: bool>(
         &mut self,
         f: &Fields,
@@ -311,9 +312,7 @@ impl Sums {
         q: &Pair,
         t: Turbulence,
         dcp: Option<&ClosureParams>,
-        wall_pair: bool,
-        pt: f32,
-        [ux, uy]: [f32; 2],
+        PairMomentum { pt, u: [ux, uy], wall_pair }: PairMomentum,
     ) {
         let b = q.b;
         let [gx, gy] = q.g;
@@ -421,9 +420,9 @@ fn forces_with<const IN_FORCES: bool, const NONLINEAR: bool>(
                 sums.gradient(f, &o, &q, turb, law.is_some());
             }
             let wall_pair = law.is_some() && f.kind[b] == WALL;
-            let (pt, u) = sums.momentum(f, &o, &q, turb, wall_pair);
+            let m = sums.momentum(f, &o, &q, turb, wall_pair);
             if let Some(t) = turb {
-                sums.closure::<NONLINEAR>(f, &o, &q, t, dcp, wall_pair, pt, u);
+                sums.closure::<NONLINEAR>(f, &o, &q, t, dcp, m);
             }
         });
         let (ax, ay, wall_fn) = wall_law_terms(prm, &o, &mut sums, law, dcp);

@@ -5,7 +5,7 @@
 //! shader computes it).
 
 use crate::case::Motion;
-use crate::geometry::{NO_BODY, WALL};
+use crate::geometry::{Particles, NO_BODY, WALL};
 use crate::layout::SimParams;
 
 use crate::layout::GpuMotion;
@@ -58,17 +58,8 @@ pub fn body_acc(motions: &[GpuMotion], body: u32, t: f32) -> [f32; 2] {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-pub fn gate_motion(
-    prm: &SimParams,
-    motions: &[GpuMotion],
-    t: f32,
-    pos0: &[[f32; 2]],
-    kind: &[u32],
-    body: &[u32],
-    pos: &mut [[f32; 2]],
-    vel: &mut [[f32; 2]],
-) {
+pub fn gate_motion(prm: &SimParams, motions: &[GpuMotion], t: f32, ps: &mut Particles) {
+    let Particles { pos0, kind, body, pos, vel, .. } = ps;
     for i in 0..pos.len() {
         if kind[i] != WALL || body[i] == NO_BODY {
             continue;

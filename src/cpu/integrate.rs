@@ -2,7 +2,7 @@
 //! the equation of state applied to the new densities. Fluid particles only: the shaders also
 //! move the walls (gate_motion's twin, src/cpu/gate_motion.rs, after these).
 
-use crate::geometry::FLUID;
+use crate::geometry::{Particles, FLUID};
 use crate::layout::SimParams;
 
 /// Symplectic Euler, first half: u^{n+1} = u^n + dt a^n.
@@ -16,17 +16,8 @@ pub fn integrate_euler_velocity(dt: f32, kind: &[u32], acc: &[[f32; 2]], vel: &m
 }
 
 /// Symplectic Euler, second half: x^{n+1} = x^n + dt u^{n+1}, rho^{n+1} = rho^n + dt drho.
-#[allow(clippy::too_many_arguments)]
-pub fn integrate_euler_position(
-    prm: &SimParams,
-    dt: f32,
-    kind: &[u32],
-    vel: &[[f32; 2]],
-    drho: &[f32],
-    pos: &mut [[f32; 2]],
-    rho: &mut [f32],
-    p: &mut [f32],
-) {
+pub fn integrate_euler_position(prm: &SimParams, dt: f32, drho: &[f32], ps: &mut Particles) {
+    let Particles { kind, vel, pos, rho, p, .. } = ps;
     for i in 0..pos.len() {
         if kind[i] == FLUID {
             pos[i][0] += dt * vel[i][0];
@@ -38,18 +29,8 @@ pub fn integrate_euler_position(
 }
 
 /// Symplectic predictor (half step) from state n saved in (pos_n, vel_n, rho_n).
-#[allow(clippy::too_many_arguments)]
-pub fn integrate_predictor(
-    prm: &SimParams,
-    dt: f32,
-    kind: &[u32],
-    acc: &[[f32; 2]],
-    drho: &[f32],
-    pos: &mut [[f32; 2]],
-    vel: &mut [[f32; 2]],
-    rho: &mut [f32],
-    p: &mut [f32],
-) {
+pub fn integrate_predictor(prm: &SimParams, dt: f32, acc: &[[f32; 2]], drho: &[f32], ps: &mut Particles) {
+    let Particles { kind, pos, vel, rho, p, .. } = ps;
     let h = 0.5 * dt;
     for i in 0..pos.len() {
         if kind[i] == FLUID {
@@ -66,20 +47,15 @@ pub fn integrate_predictor(
 /// Symplectic corrector with the mid-step rates: u^{n+1} = u^n + dt a^{n+1/2},
 /// x^{n+1} = x^{n+1/2} + dt/2 u^{n+1}, rho^{n+1} = rho^n (2 - e)/(2 + e),
 /// e = -dt drho^{n+1/2}/rho^{n+1/2}.
-#[allow(clippy::too_many_arguments)]
 pub fn integrate_corrector(
     prm: &SimParams,
     dt: f32,
-    kind: &[u32],
     acc: &[[f32; 2]],
     drho: &[f32],
-    vel_n: &[[f32; 2]],
-    rho_n: &[f32],
-    pos: &mut [[f32; 2]],
-    vel: &mut [[f32; 2]],
-    rho: &mut [f32],
-    p: &mut [f32],
+    (vel_n, rho_n): (&[[f32; 2]], &[f32]),
+    ps: &mut Particles,
 ) {
+    let Particles { kind, pos, vel, rho, p, .. } = ps;
     for i in 0..pos.len() {
         if kind[i] == FLUID {
             let u = [vel_n[i][0] + dt * acc[i][0], vel_n[i][1] + dt * acc[i][1]];

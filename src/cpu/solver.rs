@@ -139,11 +139,7 @@ impl CpuSolver {
 
     fn move_walls(&mut self, t: f64) {
         let ps = &mut self.ps;
-        pass!(
-            self.clock,
-            "gate_motion",
-            gate_motion(&self.prm, &self.motions, t as f32, &ps.pos0, &ps.kind, &ps.body, &mut ps.pos, &mut ps.vel)
-        );
+        pass!(self.clock, "gate_motion", gate_motion(&self.prm, &self.motions, t as f32, ps));
     }
 
     /// periodic_wrap, flag_out, bin, wall_extrapolation at time t.
@@ -368,16 +364,7 @@ impl CpuSolver {
                     pass!(
                         self.clock,
                         "integrate_euler_position",
-                        integrate_euler_position(
-                            &self.prm,
-                            dt,
-                            &ps.kind,
-                            &ps.vel,
-                            &self.drho,
-                            &mut ps.pos,
-                            &mut ps.rho,
-                            &mut ps.p,
-                        )
+                        integrate_euler_position(&self.prm, dt, &self.drho, ps)
                     );
                 }
                 Pass::Predictor => {
@@ -387,17 +374,7 @@ impl CpuSolver {
                     pass!(
                         self.clock,
                         "integrate_predictor",
-                        integrate_predictor(
-                            &self.prm,
-                            dt,
-                            &ps.kind,
-                            &self.acc,
-                            &self.drho,
-                            &mut ps.pos,
-                            &mut ps.vel,
-                            &mut ps.rho,
-                            &mut ps.p,
-                        )
+                        integrate_predictor(&self.prm, dt, &self.acc, &self.drho, ps)
                     );
                 }
                 Pass::Midpoint => {
@@ -410,19 +387,7 @@ impl CpuSolver {
                     pass!(
                         self.clock,
                         "integrate_corrector",
-                        integrate_corrector(
-                            &self.prm,
-                            dt,
-                            &ps.kind,
-                            &self.acc,
-                            &self.drho,
-                            &self.vel_n,
-                            &self.rho_n,
-                            &mut ps.pos,
-                            &mut ps.vel,
-                            &mut ps.rho,
-                            &mut ps.p,
-                        )
+                        integrate_corrector(&self.prm, dt, &self.acc, &self.drho, (&self.vel_n, &self.rho_n), ps)
                     );
                 }
             }

@@ -16,7 +16,9 @@ pub fn root() -> PathBuf {
 /// The sections a test case begins with: `[case]` (version 1, its name and end time) and
 /// `[domain]` from `min` to `max`; the fluid, numerics, blocks and walls follow.
 pub fn case_head(name: &str, t_end_s: f64, min: [f64; 2], max: [f64; 2]) -> String {
-    format!("[case]\nversion = 1\nname = \"{name}\"\nt_end_s = {t_end_s:?}\n[domain]\nmin_m = {min:?}\nmax_m = {max:?}\n")
+    format!(
+        "[case]\nversion = 1\nname = \"{name}\"\nt_end_s = {t_end_s:?}\n[domain]\nmin_m = {min:?}\nmax_m = {max:?}\n"
+    )
 }
 
 pub fn case_path(name: &str) -> PathBuf {
