@@ -488,6 +488,59 @@ struct Driver<'a> {
     writers: &'a mut [Box<dyn SnapshotWriter>],
 }
 
+/// The engine's status as a checkpoint records it: t, step, escaped, dt_min, dt_max.
+type Status = (f64, u64, usize, f64, f64);
+
+/// What a run's checkpoints record beside the engine's fields, and where they go.
+struct Checkpointer<'a> {
+    case: &'a Case,
+    opts: &'a RunOptions,
+    part: &'a Part,
+    start: Instant,
+    hash: String,
+    path: std::path::PathBuf,
+}
+
+impl Checkpointer<'_> {
+    /// The header of a checkpoint of the engine's state `st` now, `next` the next output.
+    fn header(
+        &self,
+        st: Status,
+        sum: &RunSummary,
+        next: usize,
+        writers: &[Box<dyn SnapshotWriter>],
+    ) -> checkpoint::Header {
+        let (t, step, escaped, dt_min, dt_max) = st;
+        let run = RunDriver {
+            writers: writers.iter().map(|w| w.state()).collect(),
+            snapshots: sum.snapshots,
+            mach_max: sum.mach_max,
+        };
+        checkpoint::Header {
+            version: env!("CARGO_PKG_VERSION").into(),
+            case: self.case.clone(),
+            case_hash: self.hash.clone(),
+            case_file: self.opts.case_file.as_ref().map(|p| p.display().to_string()),
+            backend: sum.backend,
+            adapter: sum.adapter.clone(),
+            particles: sum.particles,
+            t,
+            step,
+            escaped,
+            dt_min,
+            dt_max,
+            next_output: next,
+            wall_time_s: self.part.wall_before + self.start.elapsed().as_secs_f64(),
+            interruptions: sum.interruptions.clone(),
+            driver: serde_json::json!({ "run": run, "overrides": self.part.overrides }),
+        }
+    }
+
+    fn write(&self, ck: checkpoint::Checkpoint) -> Result<(), RunError> {
+        ck.write(&self.path).map_err(io_err(&self.path))
+    }
+}
+
 /// The run's loop from `part.index` on, and its end: run.json rewritten with the status, the
 /// checkpoint removed once the run is complete.
 fn drive(d: Driver, part: Part) -> Result<RunSummary, RunError> {
@@ -522,37 +575,18 @@ fn run_loop(d: Driver, part: Part, start: Instant) -> Result<(), RunError> {
         let rate = (step - step0) as f64 / start.elapsed().as_secs_f64().max(1e-9);
         pb.set_message(format!("t = {t:.4} s, step {step}, {rate:.0} steps/s"));
     };
-    let ck_path = dir.join(checkpoint::FILE_NAME);
-    let case_hash = checkpoint::case_hash(case);
-    // a checkpoint of the engine's state now (fields read beforehand), `next` the next output
-    type Status = (f64, u64, usize, f64, f64);
-    let header = |st: Status, sum: &RunSummary, next: usize, writers: &[Box<dyn SnapshotWriter>]| {
-        let (t, step, escaped, dt_min, dt_max) = st;
-        let run = RunDriver {
-            writers: writers.iter().map(|w| w.state()).collect(),
-            snapshots: sum.snapshots,
-            mach_max: sum.mach_max,
-        };
-        checkpoint::Header {
-            version: env!("CARGO_PKG_VERSION").into(),
-            case: case.clone(),
-            case_hash: case_hash.clone(),
-            case_file: opts.case_file.as_ref().map(|p| p.display().to_string()),
-            backend: sum.backend,
-            adapter: sum.adapter.clone(),
-            particles: sum.particles,
-            t,
-            step,
-            escaped,
-            dt_min,
-            dt_max,
-            next_output: next,
-            wall_time_s: part.wall_before + start.elapsed().as_secs_f64(),
-            interruptions: sum.interruptions.clone(),
-            driver: serde_json::json!({ "run": run, "overrides": part.overrides }),
-        }
+    let ck = Checkpointer {
+        case,
+        opts,
+        part: &part,
+        start,
+        hash: checkpoint::case_hash(case),
+        path: dir.join(checkpoint::FILE_NAME),
     };
-    let write_ck = |ck: checkpoint::Checkpoint| ck.write(&ck_path).map_err(io_err(&ck_path));
+    let header = |st: Status, sum: &RunSummary, next: usize, writers: &[Box<dyn SnapshotWriter>]| {
+        ck.header(st, sum, next, writers)
+    };
+    let write_ck = |c: checkpoint::Checkpoint| ck.write(c);
     let every = opts.checkpoint_every_s.filter(|s| *s > 0.0);
     let mut last_ck = Instant::now();
     let mut last_good: Option<HostState> = None;

@@ -188,19 +188,8 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
     if f.group.is_empty() {
         return Err(err("no `[[group]]`: nothing to run".into()));
     }
-    let safe = |c: char| c.is_ascii_alphanumeric() || c == '.' || c == '-' || c == '_';
-    let name = &f.sweep.name;
-    if name.is_empty() || !name.chars().all(safe) || name.chars().all(|c| c == '.') {
-        let suggest: String = name.chars().map(|c| if safe(c) { c } else { '_' }).collect();
-        return Err(err(format!(
-            "`sweep.name` {name:?}: the sweep's folder is sweeps/<name>, so the name is one path component of \
-             letters, digits, `.`, `-` and `_` (not `.` or `..`){}",
-            if suggest.chars().all(|c| c == '.' || c == '_') {
-                String::new()
-            } else {
-                format!("; for example {suggest:?}")
-            }
-        )));
+    if let Some(m) = bad_sweep_name(&f.sweep.name) {
+        return Err(err(m));
     }
     let base_dir = path.parent().unwrap_or(Path::new("."));
     let mut runs: Vec<PlannedRun> = vec![];
@@ -223,37 +212,7 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
         if g.vary.is_empty() {
             eprintln!("warning: {file}: {gname} varies nothing (`vary` empty or absent): it is one run");
         }
-        // the varied keys and their lists
-        let mut axes: Vec<(String, Vec<toml::Value>)> = vec![];
-        // each axis's label in the run names: the key as written, its last part
-        let mut labels: std::collections::HashMap<String, String> = Default::default();
-        for (k, v) in &g.vary {
-            labels.insert(alias(k), k.rsplit('.').next().unwrap_or(k).to_string());
-            match v {
-                toml::Value::Array(a) if !a.is_empty() => axes.push((alias(k), a.clone())),
-                _ => return Err(err(format!("{gname}: vary.{k}: a non-empty list of values"))),
-            }
-        }
-        let combos: Vec<Vec<(String, toml::Value)>> = match g.mode {
-            Mode::Zip => {
-                let n = axes.first().map_or(1, |a| a.1.len());
-                if let Some(a) = axes.iter().find(|a| a.1.len() != n) {
-                    return Err(err(format!("{gname}: mode zip: `{}` has {} values, not {n}", a.0, a.1.len())));
-                }
-                (0..n).map(|i| axes.iter().map(|a| (a.0.clone(), a.1[i].clone())).collect()).collect()
-            }
-            Mode::Product => axes.iter().fold(vec![vec![]], |acc, (k, vals)| {
-                acc.iter()
-                    .flat_map(|c| {
-                        vals.iter().map(move |v| {
-                            let mut c = c.clone();
-                            c.push((k.clone(), v.clone()));
-                            c
-                        })
-                    })
-                    .collect()
-            }),
-        };
+        let (combos, labels) = combos(g).map_err(|m| err(format!("{gname}: {m}")))?;
         for combo in combos {
             let mut doc = base.clone();
             for (k, v) in &combo {
@@ -291,7 +250,71 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
             });
         }
     }
-    // two runs that differ only in what their closure does not use would be the same run
+    if let Some(m) = same_runs(&runs) {
+        return Err(err(m));
+    }
+    let file = Some(path.canonicalize().unwrap_or_else(|_| path.to_path_buf()).display().to_string());
+    Ok(Plan { name: f.sweep.name, file, backend: f.sweep.backend.unwrap_or_default(), runs })
+}
+
+/// Why a sweep's name cannot name its folder, sweeps/<name>; None for a good one.
+fn bad_sweep_name(name: &str) -> Option<String> {
+    let safe = |c: char| c.is_ascii_alphanumeric() || c == '.' || c == '-' || c == '_';
+    if !name.is_empty() && name.chars().all(safe) && !name.chars().all(|c| c == '.') {
+        return None;
+    }
+    let suggest: String = name.chars().map(|c| if safe(c) { c } else { '_' }).collect();
+    Some(format!(
+        "`sweep.name` {name:?}: the sweep's folder is sweeps/<name>, so the name is one path component of \
+         letters, digits, `.`, `-` and `_` (not `.` or `..`){}",
+        if suggest.chars().all(|c| c == '.' || c == '_') {
+            String::new()
+        } else {
+            format!("; for example {suggest:?}")
+        }
+    ))
+}
+
+/// A group's runs: each combination of its varied values (zip or product), and each varied key's
+/// label in the run names (the key as written, its last part).
+#[allow(clippy::type_complexity)]
+fn combos(g: &Group) -> Result<(Vec<Vec<(String, toml::Value)>>, std::collections::HashMap<String, String>), String> {
+    // the varied keys and their lists
+    let mut axes: Vec<(String, Vec<toml::Value>)> = vec![];
+    let mut labels: std::collections::HashMap<String, String> = Default::default();
+    for (k, v) in &g.vary {
+        labels.insert(alias(k), k.rsplit('.').next().unwrap_or(k).to_string());
+        match v {
+            toml::Value::Array(a) if !a.is_empty() => axes.push((alias(k), a.clone())),
+            _ => return Err(format!("vary.{k}: a non-empty list of values")),
+        }
+    }
+    let combos: Vec<Vec<(String, toml::Value)>> = match g.mode {
+        Mode::Zip => {
+            let n = axes.first().map_or(1, |a| a.1.len());
+            if let Some(a) = axes.iter().find(|a| a.1.len() != n) {
+                return Err(format!("mode zip: `{}` has {} values, not {n}", a.0, a.1.len()));
+            }
+            (0..n).map(|i| axes.iter().map(|a| (a.0.clone(), a.1[i].clone())).collect()).collect()
+        }
+        Mode::Product => axes.iter().fold(vec![vec![]], |acc, (k, vals)| {
+            acc.iter()
+                .flat_map(|c| {
+                    vals.iter().map(move |v| {
+                        let mut c = c.clone();
+                        c.push((k.clone(), v.clone()));
+                        c
+                    })
+                })
+                .collect()
+        }),
+    };
+    Ok((combos, labels))
+}
+
+/// Two runs that differ only in what their closure does not use would be the same run: the
+/// error naming the first such pair.
+fn same_runs(runs: &[PlannedRun]) -> Option<String> {
     for (i, a) in runs.iter().enumerate() {
         for b in &runs[i + 1..] {
             let (Some(ca), Some(cb)) = (&a.case, &b.case) else { continue };
@@ -302,18 +325,17 @@ pub fn plan(path: &Path) -> Result<Plan, SweepError> {
                     .filter(|(k, v)| b.varied.iter().any(|(kb, vb)| kb == k && vb != v))
                     .map(|(k, _)| format!("`{k}`"))
                     .collect();
-                return Err(err(format!(
+                return Some(format!(
                     "runs {} and {} would be the same run: they differ only in {}, which the {} closure does not use",
                     a.name,
                     b.name,
                     if differ.is_empty() { "keys".to_string() } else { differ.join(", ") },
                     ca.closure.kind.name()
-                )));
+                ));
             }
         }
     }
-    let file = Some(path.canonicalize().unwrap_or_else(|_| path.to_path_buf()).display().to_string());
-    Ok(Plan { name: f.sweep.name, file, backend: f.sweep.backend.unwrap_or_default(), runs })
+    None
 }
 
 /// A case as far as it changes the run: its closure by its kind and the constants in force.

@@ -368,19 +368,7 @@ impl Runner {
     ) -> Result<Record, RunError> {
         case.output.times_s = times.to_vec();
         case.output.interval_s = None;
-        let key_of = |backend: crate::backend::Backend| record_key(&case, backend, keep);
-        // `auto` settles per run ([`crate::auto`]): a record of either path serves, and a run
-        // not recorded yet takes the path `auto` chooses for it
-        let auto = self.opts.backend == crate::backend::Backend::Auto;
-        let candidates: Vec<String> = if auto {
-            vec![key_of(crate::backend::Backend::Cpu), key_of(crate::backend::Backend::Gpu)]
-        } else {
-            vec![key_of(self.opts.backend)]
-        };
-        if let Some(r) = self.recorded(label, &candidates) {
-            return Ok(r);
-        }
-        if let Some(rec) = self.unmade(candidates[0].clone(), label, &case, keep, &mut visit)? {
+        if let Some(rec) = self.reused(label, &case, keep, &mut visit)? {
             return Ok(rec);
         }
         eprintln!(
@@ -486,6 +474,30 @@ impl Runner {
         rec.escaped = Some(engine.status().2);
         rec.wall_time_s = wall_before + start.elapsed().as_secs_f64();
         self.finish(label, rec, &ck_path)
+    }
+
+    /// The record of an earlier matching run, or the one that stands for a run this invocation
+    /// does not make (Runner::unmade); None where the run is to be made.
+    fn reused(
+        &mut self,
+        label: &str,
+        case: &Case,
+        keep: &[f64],
+        visit: &mut impl FnMut(Visit),
+    ) -> Result<Option<Record>, RunError> {
+        let key_of = |backend: crate::backend::Backend| record_key(case, backend, keep);
+        // `auto` settles per run ([`crate::auto`]): a record of either path serves, and a run
+        // not recorded yet takes the path `auto` chooses for it
+        let auto = self.opts.backend == crate::backend::Backend::Auto;
+        let candidates: Vec<String> = if auto {
+            vec![key_of(crate::backend::Backend::Cpu), key_of(crate::backend::Backend::Gpu)]
+        } else {
+            vec![key_of(self.opts.backend)]
+        };
+        if let Some(r) = self.recorded(label, &candidates) {
+            return Ok(Some(r));
+        }
+        self.unmade(candidates[0].clone(), label, case, keep, visit)
     }
 
     /// A run's progress bar to `t_end` (hidden without `--progress`).

@@ -203,7 +203,44 @@ pub(crate) fn paper_claims(
         .collect();
     let over_holds = over.iter().all(|(_, d)| d.is_some_and(|d| d > 0.0));
     let verdict = |b: bool| if b { "holds" } else { "does not hold" };
-    // figure 6, the paper's one claim on this 38 mm bed: constant, one-equation, non-linear at
+    let (fig6_e, fig6_splash) = figure6(profiles, gate, md);
+    let _ = writeln!(
+        md,
+        "The paper's conclusions of its sections 3.1-3.2 were made on the 18 mm bed (its figures 2-5; \
+         they are tested on their own bed, as relative measures, in the 18 mm section), and are \
+         measured here on the 38 mm data, which is a different flow:\n\
+         - *Constant viscosity and mixing length break too early at 0.343 s* (their aligned toe at 0.343 s ahead \
+         of the experiment's and of every k-model's): {}. Aligned toe minus the experiment's: {}; the k-models: {}.\n\
+         - *The k-models predict the breaking better* (every k-model's mean aligned E below constant's and \
+         mixing length's by more than the larger spread): {}.\n\
+         - *Every closure overestimates the splash-up* (its mean aligned height past x = {BREAKING_X_M} m at {} \
+         above the experiment's): {}. Mean difference in cm: {}.\n",
+        verdict(early_holds),
+        if early.is_empty() { "-".into() } else { early.join(", ") },
+        if k_ahead.is_empty() { "-".into() } else { k_ahead.join(", ") },
+        verdict(better),
+        SPLASH_TIMES.iter().map(|t| format!("{t:.3}")).collect::<Vec<_>>().join(", "),
+        verdict(over_holds),
+        over.iter().map(|(c, d)| format!("{c} {}", fmt(*d, 100.0, 1))).collect::<Vec<_>>().join(", ")
+    );
+    for (q, b) in [
+        ("paper, figure 6: aligned E at 0.531-0.593 s falls with complexity (1 = holds)", fig6_e.unwrap_or(false)),
+        ("paper, figure 6: the splash-up's error falls with complexity (1 = holds)", fig6_splash.unwrap_or(false)),
+        ("paper: constant and mixing length break too early at 0.343 s (1 = holds)", early_holds),
+        ("paper: the k-models predict the breaking better (1 = holds)", better),
+        ("paper: every closure overestimates the splash-up (1 = holds)", over_holds),
+    ] {
+        checks.push(Check::new(&format!("ranking {}", mm(plan.gate_dr)), q, b as u8 as f64, "", None, Kind::Info));
+    }
+}
+
+/// Figure 6, the paper's one claim on this 38 mm bed, tested: whether the aligned E at 0.531
+/// and 0.593 s and the splash-up's error there fall from constant to one-equation to non-linear
+/// (None where a closure is missing), written into `md`.
+fn figure6(profiles: &[Profile], gate: &[Record], md: &mut String) -> (Option<bool>, Option<bool>) {
+    let exp_splash = splash_heights(None, profiles);
+    let verdict = |b: bool| if b { "holds" } else { "does not hold" };
+    // constant, one-equation, non-linear at
     // 0.531 and 0.593 s, "increasing the complexity slightly improves the prediction of breaking
     // and splash-up": the aligned E there and the splash-up's error, in that order of the three
     let fig6 = ["constant", "one-equation", "nonlinear"];
@@ -249,34 +286,7 @@ pub(crate) fn paper_claims(
         verdict_opt(fig6_splash),
         list(&splash_err)
     );
-    let _ = writeln!(
-        md,
-        "The paper's conclusions of its sections 3.1-3.2 were made on the 18 mm bed (its figures 2-5; \
-         they are tested on their own bed, as relative measures, in the 18 mm section), and are \
-         measured here on the 38 mm data, which is a different flow:\n\
-         - *Constant viscosity and mixing length break too early at 0.343 s* (their aligned toe at 0.343 s ahead \
-         of the experiment's and of every k-model's): {}. Aligned toe minus the experiment's: {}; the k-models: {}.\n\
-         - *The k-models predict the breaking better* (every k-model's mean aligned E below constant's and \
-         mixing length's by more than the larger spread): {}.\n\
-         - *Every closure overestimates the splash-up* (its mean aligned height past x = {BREAKING_X_M} m at {} \
-         above the experiment's): {}. Mean difference in cm: {}.\n",
-        verdict(early_holds),
-        if early.is_empty() { "-".into() } else { early.join(", ") },
-        if k_ahead.is_empty() { "-".into() } else { k_ahead.join(", ") },
-        verdict(better),
-        SPLASH_TIMES.iter().map(|t| format!("{t:.3}")).collect::<Vec<_>>().join(", "),
-        verdict(over_holds),
-        over.iter().map(|(c, d)| format!("{c} {}", fmt(*d, 100.0, 1))).collect::<Vec<_>>().join(", ")
-    );
-    for (q, b) in [
-        ("paper, figure 6: aligned E at 0.531-0.593 s falls with complexity (1 = holds)", fig6_e.unwrap_or(false)),
-        ("paper, figure 6: the splash-up's error falls with complexity (1 = holds)", fig6_splash.unwrap_or(false)),
-        ("paper: constant and mixing length break too early at 0.343 s (1 = holds)", early_holds),
-        ("paper: the k-models predict the breaking better (1 = holds)", better),
-        ("paper: every closure overestimates the splash-up (1 = holds)", over_holds),
-    ] {
-        checks.push(Check::new(&format!("ranking {}", mm(plan.gate_dr)), q, b as u8 as f64, "", None, Kind::Info));
-    }
+    (fig6_e, fig6_splash)
 }
 
 /// The suite's backend in the report's first line: as the older reports print `cpu` and `gpu`
