@@ -62,10 +62,18 @@ pub fn sheet_counts(rec: &Record) -> Vec<Option<usize>> {
 pub fn sensitivity_section(plan: &Plan, rows: &[SensitivityRow]) -> (String, Vec<Check>) {
     let mut md = String::new();
     let mut checks = vec![];
+    // the spacings of the rows: the gate's, then a second stage's
+    let mut drs = vec![plan.gate_dr];
+    for x in rows {
+        if !drs.iter().any(|d| (d - x.dr).abs() < 1e-12) {
+            drs.push(x.dr);
+        }
+    }
+    let drs: Vec<String> = drs.into_iter().map(mm).collect();
     let _ = writeln!(
         md,
         "## What the numerics do to the front (janosi_d38 at dr = {}, one choice changed at a time)\n",
-        mm(plan.gate_dr)
+        drs.join(" and ")
     );
     let _ = writeln!(
         md,
