@@ -42,13 +42,15 @@ alias WalkAcc = WdAcc;
 
 // wall neighbours only
 fn walk_pair(o: WdOwn, b: u32, acc: ptr<function, WdAcc>) {
-    let pb = pv[b];
-    let sep = pair_in_reach(o.a, o.pa, b, pb.xy);
-    if (sep.z < 0.0) {
+    if (b == o.a) {
         return;
     }
-    let d = sep.xy;
-    let r2 = sep.z;
+    let pb = pv[b];
+    let d = separation(prm, o.pa, pb.xy);
+    let r2 = dot(d, d);
+    if (r2 >= prm.radius * prm.radius) {
+        return;
+    }
     let rb4 = rpm[b];
     if (kind_of(rb4.w) != WALL) {
         return;

@@ -38,12 +38,14 @@ struct DrOwn {
 // division, so the same bits
 fn dr_pair(o: DrOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, rhb_in: f32, loaded: bool,
            acc: ptr<function, vec2<f32>>) {
-    let sep = pair_in_reach(o.a, o.pa.xy, b, pb.xy);
-    if (sep.z < 0.0) {
+    if (b == o.a) {
         return;
     }
-    let d = sep.xy;
-    let r2 = sep.z;
+    let d = separation(prm, o.pa.xy, pb.xy);
+    let r2 = dot(d, d);
+    if (r2 >= prm.radius * prm.radius) {
+        return;
+    }
     let rb4 = rpm_of(b, rb4_in, loaded);
     let gf = kernel_grad_factor(prm, sqrt(r2));
     let gx = gf * d.x;

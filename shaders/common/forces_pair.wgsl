@@ -139,12 +139,14 @@ fn forces_acc() -> FAcc {
 }
 
 fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, loaded: bool, acc: ptr<function, FAcc>) {
-    let sep = pair_in_reach(o.a, o.pa.xy, b, pb4.xy);
-    if (sep.z < 0.0) {
+    if (b == o.a) {
         return;
     }
-    let d = sep.xy;
-    let r2 = sep.z;
+    let d = separation(prm, o.pa.xy, pb4.xy);
+    let r2 = dot(d, d);
+    if (r2 >= prm.radius * prm.radius) {
+        return;
+    }
     let rb4 = rpm_of(b, rb4_in, loaded);
     if (kind_of(rb4.w) == OUT) {
         return;

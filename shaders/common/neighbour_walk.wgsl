@@ -57,20 +57,6 @@ fn walk_row(o: WalkOwn, cxy: vec2<i32>, oy: i32, acc: ptr<function, WalkAcc>) {
     }
 }
 
-// The pair of particle a (at pa) and candidate b (at pb) where the kernel reaches: the
-// separation and its square; r2 = -1 where b is a itself or at or beyond the support's radius
-fn pair_in_reach(a: u32, pa: vec2<f32>, b: u32, pb: vec2<f32>) -> vec3<f32> {
-    if (b == a) {
-        return vec3<f32>(0.0, 0.0, -1.0);
-    }
-    let d = separation(prm, pa, pb);
-    let r2 = dot(d, d);
-    if (r2 >= prm.radius * prm.radius) {
-        return vec3<f32>(0.0, 0.0, -1.0);
-    }
-    return vec3<f32>(d, r2);
-}
-
 // a candidate's rpm: the one its lane loaded for the batch (`loaded`), else loaded here
 fn rpm_of(b: u32, given: vec4<f32>, loaded: bool) -> vec4<f32> {
     var r = given;

@@ -55,12 +55,14 @@ fn vg_acc() -> VgAcc {
 // where it needs them, as the one-lane loop does
 fn vg_pair(o: VgOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, uwb: vec2<f32>, loaded: bool,
            acc: ptr<function, VgAcc>) {
-    let sep = pair_in_reach(o.a, o.pa.xy, b, pb.xy);
-    if (sep.z < 0.0) {
+    if (b == o.a) {
         return;
     }
-    let d = sep.xy;
-    let r2 = sep.z;
+    let d = separation(prm, o.pa.xy, pb.xy);
+    let r2 = dot(d, d);
+    if (r2 >= prm.radius * prm.radius) {
+        return;
+    }
     let rb4 = rpm_of(b, rb4_in, loaded);
     let kb = kind_of(rb4.w);
     if (!(kb == FLUID || kb == WALL)) {
