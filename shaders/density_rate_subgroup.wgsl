@@ -1,13 +1,8 @@
 // density_rate for CPU adapters (lavapipe): the same sums in the same order, with the
-// neighbour loads shared by a subgroup. Invocations run in cell order, so the 8 lanes of a
-// SIMD batch mostly take particles of one row of cells, whose neighbour cells in each row form
-// one run of the cell list. The lanes then walk the unions of their runs, row after row, in
-// batches of 8: lane j loads the walk's next candidate but j (one gather for 8 candidates
-// instead of one per candidate and lane), and every lane takes the 8 candidates in turn by
-// subgroupBroadcast, keeping those whose cell column is in its reach. A batch may straddle two
-// rows (the candidates stream on; only the walk's last batch is partly filled). Where the lanes span two rows of cells, a periodic seam, or a subgroup is not 8 wide
-// (GPUs), each lane loops over its own runs as density_rate does. The pair is density_rate's
-// (common/density_pair.wgsl). Needs the SUBGROUP feature.
+// neighbour loads shared by a subgroup: the batched walk of common/subgroup_batch.wgsl
+// (subgroup_walk), for which this file gives what one lane loads of a candidate (walk_load: pv,
+// rpm with m_b / rho_b, the hydrostatic density) and the pair on it (walk_take). The pair is
+// density_rate's (common/density_pair.wgsl). Needs the SUBGROUP feature.
 // Twin: src/cpu/density_rate.rs density_rate_subgroup (= density_rate)
 #include "common/params.wgsl"
 #include "common/particles_read.wgsl"

@@ -1,11 +1,9 @@
 // forces for CPU adapters (lavapipe): the same sums in the same order, with the neighbour
-// loads shared by a subgroup, as density_rate_subgroup does it. The 8 lanes of a SIMD batch,
-// taking particles of one row of cells, walk the unions of their runs of the cell list, row
-// after row, in batches of 8 that may straddle two rows: lane j loads the walk's next candidate
-// but j (pv, rpm, uw, the right side uw[n + b], and with a closure nu_k), and every lane takes
-// the 8 by subgroupBroadcast, keeping those whose cell column is in its reach. Where the lanes span two rows of cells, a periodic seam, or a subgroup is not 8 wide, each
-// lane loops over its own runs. The loop body is common/forces_pair.wgsl, as in forces.wgsl,
-// and so are the overrides and their pipelines (suffix _subgroup). Needs the SUBGROUP feature.
+// loads shared by a subgroup: the batched walk of common/subgroup_batch.wgsl (subgroup_walk),
+// for which this file gives what one lane loads of a candidate (walk_load: pv, rpm, uw, the
+// right side uw[n + b], and with a closure nu_k, its divisions done) and the pair on it
+// (walk_take). The pair is common/forces_pair.wgsl, as in forces.wgsl, and so are the overrides
+// and their pipelines (suffix _subgroup). Needs the SUBGROUP feature.
 // The partials of the time step one per subgroup (common/dt_partial_subgroup.wgsl), with the
 // same maxima as forces.wgsl's one per workgroup. Twin: src/cpu/forces.rs
 // forces_subgroup (= forces), and dt_reduce.rs dt_reduce for the partials

@@ -1,12 +1,8 @@
 // velocity_gradient for CPU adapters (lavapipe): the same sums in the same order, with the
-// neighbour loads shared by a subgroup, as density_rate_subgroup does it. The 8 lanes of a SIMD
-// batch, taking particles of one row of cells, walk the unions of their runs of the cell list,
-// row after row, in batches of 8 that may straddle two rows: lane j loads the walk's next
-// candidate but j, and every lane takes the 8 by subgroupBroadcast, keeping those whose cell
-// column is in its reach. Where the lanes span two rows of cells, a
-// periodic seam, or a subgroup is not 8 wide, each lane loops over its own runs. The loop body
-// and what follows it are velocity_gradient's (common/velocity_gradient_pair.wgsl).
-// Needs the SUBGROUP feature.
+// neighbour loads shared by a subgroup: the batched walk of common/subgroup_batch.wgsl
+// (subgroup_walk), for which this file gives what one lane loads of a candidate (walk_load: pv,
+// rpm, u_w) and the pair on it (walk_take). The pair and what follows the loop are
+// velocity_gradient's (common/velocity_gradient_pair.wgsl). Needs the SUBGROUP feature.
 // Twin: src/cpu/velocity_gradient.rs velocity_gradient_subgroup (= velocity_gradient)
 #include "common/params.wgsl"
 #include "common/particles_read.wgsl"

@@ -1,13 +1,9 @@
 // wall_extrapolation for CPU adapters (lavapipe): the same sums in the same order, with the
-// neighbour loads shared by a subgroup, as density_rate_subgroup does it. The wall lanes of a
-// SIMD batch, where they lie in one row of cells, walk the unions of their runs of the cell
-// list, row after row, in batches of 8 that may straddle two rows: lane j loads the walk's next
-// candidate but j, and every wall lane takes the 8 by subgroupBroadcast, keeping the fluid ones
-// whose cell column is in its reach (a wall candidate, which no wall sums, is given no column).
-// Where the wall lanes span two rows of cells, a periodic seam, or a subgroup is not 8 wide,
-// each wall lane loops over its own runs as wall_extrapolation does; a batch without a wall
-// lane walks nothing. The pair and what follows the loop are wall_extrapolation's
-// (common/wall_pair.wgsl). Needs the SUBGROUP feature.
+// neighbour loads shared by a subgroup: the batched walk of common/subgroup_batch.wgsl
+// (subgroup_walk) over the wall lanes, for which this file gives what one lane loads of a
+// candidate (walk_load: a fluid one's pv and rpm; a wall candidate, which no wall sums, is given
+// no column) and the pair on it (walk_take). The pair and what follows the loop are
+// wall_extrapolation's (common/wall_pair.wgsl). Needs the SUBGROUP feature.
 // Twin: src/cpu/wall_extrapolation.rs wall_extrapolation_subgroup (= wall_extrapolation)
 #include "common/params.wgsl"
 #include "common/state.wgsl"
