@@ -15,7 +15,7 @@ fn walk_particle(a: u32) {
         ad[a].z = 0.0;
         return;
     }
-    let o = DrOwn(a, pv[a], ra4.x, uw[a].z);
+    let o = DrOwn(a, pv[a], ra4.x, uw[a].z, phase_of(ra4.w));
     var acc = vec2<f32>(0.0);
     neighbour_walk(o, o.pa.xy, &acc);
     ad[a].z = acc.x + prm.diff_coef * 2.0 * acc.y;

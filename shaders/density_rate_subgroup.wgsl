@@ -39,7 +39,7 @@ fn walk_take(o: DrOwn, c: Candidate, acc: ptr<function, vec2<f32>>) {
 fn walk_lane(l: Lane) {
     let a = l.a;
     let ra4 = rpm[a];
-    let o = DrOwn(a, pv[a], ra4.x, uw[a].z);
+    let o = DrOwn(a, pv[a], ra4.x, uw[a].z, phase_of(ra4.w));
     let fluid = l.on && kind_of(ra4.w) == FLUID;
     var acc = vec2<f32>(0.0);
     subgroup_walk(o, fluid, o.pa.xy, l, &acc);

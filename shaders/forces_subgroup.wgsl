@@ -38,6 +38,10 @@ fn nb_of(b: u32, rb: vec4<f32>, turb: bool) -> FNb {
 
 // b's own divisions, done once by the lane that loaded b (FNb in common/forces_pair.wgsl)
 fn candidate_terms(rb: ptr<function, vec4<f32>>, nb: ptr<function, FNb>) {
+    // two phases: none; the pairs read p_b undivided, and a wall's uw.zw (its g - a_w)
+    if (TWO_PHASE) {
+        return;
+    }
     let r = *rb;
     if ((WITH_DENSITY && DIFFUSION != 0u) || closure_k_term() || cp.wall_law == 1u) {
         (*nb).uwb.w = r.z / r.x;

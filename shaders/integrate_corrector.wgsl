@@ -31,7 +31,7 @@ fn one_particle(i: u32) {
     let rho = n.z * (2.0 - e) / (2.0 + e);
     // rho and p only (mass and flags stay)
     rpm[i].x = rho;
-    rpm[i].y = eos(prm, rho);
+    rpm[i].y = eos_of(prm, r.w, rho);
 }
 
 #include "common/per_particle.wgsl"

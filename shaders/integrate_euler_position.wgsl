@@ -25,7 +25,7 @@ fn one_particle(i: u32) {
     pv[i].y = p.y + dt * p.w;
     let rho = rpm[i].x + dt * ad[i].z;
     rpm[i].x = rho;
-    rpm[i].y = eos(prm, rho);
+    rpm[i].y = eos_of(prm, f, rho);
 }
 
 #include "common/per_particle.wgsl"

@@ -18,7 +18,7 @@ fn walk_particle(a: u32) {
         grad[a] = vec4<f32>(0.0);
         return;
     }
-    let o = vg_own(a);
+    let o = vg_own(a, ra4.x);
     var acc = vg_acc();
     neighbour_walk(o, o.pa.xy, &acc);
     vg_finish(o, ra4.x, acc);

@@ -35,7 +35,7 @@ fn walk_lane(l: Lane) {
     let a = l.a;
     let ra4 = rpm[a];
     let fluid = l.on && kind_of(ra4.w) == FLUID;
-    let o = vg_own(a);
+    let o = vg_own(a, ra4.x);
     var acc = vg_acc();
     subgroup_walk(o, fluid, o.pa.xy, l, &acc);
     if (!l.on) {

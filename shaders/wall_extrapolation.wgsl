@@ -16,7 +16,7 @@ fn walk_particle(w: u32) {
     let fw = rpm[w].w;
     let pw4 = pv[w];
     if (kind_of(fw) != WALL) {
-        fluid_rho_h(w, pw4.y);
+        fluid_rho_h(w, fw, pw4.y);
         return;
     }
     let split = two_sided_of(fw);

@@ -39,7 +39,7 @@ fn walk_lane(l: Lane) {
     let pw4 = pv[w];
     let wall = l.on && kind_of(fw) == WALL;
     if (l.on && !wall) {
-        fluid_rho_h(w, pw4.y);
+        fluid_rho_h(w, fw, pw4.y);
     }
     let split = two_sided_of(fw);
     var acc = WallAcc(sums_zero(), sums_zero());

@@ -208,12 +208,14 @@ impl RunFacts {
 pub fn settings(case: &Case) -> String {
     let n = &case.numerics;
     format!(
-        "{} {} {} cells {}x{}",
+        "{} {} {} cells {}x{}{}",
         n.kernel.name(),
         n.integrator.name(),
         case.closure.kind.name(),
         n.cell_reach,
-        n.reach_y()
+        n.reach_y(),
+        // two phases cost another sum per pair: figures of their own
+        if case.two_phase() { " water-air" } else { "" }
     )
 }
 
@@ -577,10 +579,6 @@ impl Backend {
     /// and a software adapter for this run, from cached figures or, where `may_probe`, a short
     /// probe); `cpu` and `gpu` stay as asked.
     pub fn resolve_for(self, case: &Case, may_probe: bool) -> Result<BackendChoice, RunError> {
-        if case.two_phase() && self == Backend::Auto {
-            let reason = "two phases ([air]) run on the CPU path: the GPU path has no two-phase passes".into();
-            return Ok(BackendChoice { backend: Backend::Cpu, requested: self, reason, basis: None });
-        }
         match self {
             Backend::Auto => choose(case, may_probe),
             b => Ok(b.resolve()),

@@ -97,10 +97,8 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
         }
     };
     let n = engine.particles();
-    let air_particles = match &engine {
-        Engine::Cpu(c) if c.ps.has_air() => Some(c.ps.phase.iter().filter(|&&p| p == crate::phase::AIR).count()),
-        _ => None,
-    };
+    let ps0 = crate::geometry::build(case);
+    let air_particles = ps0.has_air().then(|| ps0.phase.iter().filter(|&&p| p == crate::phase::AIR).count());
     Ok(BenchRow {
         case: case.case.name.clone(),
         backend,

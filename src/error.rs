@@ -44,8 +44,7 @@ impl RunError {
             | RunError::Resume { .. }
             | RunError::FromSweep { .. }
             | RunError::ContinueRefused { .. }
-            | RunError::NothingRecorded(_)
-            | RunError::Gpu(gpu::context::GpuError::TwoPhase) => 2,
+            | RunError::NothingRecorded(_) => 2,
             RunError::Interrupted { signal, .. } => (128 + signal) as u8,
             _ => 1,
         }

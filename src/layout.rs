@@ -67,6 +67,19 @@ pub struct SimParams {
     /// Cells per support radius along y (numerics.cell_reach_y, else cell_reach): neighbour
     /// passes visit rows -reach_y..=reach_y.
     pub reach_y: u32,
+
+    /// Two phases ([air], crate::phase): 1, the shaders' TWO_PHASE pipeline constant; 0 for one
+    /// phase, whose pipelines then carry none of the two-phase branches.
+    pub two_phase: u32,
+    /// The air's rho0, Tait B = rho0 c0^2 / gamma (the case's c0), gamma and nu0 (crate::phase's
+    /// Phases; 0 for one phase). The water's are rho0, b_eos, gamma and nu0 above.
+    pub rho0_air: f32,
+    pub b_air: f32,
+    pub gamma_air: f32,
+    pub nu0_air: f32,
+    /// The air's artificial viscosity between air particles, alpha h c0 / 8 (m^2/s).
+    pub nu_art: f32,
+    pub _pad: [u32; 2],
 }
 
 /// The GPU's status block. Keep in sync with shaders/common/state.wgsl.

@@ -3,6 +3,7 @@
 use crate::case::{Case, DensityDiffusion, MAX_CELL_REACH};
 use crate::kernel::Kernel;
 use crate::layout::SimParams;
+use crate::phase::{Phases, AIR};
 
 impl SimParams {
     pub fn new(case: &Case, n_particles: usize, y_ref: f64) -> SimParams {
@@ -24,6 +25,7 @@ impl SimParams {
         let csx = if d.periodic_x { lx / ncx } else { r };
         let n = &case.numerics;
         let f = &case.fluid;
+        let air = Phases::of(case);
         SimParams {
             h: h as f32,
             inv_h: (1.0 / h) as f32,
@@ -70,6 +72,13 @@ impl SimParams {
             sigma: kernel.sigma(),
             grad_c: kernel.grad_c(),
             reach_y,
+            two_phase: air.is_some() as u32,
+            rho0_air: air.map_or(0.0, |a| a.rho0[AIR as usize]),
+            b_air: air.map_or(0.0, |a| a.b[AIR as usize]),
+            gamma_air: air.map_or(0.0, |a| a.gamma[AIR as usize]),
+            nu0_air: air.map_or(0.0, |a| a.nu0[AIR as usize]),
+            nu_art: air.map_or(0.0, |a| a.nu_art),
+            _pad: [0; 2],
         }
     }
 

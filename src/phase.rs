@@ -9,6 +9,7 @@
 //! single-phase one.
 
 use crate::case::Case;
+use crate::layout::SimParams;
 
 /// Water's phase code (geometry::Particles::phase).
 pub const WATER: u32 = 0;
@@ -35,10 +36,23 @@ impl Phases {
         let c2 = f.c0_m_s * f.c0_m_s;
         Some(Phases {
             rho0: [f.rho0_kg_m3 as f32, a.rho0_kg_m3 as f32],
-            b: [(f.rho0_kg_m3 * c2 / f.gamma) as f32, (a.rho0_kg_m3 * c2 / a.gamma) as f32],
+            // the water's B as SimParams::new's b_eos, which the GPU path takes for it
+            b: [(f.rho0_kg_m3 * f.c0_m_s * f.c0_m_s / f.gamma) as f32, (a.rho0_kg_m3 * c2 / a.gamma) as f32],
             gamma: [f.gamma as f32, a.gamma as f32],
             nu0: [f.nu0_m2_s as f32, a.nu0_m2_s as f32],
             nu_art: (a.artificial_viscosity * case.h() * f.c0_m_s / 8.0) as f32,
+        })
+    }
+
+    /// The phases a SimParams carries (crate::params fills them from [`Self::of`]: the same
+    /// values), None for one phase.
+    pub fn of_params(prm: &SimParams) -> Option<Phases> {
+        (prm.two_phase != 0).then_some(Phases {
+            rho0: [prm.rho0, prm.rho0_air],
+            b: [prm.b_eos, prm.b_air],
+            gamma: [prm.gamma, prm.gamma_air],
+            nu0: [prm.nu0, prm.nu0_air],
+            nu_art: prm.nu_art,
         })
     }
 

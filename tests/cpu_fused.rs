@@ -16,7 +16,7 @@ fn the_forces_loop_gives_density_rate_forces_and_diffusion() {
     cp.kind = remous::case::ClosureKind::KEpsilon;
     let t = 0.05f32;
     cpu::gate_motion::gate_motion(&prm, &motions, t, &mut ps);
-    let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
+    let common::Prepared { grid, uw, right, rho_h, .. } = common::cpu_prepare(&prm, &motions, t, &mut ps);
     let n = ps.len();
     let mut rng = common::Rng(3);
     let nu_k: Vec<[f32; 4]> =

@@ -77,6 +77,22 @@ fn closure_passes_match_their_twins_against_polygon_walls() {
     twins(&slopes, ClosureKind::MixingLength, "transport", "mirror", 99);
 }
 
+/// The closure passes with water under air ([air], one particle in 31 of the other phase:
+/// tests/common two_phase): the closures whose terms two phases change (the harmonic sums across
+/// the interface, the k term, the volumes of the velocity gradient), under the wall law and
+/// with k and eps held at their floors on the free surface.
+#[test]
+fn closure_passes_match_their_twins_with_water_and_air() {
+    if common::gpu_context().is_none() {
+        return;
+    }
+    let two = common::two_phase(&tank());
+    twins(&two, ClosureKind::KEpsilon, "transport", "k-models", 401);
+    twins(&two, ClosureKind::Nonlinear, "transport", "k-models", 402);
+    twins(&two, ClosureKind::MixingLength, "transport", "law", 403);
+    twins(&two, ClosureKind::OneEquation, "zero", "k-models", 404);
+}
+
 /// The closure passes with the other two kernels and other cell reaches (the tank's are the
 /// quartic at 2 x 2 cells a support): mixing length with Wendland C2 at 1 x 1 cells, k-epsilon
 /// with the cubic at 3 x 3, the non-linear model with the quartic at 4 x 1.
@@ -136,7 +152,23 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
         // nothing, so that a pass reading what it did not write fails here
         g.write_buffer(bind::UW, &vec![[f32::NAN; 4]; 2 * n]);
         g.run_pass("prepare");
-        let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
+        let common::Prepared { grid, uw, right, rho_h, wall_g } = common::cpu_prepare(&prm, &motions, t, &mut ps);
+        // two phases: each phase's particles to their own largest value (the air's rates across
+        // the interface are far above the water's)
+        let phases = remous::phase::Phases::of_params(&prm);
+        let sets: Vec<(&str, Vec<usize>)> = match &phases {
+            None => vec![("", (0..n).collect())],
+            Some(_) => [(" (water)", remous::phase::WATER), (" (air)", remous::phase::AIR)]
+                .into_iter()
+                .map(|(name, k)| (name, (0..n).filter(|&i| ps.kind[i] == FLUID && ps.phase[i] == k).collect()))
+                .collect(),
+        };
+        let close = |what: &str, g: &[f32], c: &[f32]| {
+            for (name, set) in &sets {
+                let of = |v: &[f32]| set.iter().map(|&i| v[i]).collect::<Vec<f32>>();
+                check(&format!("{what}{name}"), &of(g), &of(c), 1e-5);
+            }
+        };
         // velocity gradient (the closures whose eddy viscosity needs it; one-equation and
         // k-epsilon sum it in the forces loop, checked below)
         let mut grad = vec![[0f32; 4]; n];
@@ -155,9 +187,10 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
                 assert_eq!(sg, gg, "{kind:?}: velocity_gradient_subgroup against velocity_gradient");
             }
             let slip = cp.wall_law().map(|_| ps.vel.as_slice());
-            cpu::velocity_gradient::velocity_gradient(&prm, &grid, &ps, &uw, slip, &mut grad);
+            let two = phases.is_some();
+            cpu::velocity_gradient::velocity_gradient_phases(&prm, &grid, &ps, &uw, slip, two, &mut grad);
             for c in 0..4 {
-                check(&format!("velocity gradient {c}"), &col(&gg, c, n), &col(&grad, c, n), 1e-5);
+                close(&format!("velocity gradient {c}"), &col(&gg, c, n), &col(&grad, c, n));
             }
         }
         // damped: each fluid particle's distance to the wall and friction velocity there
@@ -235,8 +268,9 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
             }),
             ..Default::default()
         };
+        let two = phases.map(|ph| cpu::forces::TwoPhase { phase: &ps.phase, ph, wall_g: &wall_g });
         cpu::forces::forces(
-            &cpu::forces::Fields::of(&prm, &grid, &ps, &uw, &right),
+            &cpu::forces::Fields::of(&prm, &grid, &ps, &uw, &right).with_phases(two),
             Some(turb),
             also,
             &mut acc,
@@ -255,8 +289,8 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
         check("eddy viscosity of the time step's first stage", &[stage[2]], &[twin[2]], 1e-5);
         assert_eq!(stage[0], twin[0], "{kind:?}: max |u|^2 of the time step's first stage");
         check("max |a|^2 of the time step's first stage", &[stage[1]], &[twin[1]], 1e-5);
-        check("acceleration x", &col(&ad, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>(), 1e-5);
-        check("acceleration y", &col(&ad, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>(), 1e-5);
+        close("acceleration x", &col(&ad, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>());
+        close("acceleration y", &col(&ad, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>());
         // the ratio divides by a pressure sum that can nearly cancel (|F_p| small), which
         // amplifies rounding: 1e-4 here, not 1e-5 (measured up to 1.4e-5); the forces it is made
         // of are held to 1e-5 just above
@@ -268,8 +302,8 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
             assert_eq!(col(&fused, c, n), col(&ad, c, n), "{kind:?}: forces_density column {c}");
         }
         let mut drho = vec![0f32; n];
-        cpu::density_rate::density_rate(&prm, &grid, &ps, &rho_h, &mut drho);
-        check("forces_density: density rate", &col(&fused, 2, n), &drho, 1e-5);
+        cpu::density_rate::density_rate_phases(&prm, &grid, &ps, phases.as_ref(), &rho_h, &mut drho);
+        close("forces_density: density rate", &col(&fused, 2, n), &drho);
         // with a k-model, the pipelines of a step's first evaluation add the diffusion of k and
         // eps, or the wall function's k and eps (prod.yzw), and for one-equation and k-epsilon
         // the production (prod.x); the rest unchanged
@@ -309,19 +343,14 @@ fn twins(base: &str, kind: ClosureKind, surface: &str, wall: &str, seed: u64) {
                 }
                 let gp: Vec<[f32; 4]> = g.read_buffer(bind::PROD);
                 if kind.production_in_forces() {
-                    check(&format!("{pipeline}: production"), &col(&gp, 0, n), &prod, 1e-5);
+                    close(&format!("{pipeline}: production"), &col(&gp, 0, n), &prod);
                 } else {
                     assert_eq!(col(&gp, 0, n), prod, "{kind:?}: {pipeline} kept the production");
                 }
                 let flags: Vec<f32> = first_layer.iter().map(|&f| if f { 1.0 } else { 0.0 }).collect();
                 assert_eq!(col(&gp, 3, n), flags, "{kind:?}: {pipeline} first-layer flags");
-                check(&format!("{pipeline}: D_k"), &col(&gp, 1, n), &d.iter().map(|x| x[0]).collect::<Vec<_>>(), 1e-5);
-                check(
-                    &format!("{pipeline}: D_eps"),
-                    &col(&gp, 2, n),
-                    &d.iter().map(|x| x[1]).collect::<Vec<_>>(),
-                    1e-5,
-                );
+                close(&format!("{pipeline}: D_k"), &col(&gp, 1, n), &d.iter().map(|x| x[0]).collect::<Vec<_>>());
+                close(&format!("{pipeline}: D_eps"), &col(&gp, 2, n), &d.iter().map(|x| x[1]).collect::<Vec<_>>());
             }
         }
         // time step with the eddy viscosity: the partials of the forces pass just run

@@ -16,6 +16,7 @@ use remous::gpu::context::GpuContext;
 use remous::gpu::solver::{bind, GpuSolver};
 use remous::layout::GpuMotion;
 use remous::layout::{GpuState, SimParams};
+use remous::phase::{AIR, WATER};
 
 fn context() -> Option<GpuContext> {
     common::gpu_context()
@@ -296,7 +297,9 @@ fn neighbour_passes(src: &str, seed: u64) {
     // so that a pass reading what it did not write fails here (the upload fills it with u)
     g.write_buffer(bind::UW, &vec![[f32::NAN; 4]; 2 * n]);
     g.run_pass("wall_extrapolation");
-    let common::Prepared { grid, uw, right, rho_h } = common::cpu_prepare(&prm, &motions, t, &mut ps);
+    let common::Prepared { grid, uw, right, rho_h, wall_g } = common::cpu_prepare(&prm, &motions, t, &mut ps);
+    // two phases: the water's and the air's constants, each wall's g - a_w in uw.zw
+    let phases = remous::phase::Phases::of_params(&prm);
     let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
     let guw: Vec<[f32; 4]> = g.read_buffer(bind::UW);
     // the right sides of two-sided walls follow the n u_w entries
@@ -308,7 +311,18 @@ fn neighbour_passes(src: &str, seed: u64) {
     // (a fluid particle's u_w is its velocity, which the GPU passes take from pv)
     assert_close("wall u_w", &pick(&col(&guw, 0, n)), &pick(&uw.iter().map(|u| u[0]).collect::<Vec<_>>()), 1e-5);
     assert_close("wall v_w", &pick(&col(&guw, 1, n)), &pick(&uw.iter().map(|u| u[1]).collect::<Vec<_>>()), 1e-5);
-    assert_close("hydrostatic density", &col(&guw, 2, n), &rho_h, 1e-6);
+    if phases.is_some() {
+        let fluid: Vec<usize> = (0..n).filter(|&i| ps.kind[i] == FLUID).collect();
+        let of = |v: &[f32], set: &[usize]| set.iter().map(|&i| v[i]).collect::<Vec<f32>>();
+        assert_close("hydrostatic density", &of(&col(&guw, 2, n), &fluid), &of(&rho_h, &fluid), 1e-6);
+        for k in 0..2 {
+            let want: Vec<f32> = wall_g.iter().map(|g| g[k]).collect();
+            assert_close(&format!("wall g - a_w {k}"), &pick(&col(&guw, 2 + k, n)), &pick(&want), 1e-6);
+        }
+        assert!(wall_g.iter().any(|g| g[1] != -9.81 && g[1] != 0.0), "no moving wall's acceleration under test");
+    } else {
+        assert_close("hydrostatic density", &col(&guw, 2, n), &rho_h, 1e-6);
+    }
     for k in 0..4 {
         assert_close(
             &format!("wall right side {k}"),
@@ -333,17 +347,34 @@ fn neighbour_passes(src: &str, seed: u64) {
     common::run_forces_checking_subgroup_form(&mut g, "forces");
     let mut drho = vec![0f32; n];
     let mut acc = vec![[0f32; 2]; n];
-    cpu::density_rate::density_rate(&prm, &grid, &ps, &rho_h, &mut drho);
+    cpu::density_rate::density_rate_phases(&prm, &grid, &ps, phases.as_ref(), &rho_h, &mut drho);
     let mut ratio = vec![0f32; n];
+    let two = phases.map(|ph| cpu::forces::TwoPhase { phase: &ps.phase, ph, wall_g: &wall_g });
     cpu::forces::forces(
-        &cpu::forces::Fields::of(&prm, &grid, &ps, &uw, &right),
+        &cpu::forces::Fields::of(&prm, &grid, &ps, &uw, &right).with_phases(two),
         None,
         Default::default(),
         &mut acc,
         &mut ratio,
     );
+    // with two phases each phase to its own largest value (the air's rates across the interface
+    // are far above the water's)
+    let sets: Vec<(&str, Vec<usize>)> = match &phases {
+        None => vec![("", (0..n).collect())],
+        Some(_) => [(" (water)", WATER), (" (air)", AIR)]
+            .into_iter()
+            .map(|(name, k)| (name, (0..n).filter(|&i| ps.kind[i] == FLUID && ps.phase[i] == k).collect()))
+            .collect(),
+    };
+    let close = |what: &str, g: &[f32], c: &[f32]| {
+        for (name, set) in &sets {
+            assert!(set.len() > 50, "{what}{name}: {} particles", set.len());
+            let of = |v: &[f32]| set.iter().map(|&i| v[i]).collect::<Vec<f32>>();
+            assert_close(&format!("{what}{name}"), &of(g), &of(c), 1e-5);
+        }
+    };
     let ad: Vec<[f32; 4]> = g.read_buffer(bind::AD);
-    assert_close("density rate", &col(&ad, 2, n), &drho, 1e-5);
+    close("density rate", &col(&ad, 2, n), &drho);
     // the form with loads shared across a subgroup: the same sums in the same order
     if g.ctx.shared_neighbour_loads() {
         g.write_buffer(bind::AD, &vec![[f32::NAN; 4]; n]);
@@ -352,25 +383,15 @@ fn neighbour_passes(src: &str, seed: u64) {
         assert_eq!(col(&sub, 2, n), col(&ad, 2, n), "density_rate_subgroup against density_rate");
         g.write_buffer(bind::AD, &ad);
     }
-    assert_close("acceleration x", &col(&ad, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>(), 1e-5);
-    assert_close("acceleration y", &col(&ad, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>(), 1e-5);
+    close("acceleration x", &col(&ad, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>());
+    close("acceleration y", &col(&ad, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>());
     // the fused pipeline of the predictor-corrector step gives both from one neighbour loop
     g.write_buffer(bind::AD, &vec![[f32::NAN; 4]; n]);
     common::run_forces_checking_subgroup_form(&mut g, "forces_density");
     let fused: Vec<[f32; 4]> = g.read_buffer(bind::AD);
-    assert_close("forces_density: density rate", &col(&fused, 2, n), &drho, 1e-5);
-    assert_close(
-        "forces_density: acceleration x",
-        &col(&fused, 0, n),
-        &acc.iter().map(|a| a[0]).collect::<Vec<_>>(),
-        1e-5,
-    );
-    assert_close(
-        "forces_density: acceleration y",
-        &col(&fused, 1, n),
-        &acc.iter().map(|a| a[1]).collect::<Vec<_>>(),
-        1e-5,
-    );
+    close("forces_density: density rate", &col(&fused, 2, n), &drho);
+    close("forces_density: acceleration x", &col(&fused, 0, n), &acc.iter().map(|a| a[0]).collect::<Vec<_>>());
+    close("forces_density: acceleration y", &col(&fused, 1, n), &acc.iter().map(|a| a[1]).collect::<Vec<_>>());
     assert_eq!(col(&fused, 3, n), col(&ad, 3, n), "forces_density: stress ratio");
 
     // dt reduction: the partials written by the forces pass just run (forces_density)
@@ -498,6 +519,15 @@ fn neighbour_passes_match_with_the_wendland_and_cubic_kernels_at_reach_1_and_3()
 
 /// Walls at any angle (a 30 degree bed, a moving cylinder of 16 sides): the wall pressure, the
 /// no-slip mirror and the forces take each wall's direction from its particles.
+/// Water under air ([air]: 1.205 kg/m^3 against 1000, one particle in 31 of the other phase,
+/// tests/common random_state), the gate accelerating: the wall values with each wall's g - a_w,
+/// the hydrostatic density per phase, the continuity and forces of two phases
+/// (docs/physics.md section 7).
+#[test]
+fn wall_density_force_and_dt_passes_match_with_water_and_air() {
+    neighbour_passes(&common::two_phase(TANK), 37);
+}
+
 #[test]
 fn wall_density_force_and_dt_passes_match_against_polygon_walls() {
     neighbour_passes(common::SLOPES, 31);
@@ -653,6 +683,60 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
     let want = cpu::nan_check::nan_check(&c);
     assert_eq!(g.state().nan, want);
     assert_eq!(want >> 28, 2, "velocity is reported before density");
+}
+
+/// With two phases the integrators' p is each particle's on its phase's equation of state (the
+/// CPU twin: the integrators, then cpu::phase::phase_eos), each phase held to its own increments.
+#[test]
+fn integrators_take_each_phases_equation_of_state() {
+    let Some(ctx) = context() else { return };
+    let (_, prm, ps, motions) = random_state(&common::two_phase(TANK), 41);
+    let ph = remous::phase::Phases::of_params(&prm).expect("two phases");
+    let n = ps.len();
+    let mut rng = Rng(9);
+    let acc: Vec<[f32; 2]> = (0..n).map(|_| [rng.sym() * 5.0, rng.sym() * 5.0]).collect();
+    // d rho/dt of each particle about its own density, 1 % over 0.2 ms at most
+    let drho: Vec<f32> = (0..n).map(|i| rng.sym() * 50.0 * ps.rho[i]).collect();
+    let ad: Vec<[f32; 4]> = (0..n).map(|i| [acc[i][0], acc[i][1], drho[i], 0.0]).collect();
+    let dt = 2e-4f32;
+    let mut g = solver(ctx, prm, &ps, &motions);
+    let phase = |k: u32| (0..n).filter(|&i| ps.kind[i] == FLUID && ps.phase[i] == k).collect::<Vec<usize>>();
+    let sets = [("water", phase(WATER)), ("air", phase(AIR))];
+    assert!(sets.iter().all(|s| s.1.len() > 100), "particles of each phase");
+    let compare = |what: &str, g: &GpuSolver, c: &Particles| {
+        let rpm: Vec<[f32; 4]> = g.read_buffer(bind::RPM);
+        for (name, set) in &sets {
+            let of = |v: &[f32]| set.iter().map(|&i| v[i]).collect::<Vec<f32>>();
+            for (k, field, cv, x0) in [(0, "rho", &c.rho, &ps.rho), (1, "p", &c.p, &ps.p)] {
+                let label = format!("{what} {name} {field}");
+                common::assert_increment(&label, &of(&col(&rpm, k, n)), &of(cv), &of(x0), 1e-4);
+            }
+        }
+    };
+    use remous::cpu::integrate::*;
+    use remous::cpu::phase::phase_eos;
+    let st0 = state_with_time(0.1, dt);
+    let mut c = ps.clone();
+    g.upload(&ps);
+    g.write_buffer(bind::AD, &ad);
+    g.write_state(&st0);
+    g.run_pass("integrate_euler_velocity");
+    g.run_pass("integrate_euler_position");
+    integrate_euler_velocity(dt, &c.kind, &acc, &mut c.vel);
+    integrate_euler_position(&prm, dt, &drho, &mut c);
+    phase_eos(&ph, &mut c);
+    compare("symplectic Euler", &g, &c);
+    let mut c = ps.clone();
+    g.upload(&ps);
+    g.run_pass("integrate_predictor");
+    let (vel_n, rho_n) = (c.vel.clone(), c.rho.clone());
+    integrate_predictor(&prm, dt, &acc, &drho, &mut c);
+    phase_eos(&ph, &mut c);
+    compare("predictor", &g, &c);
+    g.run_pass("integrate_corrector");
+    integrate_corrector(&prm, dt, &acc, &drho, (&vel_n, &rho_n), &mut c);
+    phase_eos(&ph, &mut c);
+    compare("corrector", &g, &c);
 }
 
 #[test]

@@ -62,6 +62,64 @@ fn janosi_d38_nonlinear_closure_gpu_follows_the_cpu_path() {
     );
 }
 
+/// The gate case with its air (cases/janosi_d38_air.toml, docs/physics.md section 7) at 1 cm,
+/// laminar, on both paths: the water's and the air's kinetic energy, the water's potential
+/// energy, front and levels.
+///
+/// Measured (`cargo test --release --test gpu_run -- janosi_d38_air --nocapture`, lavapipe of
+/// Mesa 25.0.7 against the CPU path), the energies (relative): within 4e-6 up to 0.02 s, where
+/// the paths differ by their rounding, which then grows as the jet forms under the air. At 0.1 s
+/// it depends on the output times, which clip time steps: 1e-5 (water) and 7e-4 (air) with this
+/// test's, 0.12 % with the single-phase test's (0.1, 0.2, 0.3 s), 0.5 % with outputs at
+/// 0.5, 1, 2, 5, 10, 20 and 50 ms before it; the single-phase runs agree to 0.002 % at 0.1 s.
+/// So the energies are held to 2e-5 up to 0.02 s (five times the measured) and to 2 % at 0.1 s
+/// (four times), the front and the levels as the single-phase runs'.
+#[test]
+fn janosi_d38_air_gpu_follows_the_cpu_path() {
+    if !gpu_available() {
+        return;
+    }
+    let case = common::load("janosi_d38_air", Overrides { dr_m: Some(0.01), ..Default::default() });
+    let air_energy = |ps: &remous::geometry::Particles| -> f64 {
+        (0..ps.len())
+            .filter(|&i| ps.kind[i] == remous::geometry::FLUID && ps.phase[i] == remous::phase::AIR)
+            .map(|i| 0.5 * ps.mass[i] as f64 * (ps.vel[i][0].powi(2) + ps.vel[i][1].powi(2)) as f64)
+            .sum()
+    };
+    let mut runs = vec![];
+    for backend in [Backend::Cpu, Backend::Gpu] {
+        let mut e = Engine::new(&case, backend).unwrap();
+        let mut rows = vec![];
+        for t in [0.01, 0.02, 0.1] {
+            e.advance_to(t, &mut |_, _| {}).expect("finite fields");
+            let h = e.host_state();
+            let (_, front) = remous::surface_and_front(&case, &h.prm, &h.grid, &h.ps);
+            let (ek, ep, _) = analysis::energy(&h.prm, &h.ps);
+            let levels = LEVEL_BANDS_M.map(|b| analysis::level_over(&h.prm, &h.ps, b).expect("water in the band"));
+            rows.push((h.t, front, [ek, ep, air_energy(&h.ps)], levels));
+        }
+        runs.push(rows);
+    }
+    for (c, g) in runs[0].iter().zip(&runs[1]) {
+        println!("t = {:.3}: front cpu {:?} gpu {:?}; energies cpu {:?} gpu {:?}", c.0, c.1, g.1, c.2, g.2);
+        assert!((c.0 - g.0).abs() < 1e-6, "times {} {}", c.0, g.0);
+        // the front: none before the water has left the gate's foot
+        match (c.1, g.1) {
+            (Some(fc), Some(fg)) => assert!((fc - fg).abs() <= 1e-3, "fronts {fc} and {fg} at t = {}", c.0),
+            (fc, fg) => assert_eq!(fc, fg, "fronts at t = {}", c.0),
+        }
+        for (b, (lc, lg)) in c.3.iter().zip(&g.3).enumerate() {
+            assert!((lc - lg).abs() <= 1.5e-3, "levels over {:?}: {lc} and {lg} at t = {}", LEVEL_BANDS_M[b], c.0);
+        }
+        let tol = if c.0 < 0.05 { 2e-5 } else { 0.02 };
+        for (k, name) in ["water's kinetic", "water's potential", "air's kinetic"].iter().enumerate() {
+            let rel = (c.2[k] - g.2[k]).abs() / c.2[k];
+            println!("  {name} energy: {rel:.2e} apart");
+            assert!(rel <= tol, "{name} energy {rel:.2e} apart (tolerance {tol:.0e}) at t = {}", c.0);
+        }
+    }
+}
+
 /// The bands of x (m) whose water level (analysis::level_over) the paths are compared over: the
 /// reservoir, the jet's landing ahead of the gate, the bore's run ahead.
 const LEVEL_BANDS_M: [[f64; 2]; 3] = [[0.0, 0.3], [0.45, 0.55], [0.8, 1.0]];
@@ -70,7 +128,12 @@ const LEVEL_BANDS_M: [[f64; 2]; 3] = [[0.0, 0.3], [0.45, 0.55], [0.8, 1.0]];
 /// largest measured difference) at every time; energies within 0.05 % (seven times the largest
 /// measured) up to 0.2 s and within `late_energy` (relative) at 0.3 s; the mass to 1e-6.
 fn compare_paths(ov: Overrides, fronts_until: f64, late_energy: f64) {
-    let case = common::load("janosi_d38", ov);
+    compare_case_paths("janosi_d38", ov, fronts_until, late_energy)
+}
+
+/// [`compare_paths`] for a shipped case by name.
+fn compare_case_paths(name: &str, ov: Overrides, fronts_until: f64, late_energy: f64) {
+    let case = common::load(name, ov);
     let mut runs = vec![];
     for backend in [Backend::Cpu, Backend::Gpu] {
         let mut e = Engine::new(&case, backend).unwrap();

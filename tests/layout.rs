@@ -46,7 +46,8 @@ fn the_shared_structs_have_one_layout() {
         wgsl_layout(&m, "Params"),
         rust_layout!(SimParams; h, inv_h, radius, kernel, rho0, b_eos, gamma, c0, gx, gy, nu0, eta2, dr, diff_coef,
             diffusion, y_ref, domain_min, domain_max, cell_size, ncell, periodic, n_particles, cfl, dt_max, n_bodies,
-            nu_max, n_cells, closure, reach, sigma, grad_c, reach_y),
+            nu_max, n_cells, closure, reach, sigma, grad_c, reach_y, two_phase, rho0_air, b_air, gamma_air, nu0_air, nu_art,
+            _pad),
         "Params / SimParams",
     );
     same(

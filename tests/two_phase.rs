@@ -78,33 +78,36 @@ fn bad_air_is_refused_with_its_key() {
     assert!(ok.two_phase());
 }
 
-/// A two-phase case on the GPU path is refused (exit 2), and `auto` takes the CPU path; the
-/// outputs carry the phase.
+/// A two-phase case runs on both paths (`auto` by its usual choice); the outputs carry the
+/// phase and run.json the air's particles.
 #[test]
-fn the_gpu_path_refuses_air_and_auto_takes_the_cpu_path() {
+fn both_paths_run_water_and_air_and_the_outputs_carry_the_phase() {
     let d = tempfile::tempdir().unwrap();
     let case = common::case_path("two_layers");
-    let run = |backend: &str, out: &str| {
-        assert_cmd::Command::cargo_bin("remous")
+    let run = |backend: &str| {
+        let o = assert_cmd::Command::cargo_bin("remous")
             .unwrap()
             .arg("run")
             .arg(&case)
             .args(["--backend", backend, "--dr", "0.04", "--t-end", "0.01", "-q", "--out"])
-            .arg(d.path().join(out))
+            .arg(d.path().join(backend))
             .output()
-            .unwrap()
+            .unwrap();
+        assert!(o.status.success(), "{backend}: {}", String::from_utf8_lossy(&o.stderr));
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.path().join(backend).join("run.json")).unwrap()).unwrap();
+        assert!(summary["air_particles"].as_u64().unwrap() > 0, "{backend}: air particles");
+        for f in ["particles_0000.vtu", "particles_0001.vtu"] {
+            let vtu = std::fs::read(d.path().join(backend).join(f)).unwrap();
+            assert!(String::from_utf8_lossy(&vtu).contains("Name=\"phase\""), "{backend}: {f} has no phase");
+        }
+        summary
     };
-    let o = run("gpu", "gpu");
-    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--backend cpu"));
-    let o = run("auto", "auto");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.path().join("auto/run.json")).unwrap()).unwrap();
-    assert_eq!(summary["backend"], "cpu");
-    assert!(summary["air_particles"].as_u64().unwrap() > 0);
-    let vtu = std::fs::read(d.path().join("auto/particles_0000.vtu")).unwrap();
-    assert!(String::from_utf8_lossy(&vtu).contains("Name=\"phase\""));
+    assert_eq!(run("cpu")["backend"], "cpu");
+    run("auto");
+    if common::gpu_context().is_some() {
+        assert_eq!(run("gpu")["backend"], "gpu");
+    }
 }
 
 /// A case without air builds no phase but water, and its particles are those of the

@@ -23,12 +23,13 @@ fn walk_pair(o: DrOwn, b: u32, acc: ptr<function, vec2<f32>>) {
     dr_pair(o, b, pv[b], vec4<f32>(0.0), 0.0, false, acc);
 }
 
-// particle a, as the loop sees it: its index, pv, rho and hydrostatic density (uw.z)
+// particle a, as the loop sees it: its index, pv, rho, hydrostatic density (uw.z) and phase
 struct DrOwn {
     a: u32,
     pa: vec4<f32>,
     ra: f32,
     rha: f32,
+    ph: u32,
 }
 
 // the pair (a, b); acc = (velocity term, diffusion term). b's rpm and hydrostatic density are
@@ -50,8 +51,20 @@ fn dr_pair(o: DrOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, rhb_in: f32, load
     let gf = kernel_grad_factor(prm, sqrt(r2));
     let gx = gf * d.x;
     let gy = gf * d.y;
-    (*acc).x += rb4.z * ((o.pa.z - pb.z) * gx + (o.pa.w - pb.w) * gy);
-    if (DIFFUSION != 0u && kind_of(rb4.w) == FLUID) {
+    // two phases: rho_a sum_b V_b u_ab . grad_a w_ab, the water's over water and walls alone,
+    // and the diffusion within a phase (cpu::density_rate::density_rate_phases)
+    var m = rb4.z;
+    var cross = false;
+    if (TWO_PHASE) {
+        cross = kind_of(rb4.w) == FLUID && phase_of(rb4.w) != o.ph;
+        if (cross && o.ph == WATER) {
+            m = 0.0;
+        } else {
+            m = o.ra * rb4.z / rb4.x;
+        }
+    }
+    (*acc).x += m * ((o.pa.z - pb.z) * gx + (o.pa.w - pb.w) * gy);
+    if (DIFFUSION != 0u && kind_of(rb4.w) == FLUID && !cross) {
         let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
         var drab = o.ra - rb4.x;
         if (DIFFUSION == 2u) {

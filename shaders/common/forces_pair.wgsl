@@ -74,6 +74,10 @@ struct FOwn {
     law: bool,
     // k and eps held at their floors on the free surface (the sum of div r)
     fs: bool,
+    // two phases: a's phase, its p and its phase's nu0 (one phase: 0, p, nu0)
+    ph: u32,
+    p: f32,
+    nua: f32,
 }
 
 // the loop's sums
@@ -118,19 +122,25 @@ fn forces_own(a: u32, ra4: vec4<f32>) -> FOwn {
     if (turb) {
         ta = nu_k[a];
     }
+    var ph = WATER;
+    var nua = prm.nu0;
+    if (TWO_PHASE) {
+        ph = phase_of(ra4.w);
+        nua = phase_nu0(prm, ph);
+    }
     var mk_a = 0.0;
     var me_a = 0.0;
     if (WITH_TURB_DIFFUSION) {
-        mk_a = ra4.x * (prm.nu0 + ta.x * cp.inv_sigma_k);
-        me_a = ra4.x * (prm.nu0 + ta.x * cp.inv_sigma_eps);
+        mk_a = ra4.x * (nua + ta.x * cp.inv_sigma_k);
+        me_a = ra4.x * (nua + ta.x * cp.inv_sigma_eps);
     }
     let ka = ta.z / ra4.x;
     let ra = ra4.x;
     let k_term = closure_k_term();
     // a fluid particle's u_w is its velocity (wall_extrapolation)
     let pa = pv[a];
-    return FOwn(a, pa, vec4<f32>(pa.zw, uw[a].z, 0.0), ra4, ta, mk_a, me_a, ka, ra4.y / (ra * ra), ra * prm.nu0, turb, k_term,
-                cp.wall_law == 1u, WITH_TURB_DIFFUSION && closure_has_k() && cp.free_surface == 1u);
+    return FOwn(a, pa, vec4<f32>(pa.zw, uw[a].z, 0.0), ra4, ta, mk_a, me_a, ka, ra4.y / (ra * ra), ra * nua, turb, k_term,
+                cp.wall_law == 1u, WITH_TURB_DIFFUSION && closure_has_k() && cp.free_surface == 1u, ph, ra4.y, nua);
 }
 
 fn forces_acc() -> FAcc {
@@ -156,18 +166,38 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
     let gx = gf * d.x;
     let gy = gf * d.y;
     let fab = (d.x * gx + d.y * gy) / (r2 + prm.eta2);
+    // two phases: b's phase (a wall takes a's), whether the pair crosses the interface, and
+    // b's phase's nu0 (a wall's: a's); cpu::forces Fields::pair_phase
+    let fluid_b = kind_of(rb4.w) == FLUID;
+    var phb = o.ph;
+    var cross = false;
+    var nub = o.nua;
+    if (TWO_PHASE && fluid_b) {
+        phb = phase_of(rb4.w);
+        cross = phb != o.ph;
+        nub = phase_nu0(prm, phb);
+    }
     if (o.fs) {
         // m_b / rho_b (FNb: loaded with the division done), b's own density
         var vb = nb.uwb.w;
-        if (!loaded) {
+        if (!loaded || TWO_PHASE) {
             vb = rb4.z / rb4.x;
         }
         (*acc).divr -= vb * gf * r2;
     }
     if (WITH_DENSITY) {
-        // b's own velocity and density, as in density_rate
-        (*acc).s += rb4.z * ((o.pa.z - pb4.z) * gx + (o.pa.w - pb4.w) * gy);
-        if (DIFFUSION != 0u && kind_of(rb4.w) == FLUID) {
+        // b's own velocity and density, as in density_rate; two phases: rho_a V_b, the
+        // water's over water and walls alone, the diffusion within a phase
+        var mc = rb4.z;
+        if (TWO_PHASE) {
+            if (cross && o.ph == WATER) {
+                mc = 0.0;
+            } else {
+                mc = ra * rb4.z / rb4.x;
+            }
+        }
+        (*acc).s += mc * ((o.pa.z - pb4.z) * gx + (o.pa.w - pb4.w) * gy);
+        if (DIFFUSION != 0u && fluid_b && !cross) {
             var drab = ra - rb4.x;
             if (DIFFUSION == 2u) {
                 var rhb = nb.uwb.z;
@@ -177,7 +207,7 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
                 drab -= o.uwa.z - rhb;
             }
             var mrb = nb.uwb.w;
-            if (!loaded) {
+            if (!loaded || TWO_PHASE) {
                 mrb = rb4.z / rb4.x;
             }
             (*acc).dsum += mrb * drab * fab;
@@ -204,8 +234,15 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
         if (o.law && kind_of(rb4.w) == WALL) {
             ug = 2.0 * pb4.zw - ub;
         }
-        (*acc).g += gradient_term(rb4.z, o.uwa.xy, ug, gx, gy);
+        // two phases: rho_a V_b
+        var mg = rb4.z;
+        if (TWO_PHASE) {
+            mg = ra * rb4.z / rb4.x;
+        }
+        (*acc).g += gradient_term(mg, o.uwa.xy, ug, gx, gy);
     }
+    // two phases: b's p as a sees it (the loads keep it undivided)
+    var pb = rb4.y;
     let right_side = two_sided_of(rb4.w) && d.x > 0.0;
     if (right_side) {
         var r = nb.right;
@@ -215,18 +252,45 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
         } else {
             pq = r.x;
         }
+        pb = r.x;
         rb = r.y;
         ub = r.zw;
     }
-    let pt = rb4.z * (o.pra + pq);
-    let vis = rb4.z * (o.mua + rb * prm.nu0) / (ra * rb) * fab;
+    var pt = 0.0;
+    var vis = 0.0;
+    if (TWO_PHASE) {
+        // m_b (p_a + p*) / (rho_a rho_b): p* b's pressure within a phase, across the interface
+        // 2 (rho_b p_a + rho_a p_b) / (rho_a + rho_b) - p_a, of a wall a's own extrapolated to
+        // it with the wall's g - a_w (uw.zw); across, the harmonic sum of mu; the air's
+        // artificial viscosity between air particles (docs/physics.md section 7)
+        let c = rb4.z / (ra * rb);
+        var sum = o.p + pb;
+        if (kind_of(rb4.w) == WALL) {
+            var gw = nb.uwb.zw;
+            if (!loaded) {
+                gw = uw[b].zw;
+            }
+            sum = 2.0 * o.p - ra * (gw.x * d.x + gw.y * d.y);
+        } else if (cross) {
+            sum = 2.0 * (rb * o.p + ra * pb) / (ra + rb);
+        }
+        var mu = mu_sum(o.mua, rb * nub, cross);
+        if (o.ph == AIR && phb == AIR && fluid_b) {
+            mu += (ra + rb) * prm.nu_art;
+        }
+        pt = c * sum;
+        vis = c * mu * fab;
+    } else {
+        pt = rb4.z * (o.pra + pq);
+        vis = rb4.z * (o.mua + rb * prm.nu0) / (ra * rb) * fab;
+    }
     let ux = o.uwa.x - ub.x;
     let uy = o.uwa.y - ub.y;
     let wall_pair = o.law && kind_of(rb4.w) == WALL;
     if (wall_pair) {
         (*acc).wl += vec2<f32>(vis * ux, vis * uy);
         var mrb = nb.uwb.w;
-        if (!loaded) {
+        if (!loaded || TWO_PHASE) {
             mrb = rb4.z / rb4.x;
         }
         (*acc).n -= mrb * vec2<f32>(gx, gy);
@@ -254,10 +318,21 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
             cc = rb4.z / (ra * rb) * fab;
         }
         if (WITH_TURB_DIFFUSION) {
-            (*acc).dk += c_own * (o.mk_a + rb4.x * (prm.nu0 + tb.x * cp.inv_sigma_k)) * (ta.z - tb.z);
-            (*acc).de += c_own * (o.me_a + rb4.x * (prm.nu0 + tb.x * cp.inv_sigma_eps)) * (ta.w - tb.w);
+            if (TWO_PHASE) {
+                // across the interface the harmonic sums
+                (*acc).dk += c_own * mu_sum(o.mk_a, rb4.x * (nub + tb.x * cp.inv_sigma_k), cross) * (ta.z - tb.z);
+                (*acc).de += c_own * mu_sum(o.me_a, rb4.x * (nub + tb.x * cp.inv_sigma_eps), cross) * (ta.w - tb.w);
+            } else {
+                (*acc).dk += c_own * (o.mk_a + rb4.x * (prm.nu0 + tb.x * cp.inv_sigma_k)) * (ta.z - tb.z);
+                (*acc).de += c_own * (o.me_a + rb4.x * (prm.nu0 + tb.x * cp.inv_sigma_eps)) * (ta.w - tb.w);
+            }
         }
-        let iso = cc * (ra * ta.x + rb * tb.x);
+        var iso = 0.0;
+        if (TWO_PHASE) {
+            iso = cc * mu_sum(ra * ta.x, rb * tb.x, cross);
+        } else {
+            iso = cc * (ra * ta.x + rb * tb.x);
+        }
         var fx = iso * ux;
         var fy = iso * uy;
         // the antisymmetric part: a tensor eddy viscosity's only (nu_anti = 0 in the others)
@@ -272,7 +347,13 @@ fn forces_pair(o: FOwn, b: u32, pb4: vec4<f32>, rb4_in: vec4<f32>, nb: FNb, load
             fy = 0.0;
         }
         if (o.k_term) {
-            let kt = rb4.z * (2.0 / 3.0) * (o.ka + tb.z / rb);
+            // two phases: m_b (2/3) (rho_a k_a + rho_b k_b) / (rho_a rho_b)
+            var kt = 0.0;
+            if (TWO_PHASE) {
+                kt = rb4.z * (2.0 / 3.0) * (ta.z / rb + tb.z / ra);
+            } else {
+                kt = rb4.z * (2.0 / 3.0) * (o.ka + tb.z / rb);
+            }
             fx -= kt * gx;
             fy -= kt * gy;
         }
@@ -319,7 +400,7 @@ fn forces_finish(o: FOwn, acc_in: FAcc) -> vec3<f32> {
             let sv = along_wall(o.uwa.xy - acc.wall_u, vec2<f32>(nx, ny));
             let u_t = sqrt(sv.x * sv.x + sv.y * sv.y);
             // 0 where u_t is 0
-            let u_star = friction_velocity(cp, u_t, y, prm.nu0);
+            let u_star = friction_velocity(cp, u_t, y, o.nua);
             if (u_t > 0.0) {
                 let cw = u_star * u_star * 2.0 * nn / u_t;
                 tx -= cw * sv.x;

@@ -43,6 +43,16 @@ struct Params {
     grad_c: f32,
     // cells per support radius along y: neighbour loops visit rows -reach_y..=reach_y
     reach_y: u32,
+    // two phases (the pipelines' TWO_PHASE): 1; the air's rho0, Tait B, gamma, nu0 and its
+    // artificial viscosity alpha h c0 / 8 (src/phase.rs Phases; the water's are rho0, b_eos,
+    // gamma and nu0 above)
+    two_phase: u32,
+    rho0_air: f32,
+    b_air: f32,
+    gamma_air: f32,
+    nu0_air: f32,
+    nu_art: f32,
+    _pad: vec2<u32>,
 }
 
 // Pipeline constants the host sets from prm (GpuSolver::with_context, with KERNEL of
@@ -52,6 +62,9 @@ struct Params {
 override PERIODIC: u32 = 0u;
 override DIFFUSION: u32 = 0u;
 override CLOSURE: u32 = 0u;
+// two phases, water and air (prm.two_phase; docs/physics.md section 7): the passes' two-phase
+// branches, which a single-phase pipeline does not carry
+override TWO_PHASE: bool = false;
 // CLOSURE_<NAME> and closure_has_k(), closure_has_eps(), closure_production_in_forces(),
 // closure_turbulent(): generated from the closure registry (src/closure/mod.rs)
 #include "generated/closure.wgsl"
@@ -78,8 +91,9 @@ const NONE: u32 = 0xffffffffu;
 const SORTER: u32 = 0x80000000u;
 
 // rpm.w carries the particle's flags as an exactly representable number (not as bits: GPUs
-// may flush denormals and canonicalise NaNs): kind + 4 two_sided + 8 (body + 1), body + 1 = 0
-// for a fixed wall or fluid. Twin: src/gpu/solver.rs flags().
+// may flush denormals and canonicalise NaNs): kind + 4 two_sided + 8 (body + 1) + 2^22 phase,
+// body + 1 = 0 for a fixed wall or fluid (below 2^19), phase 1 for air. Twin: src/gpu/solver.rs
+// flags().
 //
 // The bits of the flags. small_u32: an integer n in [0, 2^23) is the mantissa of n + 2^23
 // exactly, so a bitcast gives u32(n) without an f32 -> u32 conversion, which lavapipe makes one
@@ -102,11 +116,17 @@ fn two_sided_of(flags: f32) -> bool {
     return ((flag_bits(flags) >> 2u) & 1u) != 0u;
 }
 fn body_of(flags: f32) -> u32 {
-    let b = flag_bits(flags) >> 3u;
+    let b = (flag_bits(flags) >> 3u) & 0x7ffffu;
     if (b == 0u) {
         return NO_BODY;
     }
     return b - 1u;
+}
+// the phase of a fluid particle: WATER 0, AIR 1 (src/phase.rs)
+const WATER: u32 = 0u;
+const AIR: u32 = 1u;
+fn phase_of(flags: f32) -> u32 {
+    return (flag_bits(flags) >> 22u) & 1u;
 }
 fn with_kind(flags: f32, k: u32) -> f32 {
     return f32((flag_bits(flags) & ~3u) | k);
@@ -148,6 +168,64 @@ fn eos_inv(prm: Params, p: f32) -> f32 {
 
 fn rho_hydro(prm: Params, y: f32) -> f32 {
     return eos_inv(prm, prm.rho0 * abs(prm.gy) * (prm.y_ref - y));
+}
+
+// Two phases (twins: src/phase.rs Phases): a phase's rho0, B, gamma, nu0
+fn phase_rho0(prm: Params, ph: u32) -> f32 {
+    return select(prm.rho0, prm.rho0_air, ph == AIR);
+}
+fn phase_nu0(prm: Params, ph: u32) -> f32 {
+    return select(prm.nu0, prm.nu0_air, ph == AIR);
+}
+
+// p of a particle of phase ph (Phases::eos)
+fn eos_phase(prm: Params, ph: u32, rho: f32) -> f32 {
+    if (ph == AIR) {
+        let x = rho / prm.rho0_air;
+        var xg: f32;
+        if (prm.gamma_air == 7.0) {
+            let x2 = x * x;
+            xg = x2 * x2 * x2 * x;
+        } else {
+            xg = pow(x, prm.gamma_air);
+        }
+        return prm.b_air * (xg - 1.0);
+    }
+    return eos(prm, rho);
+}
+
+// p of a fluid particle with flags `flags`: on its phase's equation of state with two phases
+// (the CPU twin: cpu::phase::phase_eos after the integrator's water p), else on the one
+fn eos_of(prm: Params, flags: f32, rho: f32) -> f32 {
+    if (TWO_PHASE) {
+        return eos_phase(prm, phase_of(flags), rho);
+    }
+    return eos(prm, rho);
+}
+
+// Phases::eos_inv
+fn eos_inv_phase(prm: Params, ph: u32, p: f32) -> f32 {
+    if (ph == AIR) {
+        return prm.rho0_air * pow(max(p / prm.b_air + 1.0, 1e-3), 1.0 / prm.gamma_air);
+    }
+    return eos_inv(prm, p);
+}
+
+// Phases::rho_hydro: each phase's own rho0 g (y_ref - y) on its own equation of state
+fn rho_hydro_phase(prm: Params, ph: u32, y: f32) -> f32 {
+    return eos_inv_phase(prm, ph, phase_rho0(prm, ph) * abs(prm.gy) * (prm.y_ref - y));
+}
+
+// Phases::mu_sum: mu_a + mu_b within a phase, 4 mu_a mu_b / (mu_a + mu_b) across the interface
+fn mu_sum(mu_a: f32, mu_b: f32, cross: bool) -> f32 {
+    if (cross) {
+        let s = mu_a + mu_b;
+        if (s > 0.0) {
+            return 4.0 * mu_a * mu_b / s;
+        }
+        return 0.0;
+    }
+    return mu_a + mu_b;
 }
 
 fn min_image(dx: f32, period: f32) -> f32 {

@@ -34,6 +34,8 @@ struct VgOwn {
     ua: vec2<f32>,
     // the wall law of the k-models: walls with the fluid's extrapolated (slip) velocity
     slip: bool,
+    // rho_a (two phases: each neighbour weighed by its volume)
+    ra: f32,
 }
 
 // the loop's sum
@@ -41,10 +43,10 @@ struct VgAcc {
     g: vec4<f32>,
 }
 
-fn vg_own(a: u32) -> VgOwn {
+fn vg_own(a: u32, ra: f32) -> VgOwn {
     // a fluid particle's u_w is its velocity (wall_extrapolation)
     let pa = pv[a];
-    return VgOwn(a, pa, pa.zw, cp.wall_law == 1u);
+    return VgOwn(a, pa, pa.zw, cp.wall_law == 1u, ra);
 }
 
 fn vg_acc() -> VgAcc {
@@ -82,7 +84,13 @@ fn vg_pair(o: VgOwn, b: u32, pb: vec4<f32>, rb4_in: vec4<f32>, uwb: vec2<f32>, l
     if (o.slip && kb == WALL) {
         ub = 2.0 * pb.zw - ub;
     }
-    (*acc).g += gradient_term(rb4.z, o.ua, ub, gx, gy);
+    // two phases: G_a = -sum_b V_b u_ab (x) grad_a w_ab once vg_finish takes -1/rho_a
+    // (cpu::velocity_gradient::velocity_gradient_phases)
+    var m = rb4.z;
+    if (TWO_PHASE) {
+        m = o.ra * rb4.z / rb4.x;
+    }
+    (*acc).g += gradient_term(m, o.ua, ub, gx, gy);
 }
 
 // after the loop, for a fluid particle of density rho_a: the gradient

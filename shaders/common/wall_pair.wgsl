@@ -43,10 +43,15 @@ fn finish(s: Sums, g: vec2<f32>, u_wall: vec2<f32>) -> vec4<f32> {
 // a fluid particle: its hydrostatic density for fourtakas diffusion, once per particle (no u_w,
 // which the neighbour passes take from pv, and no right side: the forces read it of two-sided
 // walls only)
-fn fluid_rho_h(w: u32, y: f32) {
+// (two phases: on its own phase's equation of state, cpu::phase::phase_walls)
+fn fluid_rho_h(w: u32, flags: f32, y: f32) {
     var rh = 0.0;
     if (DIFFUSION == 2u) {
-        rh = rho_hydro(prm, y);
+        if (TWO_PHASE) {
+            rh = rho_hydro_phase(prm, phase_of(flags), y);
+        } else {
+            rh = rho_hydro(prm, y);
+        }
     }
     uw[w].z = rh;
 }
@@ -113,7 +118,8 @@ fn wall_g(flags: f32) -> vec2<f32> {
 }
 
 // wall w (flags rpm.w, pv pw4) from its sums: p and rho (the components of rpm that change:
-// through lavapipe every component stored costs per lane), u_w, the right side
+// through lavapipe every component stored costs per lane), u_w, the right side; with two
+// phases also g - a_w in uw.zw, which the forces' wall pairs take (cpu::phase::phase_walls)
 fn wall_write(w: u32, flags: f32, pw4: vec4<f32>, split: bool, acc: WallAcc) {
     let g = wall_g(flags);
     let l = finish(acc.l, g, pw4.zw);
@@ -123,6 +129,10 @@ fn wall_write(w: u32, flags: f32, pw4: vec4<f32>, split: bool, acc: WallAcc) {
     }
     rpm[w].x = l.y;
     rpm[w].y = l.x;
-    uw[w] = vec4<f32>(l.z, l.w, 0.0, 0.0);
+    var gw = vec2<f32>(0.0);
+    if (TWO_PHASE) {
+        gw = g;
+    }
+    uw[w] = vec4<f32>(l.z, l.w, gw.x, gw.y);
     uw[prm.n_particles + w] = r;
 }

@@ -17,10 +17,6 @@ pub enum GpuError {
     GridTooWide { ncx: u32, ncy: u32 },
     #[error("GPU error: {0}")]
     Wgpu(String),
-    #[error(
-        "the case has an air phase ([air]): the GPU path has no two-phase passes; use --backend cpu (auto takes it)"
-    )]
-    TwoPhase,
 }
 
 /// What a run needs to know about the adapter it runs on.

@@ -82,12 +82,16 @@ const WG: u32 = 128;
 /// shaders/common/params.wgsl, which says why).
 pub const PER_INVOCATION: u32 = 4;
 
-/// Particle flags as the shaders read them from rpm.w: kind + 4 two_sided + 8 (body + 1), an
-/// integer-valued float (exact below 2^24, so up to 2^21 - 1 moving walls).
-pub fn flags(kind: u32, two_sided: u32, body: u32) -> f32 {
+/// Particle flags as the shaders read them from rpm.w: kind + 4 two_sided + 8 (body + 1) +
+/// 2^22 phase (crate::phase: 0 water, 1 air), an integer-valued float below 2^23 (so up to
+/// [`MAX_BODIES`] moving walls).
+pub fn flags(kind: u32, two_sided: u32, body: u32, phase: u32) -> f32 {
     let b = if body == NO_BODY { 0 } else { body + 1 };
-    (kind | (two_sided << 2) | (b << 3)) as f32
+    (kind | (two_sided << 2) | (b << 3) | (phase << 22)) as f32
 }
+
+/// The most moving walls the flags carry: body + 1 below 2^19, under the phase's bit.
+pub const MAX_BODIES: usize = (1 << 19) - 2;
 
 /// The kind back from rpm.w.
 pub fn kind_of_flags(f: f32) -> u32 {
@@ -353,6 +357,7 @@ fn make_pipelines(ctx: &GpuContext, prm: &SimParams) -> HashMap<Pipe, wgpu::Comp
             ("PERIODIC", prm.periodic),
             ("DIFFUSION", prm.diffusion),
             ("CLOSURE", prm.closure),
+            ("TWO_PHASE", prm.two_phase),
             ("DT_PARTIALS_PER_GROUP", dt_partials_per_group(ctx)),
         ] {
             if src.contains(&format!("override {name}:")) {
@@ -382,9 +387,6 @@ fn make_pipelines(ctx: &GpuContext, prm: &SimParams) -> HashMap<Pipe, wgpu::Comp
 impl GpuSolver {
     /// Build the solver for a case on the best adapter.
     pub fn new(case: &Case) -> Result<GpuSolver, GpuError> {
-        if case.two_phase() {
-            return Err(GpuError::TwoPhase);
-        }
         let ps = geometry::build(case);
         let y_ref = case.water_top();
         let prm = SimParams::new(case, ps.len(), y_ref);
@@ -407,6 +409,13 @@ impl GpuSolver {
     ) -> Result<GpuSolver, GpuError> {
         let n = ps.len();
         fits(&ctx, &prm, n)?;
+        if motions.len() > MAX_BODIES {
+            return Err(GpuError::TooLarge {
+                adapter: ctx.adapter_name(),
+                what: format!("{} moving walls: the particle flags carry a body below 2^19 - 1", motions.len()),
+                fits: MAX_BODIES as u64,
+            });
+        }
         let mut prm = prm;
         prm.n_particles = n as u32;
         prm.n_bodies = motions.len() as u32;
@@ -941,7 +950,10 @@ impl GpuSolver {
         assert_eq!(ps.len(), self.n);
         let pv: Vec<[f32; 4]> = (0..self.n).map(|i| [ps.pos[i][0], ps.pos[i][1], ps.vel[i][0], ps.vel[i][1]]).collect();
         let rpm: Vec<[f32; 4]> = (0..self.n)
-            .map(|i| [ps.rho[i], ps.p[i], ps.mass[i], flags(ps.kind[i], ps.two_sided[i], ps.body[i])])
+            .map(|i| {
+                let phase = ps.phase.get(i).copied().unwrap_or(crate::phase::WATER);
+                [ps.rho[i], ps.p[i], ps.mass[i], flags(ps.kind[i], ps.two_sided[i], ps.body[i], phase)]
+            })
             .collect();
         // p0.z: the original index, carried through every reorder (exact: n <= 2^24)
         let p0: Vec<[f32; 4]> = (0..self.n).map(|i| [ps.pos0[i][0], ps.pos0[i][1], i as f32, 0.0]).collect();
@@ -1040,11 +1052,15 @@ impl GpuSolver {
         let read = |b: u32| -> Vec<[f32; 4]> { bytemuck::pod_collect_to_vec(&raw[&b]) };
         let ids = Self::ids_of(&read(bind::P0), self.n);
         let ps = self.unpack(&read(bind::PV), &read(bind::RPM), &ids);
-        let fields = if !self.cp.kind.turbulent() {
+        let mut fields = if !self.cp.kind.turbulent() {
             vec![]
         } else {
             self.fields_of(&read(bind::NU_K), &read(bind::PROD), &read(bind::AD), &ids)
         };
+        // the phase where there is air, as the CPU path's snapshots carry it
+        if ps.has_air() {
+            fields.push(("phase", ps.phase.iter().map(|&p| p as f32).collect()));
+        }
         let checkpoint = s.checkpoint.then(|| {
             self.state_bindings()
                 .into_iter()

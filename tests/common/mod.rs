@@ -98,12 +98,14 @@ pub fn col(v: &[[f32; 4]], k: usize, n: usize) -> Vec<f32> {
 
 /// The CPU side of binning and wall extrapolation at time t, as the GPU's `prepare` does it:
 /// the grid, u_w, the right-side values and the hydrostatic densities (p and rho of the walls
-/// are written into `ps`).
+/// are written into `ps`); with two phases (prm.two_phase) after cpu::phase::phase_walls, with
+/// each wall's g - a_w.
 pub struct Prepared {
     pub grid: remous::cpu::Grid,
     pub uw: Vec<[f32; 2]>,
     pub right: Vec<[f32; 4]>,
     pub rho_h: Vec<f32>,
+    pub wall_g: Vec<[f32; 2]>,
 }
 
 pub fn cpu_prepare(
@@ -118,7 +120,12 @@ pub fn cpu_prepare(
     let (mut uw, mut right, mut rho_h) = (vec![[0f32; 2]; n], vec![[0f32; 4]; n], vec![0f32; n]);
     let out = remous::cpu::wall_extrapolation::WallValues { uw: &mut uw, right: &mut right, rho_h: &mut rho_h };
     remous::cpu::wall_extrapolation::wall_extrapolation(prm, &grid, motions, t, ps, out);
-    Prepared { grid, uw, right, rho_h }
+    let mut wall_g = vec![[0f32; 2]; n];
+    if let Some(ph) = remous::phase::Phases::of_params(prm) {
+        let out = remous::cpu::phase::PhaseWalls { right: &mut right, rho_h: &mut rho_h, wall_g: &mut wall_g };
+        remous::cpu::phase::phase_walls(&ph, prm, (motions, t), ps, out);
+    }
+    Prepared { grid, uw, right, rho_h, wall_g }
 }
 
 /// Why a check is skipped.
@@ -186,16 +193,40 @@ pub fn random_state(
     let mut rng = Rng(seed);
     let dr = case.numerics.dr_m as f32;
     let prm = remous::layout::SimParams::new(&case, ps.len(), 0.3);
+    // two phases: each particle's density about its phase's rho0, p on its phase's equation
+    let phases = remous::phase::Phases::of_params(&prm);
     for i in 0..ps.len() {
         if ps.kind[i] == geometry::FLUID {
             ps.pos[i][0] += 0.3 * dr * rng.sym();
             ps.pos[i][1] += 0.3 * dr * rng.sym();
             ps.vel[i] = [0.5 * rng.sym(), 0.5 * rng.sym()];
-            ps.rho[i] = prm.rho0 * (1.0 + 0.01 * rng.sym());
-            ps.p[i] = prm.eos(ps.rho[i]);
+            let x = 1.0 + 0.01 * rng.sym();
+            match &phases {
+                Some(ph) => {
+                    let k = ps.phase[i];
+                    ps.rho[i] = ph.rho0[k as usize] * x;
+                    ps.p[i] = ph.eos(k, ps.rho[i]);
+                }
+                None => {
+                    ps.rho[i] = prm.rho0 * x;
+                    ps.p[i] = prm.eos(ps.rho[i]);
+                }
+            }
         }
     }
     let fluid: Vec<usize> = (0..ps.len()).filter(|&i| ps.kind[i] == geometry::FLUID).collect();
+    // two phases: one fluid particle in 31 of the other phase, so that pairs cross the
+    // interface within each phase too, not only along it
+    if let Some(ph) = &phases {
+        for &i in fluid.iter().skip(5).step_by(31) {
+            let k = 1 - ps.phase[i];
+            ps.phase[i] = k;
+            ps.rho[i] = ph.rho0[k as usize] * (1.0 + 0.01 * rng.sym());
+            ps.p[i] = ph.eos(k, ps.rho[i]);
+            // its volume dr^2, as geometry::build gives a particle of its phase
+            ps.mass[i] = ph.rho0[k as usize] * dr * dr;
+        }
+    }
     for w in fluid.windows(2).step_by(23) {
         let (a, b) = (w[0], w[1]);
         let (d, angle) = ((0.1 + 0.1 * rng.f()) * dr, std::f32::consts::TAU * rng.f());
@@ -278,6 +309,16 @@ y_min_m = 0.02
 y_max_m = 0.4
 motion = { start_s = 0.0, velocity_m_s = [0.0, 0.5], acceleration_m_s2 = [0.0, 2.0], stop_after_m = 1.0 }
 "#;
+
+/// A case of tests/common with air above its water ([air] and an air block up to 0.45 m over
+/// the tank's width): the random states of the two-phase passes.
+#[allow(dead_code)]
+pub fn two_phase(case: &str) -> String {
+    assert!(case.contains("[[fluid_block]]\nmin_m = [0.0, 0.0]\nmax_m = [0.8, 0.3]\n"), "the tank's water");
+    format!(
+        "{case}\n[air]\nrho0_kg_m3 = 1.205\nnu0_m2_s = 1.5e-5\n\n[[fluid_block]]\nphase = \"air\"\nmin_m = [0.0, 0.3]\nmax_m = [0.95, 0.45]\n"
+    )
+}
 
 /// Walls at angles: a bed rising at 30 degrees from x = 0.5 m (a polyline run under the tank's
 /// end wall), a cylinder of 16 sides moving through the water, the water a polygon shaped to the
