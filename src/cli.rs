@@ -218,14 +218,15 @@ pub struct BenchArgs {
 
 #[derive(Args)]
 pub struct ValidateArgs {
-    /// Which suite: quick (coarse, minutes on a laptop), standard (gate case at 2 mm), full (1 mm).
+    /// Which suite: quick (coarse, minutes on a laptop), standard (gate case at 2 mm), full (1 mm);
+    /// closures, sensitivity, geometry, two-phase (water and air) as docs/validation.md lists them.
     #[arg(long, value_enum, default_value = "quick")]
     pub suite: remous::validate::Suite,
     /// Compute backend: auto takes a real GPU when there is one, else the CPU path.
     #[arg(long, value_enum, default_value = "auto")]
     pub backend: Backend,
     /// Closures of the gate cases: names comma-separated, or `all` (the default; the
-    /// sensitivity suite's default is laminar,k-epsilon).
+    /// sensitivity and two-phase suites' default is laminar,k-epsilon).
     #[arg(long, value_name = "LIST")]
     pub closures: Option<String>,
     /// The sensitivity suite: run only these of its choices (labels comma-separated, as its

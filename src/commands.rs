@@ -433,7 +433,7 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
         return ExitCode::from(2);
     }
     let list = a.closures.clone().unwrap_or_else(|| {
-        if a.suite == remous::validate::Suite::Sensitivity {
+        if matches!(a.suite, remous::validate::Suite::Sensitivity | remous::validate::Suite::TwoPhase) {
             "laminar,k-epsilon".into()
         } else {
             "all".into()

@@ -50,6 +50,11 @@ pub enum Suite {
     /// cylinder after 1 s at 1 cm, and the gate case's bore running up a 1:2 slope at 8 mm for
     /// every closure (its run-up, the water lost and behind the bed).
     Geometry,
+    /// Water and air (docs/physics.md section 7): two layers at rest, the Rayleigh-Taylor growth
+    /// rate against linear theory, the dry dam break with and without air, and the gate case
+    /// with and without its air (laminar and k-epsilon by default) at 4 mm, with the round-off
+    /// at 4 mm, and at 2 mm.
+    TwoPhase,
 }
 
 impl Suite {
@@ -61,6 +66,7 @@ impl Suite {
             Suite::Closures => "closures",
             Suite::Sensitivity => "sensitivity",
             Suite::Geometry => "geometry",
+            Suite::TwoPhase => "two-phase",
         }
     }
 }
@@ -131,6 +137,8 @@ impl Plan {
             },
             // the ramp's runs at gate_dr (its other fields unused)
             Suite::Geometry => Plan { gate_dr: 0.008, d18_dr: 0.008, instant_dr: 0.008, ..Plan::of(Suite::Closures) },
+            // the gate pairs at gate_dr with the round-off there, and at rank_drs
+            Suite::TwoPhase => Plan { roundoff_dr: Some(0.004), rank_drs: vec![0.002], ..Plan::of(Suite::Closures) },
             Suite::Closures => Plan {
                 gate_dr: 0.004,
                 d18_dr: 0.004,
@@ -192,8 +200,12 @@ pub const QUICK_E_BEST_M: f64 = 0.0165;
 pub const QUICK_FRONT_M: f64 = 0.19;
 
 /// The shipped case files, compiled in so that validate runs from any folder.
-pub const CASES: [(&str, &str); 11] = [
+pub const CASES: [(&str, &str); 15] = [
     ("janosi_d38", include_str!("../../cases/janosi_d38.toml")),
+    ("janosi_d38_air", include_str!("../../cases/janosi_d38_air.toml")),
+    ("two_layers", include_str!("../../cases/two_layers.toml")),
+    ("rayleigh_taylor", include_str!("../../cases/rayleigh_taylor.toml")),
+    ("dam_break_dry_air", include_str!("../../cases/dam_break_dry_air.toml")),
     ("janosi_d38_ramp", include_str!("../../cases/janosi_d38_ramp.toml")),
     ("basin_trapezoid", include_str!("../../cases/basin_trapezoid.toml")),
     ("cylinder_still", include_str!("../../cases/cylinder_still.toml")),
@@ -207,8 +219,11 @@ pub const CASES: [(&str, &str); 11] = [
 ];
 
 /// The files the shipped cases name (relative to cases/), compiled in with them.
-pub const CASE_FILES: [(&str, &str); 1] =
-    [("geometry/cylinder.csv", include_str!("../../cases/geometry/cylinder.csv"))];
+pub const CASE_FILES: [(&str, &str); 3] = [
+    ("geometry/cylinder.csv", include_str!("../../cases/geometry/cylinder.csv")),
+    ("geometry/rayleigh_taylor_heavy.csv", include_str!("../../cases/geometry/rayleigh_taylor_heavy.csv")),
+    ("geometry/rayleigh_taylor_light.csv", include_str!("../../cases/geometry/rayleigh_taylor_light.csv")),
+];
 
 /// A shipped case with overrides.
 pub fn shipped(name: &str, ov: &Overrides) -> Case {
@@ -756,6 +771,40 @@ impl Runner {
                     m[2].1 = m[2].1.max(behind as f64);
                 })
             }
+            Role::TwoLayers => {
+                let (t_end, c) = (case.case.t_end_s, case.clone());
+                self.simulate(label, case, times, keep, |v: Visit| {
+                    if (v.h.t - t_end).abs() < 1e-9 {
+                        let m = two_phase::two_layers(&c, &v.h.ps);
+                        v.rec.measures = vec![
+                            ("speed".into(), m.speed),
+                            ("water pressure".into(), m.water_pressure),
+                            ("air pressure".into(), m.air_pressure),
+                            ("crossed".into(), m.crossed as f64),
+                        ];
+                    }
+                })
+            }
+            Role::RayleighTaylor => {
+                let mode = two_phase::RtMode::of(&case);
+                let a0 = mode.start(&crate::geometry::build(&case));
+                self.simulate(label, case, times, keep, |v: Visit| {
+                    if v.rec.curves.is_empty() {
+                        v.rec.curves.push(("amplitude".into(), vec![[0.0, a0]]));
+                    }
+                    v.rec.curves[0].1.push([v.h.t, mode.at(&v.h.ps, a0)]);
+                })
+            }
+            Role::DamBreak => {
+                let x_wall = case.fluid_block.iter().map(|b| b.min_m[0]).fold(f64::MAX, f64::min);
+                self.simulate(label, case, times, keep, |v: Visit| {
+                    if v.rec.curves.is_empty() {
+                        v.rec.curves.push(("column".into(), vec![]));
+                    }
+                    let h = two_phase::column_height(&v.h.ps, x_wall, two_phase::COLUMN_BAND_M).unwrap_or(f64::NAN);
+                    v.rec.curves[0].1.push([v.h.t, h]);
+                })
+            }
             _ => self.simulate(label, case, times, keep, |_| {}),
         }
     }
@@ -979,6 +1028,16 @@ pub enum Role {
     Rest,
     /// A bore running up a polygon slope: its run-up, water lost and behind the slope.
     RunUp,
+    /// Two layers at rest: the largest speed, each phase's pressure error, the crossings.
+    TwoLayers,
+    /// The Rayleigh-Taylor instability: the interface mode's amplitude at each output.
+    RayleighTaylor,
+    /// A dry dam break: the front and the column at the left wall at each output.
+    DamBreak,
+    /// The gate case with or without its air (the two-phase suite), on cells of 2 x 2 or, for
+    /// the round-off, 4 x 1.
+    AirGate,
+    AirRoundoff,
 }
 
 /// A planned run: its label (its record's name), its case with the output times, the times
@@ -1007,6 +1066,9 @@ pub fn suite_runs(plan: &Plan, suite: Suite, closures: &[ClosureKind]) -> Vec<Pl
     };
     if suite == Suite::Geometry {
         return geometry_runs(plan, closures);
+    }
+    if suite == Suite::TwoPhase {
+        return two_phase_runs(plan, closures, &keep);
     }
     let mut v = vec![];
     for &c in closures {
@@ -1123,6 +1185,50 @@ fn geometry_runs(plan: &Plan, closures: &[ClosureKind]) -> Vec<Planned> {
     v
 }
 
+/// The two-phase suite's runs: the two-layer and Rayleigh-Taylor cases and both dry dam breaks
+/// at their cases' spacings (the Rayleigh-Taylor case at 5 mm), then per closure the gate case
+/// without and with its air at the plan's spacing, on cells of 4 x 1 there (the round-off), and
+/// at the plan's other spacings. The gate runs' labels are those of examples/two_phase_gate.rs,
+/// whose records serve here.
+fn two_phase_runs(plan: &Plan, closures: &[ClosureKind], keep: &[f64]) -> Vec<Planned> {
+    let every = |case: &Case, dt: f64| -> Vec<f64> {
+        let n = (case.case.t_end_s / dt).round() as usize;
+        (1..=n).map(|i| i as f64 * dt).collect()
+    };
+    let mut v = vec![];
+    let case = shipped("two_layers", &Overrides::default());
+    let times = vec![case.case.t_end_s];
+    v.push(Planned { label: "two-layers".into(), case, times, keep: vec![], role: Role::TwoLayers });
+    let case = shipped("rayleigh_taylor", &Overrides { dr_m: Some(0.005), ..Default::default() });
+    let times = every(&case, 0.005);
+    v.push(Planned { label: "rayleigh-taylor-5mm".into(), case, times, keep: vec![], role: Role::RayleighTaylor });
+    for name in ["dam_break_dry", "dam_break_dry_air"] {
+        let case = shipped(name, &Overrides::default());
+        let times = every(&case, 0.05);
+        v.push(Planned { label: name.replace('_', "-"), case, times, keep: vec![], role: Role::DamBreak });
+    }
+    let drs = std::iter::once(plan.gate_dr).chain(plan.rank_drs.iter().copied());
+    for dr in drs {
+        for &c in closures {
+            for name in ["janosi_d38", "janosi_d38_air"] {
+                let ov = Overrides { dr_m: Some(dr), closure: Some(c), ..Default::default() };
+                let mut planned = vec![(format!("{}-{}-{}mm", name.replace('_', "-"), c.name(), dr * 1e3), ov.clone())];
+                if plan.roundoff_dr == Some(dr) {
+                    let ov = Overrides { cell_reach: Some(4), cell_reach_y: Some(1), ..ov };
+                    planned.push((format!("{}-{}-{}mm-cells4x1", name.replace('_', "-"), c.name(), dr * 1e3), ov));
+                }
+                for (k, (label, ov)) in planned.into_iter().enumerate() {
+                    let case = shipped(name, &ov);
+                    let times = gate_times(keep, case.case.t_end_s);
+                    let role = if k == 0 { Role::AirGate } else { Role::AirRoundoff };
+                    v.push(Planned { label, case, times, keep: keep.to_vec(), role });
+                }
+            }
+        }
+    }
+    v
+}
+
 /// The closure of the grid-convergence study: k-epsilon where the suite has it.
 fn grid_closure(closures: &[ClosureKind]) -> ClosureKind {
     if closures.contains(&ClosureKind::KEpsilon) {
@@ -1186,6 +1292,8 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
             Role::Hydrostatic => Some("analytic cases".to_string()),
             Role::Rest => Some("still water against polygon walls".to_string()),
             Role::RunUp => Some(format!("the bore up a 1:2 slope at dr = {} mm", plan.gate_dr * 1e3)),
+            Role::TwoLayers => Some("water and air: the two-layer, Rayleigh-Taylor and dam-break cases".to_string()),
+            Role::AirGate => Some("water and air: the gate case with and without its air".to_string()),
             _ => None,
         };
         if line.is_some() && line != heading {
@@ -1202,6 +1310,10 @@ pub fn validate(mut opts: Options) -> Result<Outcome, RunError> {
     let gate = made.of(Role::Gate);
     if suite == Suite::Geometry {
         let (s, c) = geometry::geometry_section(&made);
+        return finish(&r, &plan, &[s], c);
+    }
+    if suite == Suite::TwoPhase {
+        let (s, c) = two_phase::two_phase_section(&made, &profiles);
         return finish(&r, &plan, &[s], c);
     }
     if suite == Suite::Sensitivity {
