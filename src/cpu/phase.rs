@@ -5,7 +5,7 @@
 use super::gate_motion::body_acc;
 use crate::geometry::{Particles, FLUID, WALL};
 use crate::layout::{GpuMotion, SimParams};
-use crate::phase::{Phases, WATER};
+use crate::phase::Phases;
 
 /// Twin of the two-phase equation of state after an integrator's update: p of every fluid
 /// particle from its density on its phase's equation of state (the integrators' p is water's).
@@ -18,32 +18,23 @@ pub fn phase_eos(ph: &Phases, ps: &mut Particles) {
     }
 }
 
-/// What [`phase_walls`] writes besides the walls' densities.
+/// What [`phase_walls`] writes.
 pub struct PhaseWalls<'a> {
-    /// both sides of a gate: (p, rho, u_w) of the right side, whose rho it sets
-    pub right: &'a mut [[f32; 4]],
     /// fourtakas: each fluid particle's hydrostatic density
     pub rho_h: &'a mut [f32],
     /// g - a_w of each wall particle at time t (0 for fluid)
     pub wall_g: &'a mut [[f32; 2]],
 }
 
-/// Twin of the two-phase wall values after wall_extrapolation: the walls' densities (both
-/// sides of a gate) from their pressures on water's equation of state, each wall particle's g - a_w at time t, and (fourtakas) each fluid particle's
-/// hydrostatic density on its own phase's.
-pub fn phase_walls(
-    ph: &Phases,
-    prm: &SimParams,
-    (motions, t): (&[GpuMotion], f32),
-    ps: &mut Particles,
-    out: PhaseWalls,
-) {
-    let PhaseWalls { right, rho_h, wall_g } = out;
-    let Particles { kind, rho, p, phase, pos, two_sided, body, .. } = ps;
-    for i in 0..rho.len() {
+/// Twin of the two-phase wall values after wall_extrapolation (shaders/common/wall_pair.wgsl
+/// with TWO_PHASE): each wall particle's g - a_w at time t, and (fourtakas) each fluid
+/// particle's hydrostatic density on its own phase's equation of state. The walls' densities
+/// stay wall_extrapolation's, from their pressures on water's equation of state.
+pub fn phase_walls(ph: &Phases, prm: &SimParams, (motions, t): (&[GpuMotion], f32), ps: &Particles, out: PhaseWalls) {
+    let PhaseWalls { rho_h, wall_g } = out;
+    let Particles { kind, phase, pos, body, .. } = ps;
+    for i in 0..kind.len() {
         if kind[i] == WALL {
-            rho[i] = ph.eos_inv(WATER, p[i]);
-            right[i][1] = if two_sided[i] != 0 { ph.eos_inv(WATER, right[i][0]) } else { rho[i] };
             let a = body_acc(motions, body[i], t);
             wall_g[i] = [prm.gx - a[0], prm.gy - a[1]];
         } else {

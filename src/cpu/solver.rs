@@ -207,7 +207,7 @@ impl CpuSolver {
         if let Some(ph) = &self.phases {
             let ps = &mut self.ps;
             self.wall_g.resize(ps.len(), [0.0; 2]);
-            let out = PhaseWalls { right: &mut self.right, rho_h: &mut self.rho_h, wall_g: &mut self.wall_g };
+            let out = PhaseWalls { rho_h: &mut self.rho_h, wall_g: &mut self.wall_g };
             pass!(self.clock, "phase_walls", phase_walls(ph, &self.prm, (&self.motions, t as f32), ps, out));
         }
     }

@@ -122,7 +122,7 @@ pub fn cpu_prepare(
     remous::cpu::wall_extrapolation::wall_extrapolation(prm, &grid, motions, t, ps, out);
     let mut wall_g = vec![[0f32; 2]; n];
     if let Some(ph) = remous::phase::Phases::of_params(prm) {
-        let out = remous::cpu::phase::PhaseWalls { right: &mut right, rho_h: &mut rho_h, wall_g: &mut wall_g };
+        let out = remous::cpu::phase::PhaseWalls { rho_h: &mut rho_h, wall_g: &mut wall_g };
         remous::cpu::phase::phase_walls(&ph, prm, (motions, t), ps, out);
     }
     Prepared { grid, uw, right, rho_h, wall_g }
