@@ -579,7 +579,6 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
             }
         }
     };
-    use remous::cpu::integrate::*;
     // the integrators also move the walls (the moving top wall, across the seam): to t_eval, and
     // the corrector to the step's end as time_advance sums it
     let st0 = state_with_time(0.1, dt);
@@ -590,30 +589,11 @@ fn integrators_wrap_flag_time_and_nan_passes_match() {
         st.t_eval
     };
     assert!(t_end > st0.t_eval);
-    // symplectic Euler, both halves
-    let mut c = ps.clone();
-    g.upload(&ps);
-    g.write_buffer(bind::AD, &ad);
-    g.write_state(&st0);
-    g.run_pass("integrate_euler_velocity");
-    g.run_pass("integrate_euler_position");
-    integrate_euler_velocity(dt, &c.kind, &acc, &mut c.vel);
-    integrate_euler_position(&prm, dt, &drho, &mut c);
-    move_walls(&mut c, st0.t_eval);
-    assert!(c.pos != ps.pos, "the walls moved");
-    compare("symplectic Euler", &g, &c);
-    // predictor then corrector
-    let mut c = ps.clone();
-    g.upload(&ps);
-    g.run_pass("integrate_predictor");
-    let (vel_n, rho_n) = (c.vel.clone(), c.rho.clone());
-    integrate_predictor(&prm, dt, &acc, &drho, &mut c);
-    move_walls(&mut c, st0.t_eval);
-    compare("predictor", &g, &c);
-    g.run_pass("integrate_corrector");
-    integrate_corrector(&prm, dt, &acc, &drho, (&vel_n, &rho_n), &mut c);
-    move_walls(&mut c, t_end);
-    compare("corrector", &g, &c);
+    let after = |c: &mut Particles, stage: Stage| {
+        move_walls(c, if stage == Stage::Corrector { t_end } else { st0.t_eval });
+        assert!(c.pos != ps.pos, "the walls moved");
+    };
+    integrator_steps(&mut g, &ps, &prm, &ad, st0, &after, &compare);
     // periodic wrap and the out-of-domain flag, on particles pushed across the seam and out
     let mut c = ps.clone();
     for i in (0..n).step_by(13) {
@@ -713,30 +693,57 @@ fn integrators_take_each_phases_equation_of_state() {
             }
         }
     };
+    let after = |c: &mut Particles, _: Stage| remous::cpu::phase::phase_eos(&ph, c);
+    integrator_steps(&mut g, &ps, &prm, &ad, state_with_time(0.1, dt), &after, &compare);
+}
+
+/// Which integrator update [`integrator_steps`] has just made.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    Euler,
+    Predictor,
+    Corrector,
+}
+
+/// The integrators on both sides from `ps` with the rates `ad` (acceleration, d rho/dt) over
+/// st0's dt: symplectic Euler's two halves, then the predictor and the corrector from a fresh
+/// upload. `after` finishes the CPU side of each update (its walls moved, its phases' p),
+/// `compare` holds the GPU's state against it.
+fn integrator_steps(
+    g: &mut GpuSolver,
+    ps: &Particles,
+    prm: &SimParams,
+    ad: &[[f32; 4]],
+    st0: GpuState,
+    after: &dyn Fn(&mut Particles, Stage),
+    compare: &dyn Fn(&str, &GpuSolver, &Particles),
+) {
     use remous::cpu::integrate::*;
-    use remous::cpu::phase::phase_eos;
-    let st0 = state_with_time(0.1, dt);
+    let dt = st0.dt;
+    let acc: Vec<[f32; 2]> = ad.iter().map(|a| [a[0], a[1]]).collect();
+    let drho: Vec<f32> = ad.iter().map(|a| a[2]).collect();
+    let (acc, drho) = (acc.as_slice(), drho.as_slice());
     let mut c = ps.clone();
-    g.upload(&ps);
-    g.write_buffer(bind::AD, &ad);
+    g.upload(ps);
+    g.write_buffer(bind::AD, ad);
     g.write_state(&st0);
     g.run_pass("integrate_euler_velocity");
     g.run_pass("integrate_euler_position");
-    integrate_euler_velocity(dt, &c.kind, &acc, &mut c.vel);
-    integrate_euler_position(&prm, dt, &drho, &mut c);
-    phase_eos(&ph, &mut c);
-    compare("symplectic Euler", &g, &c);
+    integrate_euler_velocity(dt, &c.kind, acc, &mut c.vel);
+    integrate_euler_position(prm, dt, drho, &mut c);
+    after(&mut c, Stage::Euler);
+    compare("symplectic Euler", g, &c);
     let mut c = ps.clone();
-    g.upload(&ps);
+    g.upload(ps);
     g.run_pass("integrate_predictor");
     let (vel_n, rho_n) = (c.vel.clone(), c.rho.clone());
-    integrate_predictor(&prm, dt, &acc, &drho, &mut c);
-    phase_eos(&ph, &mut c);
-    compare("predictor", &g, &c);
+    integrate_predictor(prm, dt, acc, drho, &mut c);
+    after(&mut c, Stage::Predictor);
+    compare("predictor", g, &c);
     g.run_pass("integrate_corrector");
-    integrate_corrector(&prm, dt, &acc, &drho, (&vel_n, &rho_n), &mut c);
-    phase_eos(&ph, &mut c);
-    compare("corrector", &g, &c);
+    integrate_corrector(prm, dt, acc, drho, (&vel_n, &rho_n), &mut c);
+    after(&mut c, Stage::Corrector);
+    compare("corrector", g, &c);
 }
 
 #[test]
