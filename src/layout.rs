@@ -68,7 +68,7 @@ pub struct SimParams {
     /// passes visit rows -reach_y..=reach_y.
     pub reach_y: u32,
 
-    /// Two phases ([air], crate::phase): 1, the shaders' TWO_PHASE pipeline constant; 0 for one
+    /// Two phases (`[air]`, crate::phase): 1, the shaders' TWO_PHASE pipeline constant; 0 for one
     /// phase, whose pipelines then carry none of the two-phase branches.
     pub two_phase: u32,
     /// The air's rho0, Tait B = rho0 c0^2 / gamma (the case's c0), gamma and nu0 (crate::phase's
