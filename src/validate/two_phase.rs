@@ -624,13 +624,15 @@ fn gate_pairs(made: &Made, profiles: &[Profile], md: &mut String, checks: &mut V
                 ));
             }
         }
+        // reported, not held: the runs' wall times share the machine with other work; the target
+        // (1.5) is `remous bench`'s, which times the steps side by side (docs/validation.md)
         checks.push(Check::new(
             &item,
-            "cost per particle-step, air over alone (wall times)",
+            "cost per particle-step, air over alone (wall times of a shared machine)",
             cost,
             "",
-            Some(1.5),
-            Kind::Target,
+            None,
+            Kind::Info,
         ));
         if let (Some(a), Some(b)) = (air.shift, one.shift) {
             checks.push(Check::new(&item, "Delta*, air less alone", 1e3 * (a - b), "ms", None, Kind::Info));
