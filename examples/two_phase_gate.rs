@@ -1,14 +1,16 @@
 //! The gate case with and without its air (cases/janosi_d38_air.toml against
-//! cases/janosi_d38.toml, docs/physics.md section 7), on the CPU path, through the validation
+//! cases/janosi_d38.toml, docs/physics.md section 7), on the CPU path or another, through the validation
 //! suite's runner: the mean E against the experiment at equal times, at the paper's alignment
 //! and at the best shift, the best shift Delta*, the outer-outline E, the splash-up at the
 //! paper's alignment, the breaking time, the air under the water (the cavity) and the upstream
 //! level, as the validation report takes them. Records go to OUT/runs and are reused by a later
 //! call.
 //!
-//!     cargo run --release --example two_phase_gate -- DR_M OUT [CLOSURES...]
+//!     cargo run --release --example two_phase_gate -- DR_M OUT [CLOSURES...] [cpu|gpu|auto]
 //!
-//! The closures default to laminar and k-epsilon.
+//! The closures default to laminar and k-epsilon, the path to the CPU's (the two-phase suite's
+//! records are the CPU path's: a run on another path is a study of its own, or states the spread
+//! between the paths).
 
 use remous::case::{Case, ClosureKind, Overrides};
 use remous::validate::{
@@ -21,15 +23,21 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let dr: f64 = args.first().and_then(|a| a.parse().ok()).expect("DR_M");
     let out = PathBuf::from(args.get(1).expect("OUT"));
+    let backend = match args.iter().skip(2).find(|a| ["cpu", "gpu", "auto"].contains(&a.as_str())).map(|a| a.as_str()) {
+        Some("gpu") => Backend::Gpu,
+        Some("auto") => Backend::Auto,
+        _ => Backend::Cpu,
+    };
     let named: Vec<ClosureKind> = args
         .iter()
         .skip(2)
+        .filter(|a| !["cpu", "gpu", "auto"].contains(&a.as_str()))
         .map(|a| ClosureKind::ALL.into_iter().find(|k| k.name() == a).unwrap_or_else(|| panic!("no closure `{a}`")))
         .collect();
     let closures = if named.is_empty() { vec![ClosureKind::Laminar, ClosureKind::KEpsilon] } else { named };
     let opts = Options {
         suite: Suite::Closures,
-        backend: Backend::Cpu,
+        backend,
         closures: vec![],
         out_dir: out.clone(),
         fresh: false,
