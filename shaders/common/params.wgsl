@@ -150,20 +150,31 @@ fn particle_index(wg: vec3<u32>, nwg: vec3<u32>, lid: u32, q: u32) -> u32 {
     return ((wg.y * nwg.x + wg.x) * PER_INVOCATION + q) * 128u + lid;
 }
 
-fn eos(prm: Params, rho: f32) -> f32 {
-    let x = rho / prm.rho0;
+// Tait's p = B [(rho / rho0)^gamma - 1] (gamma 7 as products) and its inverse, guarded
+// against p <= -B (twins: src/params.rs SimParams::eos, eos_inv; src/phase.rs Phases)
+fn tait(rho: f32, rho0: f32, b: f32, gamma: f32) -> f32 {
+    let x = rho / rho0;
     var xg: f32;
-    if (prm.gamma == 7.0) {
+    if (gamma == 7.0) {
         let x2 = x * x;
         xg = x2 * x2 * x2 * x;
     } else {
-        xg = pow(x, prm.gamma);
+        xg = pow(x, gamma);
     }
-    return prm.b_eos * (xg - 1.0);
+    return b * (xg - 1.0);
+}
+
+fn tait_inv(p: f32, rho0: f32, b: f32, gamma: f32) -> f32 {
+    return rho0 * pow(max(p / b + 1.0, 1e-3), 1.0 / gamma);
+}
+
+// the water's (one phase's)
+fn eos(prm: Params, rho: f32) -> f32 {
+    return tait(rho, prm.rho0, prm.b_eos, prm.gamma);
 }
 
 fn eos_inv(prm: Params, p: f32) -> f32 {
-    return prm.rho0 * pow(max(p / prm.b_eos + 1.0, 1e-3), 1.0 / prm.gamma);
+    return tait_inv(p, prm.rho0, prm.b_eos, prm.gamma);
 }
 
 fn rho_hydro(prm: Params, y: f32) -> f32 {
@@ -181,15 +192,7 @@ fn phase_nu0(prm: Params, ph: u32) -> f32 {
 // p of a particle of phase ph (Phases::eos)
 fn eos_phase(prm: Params, ph: u32, rho: f32) -> f32 {
     if (ph == AIR) {
-        let x = rho / prm.rho0_air;
-        var xg: f32;
-        if (prm.gamma_air == 7.0) {
-            let x2 = x * x;
-            xg = x2 * x2 * x2 * x;
-        } else {
-            xg = pow(x, prm.gamma_air);
-        }
-        return prm.b_air * (xg - 1.0);
+        return tait(rho, prm.rho0_air, prm.b_air, prm.gamma_air);
     }
     return eos(prm, rho);
 }
@@ -206,7 +209,7 @@ fn eos_of(prm: Params, flags: f32, rho: f32) -> f32 {
 // Phases::eos_inv
 fn eos_inv_phase(prm: Params, ph: u32, p: f32) -> f32 {
     if (ph == AIR) {
-        return prm.rho0_air * pow(max(p / prm.b_air + 1.0, 1e-3), 1.0 / prm.gamma_air);
+        return tait_inv(p, prm.rho0_air, prm.b_air, prm.gamma_air);
     }
     return eos_inv(prm, p);
 }
