@@ -128,12 +128,7 @@ const LEVEL_BANDS_M: [[f64; 2]; 3] = [[0.0, 0.3], [0.45, 0.55], [0.8, 1.0]];
 /// largest measured difference) at every time; energies within 0.05 % (seven times the largest
 /// measured) up to 0.2 s and within `late_energy` (relative) at 0.3 s; the mass to 1e-6.
 fn compare_paths(ov: Overrides, fronts_until: f64, late_energy: f64) {
-    compare_case_paths("janosi_d38", ov, fronts_until, late_energy)
-}
-
-/// [`compare_paths`] for a shipped case by name.
-fn compare_case_paths(name: &str, ov: Overrides, fronts_until: f64, late_energy: f64) {
-    let case = common::load(name, ov);
+    let case = common::load("janosi_d38", ov);
     let mut runs = vec![];
     for backend in [Backend::Cpu, Backend::Gpu] {
         let mut e = Engine::new(&case, backend).unwrap();
