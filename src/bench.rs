@@ -97,8 +97,7 @@ pub fn bench(case: &Case, backend: Backend, steps: u64, warmup: u64) -> Result<B
         }
     };
     let n = engine.particles();
-    let ps0 = crate::geometry::build(case);
-    let air_particles = ps0.has_air().then(|| ps0.phase.iter().filter(|&&p| p == crate::phase::AIR).count());
+    let air_particles = engine.air_particles();
     Ok(BenchRow {
         case: case.case.name.clone(),
         backend,

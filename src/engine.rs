@@ -94,6 +94,16 @@ impl Engine {
         }
     }
 
+    /// Two phases: the fluid particles of the air (None for one phase). The phase does not
+    /// change, so the particles as built (the GPU solver's template) tell it.
+    pub fn air_particles(&self) -> Option<usize> {
+        let ps = match self {
+            Engine::Cpu(c) => &c.ps,
+            Engine::Gpu(g) => g.template(),
+        };
+        ps.has_air().then(|| ps.phase.iter().filter(|&&p| p == crate::phase::AIR).count())
+    }
+
     /// (t, steps, escaped, dt_min, dt_max)
     pub fn status(&self) -> (f64, u64, usize, f64, f64) {
         match self {

@@ -260,7 +260,7 @@ fn new_summary(case: &Case, opts: &RunOptions, choice: &BackendChoice, engine: &
         cell_reach_y: case.numerics.reach_y(),
         particles: engine.particles(),
         fluid_particles: ps0.count(geometry::FLUID),
-        air_particles: ps0.has_air().then(|| ps0.phase.iter().filter(|&&p| p == crate::phase::AIR).count()),
+        air_particles: engine.air_particles(),
         wall_particles: ps0.count(geometry::WALL),
         t_end_s: case.case.t_end_s,
         t_reached_s: 0.0,

@@ -1070,6 +1070,12 @@ impl GpuSolver {
         (s.t, ps, fields, checkpoint)
     }
 
+    /// The particles as uploaded, in the input order: what the GPU does not change (kind of a
+    /// wall, body, phase, pos0) is read from it.
+    pub fn template(&self) -> &Particles {
+        &self.template
+    }
+
     /// Read the particle state back, in the input order.
     pub fn download(&self) -> Particles {
         let pv: Vec<[f32; 4]> = self.read_buffer(bind::PV);
