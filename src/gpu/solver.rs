@@ -90,8 +90,8 @@ pub fn flags(kind: u32, two_sided: u32, body: u32, phase: u32) -> f32 {
     (kind | (two_sided << 2) | (b << 3) | (phase << 22)) as f32
 }
 
-/// The most moving walls the flags carry: body + 1 below 2^19, under the phase's bit.
-pub const MAX_BODIES: usize = (1 << 19) - 2;
+/// The most moving walls the flags carry: body + 1 below 2^19, under the phase's bit (bodies 0 to 2^19 - 2).
+pub const MAX_BODIES: usize = (1 << 19) - 1;
 
 /// The kind back from rpm.w.
 pub fn kind_of_flags(f: f32) -> u32 {
